@@ -1,0 +1,424 @@
+// bench/bench_srse.cpp — srse-bench: what an SRS/E step and a DPM build cost.
+//
+// Four families, each printing its figures as Google Benchmark counters:
+//   BM_SrseStep_Exploring / BM_SrseStep_Valenced
+//       one Animat::step() on worlds/latent-33.maze through the real grid-maze plugin, in
+//       exploratory trials (no goal) or in rewarded trials after 10 exploratory ones;
+//   BM_QStep (and BM_DynaQStep)
+//       one tabular Q-learning step in the same world and harness: the floor, what a step costs
+//       when learning is one table update (Dyna-Q: plus its planning updates);
+//   BM_StepVsHypotheses/H (and _Clustered, BM_StepSubnormalCm)
+//       perceive + decide + move for an Agent prefilled with H hypotheses on a synthetic open
+//       grid (no plugin), λ = 0 and no goal, so H stays fixed. The step loop touches only the
+//       hypotheses of the active sign (predictions_per_step shows it), so its work does not
+//       depend on H; whatever growth remains in the time is the memory hierarchy's;
+//   BM_DpmBuild/H
+//       one DPM build towards a corner of the same kind of grid, every hypothesis reachable.
+// Fixtures are built once per argument and cached, so that setup is never timed. Every random
+// choice comes from srse::Rng through srse::uniform_below / uniform_unit, so each run of the
+// program does exactly the same work. Not part of the test suite: `meson test --benchmark`.
+#include <benchmark/benchmark.h>
+
+#include <malloc.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "core/agent.hpp"
+#include "run/animat.hpp"
+#include "run/plugin_loader.hpp"
+#include "run/q_agent.hpp"
+#include "srse/rng.hpp"
+
+namespace {
+
+using namespace srse;
+
+constexpr std::uint64_t kSeed = 1;
+
+std::filesystem::path latent_maze() {
+  return std::filesystem::path(SRSE_SOURCE_DIR) / "worlds" / "latent-33.maze";
+}
+
+/// Resident set size of this process in bytes (Linux /proc/self/statm, second field).
+std::size_t resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t total_pages = 0, resident_pages = 0;
+  statm >> total_pages >> resident_pages;
+  return resident_pages * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+/// Heap bytes in use (glibc >= 2.33 mallinfo2: arena blocks in use plus mmapped blocks). Exact
+/// where the RSS is not: freed pages are reused by later allocations without growing the RSS.
+std::size_t heap_bytes() {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// --- 1. SRS/E steps through the plugin ------------------------------------------------------
+
+/// Runs Animat steps in the timed loop, starting the next trial whenever one ends. The trial
+/// change (world reset through the plugin, start_trial, goal assertion, first perception) is
+/// timed too: it is part of what an experiment pays per step, and in rewarded trials of 9–15
+/// steps it is a visible share.
+void run_animat_steps(benchmark::State& state, Animat& animat, const TrialSpec& spec) {
+  std::uint64_t by_mode[4] = {0, 0, 0, 0};
+  std::uint64_t trials_ended = 0;
+  const std::size_t builds_before = animat.agent().dpm().builds();
+  animat.begin_trial(spec);
+  for (auto _ : state) {
+    if (animat.trial_over()) {
+      animat.end_trial();
+      ++trials_ended;
+      animat.begin_trial(spec);
+    }
+    const Decision d = animat.step();
+    ++by_mode[static_cast<int>(d.mode)];
+  }
+  const auto steps = static_cast<double>(state.iterations());
+  const std::size_t builds = animat.agent().dpm().builds() - builds_before;
+  state.SetItemsProcessed(state.iterations());
+  state.counters["hypotheses"] = static_cast<double>(animat.agent().hypotheses().size());
+  state.counters["signs"] = static_cast<double>(animat.agent().signs().size());
+  state.counters["trials"] = static_cast<double>(trials_ended);
+  state.counters["steps_per_trial"] =
+      trials_ended > 0 ? steps / static_cast<double>(trials_ended) : steps;
+  state.counters["valenced_share"] = static_cast<double>(by_mode[int(Mode::kValenced)]) / steps;
+  // With dpm_rebuild_epsilon = 0 every corroboration of an arc in the map rebuilds it.
+  state.counters["dpm_builds_per_step"] = static_cast<double>(builds) / steps;
+}
+
+void BM_SrseStep_Exploring(benchmark::State& state) {
+  Animat animat(open_world(latent_maze(), "", kSeed), Params{}, kSeed);
+  TrialSpec spec;
+  spec.max_steps = 5000;
+  run_animat_steps(state, animat, spec);
+}
+BENCHMARK(BM_SrseStep_Exploring);
+
+void BM_SrseStep_Valenced(benchmark::State& state) {
+  // The latent-learning protocol: 10 exploratory trials (not timed) teach the maze, then every
+  // trial is rewarded and mostly valenced.
+  Animat animat(open_world(latent_maze(), "", kSeed), Params{}, kSeed);
+  TrialSpec spec;
+  spec.max_steps = 5000;
+  for (int t = 0; t < 10; ++t) animat.run_trial(spec);
+  spec.rewarded = true;
+  run_animat_steps(state, animat, spec);
+}
+BENCHMARK(BM_SrseStep_Valenced);
+
+// --- 2. Q-learning, the floor ---------------------------------------------------------------
+
+/// One real step per iteration: choose, act through the plugin, observe, look the state up,
+/// learn; a trial ends at the end location (reward 1) or at the step cap, as in the SRS/E runs.
+void run_q_steps(benchmark::State& state, bool planning) {
+  const std::shared_ptr<World> world = open_world(latent_maze(), "", kSeed);
+  QAgent q(QParams{}, static_cast<std::uint32_t>(world->info().responses.size()), kSeed,
+           planning);
+  constexpr std::uint64_t kMaxSteps = 5000;  // the same cap as the SRS/E trials
+  std::vector<std::uint32_t> obs;
+  std::uint64_t trial = 1, trial_steps = 0, trials_ended = 0;
+  world->reset(mix_seed(kSeed, trial));
+  world->observe(obs);
+  std::uint32_t s = q.state_of(obs);
+  for (auto _ : state) {
+    const std::uint32_t a = q.choose(s);
+    world->act(a);
+    world->observe(obs);
+    const std::uint32_t s2 = q.state_of(obs);
+    const bool done = world->done();
+    q.learn(s, a, done ? 1.0 : 0.0, s2, done);  // every trial is rewarded at the end location
+    s = s2;
+    if (done || ++trial_steps >= kMaxSteps) {
+      ++trials_ended;
+      trial_steps = 0;
+      world->reset(mix_seed(kSeed, ++trial));
+      world->observe(obs);
+      s = q.state_of(obs);
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["states"] = static_cast<double>(q.state_count());
+  state.counters["trials"] = static_cast<double>(trials_ended);
+  state.counters["steps_per_trial"] = static_cast<double>(state.iterations()) /
+                                      static_cast<double>(std::max<std::uint64_t>(1, trials_ended));
+}
+
+void BM_QStep(benchmark::State& state) { run_q_steps(state, /*planning=*/false); }
+BENCHMARK(BM_QStep);
+
+// Dyna-Q for scale: the same step plus QParams::planning_steps model updates.
+void BM_DynaQStep(benchmark::State& state) { run_q_steps(state, /*planning=*/true); }
+BENCHMARK(BM_DynaQStep);
+
+// --- 3 and 4. A synthetic open grid with a fixed number of hypotheses ------------------------
+
+// Every (s1, r) pair gets exactly kPerPair hypotheses: the true transition plus kPerPair - 1
+// with a random s2. Keeping this constant across sizes keeps the work of one step constant (one
+// active sign: kPerPair predictions made, kPerPair validated), so any growth of the time per
+// step with H is a cost the model should not have (or the memory hierarchy).
+constexpr std::uint32_t kResponses = 4;  // N, E, S, W
+constexpr std::uint32_t kPerPair = 10;
+
+// Extinction rate of the grid agents. A hypothesis that keeps failing loses Cm geometrically
+// (eqn 2b); with the paper's β = 0.2 its Cm is subnormal after ~3200 failures, and subnormal
+// arithmetic is slow. On 25 cells every pair is tried every ~100 steps, so the small grids would
+// get there within one benchmark run and look slower than the large ones for a reason that has
+// nothing to do with H. β = 0.001 keeps every Cm normal for ~700,000 failures (the
+// subnormal_cm_share counter checks it); BM_StepSubnormalCm measures the effect on its own.
+constexpr double kGridBeta = 0.001;
+
+/// Where one sign's hypotheses sit in the store. kScattered is what an agent that learnt them
+/// over time has (ids are creation order, so a sign's hypotheses are spread through the store);
+/// kClustered gives each sign's hypotheses neighbouring ids. The algorithmic work is the same;
+/// the difference between the two is the memory hierarchy's share of the step cost.
+enum class Layout { kScattered, kClustered };
+
+struct GridSpec {
+  std::uint64_t hypotheses = 0;
+  Layout layout = Layout::kScattered;
+  double random_cm_floor = 0.05;  ///< the random hypotheses' Cm is in [floor, floor + span)
+  double random_cm_span = 0.45;
+};
+
+struct GridFixture {
+  std::uint32_t width = 0, height = 0;
+  std::unique_ptr<Agent> agent;
+  std::vector<TokenId> token;        // per cell: its token "c<i>"
+  std::vector<SignId> sign;          // per cell: its one-token sign
+  std::vector<TokenId> observation;  // scratch: the one token active now
+  std::uint32_t pos = 0;
+  double setup_seconds = 0.0;
+  std::size_t heap_growth = 0;  // heap bytes added by building the fixture (all of it)
+  std::size_t rss_growth = 0;   // resident bytes added (rough: see heap_bytes)
+  std::size_t dpm_heap_growth = 0;  // heap bytes added by the first DPM build (DPM fixtures)
+  bool dpm_built = false;
+
+  std::uint32_t cells() const { return width * height; }
+  /// The grid dynamics: a move off the grid leaves the robot where it is.
+  std::uint32_t move(std::uint32_t cell, ResponseId r) const {
+    const std::uint32_t row = cell / width, col = cell % width;
+    switch (r) {
+      case 0: return row > 0 ? cell - width : cell;
+      case 1: return col + 1 < width ? cell + 1 : cell;
+      case 2: return row + 1 < height ? cell + width : cell;
+      default: return col > 0 ? cell - 1 : cell;
+    }
+  }
+};
+
+/// Cells for H hypotheses, and a near-square width × height with exactly that many cells (the
+/// largest divisor of the cell count not above its square root), so that every pair has exactly
+/// kPerPair hypotheses: 10^3 → 5×5, 10^4 → 10×25, 10^5 → 50×50, 10^6 → 125×200.
+std::pair<std::uint32_t, std::uint32_t> grid_shape(std::uint64_t hypotheses) {
+  const auto cells = static_cast<std::uint32_t>(
+      std::max<std::uint64_t>(kPerPair, hypotheses / (kResponses * kPerPair)));
+  std::uint32_t width = 1;
+  for (std::uint32_t w = 1; std::uint64_t{w} * w <= cells; ++w)
+    if (cells % w == 0) width = w;
+  return {width, cells / width};
+}
+
+std::unique_ptr<GridFixture> make_grid_fixture(const GridSpec& spec) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t rss_before = resident_bytes();
+  const std::size_t heap_before = heap_bytes();
+  auto f = std::make_unique<GridFixture>();
+  std::tie(f->width, f->height) = grid_shape(spec.hypotheses);
+  const std::uint32_t cells = f->cells();
+
+  // λ = 0: no hypothesis is created while stepping, so H stays what the argument says.
+  Params params;
+  params.lambda = 0.0;
+  params.beta = kGridBeta;
+  f->agent = std::make_unique<Agent>(params, std::vector<double>(kResponses, 1.0), kSeed);
+  Agent& agent = *f->agent;
+  f->token.reserve(cells);
+  f->sign.reserve(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    f->token.push_back(agent.intern_token("c" + std::to_string(c)));
+    f->sign.push_back(agent.signs().make_sign({f->token.back()}));
+  }
+
+  // The order in which (s1, r) pairs receive their hypotheses: pair by pair (clustered), or the
+  // true transitions of every pair first and then the random ones in a shuffled order of pairs
+  // (scattered).
+  Rng rng(kSeed, 0x6772'6964);  // a stream of its own, apart from the agent's
+  std::vector<std::uint32_t> pairs;
+  pairs.reserve(std::size_t{cells} * kResponses * (kPerPair - 1));
+  for (std::uint32_t p = 0; p < cells * kResponses; ++p)
+    for (std::uint32_t k = 1; k < kPerPair; ++k) pairs.push_back(p);
+  if (spec.layout == Layout::kScattered)
+    for (std::size_t i = pairs.size(); i > 1; --i)  // Fisher–Yates with the project's draws
+      std::swap(pairs[i - 1], pairs[uniform_below(rng, static_cast<std::uint32_t>(i))]);
+
+  // True transitions are corroborated (Cm 0.9: cost 1.11 per grid move); random ones have Cm in
+  // [0.05, 0.5) (costs 2–20), so the DPM has real choices to make.
+  auto add_true = [&](std::uint32_t p) {
+    const std::uint32_t c = p / kResponses;
+    const ResponseId r = p % kResponses;
+    agent.create_hypothesis(f->sign[c], r, f->sign[f->move(c, r)], 1, 0.9);
+  };
+  auto add_random = [&](std::uint32_t p) {
+    const SignId s1 = f->sign[p / kResponses];
+    const ResponseId r = p % kResponses;
+    const double cm = spec.random_cm_floor + spec.random_cm_span * uniform_unit(rng);
+    // Redraw on a duplicate (the true transition included); cells >= kPerPair, so it ends.
+    while (agent.create_hypothesis(s1, r, f->sign[uniform_below(rng, cells)], 1, cm) == kNone) {
+    }
+  };
+  if (spec.layout == Layout::kClustered) {
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (i % (kPerPair - 1) == 0) add_true(pairs[i]);
+      add_random(pairs[i]);
+    }
+  } else {
+    for (std::uint32_t p = 0; p < cells * kResponses; ++p) add_true(p);
+    for (std::uint32_t p : pairs) add_random(p);
+  }
+  pairs = {};  // released before measuring, so the figures are the fixture's own
+
+  f->pos = cells / 2;
+  agent.start_trial();
+  f->observation = {f->token[f->pos]};
+  agent.perceive(f->observation);
+  f->heap_growth = heap_bytes() - std::min(heap_before, heap_bytes());
+  f->rss_growth = resident_bytes() - std::min(rss_before, resident_bytes());
+  f->setup_seconds = seconds_since(start);
+  return f;
+}
+
+/// One fixture per (family, H), built on first use and kept: the step benchmarks' agents keep
+/// stepping from where the previous run stopped, and the DPM benchmark's agent is never stepped.
+using FixtureCache = std::map<std::int64_t, std::unique_ptr<GridFixture>>;
+
+GridFixture& cached_fixture(FixtureCache& cache, std::int64_t hypotheses, GridSpec spec) {
+  auto& slot = cache[hypotheses];
+  spec.hypotheses = static_cast<std::uint64_t>(hypotheses);
+  if (!slot) slot = make_grid_fixture(spec);
+  return *slot;
+}
+
+void set_grid_counters(benchmark::State& state, const GridFixture& f) {
+  const Agent& agent = *f.agent;
+  const auto h = static_cast<double>(agent.hypotheses().size());
+  state.counters["hypotheses"] = h;
+  state.counters["signs"] = static_cast<double>(agent.signs().size());
+  // The store and its two indices only (HypothesisStore::memory_bytes)...
+  state.counters["bytes_per_hyp"] = static_cast<double>(agent.hypotheses().memory_bytes()) / h;
+  // ...and everything building the fixture added to the heap: store, indices, the sign table
+  // (token names, its two maps, per-token and per-sign vectors), the agent's per-sign arrays.
+  state.counters["heap_bytes_per_hyp"] = static_cast<double>(f.heap_growth) / h;
+  state.counters["rss_MiB"] = static_cast<double>(f.rss_growth) / (1024.0 * 1024.0);
+  state.counters["setup_s"] = f.setup_seconds;
+}
+
+void run_grid_steps(benchmark::State& state, GridFixture& f) {
+  Agent& agent = *f.agent;
+  std::uint64_t predictions = 0;
+  for (auto _ : state) {
+    const Decision d = agent.decide();  // no goal: exploration, then kPerPair predictions
+    predictions += agent.predictions().size();
+    f.pos = f.move(f.pos, d.response);
+    f.observation[0] = f.token[f.pos];
+    agent.perceive(f.observation);  // validates the kPerPair predictions due now
+  }
+  state.SetItemsProcessed(state.iterations());
+  set_grid_counters(state, f);
+  state.counters["predictions_per_step"] =
+      static_cast<double>(predictions) / static_cast<double>(state.iterations());
+  // Should be 0 except in BM_StepSubnormalCm (see kGridBeta).
+  std::size_t subnormal = 0;
+  for (const Hypothesis& h : agent.hypotheses().all())
+    if (h.cm > 0.0 && h.cm < DBL_MIN) ++subnormal;
+  state.counters["subnormal_cm_share"] =
+      static_cast<double>(subnormal) / static_cast<double>(agent.hypotheses().size());
+}
+
+FixtureCache g_scattered_steps, g_clustered_steps, g_subnormal_steps, g_dpm_fixtures;
+
+void BM_StepVsHypotheses(benchmark::State& state) {
+  run_grid_steps(state, cached_fixture(g_scattered_steps, state.range(0), GridSpec{}));
+}
+BENCHMARK(BM_StepVsHypotheses)->RangeMultiplier(10)->Range(1000, 1000000);
+
+void BM_StepVsHypotheses_Clustered(benchmark::State& state) {
+  GridSpec spec;
+  spec.layout = Layout::kClustered;
+  run_grid_steps(state, cached_fixture(g_clustered_steps, state.range(0), spec));
+}
+BENCHMARK(BM_StepVsHypotheses_Clustered)->RangeMultiplier(10)->Range(1000, 1000000);
+
+// The smallest grid again, with every random hypothesis's Cm already subnormal: where a
+// long-running agent's always-failing hypotheses end up under eqn 2b with β = 0.2 (subnormal
+// after 3172 failures; Cm never reaches 0: from 3329 failures on, β·Cm rounds to zero and Cm
+// stays at 2 ulps). Compare with BM_StepVsHypotheses/1000.
+void BM_StepSubnormalCm(benchmark::State& state) {
+  GridSpec spec;
+  spec.random_cm_floor = 1e-320;
+  spec.random_cm_span = 0.0;
+  run_grid_steps(state, cached_fixture(g_subnormal_steps, state.range(0), spec));
+}
+BENCHMARK(BM_StepSubnormalCm)->Arg(1000);
+
+void BM_DpmBuild(benchmark::State& state) {
+  GridFixture& f = cached_fixture(g_dpm_fixtures, state.range(0), GridSpec{});
+  Agent& agent = *f.agent;
+  const SignId goal = f.sign[0];  // the top-left corner
+  // The arc into the goal from its east neighbour (move W): toggling its Cm marks the map dirty
+  // every iteration, so each dpm() call is one full build towards the same goal.
+  HypothesisId into_goal = kNone;
+  for (const OutArc& arc : agent.hypotheses().activated_by(f.sign[1], 3))
+    if (arc.s2 == goal) into_goal = arc.id;
+  if (into_goal == kNone) {
+    state.SkipWithError("no arc into the goal");
+    return;
+  }
+  agent.assert_goal(goal, 1.0);  // re-asserting on a later run changes nothing
+  if (!f.dpm_built) {
+    // The first build sizes the map's per-sign and per-arc arrays (not timed).
+    const std::size_t heap_before = heap_bytes();
+    agent.plan();
+    f.dpm_heap_growth = heap_bytes() - std::min(heap_before, heap_bytes());
+    f.dpm_built = true;
+  }
+  bool toggle = false;
+  for (auto _ : state) {
+    toggle = !toggle;
+    agent.set_cm(into_goal, toggle ? 0.85 : 0.9);
+    const DynamicPolicyMap& map = agent.plan();
+    benchmark::DoNotOptimize(map.settled().data());
+  }
+  const DynamicPolicyMap& map = agent.plan();
+  set_grid_counters(state, f);
+  state.counters["dpm_bytes_per_hyp"] =
+      static_cast<double>(f.dpm_heap_growth) / static_cast<double>(agent.hypotheses().size());
+  state.counters["settled"] = static_cast<double>(map.settled().size());
+  state.counters["arcs_examined"] = static_cast<double>(map.arcs_examined());
+  state.counters["max_level"] = static_cast<double>(map.max_level());
+  // Time per examined arc: the build is O(H log S), so this should grow only slowly with H.
+  state.counters["time_per_arc"] = benchmark::Counter(
+      static_cast<double>(map.arcs_examined()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DpmBuild)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,52 @@
+project('srse', 'cpp',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0.0',
+  default_options : ['cpp_std=c++20', 'warning_level=3', 'buildtype=debugoptimized', 'b_ndebug=if-release'])
+
+cxx = meson.get_compiler('cpp')
+
+# Exact reproducibility (DESIGN.md §3): no fused multiply-add contraction, never -ffast-math.
+add_project_arguments('-ffp-contract=off', '-fno-fast-math', language : 'cpp')
+
+plugin_install_dir = get_option('prefix') / get_option('libdir') / 'srse' / 'plugins'
+plugin_build_dir = meson.current_build_dir() / 'plugins'
+
+pcg_dep = declare_dependency()   # header-only, /usr/include/pcg_random.hpp
+if not cxx.has_header('pcg_random.hpp')
+  error('pcg-cpp not found: install libpcg-cpp-dev')
+endif
+cereal_dep = dependency('cereal', required : false)
+if not cereal_dep.found()
+  if not cxx.has_header('cereal/cereal.hpp')
+    error('cereal not found: install libcereal-dev')
+  endif
+  cereal_dep = declare_dependency()
+endif
+boost_po_dep = dependency('boost', modules : ['program_options'])
+boost_dll_dep = dependency('boost', modules : ['filesystem'])
+dl_dep = cxx.find_library('dl', required : false)
+thread_dep = dependency('threads')
+
+version_conf = configuration_data()
+version_conf.set('VERSION', meson.project_version())
+version_hpp = configure_file(input : 'src/srse/version.hpp.in', output : 'version.hpp',
+                             configuration : version_conf)
+
+public_inc = include_directories('src')
+gen_inc = include_directories('.')
+
+subdir('src/core')
+subdir('plugins')
+subdir('src/run')
+subdir('src/io')
+subdir('src/cli')
+subdir('man')
+subdir('tests')
+benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))
+if benchmark_dep.found()
+  subdir('bench')
+endif
+
+install_headers('src/srse/world.hpp', 'src/srse/types.hpp', 'src/srse/rng.hpp', version_hpp,
+                subdir : 'srse')

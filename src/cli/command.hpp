@@ -1,0 +1,50 @@
+// cli/command.hpp — the git-style subcommand interface of the `srse` executable.
+//
+// main() dispatches on the first word to a Command: setup() parses options only (and throws
+// UsageError), run() does the work (and throws std::exception for runtime errors). Exit status:
+// 0 success, 1 runtime error, 2 usage error; errors are one line "srse: <what>: <why>".
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <boost/program_options.hpp>
+
+#include "core/params.hpp"
+
+namespace srse::cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Command {
+ public:
+  virtual ~Command() = default;
+  virtual const char* name() const = 0;
+  virtual const char* summary() const = 0;
+  /// Parses `args` (the words after the subcommand). Returns false if --help was printed.
+  virtual bool setup(const std::vector<std::string>& args) = 0;
+  virtual int run() = 0;
+};
+
+std::unique_ptr<Command> make_run_command();
+std::unique_ptr<Command> make_worlds_command();
+
+/// The model options shared by every command that makes an animat (srse-model(7)).
+boost::program_options::options_description model_options(Params& p);
+/// Checks the values parsed by model_options; throws UsageError naming the option.
+void check_model_options(const Params& p);
+
+/// Parses `args` against `visible` plus positional `positional`, printing help for --help.
+/// Returns false when --help was given. Throws UsageError for bad options.
+bool parse_options(const std::string& command, const std::string& usage,
+                   const boost::program_options::options_description& visible,
+                   const boost::program_options::positional_options_description& positional,
+                   const boost::program_options::options_description& hidden,
+                   const std::vector<std::string>& args);
+
+}  // namespace srse::cli

@@ -1,0 +1,5 @@
+srse_exe = executable('srse',
+  'main.cpp', 'options.cpp', 'command_run.cpp', 'command_worlds.cpp',
+  include_directories : [public_inc, gen_inc],
+  dependencies : [run_dep, boost_po_dep],
+  install : true)

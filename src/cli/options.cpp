@@ -1,0 +1,83 @@
+#include <iostream>
+
+#include "cli/command.hpp"
+
+namespace po = boost::program_options;
+
+namespace srse::cli {
+
+po::options_description model_options(Params& p) {
+  po::options_description o("Model options (srse-model(7))");
+  o.add_options()
+    ("alpha", po::value(&p.alpha)->default_value(p.alpha, "0.5"), "reinforcement rate α (eqn 2a)")
+    ("beta", po::value(&p.beta)->default_value(p.beta, "0.2"), "extinction rate β (eqn 2b)")
+    ("lambda", po::value(&p.lambda)->default_value(p.lambda, "0.25"),
+     "learning probability rate λ")
+    ("cm-initial", po::value(&p.cm_initial)->default_value(p.cm_initial, "0.5"),
+     "Cm of a new hypothesis")
+    ("trace-length", po::value(&p.trace_length)->default_value(p.trace_length),
+     "steps kept in the traces")
+    ("creation-delays", po::value(&p.creation_delays)->multitoken()->default_value(
+                            p.creation_delays, "1"),
+     "delays t tried when creating a hypothesis")
+    ("dpm-epsilon", po::value(&p.dpm_rebuild_epsilon)->default_value(p.dpm_rebuild_epsilon),
+     "rebuild the DPM when an arc's Ce changed by more than this")
+    ("vlpb", po::bool_switch(&p.vlpb), "enable valence level pre-bias (paper §4)")
+    ("vlpb-gain", po::value(&p.vlpb_gain)->default_value(p.vlpb_gain, "0.5"), "VLPB gain")
+    ("reward-alpha", po::value(&p.reward_alpha)->notifier([&p](double) { p.reward_boost = true; }),
+     "enable reward-boosted α with this value at a rewarded goal")
+    ("goal-priority", po::value(&p.goal_priority)->default_value(p.goal_priority),
+     "priority of the goal the trial protocol asserts");
+  return o;
+}
+
+void check_model_options(const Params& p) {
+  if (auto why = p.validate(); !why.empty()) throw UsageError("--" + why);
+}
+
+namespace {
+// Boost.Program_options reads "-1" into an unsigned option as 2^64 - 1; refuse any negative
+// number given to one, naming the option.
+void reject_negative_unsigned(const po::options_description& desc, const po::parsed_options& parsed) {
+  for (const auto& opt : parsed.options) {
+    if (opt.string_key.empty() || opt.value.empty()) continue;
+    const auto* d = desc.find_nothrow(opt.string_key, false);
+    if (d == nullptr) continue;
+    const auto* typed = dynamic_cast<const po::typed_value_base*>(d->semantic().get());
+    if (typed == nullptr) continue;
+    const auto& type = typed->value_type();
+    const bool is_unsigned = type == typeid(unsigned) || type == typeid(unsigned long) ||
+                             type == typeid(unsigned long long) ||
+                             type == typeid(std::vector<std::uint32_t>);
+    if (!is_unsigned) continue;
+    for (const auto& v : opt.value)
+      if (v.find('-') != std::string::npos)
+        throw UsageError("--" + opt.string_key + ": must not be negative, got '" + v + "'");
+  }
+}
+}  // namespace
+
+bool parse_options(const std::string& command, const std::string& usage,
+                   const po::options_description& visible,
+                   const po::positional_options_description& positional,
+                   const po::options_description& hidden, const std::vector<std::string>& args) {
+  po::options_description all;
+  all.add(visible).add(hidden);
+  po::variables_map vm;
+  try {
+    const auto parsed = po::command_line_parser(args).options(all).positional(positional).run();
+    reject_negative_unsigned(all, parsed);
+    po::store(parsed, vm);
+    if (vm.count("help")) {
+      std::cout << "Usage: srse " << command << " " << usage << "\n\n" << visible
+                << "\nSee srse-" << command << "(1).\n";
+      return false;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw UsageError(e.what());
+  }
+  return true;
+}
+
+}  // namespace srse::cli

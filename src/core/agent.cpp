@@ -1,0 +1,336 @@
+#include "core/agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace srse {
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::kExploring: return "exploring";
+    case Mode::kRule: return "rule";
+    case Mode::kValenced: return "valenced";
+    case Mode::kOperator: return "operator";
+  }
+  return "?";
+}
+
+Agent::Agent(Params params, std::vector<double> response_cost, std::uint64_t seed)
+    : params_(std::move(params)),
+      response_cost_(std::move(response_cost)),
+      rng_(seed, kAgentStream),
+      trace_(params_.trace_length),
+      due_(params_.trace_length + 1) {
+  if (auto why = params_.validate(); !why.empty()) throw std::invalid_argument(why);
+  if (response_cost_.empty()) throw std::invalid_argument("responses: a world needs at least one");
+  for (double c : response_cost_)
+    if (!(c > 0.0) || !std::isfinite(c))
+      throw std::invalid_argument("responses: every response cost must be finite and > 0");
+}
+
+void Agent::start_trial() {
+  trace_.clear();
+  for (auto& bucket : due_) bucket.clear();
+  in_step_ = false;
+  corroborations_.clear();
+  created_.clear();
+  predicted_now_.clear();
+  novel_.clear();
+  active_.clear();
+}
+
+void Agent::perceive(const std::vector<TokenId>& tokens) {
+  const Step n = step_;
+  tokens_ = tokens;
+  std::sort(tokens_.begin(), tokens_.end());
+  tokens_.erase(std::unique(tokens_.begin(), tokens_.end()), tokens_.end());
+
+  // Novelty: every token seen for the first time makes its one-token sign (paper §2.3).
+  if (token_seen_.size() < signs_.token_count()) token_seen_.resize(signs_.token_count(), 0);
+  novel_.clear();
+  for (TokenId t : tokens_) {
+    if (t >= token_seen_.size()) throw std::out_of_range("perceive: token was never interned");
+    if (token_seen_[t]) continue;
+    token_seen_[t] = 1;
+    SignId s = signs_.token_sign(t);
+    if (s == kNone) s = signs_.make_sign({t});
+    novel_.push_back(s);
+  }
+  std::sort(novel_.begin(), novel_.end());
+  if (best_level_.size() < signs_.size()) {
+    best_level_.resize(signs_.size(), kNone);
+    predicted_at_.resize(signs_.size(), 0);
+    active_at_.resize(signs_.size(), 0);
+  }
+
+  signs_.activate(tokens_, active_);
+  for (SignId s : active_) active_at_[s] = n + 1;
+
+  validate_predictions(n);
+  goals_.satisfy(active_);
+  create_hypotheses(n);
+
+  TraceEntry& entry = trace_.push(n);
+  entry.tokens = tokens_;
+  entry.signs = active_;
+  predicted_now_.clear();
+  step_ = n + 1;
+  in_step_ = true;
+}
+
+void Agent::validate_predictions(Step n) {
+  corroborations_.clear();
+  auto& bucket = due_bucket(n);
+  for (HypothesisId h : bucket) {
+    Hypothesis& hyp = store_[h];
+    predicted_at_[hyp.s2] = n + 1;
+    const bool success = active_at_[hyp.s2] == n + 1;
+    const double before = hyp.cm;
+    if (success) {
+      const bool boosted = params_.reward_boost && goals_.rewarded(hyp.s2);
+      const double a = boosted ? params_.reward_alpha : params_.alpha;
+      hyp.cm = hyp.cm + a * (1.0 - hyp.cm);  // eqn 2a
+      ++hyp.successes;
+    } else {
+      hyp.cm = hyp.cm - params_.beta * hyp.cm;  // eqn 2b
+      // Below the smallest normal double Cm is zero in all but arithmetic cost: flush it, so
+      // a long-failing hypothesis neither slows every step with subnormals nor leaves an arc
+      // of near-infinite cost in the DPM.
+      if (hyp.cm < std::numeric_limits<double>::min()) hyp.cm = 0.0;
+    }
+    corroborations_.push_back(Corroboration{h, success, before, hyp.cm});
+    note_cost_change(h);
+  }
+  bucket.clear();  // validated predictions are discarded
+}
+
+double Agent::learning_probability(SignId s2) const {
+  const double lambda = params_.lambda;
+  if (!params_.vlpb) return lambda;
+  const std::uint32_t level = best_level(s2);
+  if (level == kNone) return lambda;
+  return lambda + (1.0 - lambda) * params_.vlpb_gain / (1.0 + level);  // λ' (paper §4)
+}
+
+void Agent::create_hypotheses(Step n) {
+  created_.clear();
+  for (SignId s2 : active_) {
+    const bool novel = std::binary_search(novel_.begin(), novel_.end(), s2);
+    const bool unexpected = predicted_at_[s2] != n + 1;
+    if (!novel && !unexpected) continue;
+    for (std::uint32_t t : params_.creation_delays) {
+      if (n < t) continue;
+      const TraceEntry* past = trace_.at_step(n - t);
+      if (past == nullptr || past->response == kNone) continue;
+      const ResponseId r1 = past->response;
+      // Only contexts that would make a new hypothesis are candidates: no duplicate is created,
+      // and an opportunity with no candidate consumes no draw.
+      candidates_.clear();
+      for (SignId s1 : past->signs)
+        if (!store_.contains(s1, r1, s2, t)) candidates_.push_back(s1);
+      if (candidates_.empty()) continue;
+      if (!bernoulli(rng_, learning_probability(s2))) continue;
+      const auto pick = uniform_below(rng_, static_cast<std::uint32_t>(candidates_.size()));
+      const HypothesisId h = store_.add(candidates_[pick], r1, s2, t, params_.cm_initial, n);
+      created_.push_back(h);
+      if (dpm_.built() && dpm_.reached(s2)) dpm_dirty_ = true;
+    }
+  }
+}
+
+Decision Agent::decide(std::optional<ResponseId> operator_command) {
+  if (!in_step_) throw std::logic_error("decide: no perception to respond to");
+  const Step n = step_ - 1;
+  // The map is kept up to date at every decision, whoever chooses the response, so that it (and
+  // the VLPB levels it records) is a function of the run alone; with no goal it is discarded.
+  rebuild_dpm_if_needed();
+  Decision d;
+  if (operator_command) {
+    if (*operator_command >= response_cost_.size())
+      throw std::out_of_range("decide: operator response out of range");
+    d.response = *operator_command;
+    d.mode = Mode::kOperator;
+  }
+  if (d.response == kNone) {
+    for (const BehaviourRule& rule : rules_) {
+      if (rule.sign < active_at_.size() && active_at_[rule.sign] == n + 1 &&
+          rule.response < response_cost_.size()) {
+        d.response = rule.response;
+        d.mode = Mode::kRule;
+        break;
+      }
+    }
+  }
+  if (d.response == kNone && dpm_.built()) {
+    // The active sign of least Pv; active_ ascends, so ties go to the lower sign id.
+    double best = DynamicPolicyMap::kUnreached;
+    for (SignId s : active_) {
+      const HypothesisId arc = dpm_.best_arc(s);
+      if (arc != kNone && dpm_.pv(s) < best) {
+        best = dpm_.pv(s);
+        d.via_sign = s;
+        d.via_arc = arc;
+      }
+    }
+    if (d.via_arc != kNone) {
+      d.response = store_[d.via_arc].r1;
+      d.mode = Mode::kValenced;
+    }
+  }
+  if (d.response == kNone) {
+    d.response = uniform_below(rng_, static_cast<std::uint32_t>(response_cost_.size()));
+    d.mode = Mode::kExploring;
+  }
+
+  // Every hypothesis whose s1 is active and whose r1 is being performed predicts its s2.
+  predicted_now_.clear();
+  for (SignId s1 : active_) {
+    for (const OutArc& arc : store_.activated_by(s1, d.response)) {
+      due_bucket(n + arc.delay).push_back(arc.id);
+      ++store_[arc.id].activations;
+      predicted_now_.push_back(arc.id);
+    }
+  }
+  trace_.newest().response = d.response;
+  in_step_ = false;
+  return d;
+}
+
+void Agent::assert_goal(SignId sign, double priority, bool rewarded) {
+  if (sign >= signs_.size()) throw std::out_of_range("assert_goal: unknown sign");
+  goals_.assert_goal(sign, priority, rewarded);
+}
+
+bool Agent::remove_goal(SignId sign) { return goals_.remove(sign); }
+
+HypothesisId Agent::create_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay,
+                                      double cm) {
+  if (s1 >= signs_.size() || s2 >= signs_.size() || r1 >= response_cost_.size() || delay < 1 ||
+      delay > params_.trace_length)
+    throw std::out_of_range("create_hypothesis: sign, response or delay out of range");
+  const HypothesisId h = store_.add(s1, r1, s2, delay, cm, step_);
+  if (h != kNone && dpm_.built() && dpm_.reached(s2)) dpm_dirty_ = true;
+  return h;
+}
+
+void Agent::set_cm(HypothesisId h, double cm) {
+  store_[h].cm = cm;
+  note_cost_change(h);
+}
+
+void Agent::note_cost_change(HypothesisId h) {
+  if (dpm_dirty_ || !dpm_.built()) return;
+  const Hypothesis& hyp = store_[h];
+  if (!dpm_.reached(hyp.s2)) return;  // an arc into a sign the DPM never reached cannot matter
+  const double built = dpm_.built_cost(h);
+  const double now = hyp.cm > 0.0 ? response_cost_[hyp.r1] / hyp.cm : DynamicPolicyMap::kUnreached;
+  if (std::isnan(built) || !(std::fabs(now - built) <= params_.dpm_rebuild_epsilon))
+    dpm_dirty_ = true;
+}
+
+void Agent::rebuild_dpm_if_needed() {
+  const Goal* top = goals_.top();
+  if (top == nullptr) {
+    if (dpm_.built()) dpm_.clear();
+    dpm_goal_ = kNone;
+    return;
+  }
+  if (top->sign != dpm_goal_) dpm_dirty_ = true;
+  if (!dpm_dirty_ && dpm_.built()) return;
+  dpm_.build(top->sign, store_, response_cost_, signs_.size());
+  dpm_goal_ = top->sign;
+  dpm_dirty_ = false;
+  if (best_level_.size() < signs_.size()) best_level_.resize(signs_.size(), kNone);
+  for (SignId s : dpm_.settled()) best_level_[s] = std::min(best_level_[s], dpm_.level(s));
+}
+
+const DynamicPolicyMap& Agent::plan() {
+  rebuild_dpm_if_needed();
+  return dpm_;
+}
+
+std::vector<std::pair<Step, HypothesisId>> Agent::pending() const {
+  std::vector<std::pair<Step, HypothesisId>> out;
+  for (std::size_t k = 0; k < due_.size(); ++k) {
+    const Step due = step_ + k;
+    for (HypothesisId h : due_[due % due_.size()]) out.emplace_back(due, h);
+  }
+  return out;
+}
+
+std::uint64_t Agent::state_hash() const {
+  StateHasher hs;
+  hs.u64(step_);
+  hs.u64(in_step_);
+  hs.u64(rng_.raw_state());
+  hs.u64(rng_.raw_increment());
+  hs.u64(signs_.token_count());
+  for (std::size_t t = 0; t < signs_.token_count(); ++t) {
+    hs.str(signs_.token_name(static_cast<TokenId>(t)));
+    hs.u64(t < token_seen_.size() ? token_seen_[t] : 0);
+  }
+  hs.u64(signs_.size());
+  for (std::size_t s = 0; s < signs_.size(); ++s) {
+    const auto& items = signs_.items(static_cast<SignId>(s));
+    hs.u64(items.size());
+    for (TokenId t : items) hs.u32(t);
+    hs.u32(s < best_level_.size() ? best_level_[s] : kNone);
+  }
+  hs.u64(store_.size());
+  for (const Hypothesis& h : store_.all()) {
+    hs.u32(h.s1);
+    hs.u32(h.r1);
+    hs.u32(h.s2);
+    hs.u32(h.delay);
+    hs.f64(h.cm);
+    hs.u32(h.activations);
+    hs.u32(h.successes);
+    hs.u64(h.created);
+    hs.u32(h.parent);
+  }
+  const auto due = pending();
+  hs.u64(due.size());
+  for (const auto& [step, h] : due) {
+    hs.u64(step);
+    hs.u32(h);
+  }
+  hs.u64(trace_.size());
+  for (std::size_t age = 0; age < trace_.size(); ++age) {
+    const TraceEntry& e = trace_.back(age);
+    hs.u64(e.step);
+    hs.u64(e.tokens.size());
+    for (TokenId t : e.tokens) hs.u32(t);
+    hs.u64(e.signs.size());
+    for (SignId s : e.signs) hs.u32(s);
+    hs.u32(e.response);
+  }
+  hs.u64(goals_.goals().size());
+  for (const Goal& g : goals_.goals()) {
+    hs.u32(g.sign);
+    hs.f64(g.priority);
+    hs.u64(g.asserted);
+    hs.u64(g.rewarded);
+  }
+  hs.u64(goals_.next_sequence());
+  hs.u64(rules_.size());
+  for (const BehaviourRule& r : rules_) {
+    hs.u32(r.sign);
+    hs.u32(r.response);
+  }
+  // The DPM is derived state, but a stale one (within dpm_rebuild_epsilon) steers behaviour, so
+  // what it holds is part of the identity of a run.
+  hs.u64(dpm_dirty_);
+  hs.u32(dpm_goal_);
+  hs.u32(dpm_.goal());
+  for (SignId s : dpm_.settled()) {
+    hs.u32(s);
+    hs.f64(dpm_.pv(s));
+    hs.u32(dpm_.level(s));
+    hs.u32(dpm_.best_arc(s));
+  }
+  return hs.value();
+}
+
+}  // namespace srse

@@ -1,0 +1,150 @@
+// core/agent.hpp — the SRS/E animat: the Dynamic Expectancy Model's step loop (paper §2).
+//
+// A step n is two calls, so that the observation which ends a trial is processed in full:
+//   perceive(tokens)  — new tokens make novel signs; active signs are found; the predictions due
+//                       at n are validated (eqns 2a/2b); satisfied goals are removed; new
+//                       μ-hypotheses are created for novel and unexpected signs (probability λ,
+//                       or λ' under VLPB).
+//   decide(command)   — the response: operator command > behaviour rule > valenced (from the
+//                       DPM) > default exploration (uniform random); then every hypothesis made
+//                       active by an active sign and the response predicts its s2 for n + t.
+// start_trial() clears the traces and pending predictions (the animat is picked up and placed);
+// hypotheses, signs and goals are kept.
+#pragma once
+
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "core/dynamic_policy_map.hpp"
+#include "core/goal_list.hpp"
+#include "core/hypothesis.hpp"
+#include "core/params.hpp"
+#include "core/sign_table.hpp"
+#include "core/trace.hpp"
+#include "srse/rng.hpp"
+#include "srse/types.hpp"
+
+namespace srse {
+
+/// How a response was selected.
+enum class Mode : std::uint8_t { kExploring, kRule, kValenced, kOperator };
+const char* mode_name(Mode m);
+
+struct Decision {
+  ResponseId response = kNone;
+  Mode mode = Mode::kExploring;
+  SignId via_sign = kNone;          ///< valenced: the active sign whose path was followed
+  HypothesisId via_arc = kNone;     ///< valenced: the arc taken
+};
+
+/// A behaviour rule: when `sign` is active, take `response` (paper §2.1).
+struct BehaviourRule {
+  SignId sign = kNone;
+  ResponseId response = kNone;
+};
+
+/// The outcome of one validated prediction (for the viewer and tests).
+struct Corroboration {
+  HypothesisId hypothesis = kNone;
+  bool success = false;
+  double cm_before = 0.0;
+  double cm_after = 0.0;
+};
+
+class Agent {
+ public:
+  /// `response_cost[r]` is response_cost(r) of eqn 4 (all > 0); the RNG is pcg32 seeded from
+  /// `seed` on the agent's own stream.
+  Agent(Params params, std::vector<double> response_cost, std::uint64_t seed);
+
+  // --- the step loop -------------------------------------------------------------------------
+  void start_trial();
+  /// `tokens`: the active tokens (interned ids), any order, duplicates allowed.
+  void perceive(const std::vector<TokenId>& tokens);
+  Decision decide(std::optional<ResponseId> operator_command = std::nullopt);
+
+  // --- goals and rules -----------------------------------------------------------------------
+  void assert_goal(SignId sign, double priority, bool rewarded = false);
+  bool remove_goal(SignId sign);
+  void add_behaviour_rule(BehaviourRule rule) { rules_.push_back(rule); }
+
+  // --- building by hand (tests, benchmarks, differentiation later) ---------------------------
+  TokenId intern_token(std::string_view name) { return signs_.intern_token(name); }
+  SignTable& signs() { return signs_; }
+  /// Creates s1 + r1 ->t s2 with Cm = cm (kNone if it exists already).
+  HypothesisId create_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay,
+                                 double cm);
+  /// Sets Cm of a hypothesis (tests and hand-built graphs); marks the DPM for rebuild.
+  void set_cm(HypothesisId h, double cm);
+
+  // --- read-only views -----------------------------------------------------------------------
+  const Params& params() const { return params_; }
+  const SignTable& signs() const { return signs_; }
+  const HypothesisStore& hypotheses() const { return store_; }
+  const GoalList& goals() const { return goals_; }
+  const Trace& trace() const { return trace_; }
+  /// The DPM as decide() last built it (the map behind the last valenced choice). Reading it
+  /// never changes the agent: only the step loop builds the map.
+  const DynamicPolicyMap& dpm() const { return dpm_; }
+  /// Brings the DPM up to date for the current top goal, exactly as decide() does first (and
+  /// records VLPB levels). Part of the step loop; exposed for hand-built graphs in tests and
+  /// benchmarks. Calling it where decide() would not changes the run.
+  const DynamicPolicyMap& plan();
+  const std::vector<double>& response_cost() const { return response_cost_; }
+  std::size_t response_count() const { return response_cost_.size(); }
+  Step step() const { return step_; }               ///< perceptions so far (next step's number)
+  const std::vector<SignId>& active_signs() const { return active_; }
+  const std::vector<SignId>& novel_signs() const { return novel_; }
+  const std::vector<Corroboration>& corroborations() const { return corroborations_; }
+  const std::vector<HypothesisId>& created() const { return created_; }
+  const std::vector<HypothesisId>& predictions() const { return predicted_now_; }
+  /// The predictions awaiting validation, in due order.
+  std::vector<std::pair<Step, HypothesisId>> pending() const;
+  /// VLPB: the best (lowest) valence level sign s has had in any DPM, kNone if never in one.
+  std::uint32_t best_level(SignId s) const {
+    return s < best_level_.size() ? best_level_[s] : kNone;
+  }
+  /// The learning probability for a hypothesis predicting s2: λ, or λ' under VLPB.
+  double learning_probability(SignId s2) const;
+  const Rng& rng() const { return rng_; }
+  /// FNV-1a 64 over the whole canonical state (signs, hypotheses, pending predictions, traces,
+  /// goals, rules, VLPB levels, DPM, RNG and counters).
+  std::uint64_t state_hash() const;
+
+ private:
+  void validate_predictions(Step n);
+  void create_hypotheses(Step n);
+  void rebuild_dpm_if_needed();
+  void note_cost_change(HypothesisId h);
+  std::vector<HypothesisId>& due_bucket(Step n) { return due_[n % due_.size()]; }
+
+  Params params_;
+  std::vector<double> response_cost_;
+  Rng rng_;
+  SignTable signs_;
+  HypothesisStore store_;
+  GoalList goals_;
+  std::vector<BehaviourRule> rules_;
+  Trace trace_;
+  DynamicPolicyMap dpm_;
+  bool dpm_dirty_ = true;
+  SignId dpm_goal_ = kNone;            // the top goal the DPM was built for
+  std::vector<std::vector<HypothesisId>> due_;  // pending predictions, ring by due step
+  std::vector<std::uint8_t> token_seen_;        // per token
+  std::vector<std::uint32_t> best_level_;       // per sign (VLPB)
+  std::vector<Step> predicted_at_;              // per sign: last step it was predicted for + 1
+  std::vector<Step> active_at_;                 // per sign: last step it was active + 1
+  Step step_ = 0;
+  bool in_step_ = false;  // perceive() done, decide() not yet
+  // This step's events, for the viewer and tests.
+  std::vector<TokenId> tokens_;
+  std::vector<SignId> active_;
+  std::vector<SignId> novel_;
+  std::vector<Corroboration> corroborations_;
+  std::vector<HypothesisId> created_;
+  std::vector<HypothesisId> predicted_now_;
+  std::vector<SignId> candidates_;  // scratch for creation
+};
+
+}  // namespace srse

@@ -1,0 +1,66 @@
+// core/dynamic_policy_map.hpp — the Dynamic Policy Map of paper §2.2.
+//
+// Built by uniform-cost spreading activation backwards from the top goal over every μ-hypothesis
+// known: an arc per hypothesis from s1 to s2 with cost estimate
+//     Ce = response_cost(r1) / Cm                                   (eqn 4)
+// and for each sign reached the policy value
+//     Pv(s1) = min over paths to the goal of the summed Ce           (eqn 3)
+// with its valence level (the number of arcs on that least-cost path; the goal has level 0) and
+// the first arc of that path (its best arc). Ties in Pv are broken by the lower hypothesis id.
+// Construction visits each arc into a reached sign once, so it costs O(H_reached · log S),
+// within the ½·H·V bound of eqn 5.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "core/hypothesis.hpp"
+#include "srse/types.hpp"
+
+namespace srse {
+
+class DynamicPolicyMap {
+ public:
+  static constexpr double kUnreached = std::numeric_limits<double>::infinity();
+
+  /// Builds the map towards `goal` from every hypothesis in `store`; `response_cost[r]` is
+  /// response_cost(r). Hypotheses whose Ce is not finite (Cm = 0) are not arcs.
+  void build(SignId goal, const HypothesisStore& store, const std::vector<double>& response_cost,
+             std::size_t sign_count);
+  /// Discards the map (the top goal was satisfied or withdrawn).
+  void clear();
+
+  bool built() const { return goal_ != kNone; }
+  SignId goal() const { return goal_; }
+  bool reached(SignId s) const { return s < stamp_.size() && stamp_[s] == epoch_ && built(); }
+  double pv(SignId s) const { return reached(s) ? pv_[s] : kUnreached; }
+  /// Valence level of s, kNone if unreached.
+  std::uint32_t level(SignId s) const { return reached(s) ? level_[s] : kNone; }
+  /// The first arc of s's valenced path (kNone for the goal itself and unreached signs).
+  HypothesisId best_arc(SignId s) const { return reached(s) ? arc_[s] : kNone; }
+  /// Signs in the order they were settled (goal first, Pv non-decreasing).
+  const std::vector<SignId>& settled() const { return settled_; }
+  /// Ce of hypothesis h as it was when the map was built; NaN if h was not an arc of it.
+  double built_cost(HypothesisId h) const;
+  /// The highest valence level reached (V of eqn 5) and the arcs examined in the last build.
+  std::uint32_t max_level() const { return max_level_; }
+  std::size_t arcs_examined() const { return arcs_examined_; }
+  std::size_t builds() const { return builds_; }
+
+ private:
+  SignId goal_ = kNone;
+  std::uint64_t epoch_ = 0;
+  std::vector<std::uint64_t> stamp_;  // per sign: reached in this build when == epoch_
+  std::vector<double> pv_;
+  std::vector<std::uint32_t> level_;
+  std::vector<HypothesisId> arc_;
+  std::vector<std::uint8_t> done_;    // per sign: settled (valid only where stamp_ == epoch_)
+  std::vector<SignId> settled_;
+  std::vector<std::uint64_t> arc_stamp_;  // per hypothesis: relaxed in this build when == epoch_
+  std::vector<double> arc_cost_;
+  std::uint32_t max_level_ = 0;
+  std::size_t arcs_examined_ = 0;
+  std::size_t builds_ = 0;
+};
+
+}  // namespace srse

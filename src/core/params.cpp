@@ -1,0 +1,32 @@
+#include "core/params.hpp"
+
+#include <cmath>
+
+namespace srse {
+
+namespace {
+bool unit_interval(double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; }
+}  // namespace
+
+std::string Params::validate() const {
+  if (!unit_interval(alpha)) return "alpha: must be in [0, 1]";
+  if (!unit_interval(beta)) return "beta: must be in [0, 1]";
+  if (!unit_interval(lambda)) return "lambda: must be in [0, 1]";
+  if (!unit_interval(cm_initial) || cm_initial == 0.0) return "cm-initial: must be in (0, 1]";
+  if (trace_length < 1 || trace_length > 64) return "trace-length: must be in 1..64";
+  if (creation_delays.empty()) return "creation-delays: at least one delay is needed";
+  for (std::size_t i = 0; i < creation_delays.size(); ++i) {
+    const auto t = creation_delays[i];
+    if (t < 1 || t > trace_length) return "creation-delays: each delay must be in 1..trace-length";
+    for (std::size_t j = 0; j < i; ++j)
+      if (creation_delays[j] == t) return "creation-delays: a delay is given twice";
+  }
+  if (!std::isfinite(dpm_rebuild_epsilon) || dpm_rebuild_epsilon < 0.0)
+    return "dpm-epsilon: must be >= 0";
+  if (!unit_interval(vlpb_gain)) return "vlpb-gain: must be in [0, 1]";
+  if (!unit_interval(reward_alpha)) return "reward-alpha: must be in [0, 1]";
+  if (!std::isfinite(goal_priority)) return "goal-priority: must be finite";
+  return {};
+}
+
+}  // namespace srse

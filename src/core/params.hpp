@@ -1,0 +1,34 @@
+// core/params.hpp — every parameter of the Dynamic Expectancy Model in one place.
+//
+// Defaults are the paper's (α 0.5, β 0.2, λ 0.25, §3.2) or, where the paper is silent, the
+// choices of DESIGN.md §2. Each field is documented in srse-model(7).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace srse {
+
+struct Params {
+  double alpha = 0.5;       ///< reinforcement rate α of eqn 2a, 0 <= α <= 1
+  double beta = 0.2;        ///< extinction rate β of eqn 2b, 0 <= β <= 1
+  double lambda = 0.25;     ///< learning probability rate λ, 0 <= λ <= 1
+  double cm_initial = 0.5;  ///< Cm of a newly created μ-hypothesis, 0 < Cm <= 1
+  std::uint32_t trace_length = 8;  ///< steps kept in the token, sign and response traces
+  /// The delays t tried at each creation opportunity (each in 1..trace_length).
+  std::vector<std::uint32_t> creation_delays{1};
+  /// A Cm change alters an arc's cost estimate Ce; the DPM is rebuilt when some arc in it
+  /// changed by more than this since the DPM was built (0: any change rebuilds).
+  double dpm_rebuild_epsilon = 0.0;
+  bool vlpb = false;        ///< valence level pre-bias (paper §4)
+  double vlpb_gain = 0.5;   ///< weight of the pre-bias: λ' = λ + (1-λ)·gain/(1+level)
+  bool reward_boost = false;  ///< use reward_alpha for corroborations that reach a rewarded goal
+  double reward_alpha = 0.9;  ///< the boosted α (paper §4 alternative)
+  double goal_priority = 1.0; ///< the priority of goals asserted by the trial protocol
+
+  /// Empty when every field is in range; otherwise "<field>: <why>" for the first bad field.
+  std::string validate() const;
+};
+
+}  // namespace srse

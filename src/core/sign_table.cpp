@@ -1,0 +1,87 @@
+#include "core/sign_table.hpp"
+
+#include <algorithm>
+
+namespace srse {
+
+TokenId SignTable::intern_token(std::string_view name) {
+  if (auto it = token_ids_.find(name); it != token_ids_.end()) return it->second;
+  const auto id = static_cast<TokenId>(token_names_.size());
+  token_names_.emplace_back(name);
+  token_ids_.emplace(std::string(name), id);
+  token_sign_.push_back(kNone);
+  signs_with_token_.emplace_back();
+  return id;
+}
+
+TokenId SignTable::find_token(std::string_view name) const {
+  auto it = token_ids_.find(name);
+  return it == token_ids_.end() ? kNone : it->second;
+}
+
+SignId SignTable::make_sign(std::vector<TokenId> items) {
+  std::sort(items.begin(), items.end());
+  items.erase(std::unique(items.begin(), items.end()), items.end());
+  if (auto it = sign_ids_.find(items); it != sign_ids_.end()) return it->second;
+  const auto id = static_cast<SignId>(items_.size());
+  for (TokenId t : items) signs_with_token_[t].push_back(id);  // ids ascend: lists stay sorted
+  if (items.size() == 1) token_sign_[items[0]] = id;
+  sign_ids_.emplace(items, id);
+  items_.push_back(std::move(items));
+  hits_.push_back(0);
+  stamp_.push_back(0);
+  return id;
+}
+
+SignId SignTable::find_sign(const std::vector<TokenId>& items) const {
+  auto it = sign_ids_.find(items);
+  return it == sign_ids_.end() ? kNone : it->second;
+}
+
+std::string SignTable::sign_name(SignId s) const {
+  std::string name;
+  for (TokenId t : items_[s]) {
+    if (!name.empty()) name += '&';
+    name += token_names_[t];
+  }
+  return name;
+}
+
+std::vector<std::string> split_sign_text(std::string_view text) {
+  std::vector<std::string> parts;
+  while (true) {
+    const auto amp = text.find('&');
+    parts.emplace_back(text.substr(0, amp));
+    if (amp == std::string_view::npos) return parts;
+    text.remove_prefix(amp + 1);
+  }
+}
+
+SignId SignTable::parse_sign(std::string_view text) const {
+  std::vector<TokenId> items;
+  for (const std::string& part : split_sign_text(text)) {
+    const TokenId t = find_token(part);
+    if (t == kNone) return kNone;
+    items.push_back(t);
+  }
+  std::sort(items.begin(), items.end());
+  items.erase(std::unique(items.begin(), items.end()), items.end());
+  return find_sign(items);
+}
+
+void SignTable::activate(const std::vector<TokenId>& tokens, std::vector<SignId>& active) {
+  active.clear();
+  ++epoch_;
+  for (TokenId t : tokens) {
+    for (SignId s : signs_with_token_[t]) {
+      if (stamp_[s] != epoch_) {
+        stamp_[s] = epoch_;
+        hits_[s] = 0;
+      }
+      if (++hits_[s] == items_[s].size()) active.push_back(s);
+    }
+  }
+  std::sort(active.begin(), active.end());
+}
+
+}  // namespace srse

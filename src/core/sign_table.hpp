@@ -1,0 +1,61 @@
+// core/sign_table.hpp — tokens and signs (paper §2).
+//
+// Tokens are what a world reports each step, interned to dense ids. Signs are conjunctions of
+// tokens (a sorted set of items); a sign is active when all its items hold now. Active signs are
+// found from the active tokens through a token → signs index, never by testing every sign, so
+// the cost of activation depends on the active tokens, not on how many signs exist.
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "srse/types.hpp"
+
+namespace srse {
+
+/// The token names of a sign's text "a&b&c", in order; empty parts are kept (as ""), so a
+/// caller can reject "a&&b".
+std::vector<std::string> split_sign_text(std::string_view text);
+
+class SignTable {
+ public:
+  /// The id of a token name, interning it if new. Interning does not mean the token was seen.
+  TokenId intern_token(std::string_view name);
+  /// kNone if the name was never interned.
+  TokenId find_token(std::string_view name) const;
+  const std::string& token_name(TokenId t) const { return token_names_[t]; }
+  std::size_t token_count() const { return token_names_.size(); }
+
+  /// The sign with exactly these items (sorted, unique, each an interned token), created if new.
+  SignId make_sign(std::vector<TokenId> items);
+  /// kNone if no sign has exactly these items.
+  SignId find_sign(const std::vector<TokenId>& items) const;
+  /// The one-token sign of t, or kNone.
+  SignId token_sign(TokenId t) const { return t < token_sign_.size() ? token_sign_[t] : kNone; }
+  const std::vector<TokenId>& items(SignId s) const { return items_[s]; }
+  std::size_t size() const { return items_.size(); }
+  /// "loc:1,4" for a one-token sign, "a&b" for a conjunction.
+  std::string sign_name(SignId s) const;
+  /// Parses "a&b&c" into a sign of known tokens; kNone if a token is unknown or the text empty.
+  SignId parse_sign(std::string_view text) const;
+
+  /// Fills `active` (ascending) with every sign whose items all hold in `tokens` (ascending,
+  /// unique). Cost: the sum over active tokens of the number of signs containing each.
+  void activate(const std::vector<TokenId>& tokens, std::vector<SignId>& active);
+
+ private:
+  std::vector<std::string> token_names_;
+  std::map<std::string, TokenId, std::less<>> token_ids_;
+  std::vector<std::vector<TokenId>> items_;                 // per sign
+  std::map<std::vector<TokenId>, SignId> sign_ids_;         // items → sign
+  std::vector<SignId> token_sign_;                          // per token: its one-token sign
+  std::vector<std::vector<SignId>> signs_with_token_;       // per token: signs containing it
+  // Activation scratch: a per-sign hit counter valid only where stamp_ == epoch_.
+  std::vector<std::uint32_t> hits_;
+  std::vector<std::uint64_t> stamp_;
+  std::uint64_t epoch_ = 0;
+};
+
+}  // namespace srse

@@ -1,0 +1,128 @@
+#include "run/animat.hpp"
+
+#include <stdexcept>
+
+#include "srse/rng.hpp"
+
+namespace srse {
+
+std::vector<double> response_costs(const WorldInfo& info) {
+  std::vector<double> costs;
+  for (const auto& r : info.responses) costs.push_back(r.cost);
+  return costs;
+}
+
+std::string TrialResult::mode_summary() const {
+  std::string only;
+  int used = 0;
+  for (int m = 0; m < 4; ++m) {
+    if (steps_by_mode[m] == 0) continue;
+    ++used;
+    only = mode_name(static_cast<Mode>(m));
+  }
+  if (used == 0) return "none";
+  return used == 1 ? only : "mixed";
+}
+
+Animat::Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed)
+    : world_(std::move(world)),
+      agent_(std::move(params), response_costs(world_->info()), seed),
+      seed_(seed) {
+  // Every world token is interned up front, in the world's order, so the step loop maps tokens
+  // by index and never touches strings. Interning is not seeing: novelty is still first sight.
+  const auto& names = world_->info().tokens;
+  agent_token_of_.reserve(names.size());
+  for (std::uint32_t w = 0; w < names.size(); ++w) {
+    const TokenId t = agent_.intern_token(names[w]);
+    agent_token_of_.push_back(t);
+    if (world_token_of_.size() <= t) world_token_of_.resize(t + 1, kNone);
+    world_token_of_[t] = w;
+  }
+}
+
+SignId Animat::goal_sign(const std::string& text) {
+  if (text == "end") {
+    const TokenId t = agent_token_of_.at(world_->info().end_token);
+    const SignId s = agent_.signs().token_sign(t);
+    return s != kNone ? s : agent_.signs().make_sign({t});
+  }
+  std::vector<TokenId> items;
+  for (const std::string& part : split_sign_text(text)) {
+    const TokenId t = agent_.signs().find_token(part);
+    if (part.empty() || t == kNone || world_token(t) == kNone)
+      throw std::invalid_argument("'" + part + "' is not a token of this world");
+    items.push_back(t);
+  }
+  return agent_.signs().make_sign(std::move(items));
+}
+
+void Animat::observe_and_perceive() {
+  world_->observe(world_tokens_);
+  tokens_.clear();
+  for (std::uint32_t w : world_tokens_) {
+    if (w >= agent_token_of_.size()) throw std::runtime_error("world reported an unknown token");
+    tokens_.push_back(agent_token_of_[w]);
+  }
+  agent_.perceive(tokens_);
+}
+
+void Animat::begin_trial(const TrialSpec& spec) {
+  if (in_trial_) end_trial();
+  spec_ = spec;
+  current_ = TrialResult{};
+  current_.trial = trials_done_ + 1;
+  in_trial_ = true;
+  world_->reset(mix_seed(seed_, current_.trial));
+  agent_.start_trial();
+  protocol_goal_ = kNone;
+  if (spec.rewarded) {
+    protocol_goal_ = goal_sign(spec.goal);
+    agent_.assert_goal(protocol_goal_, agent_.params().goal_priority, /*rewarded=*/true);
+  }
+  observe_and_perceive();
+}
+
+bool Animat::trial_over() const { return world_->done() || current_.steps >= spec_.max_steps; }
+
+Decision Animat::step(std::optional<ResponseId> operator_command) {
+  const Decision d = agent_.decide(operator_command);
+  world_->act(d.response);
+  ++current_.steps;
+  ++current_.steps_by_mode[static_cast<int>(d.mode)];
+  observe_and_perceive();
+  return d;
+}
+
+TrialResult Animat::end_trial() {
+  if (protocol_goal_ != kNone) agent_.remove_goal(protocol_goal_);
+  protocol_goal_ = kNone;
+  in_trial_ = false;
+  ++trials_done_;
+  current_.reached_end = world_->done();
+  current_.hypotheses = agent_.hypotheses().size();
+  current_.signs = agent_.signs().size();
+  return current_;
+}
+
+TrialResult Animat::run_trial(const TrialSpec& spec,
+                              const std::function<void(const Animat&, const Decision&)>& on_step) {
+  begin_trial(spec);
+  while (!trial_over()) {
+    const Decision d = step();
+    if (on_step) on_step(*this, d);
+  }
+  return end_trial();
+}
+
+std::uint64_t Animat::state_hash() const {
+  StateHasher hs;
+  hs.u64(agent_.state_hash());
+  hs.u64(world_->state_hash());
+  hs.u64(trials_done_);
+  hs.u64(in_trial_);
+  hs.u64(current_.steps);
+  hs.u32(protocol_goal_);
+  return hs.value();
+}
+
+}  // namespace srse

@@ -1,0 +1,95 @@
+// run/animat.hpp — an SRS/E agent in a world, and the trial protocol (DESIGN.md §2 "Trials").
+//
+// A trial: the world is reset (the robot picked up and placed at the start), the agent's traces
+// and pending predictions are cleared, and in a rewarded trial the end location's sign is
+// asserted as the goal. Then, until the world is done or the step cap is reached:
+//   observe → perceive → (done? stop) → decide → act.
+// The observation that reaches the end location is perceived in full before the trial ends; the
+// trial's step count is the number of responses. A protocol goal still held when the trial ends
+// (the cap was reached) is withdrawn.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/agent.hpp"
+#include "srse/world.hpp"
+
+namespace srse {
+
+struct TrialSpec {
+  bool rewarded = false;         ///< assert the goal at trial start
+  std::string goal = "end";      ///< "end" (the world's end location) or a sign "tok&tok"
+  std::uint64_t max_steps = 100000;
+};
+
+struct TrialResult {
+  std::uint64_t trial = 0;       ///< 1-based
+  std::uint64_t steps = 0;       ///< responses taken
+  bool reached_end = false;
+  std::uint64_t steps_by_mode[4] = {0, 0, 0, 0};  ///< indexed by Mode
+  std::size_t hypotheses = 0;    ///< at trial end
+  std::size_t signs = 0;
+  /// "exploring", "valenced", "operator", "rule", or "mixed" when more than one mode was used.
+  std::string mode_summary() const;
+};
+
+class Animat {
+ public:
+  Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed);
+
+  /// Starts trial `trials_done()+1`: resets world and agent, asserts the goal if rewarded and
+  /// perceives the first observation.
+  void begin_trial(const TrialSpec& spec);
+  /// True when the world is done or the step cap is reached.
+  bool trial_over() const;
+  /// One step: decide (with an optional operator command), act, observe, perceive.
+  Decision step(std::optional<ResponseId> operator_command = std::nullopt);
+  /// Ends the trial and returns its result.
+  TrialResult end_trial();
+  /// A whole trial; `on_step`, if given, is called after each step.
+  TrialResult run_trial(const TrialSpec& spec,
+                        const std::function<void(const Animat&, const Decision&)>& on_step = {});
+
+  /// The agent's sign for "end" or a "tok&tok" text, created if its tokens are the world's but
+  /// the sign is new. Throws std::invalid_argument for a token the world does not have.
+  SignId goal_sign(const std::string& text);
+
+  Agent& agent() { return agent_; }
+  const Agent& agent() const { return agent_; }
+  World& world() { return *world_; }
+  const World& world() const { return *world_; }
+  std::uint64_t seed() const { return seed_; }
+  std::uint64_t trials_done() const { return trials_done_; }
+  std::uint64_t trial_steps() const { return current_.steps; }
+  /// The world token of an agent token, kNone if it is not one of the world's.
+  std::uint32_t world_token(TokenId t) const {
+    return t < world_token_of_.size() ? world_token_of_[t] : kNone;
+  }
+  /// Combined FNV-1a of the agent, the world and the protocol's counters.
+  std::uint64_t state_hash() const;
+
+ private:
+  void observe_and_perceive();
+
+  std::shared_ptr<World> world_;
+  Agent agent_;
+  std::uint64_t seed_;
+  std::vector<TokenId> agent_token_of_;        // world token → agent token
+  std::vector<std::uint32_t> world_token_of_;  // agent token → world token
+  std::vector<std::uint32_t> world_tokens_;    // scratch
+  std::vector<TokenId> tokens_;                // scratch
+  std::uint64_t trials_done_ = 0;
+  bool in_trial_ = false;
+  TrialSpec spec_;
+  SignId protocol_goal_ = kNone;
+  TrialResult current_;
+};
+
+/// Response costs of a world, in response order.
+std::vector<double> response_costs(const WorldInfo& info);
+
+}  // namespace srse

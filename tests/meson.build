@@ -1,0 +1,44 @@
+catch2_dep = declare_dependency()
+if not cxx.has_header('catch2/catch.hpp')
+  error('Catch2 v2 not found: install catch2')
+endif
+catch_main = static_library('catch_main', 'catch_main.cpp')
+
+test_args = [
+  '-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root()),
+  '-DSRSE_BUILD_PLUGIN_DIR="@0@"'.format(plugin_build_dir),
+  '-DSRSE_TEST_PLUGIN_DIR="@0@"'.format(meson.current_build_dir()),
+  '-DSRSE_EXE="@0@"'.format(srse_exe.full_path()),
+]
+
+# Deliberately broken plugins for the loader's error tests (not in the plugin search path).
+bad_plugins = []
+foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world']
+  bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
+    cpp_args : ['-DBAD_' + bad.to_upper()],
+    name_prefix : '', gnu_symbol_visibility : 'hidden',
+    include_directories : public_inc, dependencies : [boost_dll_dep],
+    build_by_default : true)
+endforeach
+
+unit_tests = {
+  'rng' : ['test_rng.cpp'],
+  'model' : ['test_model.cpp'],
+  'maze' : ['test_maze.cpp', '../plugins/grid_maze/grid_maze.cpp'],
+  'loader' : ['test_loader.cpp'],
+  'conformance' : ['test_conformance.cpp'],
+  'determinism' : ['test_determinism.cpp'],
+  'latent' : ['test_latent.cpp'],
+}
+foreach name, sources : unit_tests
+  exe = executable('test_' + name, sources,
+    cpp_args : test_args,
+    include_directories : [public_inc, include_directories('../plugins/grid_maze')],
+    link_with : [catch_main, grid_maze_parser],
+    dependencies : [run_dep])
+  test(name, exe, depends : world_plugins + bad_plugins, timeout : 300)
+endforeach
+
+test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
+                                          meson.project_source_root()],
+     depends : [srse_exe] + world_plugins, timeout : 120)

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# CLI behaviour: exit codes (0 ok, 1 runtime error, 2 usage error), one-line errors on stderr,
+# --help on every command, reproducible output for a seed.
+set -u
+srse=$1
+src=$2
+maze=$src/worlds/latent-33.maze
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+
+# expect CODE STDERR-SUBSTRING -- command...
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" -ne "$code" ]; then
+    echo "FAIL: '$*' exited $got, expected $code"; cat "$tmp/err"; fails=$((fails + 1)); return
+  fi
+  if [ -n "$pattern" ]; then
+    if ! grep -qF -- "$pattern" "$tmp/err"; then
+      echo "FAIL: '$*': stderr lacks '$pattern':"; cat "$tmp/err"; fails=$((fails + 1)); return
+    fi
+    if [ "$(wc -l <"$tmp/err")" -ne 1 ] || ! grep -q '^srse: ' "$tmp/err"; then
+      echo "FAIL: '$*': error is not one 'srse: ' line:"; cat "$tmp/err"; fails=$((fails + 1)); return
+    fi
+  fi
+  echo "ok: $*"
+}
+
+expect 2 "" -- "$srse"
+expect 0 "" -- "$srse" --help
+expect 0 "" -- "$srse" --version
+expect 2 "srse: frobnicate: unknown command" -- "$srse" frobnicate
+expect 0 "" -- "$srse" run --help
+expect 0 "" -- "$srse" worlds --help
+expect 0 "" -- "$srse" worlds
+grep -q '^grid-maze *1.0.0' "$tmp/out" || { echo "FAIL: srse worlds does not list grid-maze 1.0.0"; fails=$((fails + 1)); }
+expect 2 "missing WORLD-FILE" -- "$srse" run
+expect 2 "unrecognised option" -- "$srse" run "$maze" --no-such-option
+expect 2 "--trials" -- "$srse" run "$maze" --trials 0
+expect 2 "invalid" -- "$srse" run "$maze" --trials many
+expect 2 "--alpha: must be in [0, 1]" -- "$srse" run "$maze" --alpha 2
+expect 2 "--lambda: must be in [0, 1]" -- "$srse" run "$maze" --lambda -1
+expect 2 "--goal: 'loc:99,99' is not a token of latent-33" -- "$srse" run "$maze" --goal loc:99,99
+expect 2 "--param: expected key=value" -- "$srse" run "$maze" --param nonsense
+expect 2 "--trials: must not be negative" -- "$srse" run "$maze" --trials -1
+expect 2 "--seed: must not be negative" -- "$srse" run "$maze" --seed=-5
+expect 2 "--max-steps: must not be negative" -- "$srse" run "$maze" --max-steps -1
+expect 2 "--goal: must not be empty" -- "$srse" run "$maze" --goal ''
+expect 2 "--creation-delays: a delay is given twice" -- "$srse" run "$maze" --creation-delays 1 1
+expect 2 "--creation-delays: each delay must be in 1..trace-length" -- "$srse" run "$maze" --creation-delays 9
+expect 1 "no such file" -- "$srse" run "$tmp/missing.maze"
+printf 'name: bad\n#S#\n#x#\n#G#\n' >"$tmp/bad.maze"
+expect 1 "bad.maze:3:2:" -- "$srse" run "$tmp/bad.maze"
+expect 1 "unknown parameter" -- "$srse" run "$maze" --param size=3
+expect 1 "plugin nowhere: not found" -- "$srse" run "$maze" --plugin nowhere
+printf 'name: x\n' >"$tmp/world.txt"
+expect 1 "cannot tell which plugin" -- "$srse" run "$tmp/world.txt"
+
+# A run: one line per trial and a summary; the same seed gives the same output.
+expect 0 "" -- "$srse" run "$maze" --trials 12 --goal end --goal-from-trial 11 --seed 5
+cp "$tmp/out" "$tmp/run1"
+[ "$(grep -cE '^ +[0-9]+ +[0-9]+ ' "$tmp/run1")" -eq 12 ] || { echo "FAIL: expected 12 trial lines"; cat "$tmp/run1"; fails=$((fails + 1)); }
+grep -q '^mean steps per trial: .*without goal .* with goal' "$tmp/run1" || { echo "FAIL: no summary"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" run "$maze" --trials 12 --goal end --goal-from-trial 11 --seed 5
+cmp -s "$tmp/out" "$tmp/run1" || { echo "FAIL: same seed, different output"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" run "$maze" --trials 12 --goal end --goal-from-trial 11 --seed 6
+cmp -s "$tmp/out" "$tmp/run1" && { echo "FAIL: another seed, same output"; fails=$((fails + 1)); }
+
+# --help agrees with the man page: every long option of `srse run --help` is documented.
+for cmd in run worlds; do
+  page=$src/man/srse-$cmd.1
+  [ -f "$page" ] || { echo "FAIL: no man page $page"; fails=$((fails + 1)); continue; }
+  for opt in $("$srse" $cmd --help | grep -oE -- '--[a-z][a-z-]+' | sort -u); do
+    grep -qF -- "${opt//-/\\-}" "$page" || grep -qF -- "$opt" "$page" || { echo "FAIL: $opt of srse $cmd is not in $page"; fails=$((fails + 1)); }
+  done
+done
+
+echo "cli: $fails failure(s)"
+[ "$fails" -eq 0 ]

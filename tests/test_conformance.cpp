@@ -1,0 +1,147 @@
+// The generic conformance test every world plugin in the build tree must pass (OpenSpiel's
+// RandomSimTest, adapted): random simulation with invariants, reset determinism, and save/load
+// round trips that leave state_hash unchanged and the continuation identical.
+#include <catch2/catch.hpp>
+
+#include <map>
+
+#include "run/plugin_loader.hpp"
+#include "srse/rng.hpp"
+#include "test_support.hpp"
+
+using namespace srse;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Every plugin built into the build tree, with the shipped world files that it reads.
+std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
+  std::map<fs::path, std::vector<fs::path>> out;
+  std::vector<fs::path> built;
+  for (const auto& e : fs::recursive_directory_iterator(SRSE_BUILD_PLUGIN_DIR))
+    if (e.path().extension() == ".so") built.push_back(e.path());
+  std::vector<fs::path> worlds;
+  for (const auto& e : fs::directory_iterator(test::source_dir() / "worlds")) worlds.push_back(e.path());
+  std::sort(worlds.begin(), worlds.end());
+  for (const auto& so : built) {
+    auto plugin = Plugin::load(so);
+    auto& list = out[so];
+    for (const auto& w : worlds) {
+      try {
+        if (find_plugin(plugin_for_world_file(w)) == so) list.push_back(w);
+      } catch (const PluginError&) {
+      }
+    }
+  }
+  return out;
+}
+
+struct Trajectory {
+  std::vector<std::uint64_t> hashes;
+  std::vector<std::vector<std::uint32_t>> observations;
+  bool operator==(const Trajectory&) const = default;
+};
+
+Trajectory simulate(World& w, Rng& rng, int steps) {
+  Trajectory t;
+  std::vector<std::uint32_t> obs;
+  const auto& info = w.info();
+  for (int i = 0; i < steps && !w.done(); ++i) {
+    w.act(uniform_below(rng, static_cast<std::uint32_t>(info.responses.size())));
+    w.observe(obs);
+    t.observations.push_back(obs);
+    t.hashes.push_back(w.state_hash());
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("every plugin in the build tree conforms to the world ABI") {
+  const auto plugins = plugins_and_worlds();
+  REQUIRE_FALSE(plugins.empty());
+  for (const auto& [so, worlds] : plugins) {
+    INFO("plugin " << so);
+    REQUIRE_FALSE(worlds.empty());  // a plugin ships at least one world file to test with
+    auto plugin = Plugin::load(so);
+    for (const auto& file : worlds) {
+      INFO("world " << file);
+      WorldConfig config;
+      config.world_file = file.string();
+      config.seed = 5;
+      auto world = plugin->create(config);
+      const WorldInfo& info = world->info();
+
+      // Info: a name, the exported version, responses with positive costs, a valid end token.
+      CHECK(info.name == plugin->name());
+      CHECK(info.version == plugin->version());
+      REQUIRE_FALSE(info.responses.empty());
+      for (const auto& r : info.responses) CHECK(r.cost > 0.0);
+      REQUIRE_FALSE(info.tokens.empty());
+      CHECK(info.end_token < info.tokens.size());
+
+      // Random simulation: observations sorted, unique, in range; done only at the end token.
+      Rng rng(17, 1);
+      for (int episode = 0; episode < 20; ++episode) {
+        world->reset(mix_seed(3, episode));
+        std::vector<std::uint32_t> obs;
+        for (int step = 0; step < 2000 && !world->done(); ++step) {
+          world->observe(obs);
+          REQUIRE(std::is_sorted(obs.begin(), obs.end()));
+          REQUIRE(std::adjacent_find(obs.begin(), obs.end()) == obs.end());
+          for (auto t : obs) REQUIRE(t < info.tokens.size());
+          world->act(uniform_below(rng, static_cast<std::uint32_t>(info.responses.size())));
+        }
+        if (world->done()) {
+          world->observe(obs);
+          CHECK(std::binary_search(obs.begin(), obs.end(), info.end_token));
+        }
+      }
+      CHECK_THROWS_AS(world->act(static_cast<std::uint32_t>(info.responses.size())), WorldError);
+
+      // reset with a seed is deterministic: two worlds, same seed, same actions, same hashes.
+      auto other = plugin->create(config);
+      for (std::uint64_t seed : {1ull, 2ull, 99ull}) {
+        world->reset(seed);
+        other->reset(seed);
+        CHECK(world->state_hash() == other->state_hash());
+        Rng ra(seed, 2), rb(seed, 2);
+        CHECK(simulate(*world, ra, 300) == simulate(*other, rb, 300));
+      }
+
+      // save/load round trip at several points: same hash, identical continuation.
+      for (int cut : {0, 1, 7, 50}) {
+        world->reset(11);
+        Rng r(cut, 9);
+        simulate(*world, r, cut);
+        const auto bytes = world->save();
+        const auto hash = world->state_hash();
+        auto restored = plugin->create(config);
+        restored->reset(12345);
+        restored->load(bytes);
+        CHECK(restored->state_hash() == hash);
+        CHECK(restored->save() == bytes);
+        Rng ca(cut, 10), cb(cut, 10);
+        CHECK(simulate(*world, ca, 200) == simulate(*restored, cb, 200));
+      }
+
+      // Bad saved state is rejected and leaves the state unchanged.
+      const auto before = world->state_hash();
+      auto garbage = world->save();
+      garbage.resize(garbage.size() / 2);
+      CHECK_THROWS_AS(world->load(garbage), WorldError);
+      CHECK_THROWS_AS(world->load({}), WorldError);
+      CHECK(world->state_hash() == before);
+
+      // render draws something the size of the canvas and never writes outside it.
+      Canvas canvas(80, 24);
+      Overlay overlay;
+      overlay.goal_tokens = {info.end_token, 1u << 30};
+      world->render(canvas, overlay);
+      bool drew = false;
+      for (int y = 0; y < canvas.height(); ++y)
+        drew = drew || canvas.row_text(y).find_first_not_of(' ') != std::string::npos;
+      CHECK(drew);
+    }
+  }
+}

@@ -1,0 +1,488 @@
+// tests/test_maze.cpp — the .maze parser, the latent-learning maze and the grid-maze world.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <deque>
+#include <set>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <srse/world.hpp>
+
+#include "grid_maze.hpp"
+#include "maze_file.hpp"
+
+#ifndef SRSE_SOURCE_DIR
+#error "SRSE_SOURCE_DIR must be defined as the source root, as a string literal"
+#endif
+
+namespace {
+
+using srse::GridMazeWorld;
+using srse::maze::MazeFile;
+using Cell = std::pair<int, int>;
+
+const std::string kLatentPath = std::string(SRSE_SOURCE_DIR) + "/worlds/latent-33.maze";
+
+// The message of the WorldError that parsing `text` throws, or "(no error)".
+std::string parse_error(std::string_view text) {
+  try {
+    srse::maze::parse_maze(text, "t.maze");
+  } catch (const srse::WorldError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Shortest number of N/E/S/W moves from S to G avoiding `blocked` cells, or -1.
+int shortest_route(const MazeFile& m, const std::set<Cell>& blocked = {}) {
+  std::vector<int> dist(static_cast<std::size_t>(m.rows * m.cols), -1);
+  const auto at = [&](int r, int c) -> int& { return dist[static_cast<std::size_t>(r * m.cols + c)]; };
+  std::deque<Cell> frontier{{m.start_row, m.start_col}};
+  at(m.start_row, m.start_col) = 0;
+  const int dr[] = {-1, 0, 1, 0}, dc[] = {0, 1, 0, -1};
+  while (!frontier.empty()) {
+    const auto [r, c] = frontier.front();
+    frontier.pop_front();
+    for (int d = 0; d < 4; ++d) {
+      const int nr = r + dr[d], nc = c + dc[d];
+      if (m.is_open(nr, nc) && !blocked.count({nr, nc}) && at(nr, nc) < 0) {
+        at(nr, nc) = at(r, c) + 1;
+        frontier.emplace_back(nr, nc);
+      }
+    }
+  }
+  return at(m.end_row, m.end_col);
+}
+
+// Number of simple paths (no cell visited twice) from (r, c) to G, and their lengths.
+void simple_paths(const MazeFile& m, int r, int c, std::set<Cell>& on_path, int length,
+                  std::vector<int>& lengths) {
+  if (r == m.end_row && c == m.end_col) {
+    lengths.push_back(length);
+    return;
+  }
+  const int dr[] = {-1, 0, 1, 0}, dc[] = {0, 1, 0, -1};
+  for (int d = 0; d < 4; ++d) {
+    const int nr = r + dr[d], nc = c + dc[d];
+    if (!m.is_open(nr, nc) || on_path.count({nr, nc})) continue;
+    on_path.insert({nr, nc});
+    simple_paths(m, nr, nc, on_path, length + 1, lengths);
+    on_path.erase({nr, nc});
+  }
+}
+
+srse::WorldConfig latent_config() {
+  srse::WorldConfig config;
+  config.world_file = kLatentPath;
+  config.seed = 7;
+  return config;
+}
+
+GridMazeWorld world_from_text(std::string_view text) {
+  return GridMazeWorld(srse::maze::parse_maze(text, "t.maze"), srse::WorldConfig{});
+}
+
+std::uint32_t token_named(const srse::World& w, const std::string& name) {
+  const auto& tokens = w.info().tokens;
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    if (tokens[i] == name) return static_cast<std::uint32_t>(i);
+  }
+  FAIL("no token " << name);
+  return srse::kNone;
+}
+
+std::vector<std::uint32_t> observed(const srse::World& w) {
+  std::vector<std::uint32_t> tokens{99, 98};  // observe() must replace, not append
+  w.observe(tokens);
+  return tokens;
+}
+
+std::string rows_of(const std::string& row, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) s += row + "\n";
+  return s;
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------------------------
+// The latent-learning maze
+// --------------------------------------------------------------------------------------------
+
+TEST_CASE("latent-33.maze: 33 locations, S at the bottom, G at the top", "[maze]") {
+  const MazeFile m = srse::maze::load_maze(kLatentPath);
+  CHECK(m.name == "latent-33");
+  REQUIRE(m.header.size() == 2);
+  CHECK(m.header[0] == std::pair<std::string, std::string>{"name", "latent-33"});
+  CHECK(m.header[1] == std::pair<std::string, std::string>{"plugin", "grid-maze"});
+  CHECK(m.rows == 12);
+  CHECK(m.cols == 9);
+  CHECK(m.open_cells.size() == 33);
+  CHECK(m.start_row == 10);
+  CHECK(m.start_col == 4);
+  CHECK(m.end_row == 1);
+  CHECK(m.end_col == 4);
+  CHECK(m.grid[10] == "#...S..##");
+  CHECK(m.grid[1] == "#...G####");
+  // open_cells is row-major.
+  CHECK(m.open_cells.front() == Cell{1, 1});
+  CHECK(m.open_cells.back() == Cell{10, 6});
+  for (std::size_t i = 1; i < m.open_cells.size(); ++i) CHECK(m.open_cells[i - 1] < m.open_cells[i]);
+}
+
+TEST_CASE("latent-33.maze: routes of 9 (middle), 13 (right) and 15 (left) steps", "[maze]") {
+  const MazeFile m = srse::maze::load_maze(kLatentPath);
+  CHECK(shortest_route(m) == 9);
+  // Block the middle below the point where the right arm rejoins it (row 4).
+  CHECK(shortest_route(m, {{5, 4}}) == 13);
+  // Block the middle and the right arm: only the left arm is left.
+  CHECK(shortest_route(m, {{7, 4}, {7, 6}}) == 15);
+  CHECK(shortest_route(m, {{7, 4}, {7, 6}, {7, 1}}) == -1);
+
+  // And there are no other routes: exactly three simple paths, of those lengths.
+  std::set<Cell> on_path{{m.start_row, m.start_col}};
+  std::vector<int> lengths;
+  simple_paths(m, m.start_row, m.start_col, on_path, 0, lengths);
+  std::multiset<int> sorted(lengths.begin(), lengths.end());
+  CHECK(sorted == std::multiset<int>{9, 13, 15});
+}
+
+// --------------------------------------------------------------------------------------------
+// The parser
+// --------------------------------------------------------------------------------------------
+
+TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maze]") {
+  struct BadCase {
+    const char* what;
+    std::string text;
+    std::string message;
+  };
+  const std::string long_row = "S" + std::string(255, '.') + "G";  // 257 columns
+  const std::vector<BadCase> cases = {
+      {"no name", "#S.G#\n", "t.maze:1:1: missing 'name' header"},
+      {"no name, header present", "description: x\nSG\n", "t.maze:1:1: missing 'name' header"},
+      {"empty name", "name:   \nSG\n", "t.maze:1:6: empty value for header key 'name'"},
+      {"duplicate key", "name: a\n; c\nname: b\nSG\n",
+       "t.maze:3:1: duplicate header key 'name' (first given on line 1)"},
+      {"unknown key", "name: a\ncolour: red\nSG\n",
+       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description)"},
+      {"keys are case-sensitive", "Name: a\nSG\n",
+       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description)"},
+      {"another plugin's file", "name: a\nplugin: t-maze\nSG\n",
+       "t.maze:2:9: plugin must be 'grid-maze', not 't-maze'"},
+      {"bad character", "name: a\n#####\n#S.x#\n#..G#\n",
+       "t.maze:3:4: unexpected character 'x' in the grid (expected '#', '.', 'S' or 'G')"},
+      {"space in the grid", "name: a\nS G\n",
+       "t.maze:2:2: unexpected character ' ' in the grid (expected '#', '.', 'S' or 'G')"},
+      {"control character in the grid", std::string("name: a\nS\x01G\n"),
+       "t.maze:2:2: unexpected character byte 0x01 in the grid (expected '#', '.', 'S' or 'G')"},
+      {"carriage return inside a line", "name: a\nS\r.G\n",
+       "t.maze:2:2: unexpected character byte 0x0D in the grid (expected '#', '.', 'S' or 'G')"},
+      {"control character in a header", std::string("name: a\x02z\nSG\n"),
+       "t.maze:1:8: unexpected control character byte 0x02 in a header line"},
+      {"tab in the grid", "name: a\n#S\t.G\n", "t.maze:2:3: tab characters are not allowed"},
+      {"tab in a header", "name:\ta\nSG\n", "t.maze:1:6: tab characters are not allowed"},
+      {"two S", "name: a\nS.S\n..G\n",
+       "t.maze:2:3: second start 'S' (the first is at line 2, column 1)"},
+      {"no S", "name: a\n; c\n#..G\n", "t.maze:3:1: the grid has no start 'S'"},
+      {"two G", "name: a\nG.S\n..G\n",
+       "t.maze:3:3: second end 'G' (the first is at line 2, column 1)"},
+      {"no G", "name: a\nS..\n", "t.maze:2:1: the grid has no end 'G'"},
+      {"G unreachable", "name: a\nS.#.\n..#G\n",
+       "t.maze:3:4: end location is not reachable from the start"},
+      {"G unreachable, diagonal only", "name: a\nS#\n#G\n",
+       "t.maze:3:2: end location is not reachable from the start"},
+      {"empty file", "", "t.maze:1:1: empty file"},
+      {"blank lines only", "\n  \r\n\n", "t.maze:1:1: empty file"},
+      {"comment-only file", "; only\n; comments\n", "t.maze:1:1: the file has no grid"},
+      {"header-only file", "name: a\nplugin: grid-maze\n", "t.maze:1:1: the file has no grid"},
+      {"header after grid", "name: a\nSG\nplugin: grid-maze\n",
+       "t.maze:3:1: header line after the grid (header lines come first)"},
+      {"header after grid and a blank line", "name: a\nSG\n\ndescription: x\n",
+       "t.maze:4:1: header line after the grid (header lines come first)"},
+      {"blank line inside the grid", "name: a\nS.\n\n; c\n\n.G\n",
+       "t.maze:3:1: blank line inside the grid"},
+      {"too many columns", "name: a\n" + long_row + "\n",
+       "t.maze:2:257: grid row is longer than 256 columns"},
+      {"too many rows", "name: a\nS\n" + rows_of(".", 255) + "G\n",
+       "t.maze:258:1: grid has more than 256 rows"},
+      {"larger than 1 MiB", std::string(srse::maze::kMaxFileBytes + 1, ';'),
+       "t.maze:1:1: file is larger than 1 MiB"},
+      {"indented comment is not a comment", "name: a\n ; c\nSG\n",
+       "t.maze:2:1: unexpected character ' ' in the grid (expected '#', '.', 'S' or 'G')"},
+  };
+  for (const auto& c : cases) {
+    INFO("case: " << c.what);
+    const std::string message = parse_error(c.text);
+    CHECK(message == c.message);
+    CHECK(message.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("parse_maze accepts what the format allows", "[maze]") {
+  SECTION("CRLF line endings") {
+    const MazeFile m = srse::maze::parse_maze("name: crlf\r\n; c\r\nS.\r\n.G\r\n\r\n", "t.maze");
+    CHECK(m.name == "crlf");
+    CHECK(m.grid == std::vector<std::string>{"S.", ".G"});
+    CHECK(m.open_cells.size() == 4);
+  }
+  SECTION("ragged rows are padded with walls") {
+    const MazeFile m = srse::maze::parse_maze("name: r\nS\n...G\n.\n", "t.maze");
+    CHECK(m.rows == 3);
+    CHECK(m.cols == 4);
+    CHECK(m.grid == std::vector<std::string>{"S###", "...G", ".###"});
+    CHECK(m.open_cells == std::vector<Cell>{{0, 0}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {2, 0}});
+  }
+  SECTION("comments anywhere, trailing blank lines, no final newline, trimmed values") {
+    const MazeFile m = srse::maze::parse_maze(
+        "; top\nname:   two words  \n; between\ndescription: a: b\n\nplugin: grid-maze\nS.\n; in "
+        "the grid\n.G\n\n  \n; after\n\n; last",
+        "t.maze");
+    CHECK(m.name == "two words");
+    REQUIRE(m.header.size() == 3);
+    CHECK(m.header[1] == std::pair<std::string, std::string>{"description", "a: b"});
+    CHECK(m.rows == 2);
+    CHECK(m.start_row == 0);
+    CHECK(m.end_row == 1);
+    CHECK(m.end_col == 1);
+  }
+  SECTION("exactly 256 rows and 256 columns") {
+    const std::string wide = "S" + std::string(254, '.') + "G";
+    CHECK(parse_error("name: a\n" + wide + "\n") == "(no error)");
+    CHECK(parse_error("name: a\nS\n" + rows_of(".", 254) + "G\n") == "(no error)");
+  }
+  SECTION("open cells on the boundary, unreachable open cells") {
+    const MazeFile m = srse::maze::parse_maze("name: edge\nS.G#.\n", "t.maze");
+    CHECK(m.open_cells.size() == 4);
+  }
+}
+
+TEST_CASE("load_maze reports files it cannot read", "[maze]") {
+  const std::string missing = std::string(SRSE_SOURCE_DIR) + "/worlds/no-such-file.maze";
+  try {
+    srse::maze::load_maze(missing);
+    FAIL("no error");
+  } catch (const srse::WorldError& e) {
+    CHECK(std::string(e.what()) == missing + ": cannot open: No such file or directory");
+  }
+  const std::string directory = std::string(SRSE_SOURCE_DIR) + "/worlds";
+  try {
+    srse::maze::load_maze(directory);
+    FAIL("no error");
+  } catch (const srse::WorldError& e) {
+    CHECK(std::string(e.what()) == directory + ": cannot open: Is a directory");
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// The world
+// --------------------------------------------------------------------------------------------
+
+TEST_CASE("grid-maze: info", "[maze][world]") {
+  const auto world = srse::create_grid_maze(latent_config());
+  const srse::WorldInfo& info = world->info();
+  CHECK(info.name == "grid-maze");
+  CHECK(info.version == "1.0.0");
+  CHECK(info.world_name == "latent-33");
+  REQUIRE(info.tokens.size() == 33);
+  CHECK(info.tokens.front() == "loc:1,1");
+  CHECK(info.tokens[1] == "loc:1,2");
+  CHECK(info.tokens.back() == "loc:10,6");
+  CHECK(info.tokens[info.end_token] == "loc:1,4");
+  REQUIRE(info.responses.size() == 4);
+  const char* names[] = {"N", "E", "S", "W"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    CHECK(info.responses[i].name == names[i]);
+    CHECK(info.responses[i].cost == 1.0);
+  }
+}
+
+TEST_CASE("grid-maze: moves, walls and the end location", "[maze][world]") {
+  const auto world = srse::create_grid_maze(latent_config());
+  auto& w = dynamic_cast<GridMazeWorld&>(*world);
+  w.reset(1);
+  CHECK(observed(w) == std::vector<std::uint32_t>{token_named(w, "loc:10,4")});
+  CHECK_FALSE(w.done());
+
+  w.act(GridMazeWorld::kNorth);
+  CHECK(observed(w) == std::vector<std::uint32_t>{token_named(w, "loc:9,4")});
+  w.act(GridMazeWorld::kEast);  // wall at (9,5)
+  CHECK(observed(w) == std::vector<std::uint32_t>{token_named(w, "loc:9,4")});
+  w.act(GridMazeWorld::kSouth);
+  w.act(GridMazeWorld::kSouth);  // wall at (11,4)
+  CHECK(observed(w) == std::vector<std::uint32_t>{token_named(w, "loc:10,4")});
+  for (int i = 0; i < 4; ++i) w.act(GridMazeWorld::kWest);  // the fourth hits (10,0)
+  CHECK(observed(w) == std::vector<std::uint32_t>{token_named(w, "loc:10,1")});
+  CHECK(w.steps() == 8);  // blocked moves count as steps
+
+  w.reset(2);
+  CHECK(w.steps() == 0);
+  CHECK(w.seed() == 2);
+  for (int i = 0; i < 8; ++i) {
+    w.act(GridMazeWorld::kNorth);
+    CHECK_FALSE(w.done());
+  }
+  w.act(GridMazeWorld::kNorth);
+  CHECK(w.done());
+  CHECK(observed(w) == std::vector<std::uint32_t>{w.info().end_token});
+  CHECK(w.steps() == 9);
+}
+
+TEST_CASE("grid-maze: the edge of the grid is a wall", "[maze][world]") {
+  GridMazeWorld w = world_from_text("name: edge\nS.G\n");
+  for (const auto r : {GridMazeWorld::kNorth, GridMazeWorld::kWest, GridMazeWorld::kSouth}) {
+    w.act(r);
+    CHECK(w.robot_row() == 0);
+    CHECK(w.robot_col() == 0);
+  }
+  w.act(GridMazeWorld::kEast);
+  w.act(GridMazeWorld::kEast);
+  CHECK(w.done());
+  w.act(GridMazeWorld::kEast);  // off the right edge
+  CHECK(w.robot_col() == 2);
+}
+
+TEST_CASE("grid-maze: out-of-range responses and unknown parameters are rejected", "[maze][world]") {
+  const auto world = srse::create_grid_maze(latent_config());
+  world->reset(0);
+  world->act(GridMazeWorld::kNorth);
+  const std::uint64_t before = world->state_hash();
+  try {
+    world->act(4);
+    FAIL("no error");
+  } catch (const srse::WorldError& e) {
+    CHECK(std::string(e.what()) == "grid-maze: response 4 is out of range (0..3: N, E, S, W)");
+  }
+  CHECK_THROWS_AS(world->act(0xffffffffu), srse::WorldError);
+  CHECK(world->state_hash() == before);
+
+  srse::WorldConfig config = latent_config();
+  config.params = {{"slip", "0.1"}};
+  try {
+    srse::create_grid_maze(config);
+    FAIL("no error");
+  } catch (const srse::WorldError& e) {
+    CHECK(std::string(e.what()) == "grid-maze: unknown parameter 'slip'");
+  }
+
+  srse::WorldConfig missing;
+  missing.world_file = "/nonexistent/x.maze";
+  CHECK_THROWS_WITH(srse::create_grid_maze(missing),
+                    "/nonexistent/x.maze: cannot open: No such file or directory");
+}
+
+TEST_CASE("grid-maze: save and load", "[maze][world]") {
+  const auto world = srse::create_grid_maze(latent_config());
+  auto& w = dynamic_cast<GridMazeWorld&>(*world);
+  w.reset(0);
+  w.act(GridMazeWorld::kEast);
+  w.act(GridMazeWorld::kNorth);  // (9,5) is a wall: stays at (10,5)
+  w.act(GridMazeWorld::kEast);
+  w.act(GridMazeWorld::kNorth);  // (9,6)
+  const std::vector<std::uint8_t> saved = w.save();
+  const std::uint64_t hash = w.state_hash();
+
+  REQUIRE(saved.size() == GridMazeWorld::kSavedSize);
+  CHECK(std::string(saved.begin(), saved.begin() + 4) == "GMZ1");
+  CHECK(saved[4] == 9);   // row, little-endian u32
+  CHECK(saved[8] == 6);   // column
+  CHECK(saved[12] == 4);  // steps, u64
+
+  w.act(GridMazeWorld::kNorth);
+  w.reset(5);
+  CHECK(w.state_hash() != hash);
+  w.load(saved);
+  CHECK(w.state_hash() == hash);
+  CHECK(w.save() == saved);
+  CHECK(w.robot_row() == 9);
+  CHECK(w.robot_col() == 6);
+  CHECK(w.steps() == 4);
+
+  // A second world brought to the same state hashes the same.
+  const auto other = srse::create_grid_maze(latent_config());
+  other->load(saved);
+  CHECK(other->state_hash() == hash);
+
+  SECTION("bad bytes throw and leave the state unchanged") {
+    w.act(GridMazeWorld::kNorth);
+    const std::vector<std::uint8_t> current = w.save();
+    const std::uint64_t current_hash = w.state_hash();
+    const auto with = [&](std::size_t at, std::uint8_t value) {
+      std::vector<std::uint8_t> b = saved;
+      b[at] = value;
+      return b;
+    };
+    std::vector<std::uint8_t> longer = saved;
+    longer.push_back(0);
+    const std::vector<std::vector<std::uint8_t>> bad = {
+        {},
+        std::vector<std::uint8_t>(saved.begin(), saved.end() - 1),
+        longer,
+        with(3, '2'),   // another layout version
+        with(0, 'X'),   // not a grid-maze state
+        with(4, 12),    // row 12: outside the grid
+        with(7, 0x80),  // row 2^31 + 9: far outside, must not wrap to a valid int
+        with(8, 9),     // column 9: outside the grid
+        with(8, 5),     // (9,5): a wall
+    };
+    for (std::size_t i = 0; i < bad.size(); ++i) {
+      INFO("bad image " << i);
+      CHECK_THROWS_AS(w.load(bad[i]), srse::WorldError);
+      CHECK(w.save() == current);
+      CHECK(w.state_hash() == current_hash);
+    }
+    CHECK_THROWS_WITH(w.load({}), "grid-maze: saved state has 0 bytes, expected 20");
+    CHECK_THROWS_WITH(w.load(with(8, 5)),
+                      "grid-maze: saved state puts the robot at row 9, column 5, which is not an "
+                      "open cell of maze 'latent-33'");
+  }
+}
+
+TEST_CASE("grid-maze: state_hash follows the state", "[maze][world]") {
+  GridMazeWorld a = world_from_text("name: h\nS..\n..G\n");
+  GridMazeWorld b = world_from_text("name: h\nS..\n..G\n");
+  CHECK(a.state_hash() == b.state_hash());
+  a.act(GridMazeWorld::kEast);
+  CHECK(a.state_hash() != b.state_hash());
+  b.act(GridMazeWorld::kEast);
+  CHECK(a.state_hash() == b.state_hash());
+  b.act(GridMazeWorld::kNorth);  // blocked, but a step was taken
+  CHECK(a.state_hash() != b.state_hash());
+}
+
+TEST_CASE("grid-maze: render", "[maze][world]") {
+  const auto world = srse::create_grid_maze(latent_config());
+  world->reset(0);
+  world->act(GridMazeWorld::kEast);  // robot at (10,5)
+
+  srse::Canvas plain(9, 12);
+  world->render(plain, srse::Overlay{});
+  CHECK(plain.row_text(0) == "#########");
+  CHECK(plain.row_text(1) == "#...G####");
+  CHECK(plain.row_text(10) == "#....@.##");  // the start is drawn as an open cell
+  CHECK(plain.at(0, 0).style == srse::CellStyle::kWall);
+  CHECK(plain.at(1, 1).style == srse::CellStyle::kOpen);
+  CHECK(plain.at(4, 1).style == srse::CellStyle::kEnd);
+  CHECK(plain.at(5, 10).style == srse::CellStyle::kRobot);
+
+  srse::Overlay overlay;
+  overlay.path_tokens = {token_named(*world, "loc:10,5"), token_named(*world, "loc:10,6"),
+                         token_named(*world, "loc:9,6"), 999};
+  overlay.goal_tokens = {world->info().end_token, 12345};
+  srse::Canvas canvas(9, 12);
+  world->render(canvas, overlay);
+  CHECK(canvas.row_text(10) == "#....@*##");
+  CHECK(canvas.row_text(9) == "#.##.#*##");
+  CHECK(canvas.row_text(1) == "#...g####");
+  CHECK(canvas.at(5, 10).style == srse::CellStyle::kRobot);
+  CHECK(canvas.at(6, 9).style == srse::CellStyle::kPath);
+  CHECK(canvas.at(4, 1).style == srse::CellStyle::kGoal);
+
+  // A canvas smaller than the maze is clipped, not overrun.
+  srse::Canvas small(3, 2);
+  world->render(small, overlay);
+  CHECK(small.row_text(1) == "#..");
+}
