@@ -29,13 +29,14 @@ unit_tests = {
   'conformance' : ['test_conformance.cpp'],
   'determinism' : ['test_determinism.cpp'],
   'latent' : ['test_latent.cpp'],
+  'experiment' : ['test_experiment.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     cpp_args : test_args,
     include_directories : [public_inc, include_directories('../plugins/grid_maze')],
     link_with : [catch_main, grid_maze_parser],
-    dependencies : [run_dep])
+    dependencies : [run_dep, io_dep])
   test(name, exe, depends : world_plugins + bad_plugins, timeout : 300)
 endforeach
 

@@ -69,8 +69,32 @@ cmp -s "$tmp/out" "$tmp/run1" || { echo "FAIL: same seed, different output"; fai
 expect 0 "" -- "$srse" run "$maze" --trials 12 --goal end --goal-from-trial 11 --seed 6
 cmp -s "$tmp/out" "$tmp/run1" && { echo "FAIL: another seed, same output"; fails=$((fails + 1)); }
 
+# srse experiment: errors and exit codes, the files written, the same result for any --jobs.
+expect 0 "" -- "$srse" experiment --help
+expect 2 "missing experiment" -- "$srse" experiment
+expect 2 "unknown experiment 'maze-race'" -- "$srse" experiment maze-race
+expect 2 "--agent: unknown agent 'sarsa'" -- "$srse" experiment latent-learning --agent sarsa
+expect 2 "--reward-trial: must be in 1..--trials" -- "$srse" experiment latent-learning --reward-trial 30
+expect 2 "--animats: must not be negative" -- "$srse" experiment latent-learning --animats -3
+expect 2 "--jobs: must be in 1..256" -- "$srse" experiment latent-learning --jobs 0
+expect 2 "--q-epsilon: must be in [0, 1]" -- "$srse" experiment latent-learning --q-epsilon 2
+expect 2 "--vlpb: each experiment sets VLPB per group" -- "$srse" experiment latent-learning --vlpb
+printf 'x' >"$tmp/a-file"
+expect 1 "cannot create directory" -- "$srse" experiment latent-learning --animats 2 --trials 2 --reward-trial 2 --world "$maze" --out "$tmp/a-file/sub"
+expect 1 "no such file" -- "$srse" experiment latent-learning --animats 2 --world "$tmp/none.maze" --out "$tmp/x"
+expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --world "$maze" --agent all --out "$tmp/exp1" --jobs 1
+for f in latent-learning.csv latent-learning.png latent-learning.svg latent-learning.gp latent-learning.dat; do
+  [ -s "$tmp/exp1/$f" ] || { echo "FAIL: experiment did not write $f"; fails=$((fails + 1)); }
+done
+head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
+[ "$(wc -l <"$tmp/exp1/latent-learning.csv")" -eq $((1 + 3 * 3 * 12)) ] || { echo "FAIL: CSV rows"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --world "$maze" --agent all --out "$tmp/exp2" --jobs 2
+cmp -s "$tmp/exp1/latent-learning.csv" "$tmp/exp2/latent-learning.csv" || { echo "FAIL: --jobs 2 changed the results"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" experiment vlpb --animats 3 --trials 3 --world "$maze" --out "$tmp/exp3" --no-plot
+[ -s "$tmp/exp3/vlpb.csv" ] && [ ! -e "$tmp/exp3/vlpb.png" ] || { echo "FAIL: --no-plot"; fails=$((fails + 1)); }
+
 # --help agrees with the man page: every long option of `srse run --help` is documented.
-for cmd in run worlds; do
+for cmd in run worlds experiment; do
   page=$src/man/srse-$cmd.1
   [ -f "$page" ] || { echo "FAIL: no man page $page"; fails=$((fails + 1)); continue; }
   for opt in $("$srse" $cmd --help | grep -oE -- '--[a-z][a-z-]+' | sort -u); do

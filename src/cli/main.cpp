@@ -13,6 +13,7 @@ std::vector<std::unique_ptr<srse::cli::Command>> all_commands() {
   std::vector<std::unique_ptr<srse::cli::Command>> cmds;
   cmds.push_back(srse::cli::make_run_command());
   cmds.push_back(srse::cli::make_worlds_command());
+  cmds.push_back(srse::cli::make_experiment_command());
   return cmds;
 }
 

@@ -1,5 +1,6 @@
 srse_exe = executable('srse',
   'main.cpp', 'options.cpp', 'command_run.cpp', 'command_worlds.cpp',
+  'command_experiment.cpp',
   include_directories : [public_inc, gen_inc],
-  dependencies : [run_dep, boost_po_dep],
+  dependencies : [run_dep, io_dep, boost_po_dep],
   install : true)

@@ -1,11 +1,11 @@
 run_lib = static_library('srse_run',
-  'plugin_loader.cpp', 'animat.cpp',
+  'plugin_loader.cpp', 'animat.cpp', 'experiment.cpp',
   include_directories : public_inc,
   cpp_args : [
     '-DSRSE_BUILD_PLUGIN_DIR="@0@"'.format(plugin_build_dir),
     '-DSRSE_INSTALL_PLUGIN_DIR="@0@"'.format(plugin_install_dir),
   ],
-  dependencies : [boost_dll_dep, dl_dep],
+  dependencies : [boost_dll_dep, dl_dep, thread_dep],
   link_with : core_lib)
 run_dep = declare_dependency(link_with : [run_lib, core_lib], include_directories : public_inc,
-                             dependencies : [boost_dll_dep, dl_dep])
+                             dependencies : [boost_dll_dep, dl_dep, thread_dep])

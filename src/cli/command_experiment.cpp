@@ -1,0 +1,138 @@
+// srse experiment — the paper's experiments over many animats (srse-experiment(1)).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "cli/command.hpp"
+#include "io/results.hpp"
+#include "run/experiment.hpp"
+
+namespace po = boost::program_options;
+
+namespace srse::cli {
+
+namespace {
+
+// A progress bar on stderr, only when stderr is a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2) == 1) {}
+  void update(std::size_t done, std::size_t total) {
+    if (!tty_) return;
+    const int width = 40;
+    const int filled = total ? int(double(done) / double(total) * width) : width;
+    std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu animat runs", label_.c_str(), filled,
+                 "########################################", width - filled, "", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+};
+
+class ExperimentCommand final : public Command {
+ public:
+  const char* name() const override { return "experiment"; }
+  const char* summary() const override {
+    return "run the paper's experiments: latent-learning, vlpb";
+  }
+
+  bool setup(const std::vector<std::string>& args) override {
+    po::options_description o("Options");
+    o.add_options()
+      ("help,h", "show this help")
+      ("animats", po::value(&config_.animats)->default_value(config_.animats),
+       "animats per group")
+      ("trials", po::value(&config_.trials)->default_value(config_.trials), "trials per animat")
+      ("reward-trial", po::value(&reward_trial_)->default_value(reward_trial_),
+       "latent-learning: first rewarded trial of group 2")
+      ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
+      ("world", po::value(&config_.world_file)->default_value(config_.world_file), "world file")
+      ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
+      ("seed", po::value(&config_.seed)->default_value(config_.seed),
+       "experiment seed; animat i uses mix_seed(seed, i) in every group")
+      ("max-steps", po::value(&config_.max_steps)->default_value(config_.max_steps),
+       "cap on steps per trial")
+      ("out", po::value(&out_)->default_value(out_), "directory for the CSV and the plots")
+      ("no-plot", po::bool_switch(&no_plot_), "write the CSV only (no gnuplot)")
+      ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
+      ("q-alpha", po::value(&config_.q.alpha)->default_value(config_.q.alpha, "0.1"),
+       "Q-learning/Dyna-Q learning rate")
+      ("q-gamma", po::value(&config_.q.gamma)->default_value(config_.q.gamma, "0.9"), "discount")
+      ("q-epsilon", po::value(&config_.q.epsilon)->default_value(config_.q.epsilon, "0.1"),
+       "exploration probability")
+      ("planning-steps",
+       po::value(&config_.q.planning_steps)->default_value(config_.q.planning_steps),
+       "Dyna-Q planning updates per real step");
+    o.add(model_options(config_.params));
+    po::options_description hidden;
+    hidden.add_options()("experiment", po::value(&config_.name));
+    po::positional_options_description pos;
+    pos.add("experiment", 1);
+    if (!parse_options("experiment", "latent-learning|vlpb [options]", o, pos, hidden, args))
+      return false;
+    if (config_.name.empty()) throw UsageError("missing experiment (latent-learning or vlpb)");
+    if (config_.name != "latent-learning" && config_.name != "vlpb")
+      throw UsageError("unknown experiment '" + config_.name + "' (latent-learning or vlpb)");
+    if (config_.animats < 1) throw UsageError("--animats: must be at least 1");
+    if (config_.trials < 1) throw UsageError("--trials: must be at least 1");
+    if (config_.max_steps < 1) throw UsageError("--max-steps: must be at least 1");
+    if (config_.jobs < 1 || config_.jobs > 256) throw UsageError("--jobs: must be in 1..256");
+    if (config_.name == "latent-learning" && (reward_trial_ < 1 || reward_trial_ > config_.trials))
+      throw UsageError("--reward-trial: must be in 1..--trials");
+    check_model_options(config_.params);
+    if (config_.params.vlpb)
+      throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
+    auto unit = [](double v) { return v >= 0.0 && v <= 1.0; };
+    if (!unit(config_.q.alpha)) throw UsageError("--q-alpha: must be in [0, 1]");
+    if (!unit(config_.q.gamma)) throw UsageError("--q-gamma: must be in [0, 1]");
+    if (!unit(config_.q.epsilon)) throw UsageError("--q-epsilon: must be in [0, 1]");
+    if (agent_ == "all") {
+      config_.agents = {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ};
+    } else {
+      try {
+        config_.agents = {parse_agent(agent_)};
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--agent: ") + e.what());
+      }
+    }
+    config_.groups = config_.name == "vlpb" ? vlpb_groups() : latent_learning_groups(reward_trial_);
+    return true;
+  }
+
+  int run() override {
+    ProgressBar bar(config_.name);
+    const auto start = std::chrono::steady_clock::now();  // reported only, never used by a run
+    const ExperimentResult result = run_experiment(
+        config_, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fputs(results_table(result).c_str(), stdout);
+    const auto files = write_results(result, out_, !no_plot_);
+    std::printf("%u animats x %zu groups x %zu agents in %.2f s on %u job(s)\n", config_.animats,
+                config_.groups.size(), config_.agents.size(), seconds, config_.jobs);
+    for (const auto& f : files) std::printf("wrote %s\n", f.c_str());
+    return 0;
+  }
+
+ private:
+  ExperimentConfig config_ = [] {
+    ExperimentConfig c;
+    c.world_file = "worlds/latent-33.maze";
+    return c;
+  }();
+  std::uint32_t reward_trial_ = 11;
+  std::string agent_ = "srse";
+  std::string out_ = "results";
+  bool no_plot_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_experiment_command() { return std::make_unique<ExperimentCommand>(); }
+
+}  // namespace srse::cli

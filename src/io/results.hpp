@@ -1,0 +1,27 @@
+// io/results.hpp — experiment results as a researcher uses them: tidy CSV (one row per agent,
+// group and trial), a compact table for the terminal, and a gnuplot plot (PNG and SVG) of
+// steps per trial on a log axis, one curve per agent and group, like the paper's figure 3.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "run/experiment.hpp"
+
+namespace srse {
+
+/// The CSV header line (without newline).
+extern const char* const kResultsCsvHeader;
+std::string results_csv(const ExperimentResult& result);
+/// The compact table: per agent, a row per trial with each group's mean steps and the share of
+/// animats on the shortest route.
+std::string results_table(const ExperimentResult& result);
+/// Writes DIR/NAME.csv, DIR/NAME.dat (gnuplot data), DIR/NAME.gp (a script that redraws the
+/// plot on its own), and runs gnuplot for DIR/NAME.png and DIR/NAME.svg. Returns the paths written. Throws std::runtime_error when the
+/// directory cannot be created or written, or gnuplot fails.
+std::vector<std::filesystem::path> write_results(const ExperimentResult& result,
+                                                 const std::filesystem::path& dir,
+                                                 bool plot = true);
+
+}  // namespace srse

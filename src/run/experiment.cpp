@@ -1,0 +1,244 @@
+#include "run/experiment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "run/animat.hpp"
+#include "run/plugin_loader.hpp"
+#include "srse/rng.hpp"
+
+namespace srse {
+
+const char* agent_name(AgentKind kind) {
+  switch (kind) {
+    case AgentKind::kSrse: return "srse";
+    case AgentKind::kQ: return "q";
+    case AgentKind::kDynaQ: return "dyna-q";
+  }
+  return "?";
+}
+
+AgentKind parse_agent(const std::string& name) {
+  if (name == "srse") return AgentKind::kSrse;
+  if (name == "q") return AgentKind::kQ;
+  if (name == "dyna-q") return AgentKind::kDynaQ;
+  throw std::invalid_argument("unknown agent '" + name + "' (srse, q, dyna-q or all)");
+}
+
+std::vector<Group> latent_learning_groups(std::uint32_t reward_trial) {
+  return {
+      Group{"group 1", "rewarded every trial", 1, false},
+      Group{"group 2", "no reward until trial " + std::to_string(reward_trial), reward_trial, false},
+      Group{"group 3", "never rewarded", 0, false},
+  };
+}
+
+std::vector<Group> vlpb_groups() {
+  return {
+      Group{"without VLPB", "rewarded every trial", 1, false},
+      Group{"with VLPB", "rewarded every trial, valence level pre-bias", 1, true},
+  };
+}
+
+namespace {
+
+// Fewest responses from the start to the end, by breadth-first search over the world's
+// dynamics (save/load to branch); states are told apart by their observations.
+std::uint64_t shortest_route(World& world) {
+  world.reset(0);
+  if (world.done()) return 0;
+  std::vector<std::uint32_t> obs;
+  world.observe(obs);
+  std::set<std::vector<std::uint32_t>> seen{obs};
+  std::deque<std::pair<std::vector<std::uint8_t>, std::uint64_t>> frontier;
+  frontier.emplace_back(world.save(), 0);
+  const auto responses = static_cast<std::uint32_t>(world.info().responses.size());
+  while (!frontier.empty() && seen.size() < 1000000) {
+    auto [state, depth] = std::move(frontier.front());
+    frontier.pop_front();
+    for (std::uint32_t r = 0; r < responses; ++r) {
+      world.load(state);
+      world.act(r);
+      if (world.done()) return depth + 1;
+      world.observe(obs);
+      if (seen.insert(obs).second) frontier.emplace_back(world.save(), depth + 1);
+    }
+  }
+  return 0;  // unreachable or too large to search
+}
+
+AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, const Group& g,
+                   std::uint64_t seed) {
+  Params p = c.params;
+  p.vlpb = g.vlpb;
+  Animat animat(std::move(world), p, seed);
+  AnimatRun run;
+  for (std::uint32_t t = 1; t <= c.trials; ++t) {
+    TrialSpec spec;
+    spec.rewarded = g.rewarded(t);
+    spec.max_steps = c.max_steps;
+    const TrialResult r = animat.run_trial(spec);
+    run.steps.push_back(r.steps);
+    run.reached.push_back(r.reached_end);
+    run.hashes.push_back(animat.state_hash());
+  }
+  return run;
+}
+
+AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::uint64_t seed,
+                bool planning) {
+  QAgent agent(c.q, static_cast<std::uint32_t>(world.info().responses.size()), seed, planning);
+  AnimatRun run;
+  std::vector<std::uint32_t> obs;
+  for (std::uint32_t t = 1; t <= c.trials; ++t) {
+    world.reset(mix_seed(seed, t));  // the same world seeds as the SRS/E animat's trials
+    world.observe(obs);
+    std::uint32_t s = agent.state_of(obs);
+    std::uint64_t steps = 0;
+    const bool rewarded = g.rewarded(t);
+    while (!world.done() && steps < c.max_steps) {
+      const std::uint32_t a = agent.choose(s);
+      world.act(a);
+      ++steps;
+      world.observe(obs);
+      const std::uint32_t s2 = agent.state_of(obs);
+      const bool done = world.done();
+      agent.learn(s, a, rewarded && done ? 1.0 : 0.0, s2, done);
+      s = s2;
+    }
+    run.steps.push_back(steps);
+    run.reached.push_back(world.done());
+    run.hashes.push_back(0);
+  }
+  return run;
+}
+
+double percentile(const std::vector<std::uint64_t>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const double pos = q * double(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, sorted.size() - 1);
+  const double frac = pos - double(lo);
+  return double(sorted[lo]) + frac * (double(sorted[hi]) - double(sorted[lo]));
+}
+
+}  // namespace
+
+TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
+                     const std::vector<std::uint8_t>& reached) {
+  TrialStats s;
+  s.animats = static_cast<std::uint32_t>(steps.size());
+  if (steps.empty()) return s;
+  const double n = double(steps.size());
+  std::size_t optimal = 0, arrived = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    sum += double(steps[i]);
+    arrived += reached[i] != 0;
+    optimal += reached[i] != 0 && shortest != 0 && steps[i] == shortest;
+  }
+  s.mean = sum / n;
+  double ss = 0;
+  for (auto x : steps) ss += (double(x) - s.mean) * (double(x) - s.mean);
+  const double sd = steps.size() > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+  s.ci_low = s.mean - 1.96 * sd / std::sqrt(n);
+  s.ci_high = s.mean + 1.96 * sd / std::sqrt(n);
+  std::sort(steps.begin(), steps.end());
+  s.median = percentile(steps, 0.5);
+  s.p025 = percentile(steps, 0.025);
+  s.p975 = percentile(steps, 0.975);
+  s.optimal = double(optimal) / n;
+  s.reached = double(arrived) / n;
+  return s;
+}
+
+ExperimentResult run_experiment(const ExperimentConfig& c,
+                                const std::function<void(std::size_t, std::size_t)>& progress) {
+  if (c.animats == 0 || c.trials == 0 || c.groups.empty() || c.agents.empty())
+    throw std::invalid_argument("an experiment needs animats, trials, groups and agents");
+  std::error_code ec;
+  if (!std::filesystem::exists(c.world_file, ec))
+    throw PluginError(c.world_file + ": no such file");
+  auto plugin = Plugin::load(find_plugin(c.plugin.empty() ? plugin_for_world_file(c.world_file)
+                                                          : c.plugin));
+  WorldConfig wc;
+  wc.world_file = c.world_file;
+  auto make_world = [&](std::uint64_t seed) {
+    WorldConfig w = wc;
+    w.seed = seed;
+    return plugin->create(w);
+  };
+
+  ExperimentResult result;
+  result.config = c;
+  result.shortest_route = shortest_route(*make_world(0));
+  const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
+  result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(
+                                   n_groups, std::vector<AnimatRun>(c.animats)));
+  const std::size_t total = n_agents * n_groups * c.animats;
+
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex report;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (std::size_t job = next++; job < total; job = next++) {
+      const std::size_t animat = job % c.animats;
+      const std::size_t group = (job / c.animats) % n_groups;
+      const std::size_t agent = job / (c.animats * n_groups);
+      const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
+      try {
+        auto world = make_world(seed);
+        const Group& g = c.groups[group];
+        AnimatRun run;
+        switch (c.agents[agent]) {
+          case AgentKind::kSrse: run = run_srse(world, c, g, seed); break;
+          case AgentKind::kQ: run = run_q(*world, c, g, seed, false); break;
+          case AgentKind::kDynaQ: run = run_q(*world, c, g, seed, true); break;
+        }
+        result.runs[agent][group][animat] = std::move(run);
+      } catch (...) {
+        std::lock_guard lock(report);
+        if (!failure) failure = std::current_exception();
+        next = total;  // stop handing out work
+      }
+      const std::size_t finished = ++done;
+      if (progress) {
+        std::lock_guard lock(report);
+        progress(finished, total);
+      }
+    }
+  };
+  const unsigned jobs = std::max(1u, c.jobs);
+  std::vector<std::thread> threads;
+  for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  result.stats.assign(n_agents, std::vector<std::vector<TrialStats>>(n_groups));
+  for (std::size_t a = 0; a < n_agents; ++a) {
+    for (std::size_t g = 0; g < n_groups; ++g) {
+      for (std::uint32_t t = 0; t < c.trials; ++t) {
+        std::vector<std::uint64_t> steps;
+        std::vector<std::uint8_t> reached;
+        for (const AnimatRun& run : result.runs[a][g]) {
+          steps.push_back(run.steps[t]);
+          reached.push_back(run.reached[t]);
+        }
+        TrialStats s = summarise(std::move(steps), result.shortest_route, reached);
+        s.trial = t + 1;
+        result.stats[a][g].push_back(s);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace srse

@@ -1,0 +1,93 @@
+// run/experiment.hpp — the paper's experiments (§3 latent learning, §4 VLPB) as protocols over
+// many animats, for the SRS/E animat and the Q-learning and Dyna-Q baselines alike.
+//
+// An experiment is a set of groups; a group says which trials are rewarded and which model
+// parameters its animats use. Animat i uses the seed mix_seed(seed, i) in every group, so the
+// groups are clones of one another until their conditions differ (paper §3.2). Every (agent,
+// group, animat) run is independent; runs are spread over `jobs` threads and their results
+// written into fixed slots, so the results are bit-identical for any number of jobs.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/params.hpp"
+#include "run/q_agent.hpp"
+
+namespace srse {
+
+enum class AgentKind { kSrse, kQ, kDynaQ };
+const char* agent_name(AgentKind kind);
+/// "srse", "q" or "dyna-q"; throws std::invalid_argument otherwise.
+AgentKind parse_agent(const std::string& name);
+
+struct Group {
+  std::string name;   ///< e.g. "group 2"
+  std::string label;  ///< e.g. "no reward until trial 11"
+  std::uint32_t first_rewarded_trial = 1;  ///< 0: never rewarded
+  bool vlpb = false;  ///< the SRS/E animats of this group use valence level pre-bias
+  bool rewarded(std::uint32_t trial) const {
+    return first_rewarded_trial != 0 && trial >= first_rewarded_trial;
+  }
+};
+
+struct ExperimentConfig {
+  std::string name;            ///< "latent-learning", "vlpb"
+  std::string world_file;
+  std::string plugin;          ///< empty: from the world file
+  std::vector<AgentKind> agents{AgentKind::kSrse};
+  std::vector<Group> groups;
+  std::uint32_t animats = 100;
+  std::uint32_t trials = 20;
+  std::uint64_t max_steps = 10000;
+  std::uint64_t seed = 1;
+  unsigned jobs = 1;
+  Params params;               ///< SRS/E parameters (vlpb is set per group)
+  QParams q;                   ///< Q-learning and Dyna-Q parameters
+};
+
+/// One animat's run: steps per trial, whether each trial reached the end, and the animat's state
+/// hash after each trial (the SRS/E animat; the baselines report 0).
+struct AnimatRun {
+  std::vector<std::uint64_t> steps;
+  std::vector<std::uint8_t> reached;
+  std::vector<std::uint64_t> hashes;
+};
+
+/// Summary of one (agent, group, trial) over the animats.
+struct TrialStats {
+  std::uint32_t trial = 0;
+  std::uint32_t animats = 0;
+  double mean = 0, median = 0;
+  double ci_low = 0, ci_high = 0;  ///< 95% confidence interval of the mean (normal approx.)
+  double p025 = 0, p975 = 0;       ///< 2.5th and 97.5th percentiles of the animats' steps
+  double optimal = 0;              ///< fraction whose trial took the shortest route
+  double reached = 0;              ///< fraction that reached the end within max_steps
+};
+
+struct ExperimentResult {
+  ExperimentConfig config;
+  std::uint64_t shortest_route = 0;  ///< fewest responses from start to end (breadth-first)
+  /// runs[agent][group][animat]
+  std::vector<std::vector<std::vector<AnimatRun>>> runs;
+  /// stats[agent][group][trial - 1]
+  std::vector<std::vector<std::vector<TrialStats>>> stats;
+};
+
+/// Runs the experiment. `progress(done, total)` is called as runs finish, from whichever worker
+/// thread finished one, one call at a time.
+ExperimentResult run_experiment(const ExperimentConfig& config,
+                                const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// The groups of paper §3.2: 1 rewarded every trial, 2 from `reward_trial` on, 3 never.
+std::vector<Group> latent_learning_groups(std::uint32_t reward_trial);
+/// The groups of paper §4: continuously rewarded, without and with VLPB.
+std::vector<Group> vlpb_groups();
+
+/// Statistics of one sample of step counts (exposed for tests).
+TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
+                     const std::vector<std::uint8_t>& reached);
+
+}  // namespace srse

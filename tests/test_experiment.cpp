@@ -1,0 +1,192 @@
+// The paper's experiments (srse-experiment(1)): latent learning (§3.2, figure 3) and valence
+// level pre-bias (§4, figure 4), with the Q-learning and Dyna-Q animats through the same
+// protocol. The runs use the paper's parameters (α 0.5, β 0.2, λ 0.25) and the full 100 animats
+// per group: an animat-trial takes well under a millisecond, so nothing is scaled down.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "io/results.hpp"
+#include "run/experiment.hpp"
+#include "test_support.hpp"
+
+using namespace srse;
+
+namespace {
+
+ExperimentConfig latent_config(std::vector<AgentKind> agents, unsigned jobs = 2) {
+  ExperimentConfig c;
+  c.name = "latent-learning";
+  c.world_file = test::latent_maze().string();
+  c.agents = std::move(agents);
+  c.groups = latent_learning_groups(11);
+  c.animats = 100;
+  c.trials = 14;
+  c.jobs = jobs;
+  return c;
+}
+
+double mean_over(const std::vector<TrialStats>& s, int first, int last) {
+  double sum = 0;
+  for (int t = first; t <= last; ++t) sum += s[t - 1].mean;
+  return sum / (last - first + 1);
+}
+
+const ExperimentResult& latent_result() {
+  static const ExperimentResult r =
+      run_experiment(latent_config({AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ}));
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("latent learning: groups are clones until their conditions differ") {
+  const ExperimentResult& r = latent_result();
+  REQUIRE(r.shortest_route == 9);
+  for (std::size_t a = 0; a < r.runs.size(); ++a) {
+    for (std::uint32_t i = 0; i < r.config.animats; ++i) {
+      const AnimatRun& g2 = r.runs[a][1][i];
+      const AnimatRun& g3 = r.runs[a][2][i];
+      const AnimatRun& g1 = r.runs[a][0][i];
+      for (int t = 0; t < 10; ++t) {
+        REQUIRE(g2.steps[t] == g3.steps[t]);
+        REQUIRE(g2.hashes[t] == g3.hashes[t]);
+      }
+      // Group 1 differs from trial 1 on (a goal is asserted), and 2 from 3 from trial 11 on.
+      CHECK(g1.steps[0] == g2.steps[0]);  // with nothing learnt yet, a goal changes nothing
+    }
+  }
+  // ... but the groups are not identical after that: a condition did change.
+  CHECK(r.stats[0][1][11].mean != r.stats[0][2][11].mean);
+}
+
+TEST_CASE("latent learning: group 2 drops sharply at the first rewarded trials; 1 is gradual; 3 is flat") {
+  const ExperimentResult& r = latent_result();
+  const auto& g1 = r.stats[0][0];
+  const auto& g2 = r.stats[0][1];
+  const auto& g3 = r.stats[0][2];
+  const double g2_before = mean_over(g2, 1, 10), g3_before = mean_over(g3, 1, 10);
+  INFO("group 2 trials 1-10 " << g2_before << ", trial 12 " << g2[11].mean << " (median "
+                              << g2[11].median << ", optimal " << g2[11].optimal << ")");
+  INFO("group 1 trials 1-3 " << mean_over(g1, 1, 3) << ", 8-10 " << mean_over(g1, 8, 10)
+                             << ", trial 12 " << g1[11].mean);
+  INFO("group 3 trials 1-10 " << g3_before << ", trial 12 " << g3[11].mean);
+  // Group 2, unrewarded, explores like group 3 (they are clones) ...
+  CHECK(g2_before == g3_before);
+  // ... and the first rewarded trials fall abruptly: trial 12's mean is below a fifth of its
+  // own mean over trials 1-10, and the typical animat (the median) takes the shortest route.
+  // A fair reading of figure 3: an abrupt change "to near optimal performance (9 steps)" —
+  // the mean stays above 9 because a minority have not yet linked start and end.
+  CHECK(g2[11].mean < 0.2 * g2_before);
+  CHECK(g2[11].median == r.shortest_route);
+  CHECK(g2[11].optimal >= 0.7);
+  CHECK(g2[10].mean < 0.2 * g2_before);  // the drop is already at trial 11
+  // Group 3, never rewarded, shows no such drop.
+  CHECK(g3[11].mean > 0.6 * g3_before);
+  CHECK(g3[11].optimal < 0.05);
+  // Group 1 improves gradually: later trials are faster than early ones, but there is no
+  // single abrupt fall — every trial-to-trial drop over trials 2-10 is less than the one group
+  // 2 makes at trial 11, and at trial 12 more group-2 animats take the shortest route (the
+  // paper's 97% against 87%).
+  CHECK(mean_over(g1, 8, 10) < 0.6 * mean_over(g1, 1, 3));
+  const double g2_drop = g2[9].mean - g2[10].mean;
+  for (int t = 2; t <= 10; ++t) CHECK(g1[t - 2].mean - g1[t - 1].mean < 0.5 * g2_drop);
+  CHECK(g2[11].optimal > g1[11].optimal);
+}
+
+TEST_CASE("latent learning: the Q-learning animats' group 2 shows no sharp drop at trial 12") {
+  const ExperimentResult& r = latent_result();
+  const auto& q2 = r.stats[1][1];
+  const double before = mean_over(q2, 1, 10);
+  INFO("Q group 2 trials 1-10 " << before << ", trial 11 " << q2[10].mean << ", trial 12 "
+                                << q2[11].mean);
+  // Q-learning learns nothing without reward (all Q stay at 0: a random walk), so its first
+  // rewarded trial is a random walk and trial 12 is still far from the SRS/E animat's drop.
+  CHECK(q2[10].mean > 0.6 * before);
+  CHECK(q2[11].mean > 0.5 * before);
+  CHECK(q2[11].mean > 3 * r.stats[0][1][11].mean);
+  // Its unrewarded group explores exactly as randomly as group 3.
+  CHECK(mean_over(r.stats[1][2], 1, 10) == before);
+}
+
+TEST_CASE("results are bit-identical for any number of jobs") {
+  ExperimentConfig c = latent_config({AgentKind::kSrse, AgentKind::kDynaQ}, 1);
+  c.animats = 12;
+  c.trials = 12;
+  const ExperimentResult one = run_experiment(c);
+  for (unsigned jobs : {2u, 3u, 7u}) {
+    c.jobs = jobs;
+    const ExperimentResult many = run_experiment(c);
+    for (std::size_t a = 0; a < one.runs.size(); ++a)
+      for (std::size_t g = 0; g < one.runs[a].size(); ++g)
+        for (std::size_t i = 0; i < one.runs[a][g].size(); ++i) {
+          REQUIRE(one.runs[a][g][i].steps == many.runs[a][g][i].steps);
+          REQUIRE(one.runs[a][g][i].hashes == many.runs[a][g][i].hashes);
+        }
+    CHECK(results_csv(one) == results_csv(many));
+  }
+}
+
+TEST_CASE("VLPB: pre-biased animats reach the goal in fewer steps over the early trials") {
+  ExperimentConfig c;
+  c.name = "vlpb";
+  c.world_file = test::latent_maze().string();
+  c.groups = vlpb_groups();
+  c.animats = 100;
+  c.trials = 10;
+  c.jobs = 2;
+  const ExperimentResult r = run_experiment(c);
+  const double without = mean_over(r.stats[0][0], 1, 10);
+  const double with = mean_over(r.stats[0][1], 1, 10);
+  INFO("mean steps over trials 1-10: without VLPB " << without << ", with " << with);
+  CHECK(r.stats[0][0][0].mean == r.stats[0][1][0].mean);  // same seeds; nothing to bias yet
+  CHECK(with < 0.9 * without);
+}
+
+TEST_CASE("summaries: mean, median, interval and percentiles by hand") {
+  const TrialStats s = summarise({9, 9, 13, 15, 100}, 9, {1, 1, 1, 1, 0});
+  CHECK(s.mean == Approx(29.2));
+  CHECK(s.median == 13);
+  CHECK(s.optimal == Approx(0.4));
+  CHECK(s.reached == Approx(0.8));
+  // squared deviations from 29.2 sum to 6292.8; sd = sqrt(6292.8 / 4) = 39.663;
+  // 1.96 sd / sqrt 5 = 34.767
+  CHECK(s.ci_high - s.mean == Approx(34.767).epsilon(1e-4));
+  CHECK(s.p025 == Approx(9.0));
+  CHECK(s.p975 == Approx(91.5));
+}
+
+TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
+  ExperimentConfig c = latent_config({AgentKind::kSrse, AgentKind::kQ});
+  c.animats = 5;
+  c.trials = 12;
+  const ExperimentResult r = run_experiment(c);
+  const std::string csv = results_csv(r);
+  CHECK(csv.rfind(std::string(kResultsCsvHeader) + "\n", 0) == 0);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 2 * 3 * 12);
+  CHECK(csv.find("latent-learning,q,group 2,\"no reward until trial 11\",12,1,5,") !=
+        std::string::npos);
+  const std::string table = results_table(r);
+  CHECK(table.find("srse animats") != std::string::npos);
+  CHECK(table.find("q animats") != std::string::npos);
+
+  const auto dir = std::filesystem::temp_directory_path() / "srse_test_results";
+  std::filesystem::remove_all(dir);
+  const auto files = write_results(r, dir);
+  for (const char* ext : {".csv", ".dat", ".png", ".svg", ".gp"}) {
+    const auto f = dir / (std::string("latent-learning") + ext);
+    INFO(f);
+    CHECK(std::filesystem::file_size(f) > 100);
+  }
+  std::ifstream png(dir / "latent-learning.png", std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  CHECK(std::string(magic + 1, 3) == "PNG");
+  // No temporary file is left behind.
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    CHECK(e.path().string().find(".tmp.") == std::string::npos);
+  std::filesystem::remove_all(dir);
+
+  CHECK_THROWS_WITH(write_results(r, "/proc/srse-cannot-be-here"),
+                    Catch::Matchers::Contains("cannot create directory"));
+}
