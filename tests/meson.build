@@ -30,14 +30,18 @@ unit_tests = {
   'determinism' : ['test_determinism.cpp'],
   'latent' : ['test_latent.cpp'],
   'experiment' : ['test_experiment.cpp'],
+  'checkpoint' : ['test_checkpoint.cpp'],
+  'replay' : ['test_replay.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     cpp_args : test_args,
     include_directories : [public_inc, include_directories('../plugins/grid_maze')],
     link_with : [catch_main, grid_maze_parser],
-    dependencies : [run_dep, io_dep])
-  test(name, exe, depends : world_plugins + bad_plugins, timeout : 300)
+    dependencies : [run_dep, io_dep, cereal_dep])
+  # Shipped replays name their world file relative to the source root.
+  test(name, exe, depends : world_plugins + bad_plugins, timeout : 300,
+       workdir : meson.project_source_root())
 endforeach
 
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),

@@ -93,8 +93,35 @@ cmp -s "$tmp/exp1/latent-learning.csv" "$tmp/exp2/latent-learning.csv" || { echo
 expect 0 "" -- "$srse" experiment vlpb --animats 3 --trials 3 --world "$maze" --out "$tmp/exp3" --no-plot
 [ -s "$tmp/exp3/vlpb.csv" ] && [ ! -e "$tmp/exp3/vlpb.png" ] || { echo "FAIL: --no-plot"; fails=$((fails + 1)); }
 
+# Checkpoints: stop at agent step k, resume in a fresh process: the same end as the whole run.
+full=$("$srse" run "$maze" --trials 3 --goal end --goal-from-trial 3 --seed 4 | tail -1)
+for k in 1 2 17 499 812; do
+  rm -f "$tmp/k.srck"
+  expect 0 "" -- "$srse" run "$maze" --trials 3 --goal end --goal-from-trial 3 --seed 4 --checkpoint "$tmp/k.srck" --stop-at $k
+  grep -q "^stopped at agent step " "$tmp/out" || { echo "FAIL: did not stop at $k"; fails=$((fails + 1)); }
+  expect 0 "" -- "$srse" resume "$tmp/k.srck"
+  [ "$(tail -1 "$tmp/out")" = "$full" ] || { echo "FAIL: resume from step $k ends '$(tail -1 "$tmp/out")', the run '$full'"; fails=$((fails + 1)); }
+done
+expect 0 "" -- "$srse" run "$maze" --trials 2 --seed 4 --checkpoint "$tmp/p.srck" --checkpoint-every 100 --record "$tmp/p.srr"
+expect 0 "" -- "$srse" inspect "$tmp/p.srck"
+expect 0 "" -- "$srse" inspect "$tmp/p.srr" --json
+grep -q '"hypotheses": \[' "$tmp/out" || { echo "FAIL: inspect --json has no hypotheses"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" replay "$tmp/p.srr" --verify
+cp "$tmp/p.srr" "$tmp/bad.srr"
+byte=$(od -An -tu1 -j300 -N1 "$tmp/bad.srr" | tr -d ' ')
+printf "\\$(printf %03o $((byte ^ 1)))" | dd of="$tmp/bad.srr" bs=1 seek=300 conv=notrunc 2>/dev/null
+cmp -s "$tmp/p.srr" "$tmp/bad.srr" && { echo "FAIL: the corruption changed nothing"; fails=$((fails + 1)); }
+expect 1 "checksum: the payload checksum does not match" -- "$srse" replay "$tmp/bad.srr" --verify
+expect 1 "magic: this is a checkpoint file, not a replay" -- "$srse" replay "$tmp/p.srck"
+head -c 100 "$tmp/p.srck" >"$tmp/short.srck"
+expect 1 "size: the file has 100 bytes" -- "$srse" inspect "$tmp/short.srck"
+expect 1 "no such file" -- "$srse" resume "$tmp/none.srck"
+expect 2 "--checkpoint-every: needs --checkpoint FILE" -- "$srse" run "$maze" --checkpoint-every 5
+expect 2 "missing FILE.srr" -- "$srse" replay
+(cd "$src" && "$srse" replay replays/valenced.srr --verify) >"$tmp/out" 2>&1 || { echo "FAIL: shipped replay does not verify"; cat "$tmp/out"; fails=$((fails + 1)); }
+
 # --help agrees with the man page: every long option of `srse run --help` is documented.
-for cmd in run worlds experiment; do
+for cmd in run worlds experiment resume replay inspect; do
   page=$src/man/srse-$cmd.1
   [ -f "$page" ] || { echo "FAIL: no man page $page"; fails=$((fails + 1)); continue; }
   for opt in $("$srse" $cmd --help | grep -oE -- '--[a-z][a-z-]+' | sort -u); do

@@ -34,6 +34,9 @@ class Command {
 std::unique_ptr<Command> make_run_command();
 std::unique_ptr<Command> make_worlds_command();
 std::unique_ptr<Command> make_experiment_command();
+std::unique_ptr<Command> make_resume_command();
+std::unique_ptr<Command> make_replay_command();
+std::unique_ptr<Command> make_inspect_command();
 
 /// The model options shared by every command that makes an animat (srse-model(7)).
 boost::program_options::options_description model_options(Params& p);

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "cli/run_loop.hpp"
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
 
@@ -30,7 +31,15 @@ class RunCommand final : public Command {
       ("seed", po::value(&seed_)->default_value(seed_), "seed of the animat and the world")
       ("max-steps", po::value(&max_steps_)->default_value(max_steps_), "cap on steps per trial")
       ("param", po::value(&world_params_)->composing(), "world parameter key=value (repeatable)")
-      ("quiet,q", po::bool_switch(&quiet_), "print only the summary");
+      ("quiet,q", po::bool_switch(&loop_.quiet), "print only the summary")
+      ("record", po::value(&loop_.record_path), "record the run as a replay file (.srr)")
+      ("record-from-trial", po::value(&loop_.record_from_trial)->default_value(1),
+       "start recording at the beginning of this trial")
+      ("checkpoint", po::value(&checkpoint_), "checkpoint file (.srck) to write")
+      ("checkpoint-every", po::value(&checkpoint_every_)->default_value(0),
+       "also write the checkpoint every N agent steps (it is always written at the end)")
+      ("stop-at", po::value(&loop_.stop_at)->default_value(0),
+       "stop once the agent's step counter reaches N, writing the checkpoint (0: never)");
     o.add(model_options(params_));
     po::options_description hidden;
     hidden.add_options()("world", po::value(&world_file_));
@@ -43,6 +52,12 @@ class RunCommand final : public Command {
     if (goal_from_ < 1) throw UsageError("--goal-from-trial: must be at least 1");
     if (vm_has_goal(args) && goal_.empty()) throw UsageError("--goal: must not be empty");
     check_model_options(params_);
+    if (checkpoint_every_ != 0 && checkpoint_.empty())
+      throw UsageError("--checkpoint-every: needs --checkpoint FILE");
+    if (loop_.record_from_trial < 1 || loop_.record_from_trial > trials_)
+      throw UsageError("--record-from-trial: must be in 1..--trials");
+    if (loop_.stop_at != 0 && checkpoint_.empty())
+      throw UsageError("--stop-at: needs --checkpoint FILE to stop into");
     for (const auto& kv : world_params_) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos || eq == 0) throw UsageError("--param: expected key=value, got '" + kv + "'");
@@ -56,46 +71,26 @@ class RunCommand final : public Command {
     if (!goal_.empty()) check_goal(world->info());
     Animat animat(world, params_, seed_);
     const auto& info = world->info();
-    if (!quiet_) {
+    RunConfig& run = loop_.run;
+    run.world_file = world_file_;
+    run.plugin = info.name;
+    run.world_params = params_kv_;
+    run.seed = seed_;
+    run.trials = trials_;
+    run.goal = goal_;
+    run.goal_from_trial = goal_from_;
+    run.max_steps = max_steps_;
+    run.checkpoint_every = checkpoint_every_;
+    run.checkpoint_path = checkpoint_;
+    if (!loop_.quiet) {
       std::printf("# srse run %s (%s %s), seed %llu, %llu trials%s\n", info.world_name.c_str(),
                   info.name.c_str(), info.version.c_str(), static_cast<unsigned long long>(seed_),
                   static_cast<unsigned long long>(trials_),
                   goal_.empty() ? ", no goal" : (", goal " + goal_ + " from trial " +
                                                  std::to_string(goal_from_)).c_str());
-      std::printf("%6s %8s %11s %6s %-10s %9s\n", "trial", "steps", "hypotheses", "signs", "mode",
-                  "valenced");
+      print_trial_header();
     }
-    double sum_all = 0, sum_goal = 0, sum_free = 0;
-    std::uint64_t n_goal = 0, n_free = 0, capped = 0;
-    for (std::uint64_t t = 1; t <= trials_; ++t) {
-      TrialSpec spec;
-      spec.rewarded = !goal_.empty() && t >= goal_from_;
-      spec.goal = goal_.empty() ? "end" : goal_;
-      spec.max_steps = max_steps_;
-      const TrialResult r = animat.run_trial(spec);
-      sum_all += static_cast<double>(r.steps);
-      (spec.rewarded ? sum_goal : sum_free) += static_cast<double>(r.steps);
-      ++(spec.rewarded ? n_goal : n_free);
-      if (!r.reached_end) ++capped;
-      if (!quiet_)
-        std::printf("%6llu %8llu %11zu %6zu %-10s %9llu%s\n",
-                    static_cast<unsigned long long>(r.trial),
-                    static_cast<unsigned long long>(r.steps), r.hypotheses, r.signs,
-                    r.mode_summary().c_str(),
-                    static_cast<unsigned long long>(r.steps_by_mode[int(Mode::kValenced)]),
-                    r.reached_end ? "" : "  (step cap)");
-    }
-    std::printf("mean steps per trial: %.2f over %llu trials", sum_all / double(trials_),
-                static_cast<unsigned long long>(trials_));
-    if (n_free > 0 && n_goal > 0)
-      std::printf("; without goal %.2f (%llu), with goal %.2f (%llu)", sum_free / double(n_free),
-                  static_cast<unsigned long long>(n_free), sum_goal / double(n_goal),
-                  static_cast<unsigned long long>(n_goal));
-    if (capped > 0) std::printf("; %llu trial(s) hit --max-steps", static_cast<unsigned long long>(capped));
-    std::printf("\nhypotheses: %zu, signs: %zu, final state hash: %016llx\n",
-                animat.agent().hypotheses().size(), animat.agent().signs().size(),
-                static_cast<unsigned long long>(animat.state_hash()));
-    return 0;
+    return run_loop(animat, loop_);
   }
 
  private:
@@ -118,8 +113,10 @@ class RunCommand final : public Command {
   std::uint64_t trials_ = 10, goal_from_ = 1, seed_ = 1, max_steps_ = 100000;
   std::vector<std::string> world_params_;
   std::vector<std::pair<std::string, std::string>> params_kv_;
-  bool quiet_ = false;
   Params params_;
+  std::string checkpoint_;
+  std::uint64_t checkpoint_every_ = 0;
+  RunLoopOptions loop_;
 };
 
 }  // namespace

@@ -14,6 +14,9 @@ std::vector<std::unique_ptr<srse::cli::Command>> all_commands() {
   cmds.push_back(srse::cli::make_run_command());
   cmds.push_back(srse::cli::make_worlds_command());
   cmds.push_back(srse::cli::make_experiment_command());
+  cmds.push_back(srse::cli::make_resume_command());
+  cmds.push_back(srse::cli::make_replay_command());
+  cmds.push_back(srse::cli::make_inspect_command());
   return cmds;
 }
 

@@ -17,13 +17,20 @@ const char* mode_name(Mode m) {
   return "?";
 }
 
+namespace {
+// Parameters are checked before any member is sized from them (trace_length sizes the rings).
+Params checked(Params p) {
+  if (auto why = p.validate(); !why.empty()) throw std::invalid_argument(why);
+  return p;
+}
+}  // namespace
+
 Agent::Agent(Params params, std::vector<double> response_cost, std::uint64_t seed)
-    : params_(std::move(params)),
+    : params_(checked(std::move(params))),
       response_cost_(std::move(response_cost)),
       rng_(seed, kAgentStream),
       trace_(params_.trace_length),
       due_(params_.trace_length + 1) {
-  if (auto why = params_.validate(); !why.empty()) throw std::invalid_argument(why);
   if (response_cost_.empty()) throw std::invalid_argument("responses: a world needs at least one");
   for (double c : response_cost_)
     if (!(c > 0.0) || !std::isfinite(c))

@@ -52,6 +52,8 @@ struct Corroboration {
   double cm_after = 0.0;
 };
 
+struct AgentState;
+
 class Agent {
  public:
   /// `response_cost[r]` is response_cost(r) of eqn 4 (all > 0); the RNG is pcg32 seeded from
@@ -111,6 +113,13 @@ class Agent {
   /// FNV-1a 64 over the whole canonical state (signs, hypotheses, pending predictions, traces,
   /// goals, rules, VLPB levels, DPM, RNG and counters).
   std::uint64_t state_hash() const;
+
+  // --- checkpoints ---------------------------------------------------------------------------
+  /// The complete state as plain data (core/agent_state.hpp).
+  AgentState snapshot() const;
+  /// An agent identical to the one `state` was taken from. Throws std::invalid_argument, naming
+  /// what is inconsistent, for a state no agent could have had.
+  static Agent from_state(const AgentState& state);
 
  private:
   void validate_predictions(Step n);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <queue>
+#include <stdexcept>
 
 namespace srse {
 
@@ -18,11 +19,7 @@ double DynamicPolicyMap::built_cost(HypothesisId h) const {
   return arc_cost_[h];
 }
 
-void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
-                             const std::vector<double>& response_cost, std::size_t sign_count) {
-  clear();
-  ++builds_;
-  goal_ = goal;
+void DynamicPolicyMap::grow(std::size_t sign_count, std::size_t hypothesis_count) {
   if (stamp_.size() < sign_count) {
     stamp_.resize(sign_count, 0);
     pv_.resize(sign_count);
@@ -30,10 +27,74 @@ void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
     arc_.resize(sign_count);
     done_.resize(sign_count);
   }
-  if (arc_stamp_.size() < store.size()) {
-    arc_stamp_.resize(store.size(), 0);
-    arc_cost_.resize(store.size());
+  if (arc_stamp_.size() < hypothesis_count) {
+    arc_stamp_.resize(hypothesis_count, 0);
+    arc_cost_.resize(hypothesis_count);
   }
+}
+
+DynamicPolicyMap::Snapshot DynamicPolicyMap::snapshot() const {
+  Snapshot out;
+  out.builds = builds_;
+  if (!built()) return out;
+  out.goal = goal_;
+  for (SignId s : settled_) out.settled.push_back(Node{s, pv_[s], level_[s], arc_[s]});
+  for (std::size_t h = 0; h < arc_stamp_.size(); ++h)
+    if (arc_stamp_[h] == epoch_) out.arcs.emplace_back(static_cast<HypothesisId>(h), arc_cost_[h]);
+  out.max_level = max_level_;
+  out.arcs_examined = arcs_examined_;
+  return out;
+}
+
+void DynamicPolicyMap::restore(const Snapshot& s, std::size_t sign_count,
+                               std::size_t hypothesis_count) {
+  // Check everything first: a rejected snapshot leaves the map as it was.
+  const bool has_goal = s.goal != kNone;
+  if (has_goal && s.goal >= sign_count) throw std::invalid_argument("DPM goal out of range");
+  if (!has_goal && (!s.settled.empty() || !s.arcs.empty()))
+    throw std::invalid_argument("DPM without a goal has nodes");
+  if (has_goal && (s.settled.empty() || s.settled[0].sign != s.goal))
+    throw std::invalid_argument("DPM does not start at its goal");
+  std::vector<std::uint8_t> seen(sign_count, 0);
+  for (const Node& n : s.settled) {
+    if (n.sign >= sign_count || seen[n.sign]) throw std::invalid_argument("DPM node out of range");
+    seen[n.sign] = 1;
+    if (n.arc != kNone && n.arc >= hypothesis_count)
+      throw std::invalid_argument("DPM arc out of range");
+  }
+  HypothesisId last = kNone;
+  for (const auto& [h, cost] : s.arcs) {
+    if (h >= hypothesis_count || (last != kNone && h <= last))
+      throw std::invalid_argument("DPM arc list out of range or order");
+    last = h;
+  }
+  clear();
+  builds_ = s.builds;
+  if (!has_goal) return;
+  grow(sign_count, hypothesis_count);
+  goal_ = s.goal;
+  for (const Node& n : s.settled) {
+    stamp_[n.sign] = epoch_;
+    pv_[n.sign] = n.pv;
+    level_[n.sign] = n.level;
+    arc_[n.sign] = n.arc;
+    done_[n.sign] = 1;
+    settled_.push_back(n.sign);
+  }
+  for (const auto& [h, cost] : s.arcs) {
+    arc_stamp_[h] = epoch_;
+    arc_cost_[h] = cost;
+  }
+  max_level_ = s.max_level;
+  arcs_examined_ = s.arcs_examined;
+}
+
+void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
+                             const std::vector<double>& response_cost, std::size_t sign_count) {
+  clear();
+  ++builds_;
+  goal_ = goal;
+  grow(sign_count, store.size());
   auto touch = [&](SignId s, double pv, std::uint32_t level, HypothesisId arc) {
     stamp_[s] = epoch_;
     pv_[s] = pv;

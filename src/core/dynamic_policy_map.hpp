@@ -23,6 +23,27 @@ class DynamicPolicyMap {
  public:
   static constexpr double kUnreached = std::numeric_limits<double>::infinity();
 
+  /// Everything a built map holds, in canonical order (for checkpoints: a map that is stale
+  /// within dpm_rebuild_epsilon cannot be recomputed from the hypotheses, so it is saved).
+  struct Node {
+    SignId sign;
+    double pv;
+    std::uint32_t level;
+    HypothesisId arc;
+  };
+  struct Snapshot {
+    SignId goal = kNone;
+    std::vector<Node> settled;                             ///< in settlement order
+    std::vector<std::pair<HypothesisId, double>> arcs;     ///< Ce at build, ascending id
+    std::uint32_t max_level = 0;
+    std::uint64_t arcs_examined = 0;
+    std::uint64_t builds = 0;
+  };
+  Snapshot snapshot() const;
+  /// Restores a snapshot taken from a map over `sign_count` signs and `hypothesis_count`
+  /// hypotheses. Throws std::invalid_argument (and changes nothing) if it does not fit them.
+  void restore(const Snapshot& s, std::size_t sign_count, std::size_t hypothesis_count);
+
   /// Builds the map towards `goal` from every hypothesis in `store`; `response_cost[r]` is
   /// response_cost(r). Hypotheses whose Ce is not finite (Cm = 0) are not arcs.
   void build(SignId goal, const HypothesisStore& store, const std::vector<double>& response_cost,
@@ -48,6 +69,9 @@ class DynamicPolicyMap {
   std::size_t builds() const { return builds_; }
 
  private:
+  /// Sizes the per-sign and per-hypothesis arrays (they only grow; stamps make reuse cheap).
+  void grow(std::size_t sign_count, std::size_t hypothesis_count);
+
   SignId goal_ = kNone;
   std::uint64_t epoch_ = 0;
   std::vector<std::uint64_t> stamp_;  // per sign: reached in this build when == epoch_

@@ -36,6 +36,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
   }
   if (::close(fd) != 0) fail("close failed", errno);
   if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed", errno);
+  // The rename itself is durable only once the directory is synced.
+  const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
+  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 }  // namespace srse

@@ -114,6 +114,44 @@ TrialResult Animat::run_trial(const TrialSpec& spec,
   return end_trial();
 }
 
+AnimatState Animat::snapshot() const {
+  AnimatState s;
+  s.agent = agent_.snapshot();
+  s.world = world_->save();
+  s.seed = seed_;
+  s.trials_done = trials_done_;
+  s.in_trial = in_trial_;
+  s.spec = spec_;
+  s.protocol_goal = protocol_goal_;
+  s.current = current_;
+  return s;
+}
+
+void Animat::restore(const AnimatState& s) {
+  Agent agent = Agent::from_state(s.agent);
+  if (agent.response_count() != world_->info().responses.size())
+    throw std::invalid_argument("the saved agent has " + std::to_string(agent.response_count()) +
+                                " responses, the world " +
+                                std::to_string(world_->info().responses.size()));
+  // The saved agent must know the world's tokens under the same ids this animat maps them to.
+  for (std::uint32_t w = 0; w < agent_token_of_.size(); ++w) {
+    const TokenId t = agent_token_of_[w];
+    if (t >= agent.signs().token_count() ||
+        agent.signs().token_name(t) != world_->info().tokens[w])
+      throw std::invalid_argument("the saved agent's tokens are not this world's");
+  }
+  if (s.protocol_goal != kNone && s.protocol_goal >= agent.signs().size())
+    throw std::invalid_argument("protocol goal out of range");
+  world_->load(s.world);  // throws, unchanged, on bad bytes: the last step that can fail
+  agent_ = std::move(agent);
+  seed_ = s.seed;
+  trials_done_ = s.trials_done;
+  in_trial_ = s.in_trial;
+  spec_ = s.spec;
+  protocol_goal_ = s.protocol_goal;
+  current_ = s.current;
+}
+
 std::uint64_t Animat::state_hash() const {
   StateHasher hs;
   hs.u64(agent_.state_hash());

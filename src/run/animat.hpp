@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/agent.hpp"
+#include "core/agent_state.hpp"
 #include "srse/world.hpp"
 
 namespace srse {
@@ -35,6 +36,18 @@ struct TrialResult {
   std::size_t signs = 0;
   /// "exploring", "valenced", "operator", "rule", or "mixed" when more than one mode was used.
   std::string mode_summary() const;
+};
+
+/// The complete state of an Animat: its agent, its world's saved bytes and the protocol's.
+struct AnimatState {
+  AgentState agent;
+  std::vector<std::uint8_t> world;
+  std::uint64_t seed = 0;
+  std::uint64_t trials_done = 0;
+  bool in_trial = false;
+  TrialSpec spec;
+  SignId protocol_goal = kNone;
+  TrialResult current;
 };
 
 class Animat {
@@ -64,13 +77,23 @@ class Animat {
   const World& world() const { return *world_; }
   std::uint64_t seed() const { return seed_; }
   std::uint64_t trials_done() const { return trials_done_; }
+  bool in_trial() const { return in_trial_; }
   std::uint64_t trial_steps() const { return current_.steps; }
+  /// The current trial's result so far (complete after end_trial()).
+  const TrialResult& trial_result() const { return current_; }
+  const TrialSpec& trial_spec() const { return spec_; }
   /// The world token of an agent token, kNone if it is not one of the world's.
   std::uint32_t world_token(TokenId t) const {
     return t < world_token_of_.size() ? world_token_of_[t] : kNone;
   }
   /// Combined FNV-1a of the agent, the world and the protocol's counters.
   std::uint64_t state_hash() const;
+
+  AnimatState snapshot() const;
+  /// Replaces this animat's whole state (agent, world, protocol) with `state`. Everything is
+  /// checked first: on any error (std::invalid_argument, or the world's WorldError) nothing
+  /// changes.
+  void restore(const AnimatState& state);
 
  private:
   void observe_and_perceive();

@@ -1,0 +1,30 @@
+// cli/run_loop.hpp — the trial loop shared by `srse run` and `srse resume`: trials, printing,
+// periodic checkpoints, stopping at a step, and recording a replay.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "io/checkpoint.hpp"
+#include "run/animat.hpp"
+
+namespace srse::cli {
+
+struct RunLoopOptions {
+  RunConfig run;
+  std::string record_path;            ///< empty: no replay
+  std::uint64_t record_from_trial = 1;
+  std::uint64_t record_checkpoint_every = 100;
+  std::uint64_t stop_at = 0;          ///< 0: run to the end; else stop once agent step >= this
+  bool quiet = false;
+};
+
+/// Prints the column header of the per-trial lines.
+void print_trial_header();
+/// Prints one per-trial line.
+void print_trial_line(const TrialResult& r);
+
+/// Runs `animat` until `options.run.trials` trials are done (or the stop step). Returns 0.
+int run_loop(Animat& animat, const RunLoopOptions& options);
+
+}  // namespace srse::cli

@@ -1,0 +1,47 @@
+// core/agent_state.hpp — the complete state of an Agent as plain data.
+//
+// Agent::snapshot() fills it, Agent::from_state() rebuilds an identical agent from it (same
+// state_hash, bit-identical continuation). It holds everything that can affect what the agent
+// does next — the indices are not stored, they are rebuilt from the hypotheses in id order.
+// Checkpoint files (src/io) serialise this struct; the model itself knows nothing of files.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/agent.hpp"
+
+namespace srse {
+
+struct AgentState {
+  Params params;
+  std::vector<double> response_cost;
+  std::uint64_t rng_state = 0, rng_increment = 1;
+  std::vector<std::string> tokens;             ///< token names, in id order
+  std::vector<std::uint8_t> token_seen;        ///< per token
+  std::vector<std::vector<TokenId>> signs;     ///< items of each sign, in id order
+  std::vector<Hypothesis> hypotheses;          ///< in id order
+  std::vector<Goal> goals;                     ///< in assertion order
+  std::uint64_t goal_sequence = 0;
+  std::vector<BehaviourRule> rules;
+  std::vector<TraceEntry> trace;               ///< oldest first
+  DynamicPolicyMap::Snapshot dpm;
+  bool dpm_dirty = true;
+  SignId dpm_goal = kNone;
+  std::vector<std::pair<Step, HypothesisId>> pending;  ///< in due order
+  std::vector<std::uint32_t> best_level;       ///< per sign
+  std::vector<Step> predicted_at;              ///< per sign
+  std::vector<Step> active_at;                 ///< per sign
+  Step step = 0;
+  bool in_step = false;
+  // The events of the current step (what the viewer shows; decide() reads `active`).
+  std::vector<TokenId> tokens_now;
+  std::vector<SignId> active;
+  std::vector<SignId> novel;
+  std::vector<Corroboration> corroborations;
+  std::vector<HypothesisId> created;
+  std::vector<HypothesisId> predicted_now;
+};
+
+}  // namespace srse

@@ -1,0 +1,80 @@
+#include "io/checkpoint.hpp"
+
+#include <sstream>
+
+#include "io/atomic_file.hpp"
+#include "io/payload_codec.hpp"
+#include "run/plugin_loader.hpp"
+#include "version.hpp"
+
+namespace srse {
+
+FrameHeader header_for(const RunConfig& run, const Animat& animat) {
+  FrameHeader h;
+  h.srse_version = kVersion;
+  h.plugin_name = animat.world().info().name;
+  h.plugin_version = animat.world().info().version;
+  h.world_hash = file_hash(run.world_file);
+  return h;
+}
+
+std::string encode_checkpoint(const RunConfig& run, const Animat& animat) {
+  FrameHeader h = header_for(run, animat);
+  h.magic = std::string(kCheckpointMagic);
+  const CheckpointPayload p{run, animat.snapshot()};
+  return encode_frame(h, payload::encode(p));
+}
+
+Checkpoint decode_checkpoint(std::string_view image) {
+  std::string_view body;
+  Checkpoint c;
+  c.header = decode_frame(image, kCheckpointMagic, body);
+  auto p = payload::decode<CheckpointPayload>(body, "checkpoint");
+  c.run = std::move(p.run);
+  c.animat = std::move(p.animat);
+  return c;
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& path) {
+  try {
+    return decode_checkpoint(read_file(path));
+  } catch (const FormatError& e) {
+    throw FormatError(path.string() + ": " + e.what());
+  }
+}
+
+void write_checkpoint(const std::filesystem::path& path, std::string_view image) {
+  write_file_atomically(path, image);
+}
+
+std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesystem::path& world_override) {
+  const std::filesystem::path world_file =
+      world_override.empty() ? std::filesystem::path(c.run.world_file) : world_override;
+  auto plugin = Plugin::load(find_plugin(c.header.plugin_name));
+  if (plugin->version() != c.header.plugin_version)
+    throw FormatError("plugin: written by " + c.header.plugin_name + " " + c.header.plugin_version +
+                      ", this is " + plugin->name() + " " + plugin->version());
+  if (file_hash(world_file) != c.header.world_hash)
+    throw FormatError("world: " + world_file.string() +
+                      " has changed since the file was written (its hash differs)");
+  WorldConfig wc;
+  wc.world_file = world_file.string();
+  wc.params = c.run.world_params;
+  wc.seed = c.run.seed;
+  auto world = plugin->create(wc);
+  if (world->info().name != c.header.plugin_name)
+    throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " +
+                      world->info().name);
+  std::unique_ptr<Animat> animat;
+  try {
+    animat = std::make_unique<Animat>(world, c.animat.agent.params, c.animat.seed);
+    animat->restore(c.animat);
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(std::string("payload: ") + e.what());
+  } catch (const WorldError& e) {
+    throw FormatError(std::string("payload: world state: ") + e.what());
+  }
+  return animat;
+}
+
+}  // namespace srse
