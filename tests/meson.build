@@ -47,3 +47,7 @@ endforeach
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120)
+
+test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
+                                           meson.project_source_root()],
+     depends : [srse_exe] + world_plugins, timeout : 120, is_parallel : false)

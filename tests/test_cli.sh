@@ -121,7 +121,7 @@ expect 2 "missing FILE.srr" -- "$srse" replay
 (cd "$src" && "$srse" replay replays/valenced.srr --verify) >"$tmp/out" 2>&1 || { echo "FAIL: shipped replay does not verify"; cat "$tmp/out"; fails=$((fails + 1)); }
 
 # --help agrees with the man page: every long option of `srse run --help` is documented.
-for cmd in run worlds experiment resume replay inspect; do
+for cmd in run worlds experiment resume replay inspect view; do
   page=$src/man/srse-$cmd.1
   [ -f "$page" ] || { echo "FAIL: no man page $page"; fails=$((fails + 1)); continue; }
   for opt in $("$srse" $cmd --help | grep -oE -- '--[a-z][a-z-]+' | sort -u); do

@@ -37,6 +37,7 @@ std::unique_ptr<Command> make_experiment_command();
 std::unique_ptr<Command> make_resume_command();
 std::unique_ptr<Command> make_replay_command();
 std::unique_ptr<Command> make_inspect_command();
+std::unique_ptr<Command> make_view_command();
 
 /// The model options shared by every command that makes an animat (srse-model(7)).
 boost::program_options::options_description model_options(Params& p);

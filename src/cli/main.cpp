@@ -17,6 +17,7 @@ std::vector<std::unique_ptr<srse::cli::Command>> all_commands() {
   cmds.push_back(srse::cli::make_resume_command());
   cmds.push_back(srse::cli::make_replay_command());
   cmds.push_back(srse::cli::make_inspect_command());
+  cmds.push_back(srse::cli::make_view_command());
   return cmds;
 }
 

@@ -63,16 +63,17 @@ CEREAL_CLASS_VERSION(srse::ReplayData, 1)
 
 namespace srse {
 
-namespace {
-
-void stamp(ReplayEvent& e, const Animat& a) {
+void stamp_event(ReplayEvent& e, const Animat& a) {
   e.agent_hash = a.agent().state_hash();
   e.rng_state = a.agent().rng().raw_state();
   e.world_hash = a.world().state_hash();
   e.animat_hash = a.state_hash();
 }
 
-}  // namespace
+std::string encode_replay(const ReplayData& data, FrameHeader header) {
+  header.magic = std::string(kReplayMagic);
+  return encode_frame(header, payload::encode(data));
+}
 
 Decision apply_event(Animat& animat, const ReplayEvent& e) {
   switch (e.kind) {
@@ -105,7 +106,7 @@ ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_
 
 Decision ReplayRecorder::apply(Animat& animat, ReplayEvent event) {
   const Decision d = apply_event(animat, event);
-  stamp(event, animat);
+  stamp_event(event, animat);
   data_.events.push_back(std::move(event));
   if (data_.events.size() % data_.checkpoint_every == 0)
     data_.checkpoints.emplace_back(data_.events.size(), animat.snapshot());
@@ -113,9 +114,7 @@ Decision ReplayRecorder::apply(Animat& animat, ReplayEvent event) {
 }
 
 std::string ReplayRecorder::image(const Animat& animat) const {
-  FrameHeader h = header_for(data_.run, animat);
-  h.magic = std::string(kReplayMagic);
-  return encode_frame(h, payload::encode(data_));
+  return encode_replay(data_, header_for(data_.run, animat));
 }
 
 void ReplayRecorder::write(const std::filesystem::path& path, const Animat& animat) const {

@@ -40,6 +40,11 @@ struct ReplayData {
   std::vector<std::pair<std::uint64_t, AnimatState>> checkpoints;
 };
 
+/// The framed image of `data` (header fields as given; length and checksums are computed).
+std::string encode_replay(const ReplayData& data, FrameHeader header);
+/// Fills the four hashes of `e` from the animat's state after it.
+void stamp_event(ReplayEvent& e, const Animat& animat);
+
 /// Decodes a replay image; throws FormatError naming what failed. `header` receives the frame.
 ReplayData decode_replay(std::string_view image, FrameHeader* header = nullptr);
 

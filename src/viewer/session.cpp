@@ -1,0 +1,187 @@
+#include "viewer/session.hpp"
+
+#include <algorithm>
+
+#include "io/atomic_file.hpp"
+#include "run/plugin_loader.hpp"
+
+namespace srse::viewer {
+
+namespace {
+constexpr std::uint64_t kSeekEvery = 100;  // events between stored states for seeking
+}
+
+std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& params) {
+  auto s = std::unique_ptr<Session>(new Session());
+  auto world = open_world(run.world_file, run.plugin, run.seed, run.world_params);
+  s->animat_ = std::make_unique<Animat>(world, params, run.seed);
+  s->data_.run = run;
+  s->data_.run.plugin = world->info().name;
+  s->data_.initial = s->animat_->snapshot();
+  s->data_.checkpoint_every = kSeekEvery;
+  s->live_ = true;
+  return s;
+}
+
+std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr) {
+  auto s = std::unique_ptr<Session>(new Session());
+  try {
+    s->data_ = decode_replay(read_file(srr), &s->header_);
+    s->animat_ = restore_animat(Checkpoint{s->header_, s->data_.run, s->data_.initial});
+  } catch (const FormatError& e) {
+    throw FormatError(srr.string() + ": " + e.what());
+  }
+  return s;
+}
+
+std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& srck) {
+  auto s = std::unique_ptr<Session>(new Session());
+  const Checkpoint c = read_checkpoint(srck);
+  try {
+    s->animat_ = restore_animat(c);
+  } catch (const FormatError& e) {
+    throw FormatError(srck.string() + ": " + e.what());
+  }
+  s->data_.run = c.run;
+  s->data_.initial = s->animat_->snapshot();
+  s->data_.checkpoint_every = kSeekEvery;
+  s->live_ = true;
+  return s;
+}
+
+bool Session::finished() const {
+  if (position_ < data_.events.size()) return false;
+  if (!live_) return true;
+  return !animat_->in_trial() && animat_->trials_done() >= data_.run.trials;
+}
+
+void Session::apply(const ReplayEvent& e) {
+  std::vector<SignId> before;
+  for (const Goal& g : animat_->agent().goals().goals()) before.push_back(g.sign);
+  last_ = apply_event(*animat_, e);
+  satisfied_.clear();
+  const Agent& a = animat_->agent();
+  for (SignId s : before) {
+    bool still = false;
+    for (const Goal& g : a.goals().goals()) still = still || g.sign == s;
+    if (!still && std::binary_search(a.active_signs().begin(), a.active_signs().end(), s))
+      satisfied_.push_back(s);
+  }
+}
+
+void Session::restore_to(std::size_t position) {
+  const AnimatState* from = &data_.initial;
+  std::size_t at = 0;
+  for (const auto& [k, state] : data_.checkpoints) {
+    if (k > position) break;
+    from = &state;
+    at = k;
+  }
+  if (!(position >= position_ && position_ >= at)) {
+    animat_->restore(*from);
+    position_ = at;
+  }
+  satisfied_.clear();
+  while (position_ < position) {
+    apply(data_.events[position_]);
+    ++position_;
+  }
+}
+
+void Session::seek(std::size_t position) {
+  restore_to(std::min(position, data_.events.size()));
+  message_.clear();
+}
+
+bool Session::back() {
+  if (position_ == 0) return false;
+  seek(position_ - 1);
+  return true;
+}
+
+bool Session::apply_new(ReplayEvent e) {
+  if (!live_) {
+    message_ = "a recorded run cannot be changed (view it live from a checkpoint instead)";
+    return false;
+  }
+  if (position_ < data_.events.size()) {  // acting in the past discards the recorded future
+    data_.events.resize(position_);
+    while (!data_.checkpoints.empty() && data_.checkpoints.back().first > position_)
+      data_.checkpoints.pop_back();
+  }
+  apply(e);
+  stamp_event(e, *animat_);
+  data_.events.push_back(std::move(e));
+  position_ = data_.events.size();
+  if (position_ % data_.checkpoint_every == 0) data_.checkpoints.emplace_back(position_, animat_->snapshot());
+  return true;
+}
+
+bool Session::forward() {
+  message_.clear();
+  if (position_ < data_.events.size()) {
+    const ReplayEvent& e = data_.events[position_];
+    apply(e);
+    ++position_;
+    if (!live_ && animat_->state_hash() != e.animat_hash)
+      message_ = "this step differs from the recording";
+    return true;
+  }
+  if (!live_) return false;
+  ReplayEvent e;
+  if (!animat_->in_trial()) {
+    const std::uint64_t t = animat_->trials_done() + 1;
+    if (t > data_.run.trials) return false;
+    e.kind = EventKind::kBeginTrial;
+    e.spec.rewarded = !data_.run.goal.empty() && t >= data_.run.goal_from_trial;
+    e.spec.goal = data_.run.goal.empty() ? "end" : data_.run.goal;
+    e.spec.max_steps = data_.run.max_steps;
+  } else if (animat_->trial_over()) {
+    e.kind = EventKind::kEndTrial;
+  } else if (control_ == Control::kOperator) {
+    message_ = "operator has control: choose a response (1-9), or o to hand back";
+    return false;
+  }
+  return apply_new(std::move(e));
+}
+
+void Session::next_trial() {
+  while (forward())
+    if (data_.events[position_ - 1].kind == EventKind::kEndTrial) break;
+}
+
+bool Session::operator_step(ResponseId r) {
+  if (r >= animat_->world().info().responses.size()) {
+    message_ = "no such response";
+    return false;
+  }
+  if (!animat_->in_trial() || animat_->trial_over()) return forward();
+  ReplayEvent e;
+  e.operator_command = r;
+  return apply_new(std::move(e));
+}
+
+bool Session::assert_goal(const std::string& sign, double priority) {
+  ReplayEvent e;
+  e.kind = EventKind::kAssertGoal;
+  e.sign = sign;
+  e.priority = priority;
+  return apply_new(std::move(e));
+}
+
+bool Session::remove_goal(const std::string& sign) {
+  ReplayEvent e;
+  e.kind = EventKind::kRemoveGoal;
+  e.sign = sign;
+  return apply_new(std::move(e));
+}
+
+void Session::write_replay(const std::filesystem::path& path) const {
+  write_file_atomically(path, encode_replay(data_, header_for(data_.run, *animat_)));
+}
+
+void Session::write_checkpoint(const std::filesystem::path& path) const {
+  write_file_atomically(path, encode_checkpoint(data_.run, *animat_));
+}
+
+}  // namespace srse::viewer

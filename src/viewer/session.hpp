@@ -1,0 +1,83 @@
+// viewer/session.hpp — what the viewer steps through: a timeline of replay events over one
+// animat, live or recorded (no curses here; the headless tests drive it directly).
+//
+// A live session generates the next event when it steps past the end (the trial protocol's
+// begin/step/end, or the operator's command) and records it; a recorded session (.srr) only
+// replays. Stepping back is a seek: restore the nearest stored state at or before the target
+// and re-apply the events — so back works the same for live and recorded runs. Taking an
+// operator action while not at the end discards the events after the current position.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "io/replay.hpp"
+
+namespace srse::viewer {
+
+enum class Control { kModel, kOperator };
+
+class Session {
+ public:
+  /// A live session: a new animat in `run.world_file` (seed, goal, trials from `run`).
+  static std::unique_ptr<Session> live(const RunConfig& run, const Params& params);
+  /// A recorded session from a replay file.
+  static std::unique_ptr<Session> recorded(const std::filesystem::path& srr);
+  /// A live session continuing from a checkpoint file.
+  static std::unique_ptr<Session> from_checkpoint(const std::filesystem::path& srck);
+
+  bool is_live() const { return live_; }
+  const Animat& animat() const { return *animat_; }
+  std::size_t position() const { return position_; }
+  std::size_t size() const { return data_.events.size(); }
+  const ReplayEvent* last_event() const {
+    return position_ == 0 ? nullptr : &data_.events[position_ - 1];
+  }
+  const Decision& last_decision() const { return last_; }
+  /// Goals the last event satisfied (they left the goal list and their sign is active).
+  const std::vector<SignId>& satisfied_now() const { return satisfied_; }
+  bool finished() const;  ///< recorded: at the end; live: every trial of the run done
+
+  /// One event forward (live: generating it at the end). False if nothing more can happen.
+  bool forward();
+  /// One event back (a seek). False at the start.
+  bool back();
+  void seek(std::size_t position);
+  /// Forward to the start of the next trial (or the end).
+  void next_trial();
+
+  Control control() const { return control_; }
+  void set_control(Control c) { control_ = c; }
+  /// Operator: take response r now (live only; discards any events after the position).
+  bool operator_step(ResponseId r);
+  /// Operator: assert or remove a goal (sign text as in goal_sign) — recorded as events.
+  bool assert_goal(const std::string& sign, double priority);
+  bool remove_goal(const std::string& sign);
+
+  /// Writes the session so far as a replay (.srr), or the current state as a checkpoint.
+  void write_replay(const std::filesystem::path& path) const;
+  void write_checkpoint(const std::filesystem::path& path) const;
+  const RunConfig& run() const { return data_.run; }
+  const std::string& message() const { return message_; }
+  void set_message(std::string m) { message_ = std::move(m); }
+
+ private:
+  Session() = default;
+  bool apply_new(ReplayEvent e);  // live: truncate, apply, record
+  void apply(const ReplayEvent& e);  // applies one event, noting decisions and satisfied goals
+  void restore_to(std::size_t position);
+
+  bool live_ = false;
+  ReplayData data_;
+  FrameHeader header_;
+  std::unique_ptr<Animat> animat_;
+  std::size_t position_ = 0;
+  Decision last_;
+  std::vector<SignId> satisfied_;
+  Control control_ = Control::kModel;
+  std::string message_;
+};
+
+}  // namespace srse::viewer

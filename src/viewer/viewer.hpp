@@ -1,0 +1,73 @@
+// viewer/viewer.hpp — the viewer's state and drawing, independent of the terminal: keys go in
+// through handle_key(), the screen comes out as a character Canvas (the world plugins' canvas
+// type). display.cpp puts it on a curses terminal; the headless mode (--keys, --dump-screen)
+// writes it to a file. Panels draw from a read-only view of the session; only commands change
+// the session.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "srse/world.hpp"
+#include "viewer/commands.hpp"
+#include "viewer/session.hpp"
+
+namespace srse::viewer {
+
+inline constexpr int kMinWidth = 80, kMinHeight = 24;
+
+struct HandleResult {
+  bool redraw = true;
+  bool quit = false;
+};
+
+class Viewer {
+ public:
+  explicit Viewer(Session& session) : session_(session) {}
+  HandleResult handle_key(int key);
+  /// One tick of the run clock: steps `speed` events when running.
+  void tick();
+  void draw(Canvas& screen) const;
+  bool running() const { return running_; }
+  int tick_delay_ms() const;
+
+ private:
+  enum class Layer { kNone, kHelp, kPrompt, kGoalChooser };
+  enum class PromptFor { kJump, kFilter, kReplayFile, kCheckpointFile };
+  enum class SortBy { kCm, kActivations, kCreated };
+
+  void run_command(const CommandInfo& c);
+  void finish_prompt();
+  std::vector<SignId> chooser_signs() const;
+  std::vector<HypothesisId> browser_rows() const;
+
+  void draw_map(Canvas& s, int x, int y, int w, int h) const;
+  void draw_traces(Canvas& s, int x, int y, int w, int h) const;
+  void draw_predictions(Canvas& s, int x, int y, int w, int h) const;
+  void draw_path(Canvas& s, int x, int y, int w, int h) const;
+  void draw_goals(Canvas& s, int x, int y, int w, int h) const;
+  void draw_browser(Canvas& s, int x, int y, int w, int h) const;
+  void draw_status(Canvas& s) const;
+  void draw_help(Canvas& s) const;
+  void draw_chooser(Canvas& s) const;
+
+  Session& session_;
+  bool running_ = false;
+  int speed_ = 1;  // events per tick
+  bool show_map_ = true, show_traces_ = true, show_predictions_ = true, show_path_ = true,
+       show_goals_ = true, big_browser_ = false;
+  SortBy sort_ = SortBy::kCm;
+  std::string filter_;
+  int scroll_ = 0;
+  Layer overlay_ = Layer::kNone;
+  PromptFor prompt_for_ = PromptFor::kJump;
+  std::string prompt_;
+  std::string chooser_filter_;
+  int chooser_index_ = 0;
+  double chooser_priority_ = 1.0;
+};
+
+/// The valenced path from the animat's current position: (sign, arc) pairs, robot first.
+std::vector<std::pair<SignId, HypothesisId>> valenced_path(const Animat& animat);
+
+}  // namespace srse::viewer

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# srse view: headless screen dumps against goldens (tig's style: a key script, a screen dump at
+# a fixed size), an operator session recorded and verified, errors, and one real terminal in
+# tmux. Run from the source root (the shipped replay names its world relative to it).
+set -u
+srse=$1
+src=$2
+cd "$src" || exit 1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"; tmux kill-server 2>/dev/null' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# Goldens: the screen after each key script, at 100x30. To update one on purpose:
+#   srse view FILE --keys tests/view/NAME.keys --dump-screen tests/view/NAME.golden
+# and read the new screen before committing it.
+for case in replay-steps:replays/valenced.srr help:replays/valenced.srr browser:replays/valenced.srr \
+            operator:worlds/latent-33.maze; do
+  name=${case%%:*}
+  file=${case#*:}
+  if ! "$srse" view "$file" --keys "tests/view/$name.keys" --dump-screen "$tmp/$name.txt" --size 100x30 2>"$tmp/err"; then
+    fail "view $name: $(cat "$tmp/err")"; continue
+  fi
+  diff -u "tests/view/$name.golden" "$tmp/$name.txt" >"$tmp/diff" || { fail "screen $name differs:"; cat "$tmp/diff"; }
+done
+
+# An operator session written from the viewer replays exactly.
+printf 'space o 1 1 2 4 3 G type:loc:10,4 enter o space space space w type:%s enter q\n' "$tmp/op.srr" >"$tmp/op.keys"
+"$srse" view worlds/latent-33.maze --seed 3 --keys "$tmp/op.keys" --dump-screen "$tmp/op.txt" || fail "operator session"
+grep -q "wrote $tmp/op.srr" "$tmp/op.txt" || fail "the viewer did not say it wrote the replay"
+"$srse" replay "$tmp/op.srr" --verify >"$tmp/out" 2>&1 || { fail "operator session does not verify"; cat "$tmp/out"; }
+grep -q "every hash matches" "$tmp/out" || fail "no verification line"
+"$srse" inspect "$tmp/op.srr" --json | grep -q '"events": 1[0-9]' || fail "the replay does not hold the session's events"
+
+# A checkpoint written from the viewer resumes.
+printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/ck.keys" --dump-screen "$tmp/ck.txt" || fail "checkpoint from the viewer"
+"$srse" inspect "$tmp/v.srck" | grep -q "agent step 3" || fail "the viewer's checkpoint is not at step 3"
+
+# Too small a terminal shows a message instead of panels; not a terminal is an error.
+"$srse" view worlds/latent-33.maze --keys /dev/null --size 60x20 >"$tmp/small.txt" || fail "small screen"
+grep -q "terminal too small: 60x20, srse view needs 80x24" "$tmp/small.txt" || fail "no too-small message"
+"$srse" view worlds/latent-33.maze </dev/null >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 1 ] && grep -q "^srse: view: not a terminal" "$tmp/err" || { fail "not a terminal: exit/err"; cat "$tmp/err"; }
+"$srse" view worlds/latent-33.maze --keys <(echo "nosuchkey") >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 1 ] && grep -q "unknown key 'nosuchkey'" "$tmp/err" || fail "unknown key"
+"$srse" view >/dev/null 2>&1; [ $? -eq 2 ] || fail "no file: exit 2"
+
+# The man page lists every key of the command table.
+"$srse" view --list-keys >"$tmp/keys.roff"
+while IFS= read -r line; do
+  case $line in .B*) grep -qF -- "$line" man/srse-view.1 || fail "srse-view(1) lacks the key line '$line'" ;; esac
+done <"$tmp/keys.roff"
+
+# One real terminal: tmux at 100x30, keys sent, the screen captured.
+if command -v tmux >/dev/null; then
+  export TMUX_TMPDIR=$tmp
+  tmux new-session -d -s v -x 100 -y 30 "$srse view worlds/latent-33.maze --seed 2; echo VIEWER-EXITED; sleep 30"
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/before.txt"
+  for _ in 1 2 3 4 5 6 7 8; do tmux send-keys -t v Space; done
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/after.txt"
+  grep -q " step 0 | trial 0 " "$tmp/before.txt" || { fail "tmux: no status line at start"; cat "$tmp/before.txt"; }
+  grep -q " step 8 | trial 1 " "$tmp/after.txt" || { fail "tmux: the step counter did not advance"; cat "$tmp/after.txt"; }
+  [ "$(grep -n '@' "$tmp/before.txt")" != "$(grep -n '@' "$tmp/after.txt")" ] || fail "tmux: the robot did not move"
+  tmux send-keys -t v q
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/quit.txt"
+  grep -q "VIEWER-EXITED" "$tmp/quit.txt" || { fail "tmux: quit did not end the viewer"; cat "$tmp/quit.txt"; }
+  grep -q "srse view" "$tmp/quit.txt" && fail "tmux: the viewer's screen is still shown after quit (terminal not restored)"
+else
+  fail "tmux is not installed"
+fi
+
+echo "view: $fails failure(s)"
+[ "$fails" -eq 0 ]
