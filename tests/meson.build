@@ -51,3 +51,4 @@ test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_pa
 test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
                                            meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120, is_parallel : false)
+subdir('fuzz')
