@@ -14,7 +14,8 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 # Goldens: the screen after each key script, at 100x30. To update one on purpose:
 #   srse view FILE --keys tests/view/NAME.keys --dump-screen tests/view/NAME.golden
 # and read the new screen before committing it.
-for case in replay-steps:replays/valenced.srr help:replays/valenced.srr browser:replays/valenced.srr \
+for case in replay-steps:replays/valenced.srr replay-end:replays/valenced.srr help:replays/valenced.srr \
+            browser:replays/valenced.srr \
             operator:worlds/latent-33.maze; do
   name=${case%%:*}
   file=${case#*:}
