@@ -7,6 +7,7 @@ srse=$1
 src=$2
 cd "$src" || exit 1
 tmp=$(mktemp -d)
+export TMUX_TMPDIR=$tmp  # our own tmux server: never touch the user's
 trap 'rm -rf "$tmp"; tmux kill-server 2>/dev/null' EXIT
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
@@ -55,7 +56,6 @@ done <"$tmp/keys.roff"
 
 # One real terminal: tmux at 100x30, keys sent, the screen captured.
 if command -v tmux >/dev/null; then
-  export TMUX_TMPDIR=$tmp
   tmux new-session -d -s v -x 100 -y 30 "$srse view worlds/latent-33.maze --seed 2; echo VIEWER-EXITED; sleep 30"
   sleep 1
   tmux capture-pane -t v -p >"$tmp/before.txt"
