@@ -166,15 +166,20 @@ std::optional<Divergence> ReplayPlayer::step_forward() {
   return d;
 }
 
-void ReplayPlayer::seek(std::size_t position) {
-  if (position > data_.events.size()) position = data_.events.size();
-  const AnimatState* from = &data_.initial;
+std::pair<const AnimatState*, std::size_t> nearest_state(const ReplayData& data, std::size_t position) {
+  const AnimatState* from = &data.initial;
   std::size_t at = 0;
-  for (const auto& [k, state] : data_.checkpoints) {
+  for (const auto& [k, state] : data.checkpoints) {
     if (k > position) break;
     from = &state;
     at = k;
   }
+  return {from, at};
+}
+
+void ReplayPlayer::seek(std::size_t position) {
+  if (position > data_.events.size()) position = data_.events.size();
+  const auto [from, at] = nearest_state(data_, position);
   // Going forward within reach of the current position is cheaper than a restore.
   if (!(position >= position_ && position_ >= at)) restore(*from, at);
   while (position_ < position) step_forward();

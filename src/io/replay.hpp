@@ -40,6 +40,10 @@ struct ReplayData {
   std::vector<std::pair<std::uint64_t, AnimatState>> checkpoints;
 };
 
+/// The stored state nearest at or before `position` (events applied): the initial state or a
+/// seeking checkpoint, with the number of events it stands after.
+std::pair<const AnimatState*, std::size_t> nearest_state(const ReplayData& data, std::size_t position);
+
 /// The framed image of `data` (header fields as given; length and checksums are computed).
 std::string encode_replay(const ReplayData& data, FrameHeader header);
 /// Fills the four hashes of `e` from the animat's state after it.

@@ -70,13 +70,7 @@ void Session::apply(const ReplayEvent& e) {
 }
 
 void Session::restore_to(std::size_t position) {
-  const AnimatState* from = &data_.initial;
-  std::size_t at = 0;
-  for (const auto& [k, state] : data_.checkpoints) {
-    if (k > position) break;
-    from = &state;
-    at = k;
-  }
+  const auto [from, at] = nearest_state(data_, position);
   if (!(position >= position_ && position_ >= at)) {
     animat_->restore(*from);
     position_ = at;
