@@ -39,6 +39,12 @@ printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/ck.keys" --dump-screen "$tmp/ck.txt" || fail "checkpoint from the viewer"
 "$srse" inspect "$tmp/v.srck" | grep -q "agent step 3" || fail "the viewer's checkpoint is not at step 3"
 
+# Jumping: to an agent step (running the model forward when live), or to an event number.
+printf 'g type:30 enter\n' >"$tmp/j.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/j.keys" | tail -1 | grep -q "^ step 30 | trial 1 " || fail "jump to step 30"
+printf 'space space space space space g type:e2 enter\n' >"$tmp/j2.keys"
+"$srse" view replays/valenced.srr --keys "$tmp/j2.keys" | tail -1 | grep -q "| event 2/11 |" || fail "jump to event 2"
+
 # Too small a terminal shows a message instead of panels; not a terminal is an error.
 "$srse" view worlds/latent-33.maze --keys /dev/null --size 60x20 >"$tmp/small.txt" || fail "small screen"
 grep -q "terminal too small: 60x20, srse view needs 80x24" "$tmp/small.txt" || fail "no too-small message"

@@ -9,7 +9,7 @@ const std::vector<CommandInfo>& command_table() {
       {CommandId::kRunPause, 'r', kKeyNone, "run", "run / pause"},
       {CommandId::kFaster, '+', kKeyNone, "faster", "run faster"},
       {CommandId::kSlower, '-', kKeyNone, "slower", "run slower"},
-      {CommandId::kJump, 'g', kKeyNone, "jump", "jump to an event number"},
+      {CommandId::kJump, 'g', kKeyNone, "jump", "jump to an agent step (N) or an event (eN)"},
       {CommandId::kNextTrial, 'n', kKeyNone, "next-trial", "run to the end of the trial"},
       {CommandId::kTogglePanelMap, 'M', kKeyNone, "map", "show / hide the world map"},
       {CommandId::kTogglePanelTraces, 'T', kKeyNone, "traces", "show / hide the traces"},

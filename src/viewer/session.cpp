@@ -144,6 +144,12 @@ void Session::next_trial() {
     if (data_.events[position_ - 1].kind == EventKind::kEndTrial) break;
 }
 
+void Session::seek_step(Step step) {
+  if (animat_->agent().step() > step) seek(0);
+  while (animat_->agent().step() < step && forward()) {
+  }
+}
+
 bool Session::operator_step(ResponseId r) {
   if (r >= animat_->world().info().responses.size()) {
     message_ = "no such response";

@@ -45,8 +45,11 @@ class Session {
   /// One event back (a seek). False at the start.
   bool back();
   void seek(std::size_t position);
-  /// Forward to the start of the next trial (or the end).
+  /// Forward to the end of the current trial (or as far as the run goes).
   void next_trial();
+  /// To the first event after which the agent's step counter is at least `step` (live runs go
+  /// on running the model to get there; recorded runs stop at their end).
+  void seek_step(Step step);
 
   Control control() const { return control_; }
   void set_control(Control c) { control_ = c; }

@@ -110,8 +110,9 @@ void Viewer::finish_prompt() {
   overlay_ = Layer::kNone;
   try {
     switch (prompt_for_) {
-      case PromptFor::kJump:
-        if (!prompt_.empty()) session_.seek(std::stoull(prompt_));
+      case PromptFor::kJump:  // "N": the agent's step N; "eN": event N
+        if (!prompt_.empty() && prompt_[0] == 'e') session_.seek(std::stoull(prompt_.substr(1)));
+        else if (!prompt_.empty()) session_.seek_step(std::stoull(prompt_));
         break;
       case PromptFor::kFilter:
         filter_ = prompt_;
@@ -490,7 +491,7 @@ void Viewer::draw(Canvas& s) const {
   if (overlay_ == Layer::kHelp) draw_help(s);
   if (overlay_ == Layer::kGoalChooser) draw_chooser(s);
   if (overlay_ == Layer::kPrompt) {
-    const char* what = prompt_for_ == PromptFor::kJump ? "jump to event: "
+    const char* what = prompt_for_ == PromptFor::kJump ? "jump to step N (or event eN): "
                        : prompt_for_ == PromptFor::kFilter ? "filter by sign: "
                        : prompt_for_ == PromptFor::kReplayFile ? "write replay to (session.srr): "
                                                                : "write checkpoint to (session.srck): ";
