@@ -150,7 +150,7 @@ std::optional<Divergence> ReplayPlayer::step_forward() {
   if (position_ >= data_.events.size()) return std::nullopt;
   const ReplayEvent& e = data_.events[position_];
   try {
-    last_ = apply_event(*animat_, e);
+    apply_event(*animat_, e);
   } catch (const std::exception& ex) {
     ++position_;
     return Divergence{position_ - 1, animat_->agent().step(),

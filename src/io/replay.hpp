@@ -99,8 +99,6 @@ class ReplayPlayer {
   Animat& animat() { return *animat_; }
   const ReplayData& data() const { return data_; }
   const FrameHeader& header() const { return header_; }
-  /// The last Decision of a step event (for printing a replayed run).
-  const Decision& last_decision() const { return last_; }
 
  private:
   void restore(const AnimatState& state, std::size_t position);
@@ -108,7 +106,6 @@ class ReplayPlayer {
   FrameHeader header_;
   std::unique_ptr<Animat> animat_;
   std::size_t position_ = 0;
-  Decision last_;
 };
 
 }  // namespace srse

@@ -78,7 +78,6 @@ class Animat {
   std::uint64_t seed() const { return seed_; }
   std::uint64_t trials_done() const { return trials_done_; }
   bool in_trial() const { return in_trial_; }
-  std::uint64_t trial_steps() const { return current_.steps; }
   /// The current trial's result so far (complete after end_trial()).
   const TrialResult& trial_result() const { return current_; }
   const TrialSpec& trial_spec() const { return spec_; }
