@@ -1,10 +1,15 @@
 // srse — the command-line entry point: dispatches on the first word to a subcommand.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "cli/command.hpp"
+#include "io/cleanup.hpp"
 #include "version.hpp"
 
 namespace {
@@ -27,9 +32,43 @@ void usage(std::FILE* out) {
   std::fprintf(out, "\n'srse <command> --help' shows a command's options; see srse(1).\n");
 }
 
+// Whatever srse printed must have reached standard output: a full disk or a closed pipe there
+// is an error like any other, not a truncated result with exit 0.
+int finish(int status) {
+  std::cout.flush();
+  errno = 0;
+  const bool flush_failed = std::fflush(stdout) != 0;
+  int err = flush_failed ? errno : 0;
+  if (!flush_failed && !std::ferror(stdout) && std::cout) return status;
+  if (err == 0) {
+    // The write that failed was an earlier one, and its errno is gone. The output is already
+    // incomplete; one more byte tells why (ENOSPC, EIO, EPIPE, ...).
+    if (::write(1, "\n", 1) < 0) err = errno;
+  }
+  std::fprintf(stderr, "srse: standard output: %s\n", err != 0 ? std::strerror(err) : "write error");
+  return status == 0 ? 1 : status;
+}
+
+int run_command(srse::cli::Command& cmd, const std::vector<std::string>& args) {
+  try {
+    if (!cmd.setup(args)) return 0;
+    return cmd.run();
+  } catch (const srse::cli::UsageError& e) {
+    std::fprintf(stderr, "srse: %s: %s\n", cmd.name(), e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "srse: %s: out of memory\n", cmd.name());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "srse: %s\n", e.what());
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  srse::install_signal_cleanup();
   if (argc < 2) {
     usage(stderr);
     return 2;
@@ -37,31 +76,14 @@ int main(int argc, char** argv) {
   const std::string word = argv[1];
   if (word == "--help" || word == "-h" || word == "help") {
     usage(stdout);
-    return 0;
+    return finish(0);
   }
   if (word == "--version") {
     std::printf("srse %s\n", srse::kVersion);
-    return 0;
+    return finish(0);
   }
-  for (auto& cmd : all_commands()) {
-    if (word != cmd->name()) continue;
-    const std::vector<std::string> args(argv + 2, argv + argc);
-    try {
-      if (!cmd->setup(args)) return 0;
-    } catch (const srse::cli::UsageError& e) {
-      std::fprintf(stderr, "srse: %s: %s\n", cmd->name(), e.what());
-      return 2;
-    }
-    try {
-      return cmd->run();
-    } catch (const srse::cli::UsageError& e) {
-      std::fprintf(stderr, "srse: %s: %s\n", cmd->name(), e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "srse: %s\n", e.what());
-      return 1;
-    }
-  }
+  for (auto& cmd : all_commands())
+    if (word == cmd->name()) return finish(run_command(*cmd, std::vector<std::string>(argv + 2, argv + argc)));
   std::fprintf(stderr, "srse: %s: unknown command (see srse --help)\n", word.c_str());
   return 2;
 }

@@ -1,6 +1,7 @@
 #include "io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,37 +11,173 @@
 
 namespace srse {
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::string tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  auto fail = [&](const char* what, int err) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path.string() + ": " + what + ": " + std::strerror(err));
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
+namespace fs = std::filesystem;
+
+namespace {
+
+std::runtime_error error(const fs::path& path, const std::string& what, int err) {
+  return std::runtime_error(path.string() + ": " + what + ": " + std::strerror(err));
+}
+
+void fsync_directory_of(const fs::path& file) {
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+// Writes all of `bytes` to `fd` and fsyncs it; returns 0 or an errno.
+int write_all(int fd, std::string_view bytes) {
   std::size_t off = 0;
   while (off < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      fail("write failed", err);
+      return errno;
     }
     off += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    fail("fsync failed", err);
+  return ::fsync(fd) != 0 ? errno : 0;
+}
+
+}  // namespace
+
+fs::path output_target(const fs::path& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return path;  // nothing there yet
+  fs::path target = path;
+  if (S_ISLNK(st.st_mode)) {
+    std::error_code ec;
+    target = fs::weakly_canonical(path, ec);  // a dangling link: write the file it names
+    if (ec) throw std::runtime_error(path.string() + ": cannot resolve the symbolic link: " + ec.message());
+    if (::stat(target.c_str(), &st) != 0) return target;
   }
-  if (::close(fd) != 0) fail("close failed", errno);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed", errno);
-  // The rename itself is durable only once the directory is synced.
-  const std::string dir = path.has_parent_path() ? path.parent_path().string() : ".";
-  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+  if (!S_ISREG(st.st_mode)) throw std::runtime_error(path.string() + ": not a regular file");
+  return target;
+}
+
+PendingFile::PendingFile(const fs::path& path) : path_(path), target_(output_target(path)) {
+  tmp_ = target_.string() + ".tmp." + std::to_string(::getpid());
+  guard_ = std::make_unique<TemporaryGuard>(tmp_);
+  // O_EXCL with O_NOFOLLOW: a stale temporary (a crashed srse with the same pid) is replaced,
+  // but a link planted under the temporary's name is never followed.
+  int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == EEXIST) {
+    ::unlink(tmp_.c_str());
+    fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  }
+  if (fd < 0) throw error(path_, "cannot write", errno);
+  ::close(fd);
+}
+
+PendingFile::~PendingFile() {
+  if (!committed_) ::unlink(tmp_.c_str());
+}
+
+void PendingFile::write(std::string_view bytes) {
+  const int fd = ::open(tmp_.c_str(), O_WRONLY | O_TRUNC | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw error(path_, "cannot write", errno);
+  const int err = write_all(fd, bytes);
+  const int close_err = ::close(fd) != 0 ? errno : 0;
+  if (err != 0) throw error(path_, "write failed", err);
+  if (close_err != 0) throw error(path_, "close failed", close_err);
+}
+
+void PendingFile::commit() {
+  const int fd = ::open(tmp_.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) throw error(path_, "cannot reopen the temporary file", errno);
+  const int err = ::fsync(fd) != 0 ? errno : 0;
+  ::close(fd);
+  if (err != 0) throw error(path_, "fsync failed", err);
+  // Checked again at the last moment: the node may have been replaced since the start.
+  (void)output_target(path_);
+  if (::rename(tmp_.c_str(), target_.c_str()) != 0) throw error(path_, "rename failed", errno);
+  committed_ = true;
+  fsync_directory_of(target_);  // the rename itself is durable only once the directory is
+}
+
+void write_file_atomically(const fs::path& path, std::string_view bytes) {
+  PendingFile f(path);
+  f.write(bytes);
+  f.commit();
+}
+
+void commit_all(const std::vector<PendingFile*>& files) {
+  SignalBlock block;
+  for (PendingFile* f : files) f->commit();
+}
+
+void check_output_directory(const fs::path& dir, const std::string& label) {
+  const std::string what = label + " " + dir.string();
+  if (dir.empty()) throw std::runtime_error(label + ": must not be empty");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec))
+    throw std::runtime_error(what + ": cannot create directory: " +
+                             (ec ? ec.message() : std::string("not a directory")));
+  const std::string probe = (dir / (".srse-probe." + std::to_string(::getpid()))).string();
+  TemporaryGuard guard(probe);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(what + ": cannot write in it: " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+void check_output_file(const fs::path& path, const std::string& label) {
+  if (path.empty()) throw std::runtime_error(label + ": must not be empty");
+  fs::path target;
+  try {
+    target = output_target(path);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(label + " " + e.what());
+  }
+  if (target.filename().empty() || fs::is_directory(target))
+    throw std::runtime_error(label + " " + path.string() + ": not a regular file");
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error(label + " " + path.string() + ": no such directory " + dir.string());
+  check_output_directory(dir, label + " " + path.string() + ": directory");
+}
+
+void FileRoles::input(std::string label, fs::path path) {
+  roles_.push_back({std::move(label), std::move(path), false});
+}
+void FileRoles::output(std::string label, fs::path path) {
+  roles_.push_back({std::move(label), std::move(path), true});
+}
+void FileRoles::rewritten(std::string label, fs::path path) { output(std::move(label), std::move(path)); }
+
+namespace {
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  std::error_code ea, eb;
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ea), ea);
+  const fs::path cb = fs::weakly_canonical(fs::absolute(b, eb), eb);
+  return !ea && !eb && ca == cb;
+}
+
+}  // namespace
+
+void FileRoles::check() const {
+  // Each pair once; the role named first in the message is the output registered later, so
+  // that "--record X: is the same file as --checkpoint X" blames the option the user added.
+  for (std::size_t i = 0; i < roles_.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      const Role& later = roles_[i];
+      const Role& earlier = roles_[j];
+      if ((!later.output && !earlier.output) || later.path.empty() || earlier.path.empty()) continue;
+      if (!same_file(later.path, earlier.path)) continue;
+      const Role& out = later.output ? later : earlier;
+      const Role& other = later.output ? earlier : later;
+      throw std::runtime_error(out.label + " " + out.path.string() + ": is the same file as " +
+                               other.label + " " + other.path.string() +
+                               (other.output ? "" : " (an input); refusing to overwrite it"));
+    }
   }
 }
 

@@ -1,12 +1,17 @@
 #include "io/results.hpp"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/cleanup.hpp"
 
 namespace srse {
 
@@ -30,24 +35,43 @@ std::string series_name(const ExperimentResult& r, std::size_t a, std::size_t g)
                                     : group;
 }
 
-// Runs argv[0] with the arguments, waits, and throws unless it exits 0.
+// Runs argv[0] with the arguments, waits, and throws unless it exits 0. The child is registered
+// with io/cleanup.hpp from before it exists, so an interrupted srse never leaves it running.
 void run_program(const std::vector<std::string>& argv) {
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(argv[0] + ": cannot start");
-  if (pid == 0) {
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execvp(args[0], args.data());
-    ::_exit(127);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  std::unique_ptr<ChildGuard> guard;
+  pid_t pid = -1;
+  {
+    SignalBlock block;  // no interruption between fork and registration
+    pid = ::fork();
+    if (pid == 0) {
+      ::signal(SIGXFSZ, SIG_DFL);
+      sigset_t none;
+      sigemptyset(&none);
+      ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
+      ::execvp(args[0], args.data());
+      ::_exit(127);
+    }
+    if (pid < 0) throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(errno));
+    guard = std::make_unique<ChildGuard>(pid);
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(argv[0] + ": cannot wait: " + std::strerror(errno));
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     throw std::runtime_error(argv[0] + ": not found (install gnuplot-nox)");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error(argv[0] + ": failed on " + argv.back());
+}
+
+// A gnuplot single-quoted string: a quote inside is written twice.
+std::string gnuplot_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
 }
 
 }  // namespace
@@ -93,21 +117,16 @@ std::string results_table(const ExperimentResult& r) {
   return out;
 }
 
-std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& dir, bool plot) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw std::runtime_error(dir.string() + ": cannot create directory: " +
-                             (ec ? ec.message() : std::string("not a directory")));
-  const std::string name = r.config.name;
-  std::vector<fs::path> written;
-  const fs::path csv = dir / (name + ".csv");
-  write_file_atomically(csv, results_csv(r));
-  written.push_back(csv);
-  if (!plot) return written;
+std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot) {
+  std::vector<fs::path> files = {dir / (name + ".csv")};
+  if (plot)
+    for (const char* ext : {".dat", ".gp", ".png", ".svg"}) files.push_back(dir / (name + ext));
+  return files;
+}
 
+std::string plot_data(const ExperimentResult& r, std::string& plots) {
   // gnuplot data: one block per series (agent, group), blocks separated by two blank lines.
-  std::string dat, plots;
+  std::string dat;
   int index = 0;
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g, ++index) {
@@ -124,20 +143,22 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
                       r.config.groups[g].label.c_str());
     }
   }
-  const fs::path datf = dir / (name + ".dat"), gp = dir / (name + ".gp");
-  write_file_atomically(datf, dat);
-  written.push_back(datf);
+  return dat;
+}
+
+// One script draws both images. The file names are variables whose defaults are the final
+// names, so the saved NAME.gp redraws the plot by itself; srse runs it on temporaries.
+std::string plot_script(const ExperimentResult& r, const fs::path& dir, const std::string& plots) {
+  const std::string name = r.config.name;
   const std::string title =
       name + ": " + r.config.world_file.substr(r.config.world_file.find_last_of('/') + 1) + ", " +
       std::to_string(r.config.animats) + " animats per group";
-  // One script draws both images. The output names are variables with the final names as
-  // defaults, so the saved NAME.gp redraws the plot by itself; here gnuplot writes temporaries
-  // that are renamed once both are complete.
   std::string script;
-  script += "if (!exists('png')) png = '" + (dir / (name + ".png")).string() + "'\n";
-  script += "if (!exists('svg')) svg = '" + (dir / (name + ".svg")).string() + "'\n";
-  script += "data = '" + datf.string() + "'\n";
-  script += "set title '" + title + "'\nset xlabel 'trial'\nset ylabel 'steps/trial (log scale)'\n";
+  script += "if (!exists('png')) png = " + gnuplot_quote((dir / (name + ".png")).string()) + "\n";
+  script += "if (!exists('svg')) svg = " + gnuplot_quote((dir / (name + ".svg")).string()) + "\n";
+  script += "if (!exists('data')) data = " + gnuplot_quote((dir / (name + ".dat")).string()) + "\n";
+  script += "set title " + gnuplot_quote(title) +
+            "\nset xlabel 'trial'\nset ylabel 'steps/trial (log scale)'\n";
   script += "set logscale y\nset grid\nset key outside right top vertical\nset xrange [0.5:" +
             std::to_string(r.config.trials) + ".5]\n";
   if (r.shortest_route > 0)
@@ -153,24 +174,42 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
   script += "plot " + plots + "\n";
   script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\n";
   script += "unset output\n";
-  write_file_atomically(gp, script);
-  written.push_back(gp);
-  const std::string tag = ".tmp." + std::to_string(::getpid());
-  const fs::path png = dir / (name + ".png"), svg = dir / (name + ".svg");
-  const fs::path png_tmp = dir / (name + tag + ".png"), svg_tmp = dir / (name + tag + ".svg");
-  try {
-    run_program({"gnuplot", "-e", "png='" + png_tmp.string() + "'; svg='" + svg_tmp.string() + "'",
-                 gp.string()});
-    fs::rename(png_tmp, png);
-    fs::rename(svg_tmp, svg);
-  } catch (const std::exception& e) {
-    fs::remove(png_tmp, ec);
-    fs::remove(svg_tmp, ec);
-    throw std::runtime_error(std::string("plot: ") + e.what());
+  return script;
+}
+
+std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& dir, bool plot) {
+  check_output_directory(dir, "--out");
+  const std::string name = r.config.name;
+  const std::vector<fs::path> files = results_files(name, dir, plot);
+  // Every file is made under a temporary name first and all are renamed together at the end:
+  // a failure or an interruption leaves DIR as it was, never a new CSV beside an old plot.
+  std::vector<std::unique_ptr<PendingFile>> pending;
+  for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
+  pending[0]->write(results_csv(r));
+  if (plot) {
+    std::string plots;
+    pending[1]->write(plot_data(r, plots));
+    pending[2]->write(plot_script(r, dir, plots));
+    try {
+      run_program({"gnuplot", "-e",
+                   "data=" + gnuplot_quote(pending[1]->temporary()) + "; png=" +
+                       gnuplot_quote(pending[3]->temporary()) + "; svg=" +
+                       gnuplot_quote(pending[4]->temporary()),
+                   pending[2]->temporary()});
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("plot: ") + e.what());
+    }
+    for (std::size_t i : {3, 4}) {
+      std::error_code ec;
+      if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
+        throw std::runtime_error("plot: gnuplot wrote no " + files[i].extension().string().substr(1) +
+                                 " image");
+    }
   }
-  written.push_back(png);
-  written.push_back(svg);
-  return written;
+  std::vector<PendingFile*> all;
+  for (auto& p : pending) all.push_back(p.get());
+  commit_all(all);
+  return files;
 }
 
 }  // namespace srse

@@ -17,9 +17,14 @@ std::string results_csv(const ExperimentResult& result);
 /// The compact table: per agent, a row per trial with each group's mean steps and the share of
 /// animats on the shortest route.
 std::string results_table(const ExperimentResult& result);
+/// The files write_results writes for experiment `name` in `dir` (the CSV first).
+std::vector<std::filesystem::path> results_files(const std::string& name,
+                                                 const std::filesystem::path& dir, bool plot);
 /// Writes DIR/NAME.csv, DIR/NAME.dat (gnuplot data), DIR/NAME.gp (a script that redraws the
-/// plot on its own), and runs gnuplot for DIR/NAME.png and DIR/NAME.svg. Returns the paths written. Throws std::runtime_error when the
-/// directory cannot be created or written, or gnuplot fails.
+/// plot on its own), and runs gnuplot for DIR/NAME.png and DIR/NAME.svg. All are written under
+/// temporary names and renamed together at the end, so DIR holds either the old set or the
+/// complete new one. Returns the paths written. Throws std::runtime_error when the directory
+/// cannot be created or written, a file there is not a regular file, or gnuplot fails.
 std::vector<std::filesystem::path> write_results(const ExperimentResult& result,
                                                  const std::filesystem::path& dir,
                                                  bool plot = true);
