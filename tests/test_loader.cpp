@@ -1,9 +1,13 @@
 // Each loader error of DESIGN.md §4 gives one clear line naming the plugin and what failed.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <fstream>
 
 #include "run/plugin_loader.hpp"
+#include "srse/types.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -53,13 +57,70 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
   }
 }
 
-TEST_CASE("a truncated ELF file is rejected, not loaded") {
+TEST_CASE("every truncation of a real plugin is refused before dlopen (no SIGBUS)") {
   const fs::path real = find_plugin("grid-maze");
-  const fs::path cut = fs::temp_directory_path() / "srse_truncated_plugin.so";
+  const std::uintmax_t size = fs::file_size(real);
+  std::string dir = (fs::temp_directory_path() / "srse-loader-XXXXXX").string();
+  REQUIRE(::mkdtemp(dir.data()) != nullptr);  // private: tests may run concurrently
+  const fs::path cut = fs::path(dir) / "truncated.so";
+  std::vector<std::uintmax_t> lengths = {0, 1, 4, 63, 64, 65, 200, 2000, 4096, size - 1};
+  for (std::uintmax_t n = 0; n < size; n += size / 64 + 1) lengths.push_back(n);
+  for (std::uintmax_t n : lengths) {
+    INFO("cut to " << n << " of " << size << " bytes");
+    fs::copy_file(real, cut, fs::copy_options::overwrite_existing);
+    fs::resize_file(cut, n);
+    CHECK_THROWS_AS(check_elf_file(cut), PluginError);
+    CHECK_THROWS_AS(Plugin::load(cut), PluginError);
+  }
+  CHECK_THAT(load_error(cut), Catch::Matchers::Contains("truncated"));
   fs::copy_file(real, cut, fs::copy_options::overwrite_existing);
-  fs::resize_file(cut, 200);
-  CHECK_THAT(load_error(cut), Catch::Matchers::Contains("cannot be loaded"));
-  fs::remove(cut);
+  CHECK_NOTHROW(check_elf_file(cut));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a plugin name read from a file is a bare name") {
+  for (const char* good : {"grid-maze", "tmaze", "ir_robot", "a", "x-1_2"}) CHECK(is_bare_plugin_name(good));
+  for (const char* bad : {"", "/tmp/x/evil.so", "../evil", "evil.so", "Grid", "a b", "x\n",
+                          "./x", "grid-maze/"})
+    CHECK_FALSE(is_bare_plugin_name(bad));
+  CHECK_FALSE(is_bare_plugin_name(std::string(65, 'a')));
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(find_plugin_by_name("/tmp/x/evil.so", "checkpoint c.srck"),
+                    Contains("checkpoint c.srck: plugin '/tmp/x/evil.so': a plugin named in a file "
+                             "must be a bare name"));
+  CHECK_THROWS_WITH(plugin_for_world_text("; evil\nplugin: /tmp/x/evil.so\nname: e\n", "e.maze"),
+                    Contains("e.maze:2: plugin '/tmp/x/evil.so'"));
+  CHECK(plugin_for_world_text("\xEF\xBB\xBFplugin: grid-maze\n", "w.txt") == "grid-maze");
+  // Only the command line may give a path, and it is used as it is.
+  CHECK(find_plugin("/some/where/x.so") == "/some/where/x.so");
+}
+
+TEST_CASE("a world file that can be read only once (a pipe) is read once") {
+  const std::string text = R"(name: pipe
+#S.G#
+)";
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  REQUIRE(::write(fds[1], text.data(), text.size()) == ssize_t(text.size()));
+  ::close(fds[1]);
+  const fs::path pipe_path = "/proc/self/fd/" + std::to_string(fds[0]);
+  auto source = WorldSource::open(pipe_path, "grid-maze");
+  ::close(fds[0]);
+  // Two worlds from the one read, and the hash of exactly those bytes.
+  auto a = source->create(1), b = source->create(2);
+  CHECK(a->info().world_name == "pipe");
+  CHECK(b->info().tokens == a->info().tokens);
+  StateHasher h;
+  h.bytes(text.data(), text.size());
+  CHECK(source->hash() == h.value());
+  CHECK(world_file_hash(pipe_path) == h.value());
+}
+
+TEST_CASE("the tests, inside the build tree, search the build tree") {
+  CHECK(running_from_build_tree());
+  bool build_tree = false;
+  for (const auto& d : plugin_search_dirs()) build_tree = build_tree || d.origin == "build tree";
+  CHECK(build_tree);
 }
 
 TEST_CASE("plugins are found by name in the build tree and through SRSE_PLUGIN_PATH") {

@@ -68,6 +68,8 @@ struct Position {
 
 MazeFile parse_maze(std::string_view text, const std::string& filename) {
   if (text.size() > kMaxFileBytes) fail(filename, 1, 1, "file is larger than 1 MiB");
+  if (text.substr(0, 3) == "\xEF\xBB\xBF")
+    fail(filename, 1, 1, "the file starts with a UTF-8 byte-order mark (save it without one)");
 
   MazeFile maze;
   std::vector<int> header_lines;  // parallel to maze.header, for the duplicate-key message

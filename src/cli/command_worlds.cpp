@@ -25,7 +25,8 @@ class WorldsCommand final : public Command {
 
   int run() override {
     if (show_path_)
-      for (const auto& d : plugin_search_path()) std::printf("# searched: %s\n", d.c_str());
+      for (const auto& d : plugin_search_dirs())
+        std::printf("# searched: %s (%s)\n", d.path.c_str(), d.origin.c_str());
     const auto files = plugin_files();
     int bad = 0;
     for (const auto& file : files) {

@@ -14,7 +14,7 @@ FrameHeader header_for(const RunConfig& run, const Animat& animat) {
   h.srse_version = kVersion;
   h.plugin_name = animat.world().info().name;
   h.plugin_version = animat.world().info().version;
-  h.world_hash = file_hash(run.world_file);
+  h.world_hash = world_file_hash(run.world_file);
   return h;
 }
 
@@ -50,18 +50,24 @@ void write_checkpoint(const std::filesystem::path& path, std::string_view image)
 std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesystem::path& world_override) {
   const std::filesystem::path world_file =
       world_override.empty() ? std::filesystem::path(c.run.world_file) : world_override;
-  auto plugin = Plugin::load(find_plugin(c.header.plugin_name));
-  if (plugin->version() != c.header.plugin_version)
+  std::shared_ptr<const WorldSource> source;
+  try {
+    source = WorldSource::open(world_file, c.header.plugin_name, WorldSource::PluginFrom::kSavedFile);
+  } catch (const PluginError& e) {
+    // A world file named relative to where the run was started is not found from elsewhere.
+    std::error_code ec;
+    const bool missing = !std::filesystem::exists(world_file, ec);
+    throw FormatError(std::string(missing ? "world: " : "plugin: ") + e.what() +
+                      (missing && world_override.empty() ? " (give --world FILE if it has moved)" : ""));
+  }
+  const Plugin& plugin = source->plugin();
+  if (plugin.version() != c.header.plugin_version)
     throw FormatError("plugin: written by " + c.header.plugin_name + " " + c.header.plugin_version +
-                      ", this is " + plugin->name() + " " + plugin->version());
-  if (file_hash(world_file) != c.header.world_hash)
+                      ", this is " + plugin.name() + " " + plugin.version());
+  if (source->hash() != c.header.world_hash)
     throw FormatError("world: " + world_file.string() +
                       " has changed since the file was written (its hash differs)");
-  WorldConfig wc;
-  wc.world_file = world_file.string();
-  wc.params = c.run.world_params;
-  wc.seed = c.run.seed;
-  auto world = plugin->create(wc);
+  auto world = source->create(c.run.seed, c.run.world_params);
   if (world->info().name != c.header.plugin_name)
     throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " +
                       world->info().name);

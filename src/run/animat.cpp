@@ -2,9 +2,31 @@
 
 #include <stdexcept>
 
+#include "run/plugin_loader.hpp"
 #include "srse/rng.hpp"
 
 namespace srse {
+
+namespace {
+
+// Calls into the plugin: whatever it throws reaches the user as one line naming the plugin, the
+// call and the agent's step.
+template <class F>
+auto in_plugin(const World& world, Step step, const char* call, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const PluginError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginError("plugin " + world.info().name + ": agent step " + std::to_string(step) +
+                      ": " + call + ": " + e.what());
+  } catch (...) {
+    throw PluginError("plugin " + world.info().name + ": agent step " + std::to_string(step) +
+                      ": " + call + ": threw an unknown exception");
+  }
+}
+
+}  // namespace
 
 std::vector<double> response_costs(const WorldInfo& info) {
   std::vector<double> costs;
@@ -57,10 +79,20 @@ SignId Animat::goal_sign(const std::string& text) {
 }
 
 void Animat::observe_and_perceive() {
-  world_->observe(world_tokens_);
+  in_plugin(*world_, agent_.step(), "observe()", [&] { world_->observe(world_tokens_); });
   tokens_.clear();
-  for (std::uint32_t w : world_tokens_) {
-    if (w >= agent_token_of_.size()) throw std::runtime_error("world reported an unknown token");
+  for (std::size_t i = 0; i < world_tokens_.size(); ++i) {
+    const std::uint32_t w = world_tokens_[i];
+    if (w >= agent_token_of_.size())
+      throw PluginError("plugin " + world_->info().name + ": agent step " +
+                        std::to_string(agent_.step()) + ": observe() reported token " +
+                        std::to_string(w) + ", but the world declares " +
+                        std::to_string(agent_token_of_.size()) + " tokens");
+    if (i > 0 && w <= world_tokens_[i - 1])
+      throw PluginError("plugin " + world_->info().name + ": agent step " +
+                        std::to_string(agent_.step()) + ": observe() reported tokens " +
+                        std::to_string(world_tokens_[i - 1]) + " and " + std::to_string(w) +
+                        " out of order or twice (they must be sorted and unique)");
     tokens_.push_back(agent_token_of_[w]);
   }
   agent_.perceive(tokens_);
@@ -72,7 +104,7 @@ void Animat::begin_trial(const TrialSpec& spec) {
   current_ = TrialResult{};
   current_.trial = trials_done_ + 1;
   in_trial_ = true;
-  world_->reset(mix_seed(seed_, current_.trial));
+  in_plugin(*world_, agent_.step(), "reset()", [&] { world_->reset(mix_seed(seed_, current_.trial)); });
   agent_.start_trial();
   protocol_goal_ = kNone;
   if (spec.rewarded) {
@@ -82,11 +114,14 @@ void Animat::begin_trial(const TrialSpec& spec) {
   observe_and_perceive();
 }
 
-bool Animat::trial_over() const { return world_->done() || current_.steps >= spec_.max_steps; }
+bool Animat::trial_over() const {
+  return in_plugin(*world_, agent_.step(), "done()", [&] { return world_->done(); }) ||
+         current_.steps >= spec_.max_steps;
+}
 
 Decision Animat::step(std::optional<ResponseId> operator_command) {
   const Decision d = agent_.decide(operator_command);
-  world_->act(d.response);
+  in_plugin(*world_, agent_.step(), "act()", [&] { world_->act(d.response); });
   ++current_.steps;
   ++current_.steps_by_mode[static_cast<int>(d.mode)];
   observe_and_perceive();

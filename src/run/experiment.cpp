@@ -163,18 +163,9 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   if (c.animats == 0 || c.trials == 0 || c.groups.empty() || c.agents.empty())
     throw std::invalid_argument("an experiment needs animats, trials, groups and agents");
-  std::error_code ec;
-  if (!std::filesystem::exists(c.world_file, ec))
-    throw PluginError(c.world_file + ": no such file");
-  auto plugin = Plugin::load(find_plugin(c.plugin.empty() ? plugin_for_world_file(c.world_file)
-                                                          : c.plugin));
-  WorldConfig wc;
-  wc.world_file = c.world_file;
-  auto make_world = [&](std::uint64_t seed) {
-    WorldConfig w = wc;
-    w.seed = seed;
-    return plugin->create(w);
-  };
+  // The world file is read once; every animat's world is made from those bytes.
+  const auto source = WorldSource::open(c.world_file, c.plugin);
+  auto make_world = [&](std::uint64_t seed) { return source->create(seed); };
 
   ExperimentResult result;
   result.config = c;

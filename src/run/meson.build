@@ -4,6 +4,7 @@ run_lib = static_library('srse_run',
   cpp_args : [
     '-DSRSE_BUILD_PLUGIN_DIR="@0@"'.format(plugin_build_dir),
     '-DSRSE_INSTALL_PLUGIN_DIR="@0@"'.format(plugin_install_dir),
+    '-DSRSE_BUILD_ROOT="@0@"'.format(meson.project_build_root()),
   ],
   dependencies : [boost_dll_dep, dl_dep, thread_dep],
   link_with : core_lib)

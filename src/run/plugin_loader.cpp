@@ -1,20 +1,32 @@
 #include "run/plugin_loader.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <mutex>
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <boost/dll/shared_library.hpp>
+
+#include "srse/types.hpp"
 
 #ifndef SRSE_BUILD_PLUGIN_DIR
 #define SRSE_BUILD_PLUGIN_DIR ""
 #endif
 #ifndef SRSE_INSTALL_PLUGIN_DIR
 #define SRSE_INSTALL_PLUGIN_DIR ""
+#endif
+#ifndef SRSE_BUILD_ROOT
+#define SRSE_BUILD_ROOT ""
 #endif
 
 namespace srse {
@@ -31,25 +43,13 @@ std::string name_of(const fs::path& file) {
   return name;
 }
 
-bool is_elf(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  char magic[4] = {};
-  return in.read(magic, 4) && magic[0] == 0x7f && magic[1] == 'E' && magic[2] == 'L' &&
-         magic[3] == 'F';
-}
-
-void add_dir(std::vector<fs::path>& dirs, const fs::path& dir) {
-  if (dir.empty()) return;
-  if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(dir);
-}
-
 }  // namespace
 
 std::shared_ptr<Plugin> Plugin::load(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     throw PluginError(plugin_label(file) + ": no such file");
-  if (!is_elf(file)) throw PluginError(plugin_label(file) + ": not a shared library");
+  check_elf_file(file);
 
   auto lib = std::make_shared<boost::dll::shared_library>();
   boost::dll::fs::error_code load_ec;
@@ -110,29 +110,120 @@ std::shared_ptr<World> Plugin::create(const WorldConfig& config) const {
   return std::shared_ptr<World>(std::move(holder), world);
 }
 
-std::vector<fs::path> plugin_search_path() {
-  std::vector<fs::path> dirs;
+namespace {
+
+#if defined(__x86_64__)
+constexpr int kHostMachine = EM_X86_64;
+#elif defined(__aarch64__)
+constexpr int kHostMachine = EM_AARCH64;
+#else
+constexpr int kHostMachine = -1;  // not checked
+#endif
+
+// a + b <= limit, without overflow.
+bool fits(std::uint64_t offset, std::uint64_t length, std::uint64_t limit) {
+  return offset <= limit && length <= limit - offset;
+}
+
+}  // namespace
+
+void check_elf_file(const fs::path& file) {
+  const std::string label = plugin_label(file);
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(file, ec);
+  if (!in || ec) throw PluginError(label + ": cannot be read");
+  Elf64_Ehdr eh{};
+  if (size < 4 || !in.read(reinterpret_cast<char*>(&eh), std::min<std::uint64_t>(size, sizeof eh)) ||
+      std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
+    throw PluginError(label + ": not a shared library (no ELF header)");
+  if (size < sizeof eh) throw PluginError(label + ": truncated: the ELF header is cut off");
+  if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB ||
+      eh.e_ident[EI_VERSION] != EV_CURRENT)
+    throw PluginError(label + ": not a shared library for this machine (ELF class or byte order)");
+  if (eh.e_type != ET_DYN)
+    throw PluginError(label + ": not a shared library (ELF type " + std::to_string(eh.e_type) + ")");
+  if (kHostMachine >= 0 && eh.e_machine != kHostMachine)
+    throw PluginError(label + ": built for another machine (ELF machine " +
+                      std::to_string(eh.e_machine) + ")");
+  if (eh.e_phentsize != sizeof(Elf64_Phdr) || eh.e_phnum == 0)
+    throw PluginError(label + ": malformed ELF file: no usable program headers");
+  const std::string has = ", the file has " + std::to_string(size) + " bytes";
+  if (!fits(eh.e_phoff, std::uint64_t(eh.e_phnum) * sizeof(Elf64_Phdr), size))
+    throw PluginError(label + ": truncated: the program headers end past the end of the file" + has);
+  if (eh.e_shoff != 0 && !fits(eh.e_shoff, std::uint64_t(eh.e_shnum) * eh.e_shentsize, size))
+    throw PluginError(label + ": truncated: the section headers end past the end of the file" + has);
+  std::vector<Elf64_Phdr> ph(eh.e_phnum);
+  in.seekg(static_cast<std::streamoff>(eh.e_phoff));
+  if (!in.read(reinterpret_cast<char*>(ph.data()),
+               static_cast<std::streamsize>(ph.size() * sizeof(Elf64_Phdr))))
+    throw PluginError(label + ": cannot read the program headers");
+  for (std::size_t i = 0; i < ph.size(); ++i) {
+    if (!fits(ph[i].p_offset, ph[i].p_filesz, size))
+      throw PluginError(label + ": truncated: segment " + std::to_string(i) + " ends at byte " +
+                        std::to_string(ph[i].p_offset + ph[i].p_filesz) + has);
+    if (ph[i].p_type == PT_LOAD && ph[i].p_filesz > ph[i].p_memsz)
+      throw PluginError(label + ": malformed ELF file: segment " + std::to_string(i) +
+                        " is larger in the file than in memory");
+  }
+}
+
+bool is_bare_plugin_name(std::string_view name) {
+  if (name.empty() || name.size() > 64) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+}
+
+bool running_from_build_tree() {
+  static const bool inside = [] {
+    const fs::path root = SRSE_BUILD_ROOT;
+    if (root.empty()) return false;
+    std::error_code e1, e2;
+    const fs::path exe = fs::canonical("/proc/self/exe", e1);
+    const fs::path tree = fs::canonical(root, e2);
+    if (e1 || e2) return false;
+    const auto [t, x] = std::mismatch(tree.begin(), tree.end(), exe.begin(), exe.end());
+    return t == tree.end();
+  }();
+  return inside;
+}
+
+std::vector<PluginDirectory> plugin_search_dirs() {
+  std::vector<PluginDirectory> dirs;
+  auto add = [&](const fs::path& dir, const char* origin) {
+    if (dir.empty()) return;
+    for (const auto& d : dirs)
+      if (d.path == dir) return;
+    dirs.push_back({dir, origin});
+  };
   if (const char* env = std::getenv("SRSE_PLUGIN_PATH")) {
     std::string_view rest = env;
     while (!rest.empty()) {
       const auto colon = rest.find(':');
-      add_dir(dirs, fs::path(std::string(rest.substr(0, colon))));
+      add(fs::path(std::string(rest.substr(0, colon))), "SRSE_PLUGIN_PATH");
       if (colon == std::string_view::npos) break;
       rest.remove_prefix(colon + 1);
     }
   }
   const fs::path build_dir = SRSE_BUILD_PLUGIN_DIR;
   std::error_code ec;
-  if (!build_dir.empty() && fs::is_directory(build_dir, ec)) {
-    add_dir(dirs, build_dir);
+  if (running_from_build_tree() && !build_dir.empty() && fs::is_directory(build_dir, ec)) {
+    add(build_dir, "build tree");
     std::vector<fs::path> subdirs;
     for (const auto& entry : fs::directory_iterator(build_dir, ec))
       if (entry.is_directory(ec)) subdirs.push_back(entry.path());
     std::sort(subdirs.begin(), subdirs.end());  // directory order is not deterministic
-    for (const auto& d : subdirs) add_dir(dirs, d);
+    for (const auto& d : subdirs) add(d, "build tree");
   }
-  add_dir(dirs, SRSE_INSTALL_PLUGIN_DIR);
+  add(SRSE_INSTALL_PLUGIN_DIR, "install directory");
   return dirs;
+}
+
+std::vector<fs::path> plugin_search_path() {
+  std::vector<fs::path> out;
+  for (const auto& d : plugin_search_dirs()) out.push_back(d.path);
+  return out;
 }
 
 std::vector<fs::path> plugin_files() {
@@ -151,9 +242,12 @@ std::vector<fs::path> plugin_files() {
   return out;
 }
 
-fs::path find_plugin(const std::string& name_or_path) {
-  if (name_or_path.find('/') != std::string::npos) return name_or_path;
-  std::string file = name_or_path;
+fs::path find_plugin_by_name(const std::string& name, const std::string& source) {
+  if (!is_bare_plugin_name(name))
+    throw PluginError((source.empty() ? std::string() : source + ": ") + "plugin '" + name +
+                      "': a plugin named in a file must be a bare name ([a-z0-9_-], at most 64), "
+                      "looked up in the plugin search path (give a path with --plugin)");
+  std::string file = name;
   std::replace(file.begin(), file.end(), '-', '_');
   file += ".so";
   const auto dirs = plugin_search_path();
@@ -163,16 +257,22 @@ fs::path find_plugin(const std::string& name_or_path) {
   }
   std::string where;
   for (const auto& d : dirs) where += (where.empty() ? "" : ", ") + d.string();
-  throw PluginError("plugin " + name_or_path + ": not found (searched " +
+  throw PluginError("plugin " + name + ": not found (searched " +
                     (where.empty() ? std::string("nothing; set SRSE_PLUGIN_PATH") : where) + ")");
 }
 
-std::string plugin_for_world_file(const fs::path& world_file) {
-  std::ifstream in(world_file);
-  if (!in) throw PluginError(world_file.string() + ": cannot open");
+fs::path find_plugin(const std::string& name_or_path) {
+  if (name_or_path.find('/') != std::string::npos) return name_or_path;
+  return find_plugin_by_name(name_or_path, "--plugin");
+}
+
+std::string plugin_for_world_text(std::string_view text, const fs::path& world_file) {
   // A `plugin: NAME` line among the leading comment and header lines names the plugin.
-  std::string line;
-  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+  for (int n = 0; n < 64 && !text.empty(); ++n) {
+    const auto eol = text.find('\n');
+    std::string line(text.substr(0, eol));
+    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
+    if (n == 0 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 BOM
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == ';') continue;
     const auto colon = line.find(':');
@@ -181,7 +281,14 @@ std::string plugin_for_world_file(const fs::path& world_file) {
       std::string name = line.substr(colon + 1);
       name.erase(0, name.find_first_not_of(" \t"));
       name.erase(name.find_last_not_of(" \t") + 1);
-      if (!name.empty()) return name;
+      if (!name.empty()) {
+        if (!is_bare_plugin_name(name))
+          throw PluginError(world_file.string() + ":" + std::to_string(n + 1) + ": plugin '" + name +
+                            "': a plugin named in a file must be a bare name ([a-z0-9_-], at "
+                            "most 64), looked up in the plugin search path (give a path with "
+                            "--plugin)");
+        return name;
+      }
     }
   }
   static const std::map<std::string, std::string> by_extension = {{".maze", "grid-maze"}};
@@ -191,18 +298,129 @@ std::string plugin_for_world_file(const fs::path& world_file) {
                     ": cannot tell which plugin reads it (give --plugin or a 'plugin:' line)");
 }
 
+namespace {
+
+constexpr std::uint64_t kMaxWorldFileBytes = 1ull << 28;
+
+std::uint64_t hash_bytes(std::string_view bytes) {
+  StateHasher h;
+  h.bytes(bytes.data(), bytes.size());
+  return h.value();
+}
+
+std::mutex g_hash_mutex;
+std::map<std::string, std::uint64_t> g_world_hash;  // path as given → hash of the bytes read
+
+// The whole file, read once through one descriptor (a pipe can be read only once).
+std::string read_world_bytes(const fs::path& path, bool& regular) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    throw PluginError(path.string() + ": " + (err == ENOENT ? std::string("no such file") : std::strerror(err)));
+  }
+  struct stat st {};
+  ::fstat(fd, &st);
+  regular = S_ISREG(st.st_mode);
+  if (S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    throw PluginError(path.string() + ": is a directory, not a world file");
+  }
+  std::string bytes;
+  char buf[65536];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw PluginError(path.string() + ": cannot read: " + std::strerror(err));
+    }
+    if (n == 0) break;
+    bytes.append(buf, static_cast<std::size_t>(n));
+    if (bytes.size() > kMaxWorldFileBytes) {
+      ::close(fd);
+      throw PluginError(path.string() + ": larger than " + std::to_string(kMaxWorldFileBytes) +
+                        " bytes: not a world file");
+    }
+  }
+  ::close(fd);
+  return bytes;
+}
+
+}  // namespace
+
+std::string plugin_for_world_file(const fs::path& world_file) {
+  bool regular = true;
+  return plugin_for_world_text(read_world_bytes(world_file, regular), world_file);
+}
+
+std::shared_ptr<const WorldSource> WorldSource::open(const fs::path& world_file,
+                                                     const std::string& plugin, PluginFrom from) {
+  auto s = std::shared_ptr<WorldSource>(new WorldSource());
+  s->world_file_ = world_file;
+  bool regular = true;
+  const std::string bytes = read_world_bytes(world_file, regular);
+  s->hash_ = hash_bytes(bytes);
+  {
+    std::lock_guard<std::mutex> lock(g_hash_mutex);
+    g_world_hash[world_file.string()] = s->hash_;
+  }
+  fs::path plugin_file;
+  if (plugin.empty()) plugin_file = find_plugin_by_name(plugin_for_world_text(bytes, world_file), "");
+  else if (from == PluginFrom::kCommandLine) plugin_file = find_plugin(plugin);
+  else plugin_file = find_plugin_by_name(plugin, "");
+  s->plugin_ = Plugin::load(plugin_file);
+  s->plugin_path_ = world_file.string();
+  if (!regular) {
+    // The plugin reads its file by name; give it the bytes already read, not the drained pipe.
+    s->memfd_ = ::memfd_create("srse-world", MFD_CLOEXEC);
+    if (s->memfd_ < 0 || ::write(s->memfd_, bytes.data(), bytes.size()) != ssize_t(bytes.size()))
+      throw PluginError(world_file.string() + ": cannot keep a copy of the world file: " +
+                        std::strerror(errno));
+    s->plugin_path_ = "/proc/self/fd/" + std::to_string(s->memfd_);
+  }
+  return s;
+}
+
+WorldSource::~WorldSource() {
+  if (memfd_ >= 0) ::close(memfd_);
+}
+
+std::shared_ptr<World> WorldSource::create(
+    std::uint64_t seed, std::vector<std::pair<std::string, std::string>> params) const {
+  WorldConfig config;
+  config.world_file = plugin_path_;
+  config.params = std::move(params);
+  config.seed = seed;
+  try {
+    return plugin_->create(config);
+  } catch (const PluginError& e) {
+    if (memfd_ < 0) throw;
+    // Messages name the file as the user gave it, not the private copy.
+    std::string msg = e.what();
+    for (auto at = msg.find(plugin_path_); at != std::string::npos; at = msg.find(plugin_path_))
+      msg.replace(at, plugin_path_.size(), world_file_.string());
+    throw PluginError(msg);
+  }
+}
+
+std::uint64_t world_file_hash(const fs::path& path) {
+  {
+    std::lock_guard<std::mutex> lock(g_hash_mutex);
+    if (auto it = g_world_hash.find(path.string()); it != g_world_hash.end()) return it->second;
+  }
+  bool regular = true;
+  try {
+    return hash_bytes(read_world_bytes(path, regular));
+  } catch (const PluginError& e) {
+    throw PluginError("world file " + std::string(e.what()));
+  }
+}
+
 std::shared_ptr<World> open_world(const fs::path& world_file, const std::string& plugin_name,
                                   std::uint64_t seed,
                                   std::vector<std::pair<std::string, std::string>> params) {
-  std::error_code ec;
-  if (!fs::exists(world_file, ec)) throw PluginError(world_file.string() + ": no such file");
-  const std::string name = plugin_name.empty() ? plugin_for_world_file(world_file) : plugin_name;
-  auto plugin = Plugin::load(find_plugin(name));
-  WorldConfig config;
-  config.world_file = world_file.string();
-  config.params = std::move(params);
-  config.seed = seed;
-  return plugin->create(config);
+  return WorldSource::open(world_file, plugin_name)->create(seed, std::move(params));
 }
 
 }  // namespace srse

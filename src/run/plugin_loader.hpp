@@ -1,4 +1,4 @@
-// run/plugin_loader.hpp — finding and loading world plugins (DESIGN.md §4).
+// run/plugin_loader.hpp — finding and loading world plugins (srse-plugin(7)).
 //
 // A plugin is a shared module exporting `srse_world_abi` and the `srse_create_world` alias. The
 // loader checks that the file is an ELF shared object, loads it with rtld_now | rtld_local,
@@ -6,14 +6,17 @@
 // creates holds the library, so the code cannot be unloaded while a world object lives.
 //
 // Search order for a plugin named NAME (file NAME with '-' → '_' plus ".so"):
-//   each directory of $SRSE_PLUGIN_PATH (':'-separated), the build tree's plugin directory and
-//   its sub-directories, then the install directory.
+//   each directory of $SRSE_PLUGIN_PATH (':'-separated); the build tree's plugin directory and
+//   its sub-directories, only when this executable itself lies inside the build tree (the
+//   uninstalled srse and the tests); then the install directory. A plugin name read from a
+//   file (world, checkpoint, replay) must be a bare name; only the command line gives a path.
 #pragma once
 
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "srse/world.hpp"
@@ -55,15 +58,75 @@ class Plugin {
   WorldFactory* factory_ = nullptr;
 };
 
-/// The directories searched, in order.
+/// Checks, before dlopen, that `file` is an ELF shared object for this machine whose headers
+/// and every segment lie inside the file (the dynamic loader trusts them: a truncated library
+/// would kill srse with SIGBUS). Throws PluginError "plugin FILE: <why>".
+void check_elf_file(const std::filesystem::path& file);
+
+/// True for a plugin name a file may carry: 1 to 64 of [a-z0-9_-]. Such a name is looked up in
+/// the plugin search path only; a path never is.
+bool is_bare_plugin_name(std::string_view name);
+
+/// Whether this process is the uninstalled srse (or a test) inside the build tree, which alone
+/// searches the build tree's plugins.
+bool running_from_build_tree();
+/// A directory searched for plugins, and why: "SRSE_PLUGIN_PATH", "build tree" or "install
+/// directory".
+struct PluginDirectory {
+  std::filesystem::path path;
+  std::string origin;
+};
+/// The directories searched, in order: $SRSE_PLUGIN_PATH, then (uninstalled only) the build
+/// tree's plugin directory and its sub-directories, then the install directory.
+std::vector<PluginDirectory> plugin_search_dirs();
+/// The same, paths only.
 std::vector<std::filesystem::path> plugin_search_path();
 /// Every plugin file (*.so) in the search path, first occurrence of each name, sorted by name.
 std::vector<std::filesystem::path> plugin_files();
-/// Resolves a plugin name ("grid-maze") or a path (containing '/') to a file; throws PluginError.
+/// Resolves a bare plugin name ("grid-maze") in the search path; throws PluginError. `source`
+/// says where the name was read ("world file x.maze"), for the error when it is not bare.
+std::filesystem::path find_plugin_by_name(const std::string& name, const std::string& source);
+/// Resolves a command-line --plugin: a bare name, or a path (containing '/') used as it is.
 std::filesystem::path find_plugin(const std::string& name_or_path);
-/// The plugin that reads `world_file`: its `plugin: NAME` header line, else its extension
-/// (".maze" → "grid-maze"). Throws PluginError when neither tells.
+/// The plugin named by a world file's text: its `plugin: NAME` header line (a bare name), else
+/// the file's extension (".maze" → "grid-maze"). Throws PluginError when neither tells.
+std::string plugin_for_world_text(std::string_view text, const std::filesystem::path& world_file);
+/// The same, reading the file.
 std::string plugin_for_world_file(const std::filesystem::path& world_file);
+
+/// A world file read once. Its bytes are hashed (checkpoints and replays carry the hash), its
+/// plugin is chosen from them, and the plugin is given the file itself — or, for a pipe or
+/// another file that cannot be read twice (`/dev/stdin`), a private in-memory copy of the bytes
+/// read. Worlds can be created from it on several threads at once.
+class WorldSource {
+ public:
+  /// How the plugin is chosen: from the world file's text, from a file's header (a bare name),
+  /// or from the command line (a bare name or a path).
+  enum class PluginFrom { kWorldFile, kSavedFile, kCommandLine };
+  static std::shared_ptr<const WorldSource> open(const std::filesystem::path& world_file,
+                                                 const std::string& plugin = {},
+                                                 PluginFrom from = PluginFrom::kCommandLine);
+  ~WorldSource();
+
+  const std::filesystem::path& world_file() const { return world_file_; }
+  std::uint64_t hash() const { return hash_; }
+  const Plugin& plugin() const { return *plugin_; }
+  /// A new world from this file (WorldConfig::world_file is the path the plugin can read).
+  std::shared_ptr<World> create(std::uint64_t seed,
+                                std::vector<std::pair<std::string, std::string>> params = {}) const;
+
+ private:
+  WorldSource() = default;
+  std::filesystem::path world_file_;
+  std::string plugin_path_;  ///< what the plugin opens: world_file_ or /proc/self/fd/N
+  int memfd_ = -1;
+  std::uint64_t hash_ = 0;
+  std::shared_ptr<Plugin> plugin_;
+};
+
+/// The hash of the world file at `path` as this process read it when it opened the world (the
+/// bytes the world was made from), or, for a file not opened as a world, of its bytes now.
+std::uint64_t world_file_hash(const std::filesystem::path& path);
 
 /// Loads the plugin for `world_file` (or `plugin_name` if not empty) and creates the world.
 std::shared_ptr<World> open_world(const std::filesystem::path& world_file,

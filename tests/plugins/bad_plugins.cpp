@@ -1,15 +1,82 @@
-// Deliberately broken world plugins, one per loader error (tests/test_loader.cpp). Each is built
-// from this file with one BAD_* macro defined.
+// Deliberately broken world plugins, one per loader or run-time error (tests/test_loader.cpp,
+// tests/test_cli.sh). Each is built from this file with one BAD_* macro defined.
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "srse/world.hpp"
 
+#if defined(BAD_MARKER)
+// Code that runs the moment the library is loaded, before any ABI check: the marker file it
+// leaves proves that srse loaded it.
+__attribute__((constructor)) static void leave_marker() {
+  if (const char* path = std::getenv("SRSE_TEST_MARKER"))
+    if (std::FILE* f = std::fopen(path, "w")) std::fclose(f);
+}
+#endif
+
 namespace {
+
+#if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN)
+// A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
+// response: act() throws, or observe() reports a token the world never declared.
+class BadCorridor final : public srse::World {
+ public:
+  BadCorridor() {
+    info_.name = "bad-corridor";
+    info_.version = "0.0.1";
+    info_.world_name = "bad-corridor";
+    info_.tokens = {"c0", "c1", "c2"};
+    info_.responses = {{"L", 1.0}, {"R", 1.0}};
+    info_.end_token = 2;
+  }
+  const srse::WorldInfo& info() const override { return info_; }
+  void reset(std::uint64_t) override { at_ = 0, acts_ = 0; }
+  void observe(std::vector<std::uint32_t>& tokens) const override {
+    tokens.clear();
+#if defined(BAD_UNKNOWN_TOKEN)
+    if (acts_ >= 3) {
+      tokens.push_back(7);
+      return;
+    }
+#endif
+    tokens.push_back(at_);
+  }
+  void act(std::uint32_t r) override {
+    if (r > 1) throw srse::WorldError("no such response");
+    ++acts_;
+#if defined(BAD_THROWS_IN_ACT)
+    if (acts_ == 3) throw srse::WorldError("the robot fell over");
+#endif
+    // It never reaches the end: the trial runs until the plugin misbehaves.
+    at_ = r == 0 ? 0 : 1;
+  }
+  bool done() const override { return at_ == 2; }
+  std::vector<std::uint8_t> save() const override {
+    return {static_cast<std::uint8_t>(at_), static_cast<std::uint8_t>(acts_)};
+  }
+  void load(const std::vector<std::uint8_t>& b) override {
+    if (b.size() != 2 || b[0] > 2) throw srse::WorldError("bad state");
+    at_ = b[0], acts_ = b[1];
+  }
+  std::uint64_t state_hash() const override { return at_ * 31u + acts_; }
+  void render(srse::Canvas& c, const srse::Overlay&) const override {
+    for (int x = 0; x < 3; ++x) c.put(x, 0, std::uint32_t(x) == at_ ? '@' : '.', srse::CellStyle::kOpen);
+  }
+
+ private:
+  srse::WorldInfo info_;
+  std::uint32_t at_ = 0, acts_ = 0;
+};
+#endif
+
 [[maybe_unused]] std::unique_ptr<srse::World> create_world(const srse::WorldConfig&) {
 #if defined(BAD_THROWS)
   throw srse::WorldError("refusing to create a world");
 #elif defined(BAD_THROWS_INT)
   throw 42;
+#elif defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN)
+  return std::make_unique<BadCorridor>();
 #else
   return nullptr;
 #endif
