@@ -13,7 +13,8 @@ test_args = [
 
 # Deliberately broken plugins for the loader's error tests (not in the plugin search path).
 bad_plugins = []
-foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world']
+foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
+               'marker', 'throws_in_act', 'unknown_token']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'hidden',
@@ -47,6 +48,18 @@ endforeach
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120)
+
+# A checkpoint or replay re-framed with one header field changed (checksums recomputed).
+rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',
+  include_directories : [public_inc, gen_inc], dependencies : [io_dep, cereal_dep])
+
+# The hardening items, one test each (tests/test_hardening.sh ITEM).
+foreach item : ['1', '2', '3', '4', '5', '6', '7', '8', '10', '11']
+  test('hardening-' + item, find_program('bash'),
+       args : [files('test_hardening.sh'), item, srse_exe.full_path(), meson.project_source_root(),
+               meson.project_build_root()],
+       depends : [srse_exe, rewrite_header] + world_plugins + bad_plugins, timeout : 120)
+endforeach
 
 test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
                                            meson.project_source_root()],

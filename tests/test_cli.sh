@@ -5,29 +5,7 @@ set -u
 srse=$1
 src=$2
 maze=$src/worlds/latent-33.maze
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-
-# expect CODE STDERR-SUBSTRING -- command...
-expect() {
-  local code=$1 pattern=$2
-  shift 3
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [ "$got" -ne "$code" ]; then
-    echo "FAIL: '$*' exited $got, expected $code"; cat "$tmp/err"; fails=$((fails + 1)); return
-  fi
-  if [ -n "$pattern" ]; then
-    if ! grep -qF -- "$pattern" "$tmp/err"; then
-      echo "FAIL: '$*': stderr lacks '$pattern':"; cat "$tmp/err"; fails=$((fails + 1)); return
-    fi
-    if [ "$(wc -l <"$tmp/err")" -ne 1 ] || ! grep -q '^srse: ' "$tmp/err"; then
-      echo "FAIL: '$*': error is not one 'srse: ' line:"; cat "$tmp/err"; fails=$((fails + 1)); return
-    fi
-  fi
-  echo "ok: $*"
-}
+. "$(dirname "$0")/cli_lib.sh"
 
 expect 2 "" -- "$srse"
 expect 0 "" -- "$srse" --help
@@ -74,7 +52,7 @@ expect 0 "" -- "$srse" experiment --help
 expect 2 "missing experiment" -- "$srse" experiment
 expect 2 "unknown experiment 'maze-race'" -- "$srse" experiment maze-race
 expect 2 "--agent: unknown agent 'sarsa'" -- "$srse" experiment latent-learning --agent sarsa
-expect 2 "--reward-trial: must be in 1..--trials" -- "$srse" experiment latent-learning --reward-trial 30
+expect 2 "--reward-trial: 30 must be in 1..20 (--trials)" -- "$srse" experiment latent-learning --reward-trial 30
 expect 2 "--animats: must not be negative" -- "$srse" experiment latent-learning --animats -3
 expect 2 "--jobs: must be in 1..256" -- "$srse" experiment latent-learning --jobs 0
 expect 2 "--q-epsilon: must be in [0, 1]" -- "$srse" experiment latent-learning --q-epsilon 2

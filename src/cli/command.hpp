@@ -52,4 +52,21 @@ bool parse_options(const std::string& command, const std::string& usage,
                    const boost::program_options::options_description& hidden,
                    const std::vector<std::string>& args);
 
+/// Whether `--name` was given on the command line (as `--name V` or `--name=V`).
+bool option_given(const std::vector<std::string>& args, const std::string& name);
+/// Throws UsageError "--name: must not be empty" when --name was given an empty value.
+void require_nonempty(const std::vector<std::string>& args, const std::string& name,
+                      const std::string& value);
+/// Throws UsageError "--name: must be in LOW..HIGH" unless low <= value <= high.
+void require_range(const std::string& name, std::uint64_t value, std::uint64_t low,
+                   std::uint64_t high);
+
+/// Upper bounds of the counts srse accepts (documented in the man pages): large enough for any
+/// experiment, small enough that a typo is an error, not an hour of work or out of memory.
+inline constexpr std::uint64_t kMaxTrials = 1'000'000'000;
+inline constexpr std::uint64_t kMaxStepsPerTrial = 1'000'000'000;
+inline constexpr std::uint64_t kMaxAnimats = 100'000;
+inline constexpr std::uint64_t kMaxExperimentTrials = 100'000;
+inline constexpr std::uint64_t kMaxAnimatTrials = 10'000'000;  ///< animats x trials
+
 }  // namespace srse::cli

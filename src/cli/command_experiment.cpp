@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "io/atomic_file.hpp"
 #include "io/results.hpp"
 #include "run/experiment.hpp"
 
@@ -78,12 +79,25 @@ class ExperimentCommand final : public Command {
     if (config_.name.empty()) throw UsageError("missing experiment (latent-learning or vlpb)");
     if (config_.name != "latent-learning" && config_.name != "vlpb")
       throw UsageError("unknown experiment '" + config_.name + "' (latent-learning or vlpb)");
-    if (config_.animats < 1) throw UsageError("--animats: must be at least 1");
-    if (config_.trials < 1) throw UsageError("--trials: must be at least 1");
-    if (config_.max_steps < 1) throw UsageError("--max-steps: must be at least 1");
-    if (config_.jobs < 1 || config_.jobs > 256) throw UsageError("--jobs: must be in 1..256");
-    if (config_.name == "latent-learning" && (reward_trial_ < 1 || reward_trial_ > config_.trials))
-      throw UsageError("--reward-trial: must be in 1..--trials");
+    require_range("animats", config_.animats, 1, kMaxAnimats);
+    require_range("trials", config_.trials, 1, kMaxExperimentTrials);
+    if (std::uint64_t(config_.animats) * config_.trials > kMaxAnimatTrials)
+      throw UsageError("--animats x --trials: at most " + std::to_string(kMaxAnimatTrials) +
+                       " animat-trials per group, got " + std::to_string(config_.animats) + " x " +
+                       std::to_string(config_.trials));
+    require_range("max-steps", config_.max_steps, 1, kMaxStepsPerTrial);
+    require_range("jobs", config_.jobs, 1, 256);
+    require_nonempty(args, "out", out_);
+    if (out_.empty()) throw UsageError("--out: must not be empty");
+    require_nonempty(args, "world", config_.world_file);
+    require_nonempty(args, "plugin", config_.plugin);
+    if (config_.name == "latent-learning" && (reward_trial_ < 1 || reward_trial_ > config_.trials)) {
+      const bool given = option_given(args, "reward-trial");
+      throw UsageError("--reward-trial: " + std::to_string(reward_trial_) +
+                       (given ? "" : " (its default)") + " must be in 1.." +
+                       std::to_string(config_.trials) + " (--trials)" +
+                       (given ? "" : "; give --reward-trial N"));
+    }
     check_model_options(config_.params);
     if (config_.params.vlpb)
       throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
@@ -105,6 +119,16 @@ class ExperimentCommand final : public Command {
   }
 
   int run() override {
+    // The outputs are checked before hours of work: the directory can be made and written, no
+    // file there is a device or an input.
+    check_output_directory(out_, "--out");
+    FileRoles roles;
+    roles.input("--world", config_.world_file);
+    for (const auto& f : results_files(config_.name, out_, !no_plot_)) {
+      check_output_file(f, "--out");
+      roles.output("--out", f);
+    }
+    roles.check();
     ProgressBar bar(config_.name);
     const auto start = std::chrono::steady_clock::now();  // reported only, never used by a run
     const ExperimentResult result = run_experiment(

@@ -5,6 +5,7 @@
 
 #include "cli/command.hpp"
 #include "cli/run_loop.hpp"
+#include "io/atomic_file.hpp"
 #include "io/replay.hpp"
 
 namespace po = boost::program_options;
@@ -33,10 +34,21 @@ class ResumeCommand final : public Command {
     pos.add("file", 1);
     if (!parse_options("resume", "FILE.srck [options]", o, pos, hidden, args)) return false;
     if (file_.empty()) throw UsageError("missing FILE.srck (see srse resume --help)");
+    require_nonempty(args, "record", loop_.record_path);
+    require_nonempty(args, "world", world_);
+    if (trials_ != 0) require_range("trials", trials_, 1, kMaxTrials);
     return true;
   }
   int run() override {
     const Checkpoint c = read_checkpoint(file_);
+    // The checkpoint resumed from is rewritten on purpose; nothing else may be overwritten.
+    FileRoles files;
+    files.input("the world file", world_.empty() ? c.run.world_file : world_);
+    files.rewritten("the checkpoint", file_);
+    files.output("--record", loop_.record_path);
+    check_output_file(file_, "the checkpoint");
+    if (!loop_.record_path.empty()) check_output_file(loop_.record_path, "--record");
+    files.check();
     std::unique_ptr<Animat> animat;
     try {
       animat = restore_animat(c, world_);
@@ -73,6 +85,7 @@ class ReplayCommand final : public Command {
     o.add_options()("help,h", "show this help")
         ("verify", po::bool_switch(&verify_),
          "check every event's hashes; exit 0 when all match, 1 at the first divergence")
+        ("world", po::value(&world_), "the world file, if it has moved (its hash must match)")
         ("quiet,q", po::bool_switch(&quiet_), "print only the summary");
     po::options_description hidden;
     hidden.add_options()("file", po::value(&file_));
@@ -80,10 +93,11 @@ class ReplayCommand final : public Command {
     pos.add("file", 1);
     if (!parse_options("replay", "FILE.srr [options]", o, pos, hidden, args)) return false;
     if (file_.empty()) throw UsageError("missing FILE.srr (see srse replay --help)");
+    require_nonempty(args, "world", world_);
     return true;
   }
   int run() override {
-    auto player = ReplayPlayer::open(file_);
+    auto player = ReplayPlayer::open(file_, world_);
     const std::size_t n = player->size();
     if (!quiet_ && !verify_) print_trial_header();
     std::uint64_t steps = 0, trials = 0;
@@ -109,7 +123,7 @@ class ReplayCommand final : public Command {
   }
 
  private:
-  std::string file_;
+  std::string file_, world_;
   bool verify_ = false, quiet_ = false;
 };
 

@@ -4,6 +4,7 @@
 
 #include "cli/command.hpp"
 #include "cli/run_loop.hpp"
+#include "io/atomic_file.hpp"
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
 
@@ -47,15 +48,19 @@ class RunCommand final : public Command {
     pos.add("world", 1);
     if (!parse_options("run", "WORLD-FILE [options]", o, pos, hidden, args)) return false;
     if (world_file_.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
-    if (trials_ < 1) throw UsageError("--trials: must be at least 1");
-    if (max_steps_ < 1) throw UsageError("--max-steps: must be at least 1");
+    require_range("trials", trials_, 1, kMaxTrials);
+    require_range("max-steps", max_steps_, 1, kMaxStepsPerTrial);
     if (goal_from_ < 1) throw UsageError("--goal-from-trial: must be at least 1");
-    if (vm_has_goal(args) && goal_.empty()) throw UsageError("--goal: must not be empty");
+    for (const auto& [name, value] : {std::pair<const char*, const std::string&>{"goal", goal_},
+                                      {"checkpoint", checkpoint_},
+                                      {"record", loop_.record_path},
+                                      {"plugin", plugin_}})
+      require_nonempty(args, name, value);
     check_model_options(params_);
     if (checkpoint_every_ != 0 && checkpoint_.empty())
       throw UsageError("--checkpoint-every: needs --checkpoint FILE");
     if (loop_.record_from_trial < 1 || loop_.record_from_trial > trials_)
-      throw UsageError("--record-from-trial: must be in 1..--trials");
+      throw UsageError("--record-from-trial: must be in 1.." + std::to_string(trials_) + " (--trials)");
     if (loop_.stop_at != 0 && checkpoint_.empty())
       throw UsageError("--stop-at: needs --checkpoint FILE to stop into");
     for (const auto& kv : world_params_) {
@@ -67,6 +72,15 @@ class RunCommand final : public Command {
   }
 
   int run() override {
+    // Every output is checked before any work: not an input, not a device, and writable.
+    FileRoles files;
+    files.input("the world file", world_file_);
+    if (plugin_.find('/') != std::string::npos) files.input("--plugin", plugin_);
+    files.output("--checkpoint", checkpoint_);
+    files.output("--record", loop_.record_path);
+    if (!checkpoint_.empty()) check_output_file(checkpoint_, "--checkpoint");
+    if (!loop_.record_path.empty()) check_output_file(loop_.record_path, "--record");
+    files.check();
     auto world = open_world(world_file_, plugin_, seed_, params_kv_);
     if (!goal_.empty()) check_goal(world->info());
     Animat animat(world, params_, seed_);
@@ -94,12 +108,6 @@ class RunCommand final : public Command {
   }
 
  private:
-  static bool vm_has_goal(const std::vector<std::string>& args) {
-    for (const auto& a : args)
-      if (a == "--goal" || a.rfind("--goal=", 0) == 0) return true;
-    return false;
-  }
-
   void check_goal(const WorldInfo& info) const {
     if (goal_ == "end") return;
     for (const std::string& part : split_sign_text(goal_)) {

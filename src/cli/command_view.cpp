@@ -50,6 +50,7 @@ class ViewCommand final : public Command {
         width_ > 1000 || height_ > 1000)
       throw UsageError("--size: expected WxH, e.g. 100x30");
     if (!dump_.empty() && keys_.empty()) throw UsageError("--dump-screen: needs --keys SCRIPT");
+    require_nonempty(args, "dump-screen", dump_);
     return true;
   }
 
@@ -62,6 +63,13 @@ class ViewCommand final : public Command {
       }
       return 0;
     }
+    // Outputs are checked before any work: not an input, not a device, and writable.
+    FileRoles files;
+    files.input("the viewed file", file_);
+    if (!keys_.empty() && keys_ != "-") files.input("--keys", keys_);
+    files.output("--dump-screen", dump_);
+    if (!dump_.empty()) check_output_file(dump_, "--dump-screen");
+    files.check();
     std::unique_ptr<viewer::Session> session;
     const std::string ext = std::filesystem::path(file_).extension().string();
     if (ext == ".srr") {

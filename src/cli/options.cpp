@@ -57,6 +57,25 @@ void reject_negative_unsigned(const po::options_description& desc, const po::par
 }
 }  // namespace
 
+bool option_given(const std::vector<std::string>& args, const std::string& name) {
+  const std::string flag = "--" + name;
+  for (const auto& a : args)
+    if (a == flag || a.rfind(flag + "=", 0) == 0) return true;
+  return false;
+}
+
+void require_nonempty(const std::vector<std::string>& args, const std::string& name,
+                      const std::string& value) {
+  if (value.empty() && option_given(args, name)) throw UsageError("--" + name + ": must not be empty");
+}
+
+void require_range(const std::string& name, std::uint64_t value, std::uint64_t low,
+                   std::uint64_t high) {
+  if (value < low || value > high)
+    throw UsageError("--" + name + ": must be in " + std::to_string(low) + ".." +
+                     std::to_string(high) + ", got " + std::to_string(value));
+}
+
 bool parse_options(const std::string& command, const std::string& usage,
                    const po::options_description& visible,
                    const po::positional_options_description& positional,

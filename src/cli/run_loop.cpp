@@ -92,8 +92,14 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
     recorder->write(o.record_path, animat);
     std::printf("recorded %zu events to %s\n", recorder->size(), o.record_path.c_str());
   } else if (!o.record_path.empty()) {
-    std::fprintf(stderr, "srse: %s: nothing recorded: the run ended before trial %llu began\n",
-                 o.record_path.c_str(), static_cast<unsigned long long>(o.record_from_trial));
+    if (stopped)
+      std::fprintf(stderr, "srse: %s: nothing recorded: the run stopped before trial %llu began\n",
+                   o.record_path.c_str(), static_cast<unsigned long long>(o.record_from_trial));
+    else
+      std::fprintf(stderr, "srse: %s: nothing recorded: no trial was left to run (%llu of %llu "
+                   "trials were done)\n", o.record_path.c_str(),
+                   static_cast<unsigned long long>(animat.trials_done()),
+                   static_cast<unsigned long long>(run.trials));
   }
   std::printf("hypotheses: %zu, signs: %zu, final state hash: %016llx\n",
               animat.agent().hypotheses().size(), animat.agent().signs().size(),

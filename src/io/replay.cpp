@@ -121,20 +121,23 @@ void ReplayRecorder::write(const std::filesystem::path& path, const Animat& anim
   write_file_atomically(path, image(animat));
 }
 
-std::unique_ptr<ReplayPlayer> ReplayPlayer::open(const std::filesystem::path& path) {
+std::unique_ptr<ReplayPlayer> ReplayPlayer::open(const std::filesystem::path& path,
+                                                 const std::filesystem::path& world_override) {
   try {
     FrameHeader h;
     ReplayData d = decode_replay(read_file(path), &h);
-    return std::make_unique<ReplayPlayer>(std::move(d), std::move(h));
+    return std::make_unique<ReplayPlayer>(std::move(d), std::move(h), world_override);
   } catch (const FormatError& e) {
     throw FormatError(path.string() + ": " + e.what());
   }
 }
 
-ReplayPlayer::ReplayPlayer(ReplayData data, FrameHeader header)
+ReplayPlayer::ReplayPlayer(ReplayData data, FrameHeader header,
+                           const std::filesystem::path& world_override)
     : data_(std::move(data)), header_(std::move(header)) {
+  if (!world_override.empty()) data_.run.world_file = world_override.string();
   Checkpoint c{header_, data_.run, data_.initial};
-  animat_ = restore_animat(c);
+  animat_ = restore_animat(c, world_override);
 }
 
 void ReplayPlayer::restore(const AnimatState& state, std::size_t position) {

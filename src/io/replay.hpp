@@ -83,8 +83,11 @@ class ReplayPlayer {
  public:
   /// Reads and checks the file, loads the plugin and world (checking name, version and world
   /// hash), and restores the initial state. Errors are FormatError "<path>: <what>: <why>".
-  static std::unique_ptr<ReplayPlayer> open(const std::filesystem::path& path);
-  ReplayPlayer(ReplayData data, FrameHeader header);
+  /// `world_override`, if not empty, is the world file to use instead of the stored path.
+  static std::unique_ptr<ReplayPlayer> open(const std::filesystem::path& path,
+                                            const std::filesystem::path& world_override = {});
+  ReplayPlayer(ReplayData data, FrameHeader header,
+               const std::filesystem::path& world_override = {});
 
   std::size_t size() const { return data_.events.size(); }   ///< events recorded
   std::size_t position() const { return position_; }         ///< events applied so far

@@ -26,6 +26,7 @@ std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& param
 std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr) {
   auto s = std::unique_ptr<Session>(new Session());
   try {
+    s->viewed_ = srr;
     s->data_ = decode_replay(read_file(srr), &s->header_);
     s->animat_ = restore_animat(Checkpoint{s->header_, s->data_.run, s->data_.initial});
   } catch (const FormatError& e) {
@@ -36,6 +37,7 @@ std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr) {
 
 std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& srck) {
   auto s = std::unique_ptr<Session>(new Session());
+  s->viewed_ = srck;
   const Checkpoint c = read_checkpoint(srck);
   try {
     s->animat_ = restore_animat(c);
@@ -176,11 +178,21 @@ bool Session::remove_goal(const std::string& sign) {
   return apply_new(std::move(e));
 }
 
+void Session::check_output(const std::filesystem::path& path) const {
+  FileRoles roles;
+  roles.input("the viewed file", viewed_);
+  roles.input("the world file", data_.run.world_file);
+  roles.output("output", path);
+  roles.check();
+}
+
 void Session::write_replay(const std::filesystem::path& path) const {
+  check_output(path);
   write_file_atomically(path, encode_replay(data_, header_for(data_.run, *animat_)));
 }
 
 void Session::write_checkpoint(const std::filesystem::path& path) const {
+  check_output(path);
   write_file_atomically(path, encode_checkpoint(data_.run, *animat_));
 }
 

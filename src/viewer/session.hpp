@@ -71,8 +71,10 @@ class Session {
   bool apply_new(ReplayEvent e);  // live: truncate, apply, record
   void apply(const ReplayEvent& e);  // applies one event, noting decisions and satisfied goals
   void restore_to(std::size_t position);
+  void check_output(const std::filesystem::path& path) const;  // never onto what is viewed
 
   bool live_ = false;
+  std::filesystem::path viewed_;  // the .srr or .srck opened, empty for a live world
   ReplayData data_;
   FrameHeader header_;
   std::unique_ptr<Animat> animat_;
