@@ -121,11 +121,15 @@ class ExperimentCommand final : public Command {
   int run() override {
     // The outputs are checked before hours of work: the directory can be made and written, no
     // file there is a device or an input.
-    check_output_directory(out_, "--out");
+    probe_output_directory(out_, "--out");
     FileRoles roles;
     roles.input("--world", config_.world_file);
     for (const auto& f : results_files(config_.name, out_, !no_plot_)) {
-      check_output_file(f, "--out");
+      try {
+        (void)output_target(f);  // an existing result file must be a regular file
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string("--out ") + e.what());
+      }
       roles.output("--out", f);
     }
     roles.check();

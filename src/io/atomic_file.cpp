@@ -108,6 +108,21 @@ void commit_all(const std::vector<PendingFile*>& files) {
   for (PendingFile* f : files) f->commit();
 }
 
+namespace {
+
+// Creates and removes a probe file in `dir`; returns 0 or the errno of the failure.
+int probe_directory(const fs::path& dir) {
+  const std::string probe = (dir / (".srse-probe." + std::to_string(::getpid()))).string();
+  TemporaryGuard guard(probe);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) return errno;
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return 0;
+}
+
+}  // namespace
+
 void check_output_directory(const fs::path& dir, const std::string& label) {
   const std::string what = label + " " + dir.string();
   if (dir.empty()) throw std::runtime_error(label + ": must not be empty");
@@ -116,12 +131,26 @@ void check_output_directory(const fs::path& dir, const std::string& label) {
   if (ec || !fs::is_directory(dir, ec))
     throw std::runtime_error(what + ": cannot create directory: " +
                              (ec ? ec.message() : std::string("not a directory")));
-  const std::string probe = (dir / (".srse-probe." + std::to_string(::getpid()))).string();
-  TemporaryGuard guard(probe);
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(what + ": cannot write in it: " + std::strerror(errno));
-  ::close(fd);
-  ::unlink(probe.c_str());
+  if (const int err = probe_directory(dir); err != 0)
+    throw std::runtime_error(what + ": cannot write in it: " + std::strerror(err));
+}
+
+void probe_output_directory(const fs::path& dir, const std::string& label) {
+  const std::string what = label + " " + dir.string();
+  if (dir.empty()) throw std::runtime_error(label + ": must not be empty");
+  // The nearest part of the path that exists must be a directory in which srse can create
+  // what is missing; nothing is created here.
+  fs::path existing = fs::absolute(dir);
+  std::error_code ec;
+  while (!fs::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw std::runtime_error(what + ": cannot create directory: " + existing.string() +
+                             " is not a directory");
+  if (const int err = probe_directory(existing); err != 0)
+    throw std::runtime_error(what + (existing == fs::absolute(dir) ? ": cannot write in it: "
+                                                                   : ": cannot create directory in " +
+                                                                         existing.string() + ": ") +
+                             std::strerror(err));
 }
 
 void check_output_file(const fs::path& path, const std::string& label) {
@@ -132,13 +161,15 @@ void check_output_file(const fs::path& path, const std::string& label) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(label + " " + e.what());
   }
-  if (target.filename().empty() || fs::is_directory(target))
+  std::error_code ec;
+  if (target.filename().empty() || fs::is_directory(target, ec))
     throw std::runtime_error(label + " " + path.string() + ": not a regular file");
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw std::runtime_error(label + " " + path.string() + ": no such directory " + dir.string());
-  check_output_directory(dir, label + " " + path.string() + ": directory");
+  if (const int err = probe_directory(dir); err != 0)
+    throw std::runtime_error(label + " " + path.string() + ": cannot write in " + dir.string() +
+                             ": " + std::strerror(err));
 }
 
 void FileRoles::input(std::string label, fs::path path) {

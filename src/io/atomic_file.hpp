@@ -55,9 +55,12 @@ void commit_all(const std::vector<PendingFile*>& files);
 /// file, and its directory exists and takes a new file (a probe file is created and removed).
 /// Throws std::runtime_error "<label> <path>: <why>".
 void check_output_file(const std::filesystem::path& path, const std::string& label);
-/// Checks an output directory before any work: creates it if needed, and probes that a file can
-/// be created in it. Throws std::runtime_error "<label> <dir>: <why>".
+/// Makes an output directory when the results are ready: creates it if needed, and probes that
+/// a file can be created in it. Throws std::runtime_error "<label> <dir>: <why>".
 void check_output_directory(const std::filesystem::path& dir, const std::string& label);
+/// Checks an output directory before any work, creating nothing: it exists and takes a new file,
+/// or the nearest part of its path that exists is a directory that does.
+void probe_output_directory(const std::filesystem::path& dir, const std::string& label);
 
 /// The files one command reads and writes. check() refuses (std::runtime_error) any output that
 /// is the same file as an input or as another output: the same device and inode where both

@@ -57,9 +57,15 @@ void run_program(const std::vector<std::string>& argv) {
     if (pid < 0) throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(errno));
     guard = std::make_unique<ChildGuard>(pid);
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
+  // Wait without reaping first: while the child is a zombie its pid cannot be reused, so the
+  // signal handler can never kill an unrelated process that got the same pid.
+  siginfo_t info{};
+  while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) < 0) {
     if (errno != EINTR) throw std::runtime_error(argv[0] + ": cannot wait: " + std::strerror(errno));
+  }
+  guard.reset();
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     throw std::runtime_error(argv[0] + ": not found (install gnuplot-nox)");
