@@ -44,6 +44,13 @@ printf 'g type:30 enter\n' >"$tmp/j.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/j.keys" | tail -1 | grep -q "^ step 30 | trial 1 " || fail "jump to step 30"
 printf 'space space space space space g type:e2 enter\n' >"$tmp/j2.keys"
 "$srse" view replays/valenced.srr --keys "$tmp/j2.keys" | tail -1 | grep -q "| event 2/11 |" || fail "jump to event 2"
+# A jump target is digits (after an e for an event): anything else is refused and says so.
+for bad in -5 abc 1x e-3 e ''; do
+  printf 'space space g type:%s enter\n' "$bad" >"$tmp/jb.keys"
+  "$srse" view replays/valenced.srr --keys "$tmp/jb.keys" >"$tmp/jb.txt"
+  grep -qF "g: expected a step number N or an event eN, not '$bad'" "$tmp/jb.txt" &&
+    tail -1 "$tmp/jb.txt" | grep -q "| event 2/11 |" || { fail "jump to '$bad' is not refused"; tail -2 "$tmp/jb.txt"; }
+done
 
 # Too small a terminal shows a message instead of panels; not a terminal is an error.
 "$srse" view worlds/latent-33.maze --keys /dev/null --size 60x20 >"$tmp/small.txt" || fail "small screen"

@@ -1,7 +1,9 @@
 #include "viewer/viewer.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <optional>
 
 namespace srse::viewer {
 
@@ -37,6 +39,16 @@ const std::string& response_name(const Animat& a, ResponseId r) {
   static const std::string none = "-";
   const auto& rs = a.world().info().responses;
   return r < rs.size() ? rs[r].name : none;
+}
+
+// A step or event number as typed: digits only. (std::stoull took "-5" as a huge number and
+// "1x" as 1, and its exception said only "stoull".)
+std::optional<std::uint64_t> parse_number(const std::string& s) {
+  std::uint64_t v = 0;
+  const char* end = s.data() + s.size();
+  const auto [at, ec] = std::from_chars(s.data(), end, v);
+  if (s.empty() || ec != std::errc() || at != end) return std::nullopt;
+  return v;
 }
 
 }  // namespace
@@ -106,14 +118,27 @@ std::vector<HypothesisId> Viewer::browser_rows() const {
   return rows;
 }
 
+void Viewer::jump(const std::string& to) {  // "N": the agent's step N; "eN": event N
+  const bool event = !to.empty() && to[0] == 'e';
+  const std::optional<std::uint64_t> n = parse_number(event ? to.substr(1) : to);
+  if (!n) {
+    session_.set_message("g: expected a step number N or an event eN, not '" + to + "'");
+    return;
+  }
+  if (!event) {
+    session_.seek_step(*n);
+    return;
+  }
+  session_.seek(*n);
+  if (*n > session_.size())
+    session_.set_message(fmt("g: there are %zu events; this is the last", session_.size()));
+}
+
 void Viewer::finish_prompt() {
   overlay_ = Layer::kNone;
   try {
     switch (prompt_for_) {
-      case PromptFor::kJump:  // "N": the agent's step N; "eN": event N
-        if (!prompt_.empty() && prompt_[0] == 'e') session_.seek(std::stoull(prompt_.substr(1)));
-        else if (!prompt_.empty()) session_.seek_step(std::stoull(prompt_));
-        break;
+      case PromptFor::kJump: jump(prompt_); break;
       case PromptFor::kFilter:
         filter_ = prompt_;
         scroll_ = 0;

@@ -38,6 +38,7 @@ class Viewer {
 
   void run_command(const CommandInfo& c);
   void finish_prompt();
+  void jump(const std::string& to);
   std::vector<SignId> chooser_signs() const;
   std::vector<HypothesisId> browser_rows() const;
 
