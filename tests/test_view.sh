@@ -34,6 +34,14 @@ grep -q "wrote $tmp/op.srr" "$tmp/op.txt" || fail "the viewer did not say it wro
 grep -q "every hash matches" "$tmp/out" || fail "no verification line"
 "$srse" inspect "$tmp/op.srr" --json | grep -q '"events": 1[0-9]' || fail "the replay does not hold the session's events"
 
+# Removing a goal is not satisfying it, even when its sign is active (the robot's own place).
+printf 'space G type:10,4 enter x\n' >"$tmp/rm.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/rm.keys" >"$tmp/rm.txt"
+grep -q "satisfied" "$tmp/rm.txt" && { fail "a goal removed with x is shown as satisfied"; head -20 "$tmp/rm.txt"; }
+grep -q "(none: exploring)" "$tmp/rm.txt" || fail "x did not remove the goal"
+# ...while a goal reached is (the valenced trial's last step).
+grep -q "satisfied: loc:1,4" tests/view/replay-end.golden || fail "replay-end.golden lost its satisfied goal"
+
 # A checkpoint written from the viewer resumes.
 printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/ck.keys" --dump-screen "$tmp/ck.txt" || fail "checkpoint from the viewer"

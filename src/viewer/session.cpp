@@ -60,6 +60,10 @@ void Session::apply(const ReplayEvent& e) {
   for (const Goal& g : animat_->agent().goals().goals()) before.push_back(g.sign);
   last_ = apply_event(*animat_, e);
   satisfied_.clear();
+  // Only perceiving satisfies a goal (its sign became active), and only a step or the start of
+  // a trial perceives: a goal that a remove-goal event (x) or the end of a trial withdrew left
+  // the list unsatisfied, even when its sign happens to be active.
+  if (e.kind != EventKind::kStep && e.kind != EventKind::kBeginTrial) return;
   const Agent& a = animat_->agent();
   for (SignId s : before) {
     bool still = false;

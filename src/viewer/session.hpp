@@ -36,7 +36,8 @@ class Session {
     return position_ == 0 ? nullptr : &data_.events[position_ - 1];
   }
   const Decision& last_decision() const { return last_; }
-  /// Goals the last event satisfied (they left the goal list and their sign is active).
+  /// Goals the last event satisfied: a step or the start of a trial perceived their sign, so
+  /// they left the goal list (a goal removed by x was not satisfied).
   const std::vector<SignId>& satisfied_now() const { return satisfied_; }
   bool finished() const;  ///< recorded: at the end; live: every trial of the run done
 
