@@ -60,6 +60,37 @@ for bad in -5 abc 1x e-3 e ''; do
     tail -1 "$tmp/jb.txt" | grep -q "| event 2/11 |" || { fail "jump to '$bad' is not refused"; tail -2 "$tmp/jb.txt"; }
 done
 
+# A key that can do nothing in this state says why on the message line.
+says() {  # FILE KEYS TEXT [view options]: the screen after the keys shows TEXT
+  local file=$1 keys=$2 text=$3
+  shift 3
+  printf '%s\n' "$keys" >"$tmp/says.keys"
+  "$srse" view "$file" "$@" --keys "$tmp/says.keys" --size 80x24 >"$tmp/says.txt" 2>&1 ||
+    { fail "view $file with '$keys': $(cat "$tmp/says.txt")"; return; }
+  grep -qF -- "$text" "$tmp/says.txt" || { fail "'$keys' on $file does not say '$text'"; tail -2 "$tmp/says.txt"; }
+}
+fixed="a recorded run cannot be changed"
+says replays/valenced.srr 'o' "o: $fixed"
+says replays/valenced.srr 'G' "G: $fixed"
+says replays/valenced.srr 'x' "x: $fixed"
+says replays/valenced.srr '1' "1: $fixed"
+says replays/valenced.srr 'left' "at the start: there is nothing to step back to"
+says replays/valenced.srr 'b' "at the start: there is nothing to step back to"
+says replays/valenced.srr 'g type:e11 enter space' "the end of the recording (11 events)"
+says replays/valenced.srr 'g type:e11 enter n' "the end of the recording (11 events)"
+says replays/valenced.srr 'g type:e11 enter r' "r: the end of the recording (11 events)"
+says replays/valenced.srr 'Z' "unknown key 'Z' (? for help)"
+says replays/valenced.srr 'enter' "enter does nothing here (? for help)"
+says replays/valenced.srr '-' "-: already the slowest (x1)"
+says replays/valenced.srr 'h T' "T: hides the traces, under the large browser (h for the normal layout)"
+says worlds/latent-33.maze 'space x' "x: there is no goal to remove"
+says worlds/latent-33.maze 'space 2' "2: the model has control: press o to take it, then 1-9 choose a response"
+says worlds/latent-33.maze 'space o 7' "no response 7: this world has 4 (1-4)"
+says worlds/latent-33.maze 'space o r' "r: the operator has control: choose a response (1-9), or o to hand it back"
+says worlds/latent-33.maze 'space o space' "the operator has control"
+says worlds/latent-33.maze 'space G type:nosuch enter' "G: no known sign contains 'nosuch'"
+says worlds/latent-33.maze 'n space' "the run is over: trial 1 of 1 has ended" --trials 1 --max-steps 5
+
 # Too small a terminal shows a message instead of panels; not a terminal is an error.
 "$srse" view worlds/latent-33.maze --keys /dev/null --size 60x20 >"$tmp/small.txt" || fail "small screen"
 grep -q "terminal too small: 60x20, srse view needs 80x24" "$tmp/small.txt" || fail "no too-small message"

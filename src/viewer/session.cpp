@@ -49,12 +49,6 @@ std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& s
   return s;
 }
 
-bool Session::finished() const {
-  if (position_ < data_.events.size()) return false;
-  if (!live_) return true;
-  return !animat_->in_trial() && animat_->trials_done() >= data_.run.trials;
-}
-
 void Session::apply(const ReplayEvent& e) {
   std::vector<SignId> before;
   for (const Goal& g : animat_->agent().goals().goals()) before.push_back(g.sign);
@@ -92,14 +86,17 @@ void Session::seek(std::size_t position) {
 }
 
 bool Session::back() {
-  if (position_ == 0) return false;
+  if (position_ == 0) {
+    message_ = "at the start: there is nothing to step back to";
+    return false;
+  }
   seek(position_ - 1);
   return true;
 }
 
 bool Session::apply_new(ReplayEvent e) {
   if (!live_) {
-    message_ = "a recorded run cannot be changed (view it live from a checkpoint instead)";
+    message_ = kRecordedIsFixed;
     return false;
   }
   if (position_ < data_.events.size()) {  // acting in the past discards the recorded future
@@ -115,8 +112,22 @@ bool Session::apply_new(ReplayEvent e) {
   return true;
 }
 
+std::string Session::blocked() const {
+  if (position_ < data_.events.size()) return "";
+  if (!live_) return "the end of the recording (" + std::to_string(data_.events.size()) + " events)";
+  if (!animat_->in_trial())
+    return animat_->trials_done() < data_.run.trials
+               ? ""
+               : "the run is over: trial " + std::to_string(data_.run.trials) + " of " +
+                     std::to_string(data_.run.trials) + " has ended";
+  if (!animat_->trial_over() && control_ == Control::kOperator)
+    return "the operator has control: choose a response (1-9), or o to hand it back";
+  return "";
+}
+
 bool Session::forward() {
-  message_.clear();
+  message_ = blocked();
+  if (!message_.empty()) return false;
   if (position_ < data_.events.size()) {
     const ReplayEvent& e = data_.events[position_];
     apply(e);
@@ -125,20 +136,15 @@ bool Session::forward() {
       message_ = "this step differs from the recording";
     return true;
   }
-  if (!live_) return false;
-  ReplayEvent e;
+  ReplayEvent e;  // live, at the newest event: the trial protocol's next event, or a step
   if (!animat_->in_trial()) {
     const std::uint64_t t = animat_->trials_done() + 1;
-    if (t > data_.run.trials) return false;
     e.kind = EventKind::kBeginTrial;
     e.spec.rewarded = !data_.run.goal.empty() && t >= data_.run.goal_from_trial;
     e.spec.goal = data_.run.goal.empty() ? "end" : data_.run.goal;
     e.spec.max_steps = data_.run.max_steps;
   } else if (animat_->trial_over()) {
     e.kind = EventKind::kEndTrial;
-  } else if (control_ == Control::kOperator) {
-    message_ = "operator has control: choose a response (1-9), or o to hand back";
-    return false;
   }
   return apply_new(std::move(e));
 }
@@ -155,8 +161,10 @@ void Session::seek_step(Step step) {
 }
 
 bool Session::operator_step(ResponseId r) {
-  if (r >= animat_->world().info().responses.size()) {
-    message_ = "no such response";
+  const std::size_t n = animat_->world().info().responses.size();
+  if (r >= n) {
+    message_ = "no response " + std::to_string(r + 1) + ": this world has " + std::to_string(n) +
+               " (1-" + std::to_string(n) + ")";
     return false;
   }
   if (!animat_->in_trial() || animat_->trial_over()) return forward();

@@ -19,6 +19,10 @@ namespace srse::viewer {
 
 enum class Control { kModel, kOperator };
 
+/// Why an operator action on a recorded session does nothing.
+inline constexpr const char* kRecordedIsFixed =
+    "a recorded run cannot be changed (view it live from a checkpoint instead)";
+
 class Session {
  public:
   /// A live session: a new animat in `run.world_file` (seed, goal, trials from `run`).
@@ -39,11 +43,14 @@ class Session {
   /// Goals the last event satisfied: a step or the start of a trial perceived their sign, so
   /// they left the goal list (a goal removed by x was not satisfied).
   const std::vector<SignId>& satisfied_now() const { return satisfied_; }
-  bool finished() const;  ///< recorded: at the end; live: every trial of the run done
+  /// Why forward() cannot go on now ("" when it can): the end of the recording or of the run,
+  /// or the operator holding control.
+  std::string blocked() const;
 
-  /// One event forward (live: generating it at the end). False if nothing more can happen.
+  /// One event forward (live: generating it at the end). False if nothing more can happen,
+  /// and message() says why (the end of the recording or of the run, operator control).
   bool forward();
-  /// One event back (a seek). False at the start.
+  /// One event back (a seek). False at the start (and message() says so).
   bool back();
   void seek(std::size_t position);
   /// Forward to the end of the current trial (or as far as the run goes).

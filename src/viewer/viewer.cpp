@@ -159,22 +159,45 @@ void Viewer::finish_prompt() {
 }
 
 void Viewer::run_command(const CommandInfo& c) {
+  // What a key cannot do in this state it says, so that no key is silently ignored.
+  const std::string key = key_name(c.key) + ": ";
+  auto say = [&](const std::string& why) { session_.set_message(key + why); };
+  const bool live = session_.is_live();
   switch (c.id) {
     case CommandId::kStepForward: session_.forward(); break;
     case CommandId::kStepBack: session_.back(); break;
-    case CommandId::kRunPause: running_ = !running_; break;
-    case CommandId::kFaster: speed_ = std::min(speed_ * 2, 1024); break;
-    case CommandId::kSlower: speed_ = std::max(speed_ / 2, 1); break;
+    case CommandId::kRunPause:
+      if (running_) running_ = false;
+      else if (const std::string why = session_.blocked(); !why.empty()) say(why);
+      else running_ = true;
+      break;
+    case CommandId::kFaster:
+    case CommandId::kSlower: {
+      const int before = speed_;
+      speed_ = c.id == CommandId::kFaster ? std::min(speed_ * 2, kMaxSpeed) : std::max(speed_ / 2, 1);
+      if (speed_ == before) say(fmt("already the %s (x%d)", speed_ == 1 ? "slowest" : "fastest", speed_));
+      else say(fmt("speed x%d%s", speed_, running_ ? "" : " (r runs)"));
+      break;
+    }
     case CommandId::kJump:
       overlay_ = Layer::kPrompt;
       prompt_for_ = PromptFor::kJump;
       break;
     case CommandId::kNextTrial: session_.next_trial(); break;
     case CommandId::kTogglePanelMap: show_map_ = !show_map_; break;
-    case CommandId::kTogglePanelTraces: show_traces_ = !show_traces_; break;
-    case CommandId::kTogglePanelPredictions: show_predictions_ = !show_predictions_; break;
-    case CommandId::kTogglePanelPath: show_path_ = !show_path_; break;
     case CommandId::kTogglePanelGoals: show_goals_ = !show_goals_; break;
+    case CommandId::kTogglePanelTraces:
+    case CommandId::kTogglePanelPredictions:
+    case CommandId::kTogglePanelPath: {
+      bool& shown = c.id == CommandId::kTogglePanelTraces        ? show_traces_
+                    : c.id == CommandId::kTogglePanelPredictions ? show_predictions_
+                                                                 : show_path_;
+      shown = !shown;
+      if (big_browser_)
+        say(fmt("%s the %s, under the large browser (h for the normal layout)",
+                shown ? "shows" : "hides", c.name));
+      break;
+    }
     case CommandId::kBrowser: big_browser_ = !big_browser_; break;
     case CommandId::kScrollUp: scroll_ = std::max(0, scroll_ - 1); break;
     case CommandId::kScrollDown: ++scroll_; break;
@@ -191,18 +214,28 @@ void Viewer::run_command(const CommandInfo& c) {
       prompt_ = filter_;
       break;
     case CommandId::kOperator:
+      if (!live) {
+        say(kRecordedIsFixed);
+        break;
+      }
       session_.set_control(session_.control() == Control::kModel ? Control::kOperator : Control::kModel);
       running_ = false;
       break;
     case CommandId::kAssertGoal:
+      if (!live) {
+        say(kRecordedIsFixed);
+        break;
+      }
       overlay_ = Layer::kGoalChooser;
       chooser_filter_.clear();
       chooser_index_ = 0;
       chooser_priority_ = 1.0;
       break;
     case CommandId::kRemoveGoal:
-      if (const Goal* g = session_.animat().agent().goals().top())
+      if (!live) say(kRecordedIsFixed);
+      else if (const Goal* g = session_.animat().agent().goals().top())
         session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
+      else say("there is no goal to remove");
       break;
     case CommandId::kWriteReplay:
       overlay_ = Layer::kPrompt;
@@ -215,6 +248,14 @@ void Viewer::run_command(const CommandInfo& c) {
     case CommandId::kHelp: overlay_ = Layer::kHelp; break;
     case CommandId::kQuit: break;
   }
+}
+
+void Viewer::operator_key(int key) {
+  const std::string says = std::string(1, static_cast<char>(key)) + ": ";
+  if (!session_.is_live()) session_.set_message(says + kRecordedIsFixed);
+  else if (session_.control() != Control::kOperator)
+    session_.set_message(says + "the model has control: press o to take it, then 1-9 choose a response");
+  else session_.operator_step(static_cast<ResponseId>(key - '1'));
 }
 
 HandleResult Viewer::handle_key(int key) {
@@ -249,27 +290,24 @@ HandleResult Viewer::handle_key(int key) {
       if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
         session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
                              chooser_priority_);
+      else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
     } else if (key > 32 && key < 127) {
       chooser_filter_ += static_cast<char>(key);
       chooser_index_ = 0;
     }
     return r;
   }
-  // Operator responses: digits 1..9 take the world's responses 0..8.
-  if (session_.control() == Control::kOperator && key >= '1' && key <= '9') {
-    session_.operator_step(static_cast<ResponseId>(key - '1'));
-    return r;
-  }
   const CommandInfo* c = command_for(key);
-  if (c == nullptr) {
-    r.redraw = false;
-    return r;
-  }
-  if (c->id == CommandId::kQuit) {
+  if (c != nullptr && c->id == CommandId::kQuit) {  // the last message stays on the final screen
     r.quit = true;
     return r;
   }
-  run_command(*c);
+  session_.set_message("");  // a key's message is about that key: the last one's goes
+  if (key >= '1' && key <= '9') operator_key(key);  // digits 1..9 take the responses 0..8
+  else if (c != nullptr) run_command(*c);
+  else if (key_name(key) == "?") session_.set_message("unknown key (? for help)");
+  else if (key > 32 && key < 127) session_.set_message("unknown key '" + key_name(key) + "' (? for help)");
+  else session_.set_message(key_name(key) + " does nothing here (? for help)");
   return r;
 }
 

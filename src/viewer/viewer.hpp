@@ -15,6 +15,7 @@
 namespace srse::viewer {
 
 inline constexpr int kMinWidth = 80, kMinHeight = 24;
+inline constexpr int kMaxSpeed = 1024;  // events per tick
 
 struct HandleResult {
   bool redraw = true;
@@ -37,6 +38,7 @@ class Viewer {
   enum class SortBy { kCm, kActivations, kCreated };
 
   void run_command(const CommandInfo& c);
+  void operator_key(int key);
   void finish_prompt();
   void jump(const std::string& to);
   std::vector<SignId> chooser_signs() const;
