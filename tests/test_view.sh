@@ -47,6 +47,45 @@ printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/ck.keys" --dump-screen "$tmp/ck.txt" || fail "checkpoint from the viewer"
 "$srse" inspect "$tmp/v.srck" | grep -q "agent step 3" || fail "the viewer's checkpoint is not at step 3"
 
+# Live-only options with a recording or a checkpoint would be ignored: they are usage errors.
+for opt in "--seed 2" "--goal end" "--goal-from-trial 2" "--trials 3" "--max-steps 9" \
+           "--plugin grid-maze" "--alpha 0.4" "--vlpb" "--reward-alpha 0.3"; do
+  for f in replays/valenced.srr "$tmp/v.srck"; do
+    # shellcheck disable=SC2086
+    "$srse" view "$f" $opt --keys /dev/null >/dev/null 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+      grep -qxF "srse: view: ${opt%% *}: only for a live run (a WORLD-FILE), not for $f" "$tmp/err" ||
+      { fail "view $f $opt: exit $rc, not the live-only usage error"; cat "$tmp/err"; }
+  done
+done
+"$srse" view worlds/latent-33.maze --seed 2 --alpha 0.4 --keys /dev/null >/dev/null || fail "live options on a world file"
+
+# --world: a recording or checkpoint whose world path is relative, viewed from elsewhere.
+(
+  cd "$tmp" || exit 1
+  for f in "$src/replays/valenced.srr" "$tmp/v.srck"; do
+    "$srse" view "$f" --keys /dev/null >/dev/null 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+      grep -qF "world file worlds/latent-33.maze: no such file (give --world FILE if it has moved)" "$tmp/err" ||
+      { fail "view $f from elsewhere: exit $rc, the error does not mention --world"; cat "$tmp/err"; }
+    "$srse" view "$f" --world "$src/worlds/latent-33.maze" --keys /dev/null >"$tmp/out" 2>"$tmp/err" &&
+      tail -1 "$tmp/out" | grep -q "^ step " || { fail "view $f --world"; cat "$tmp/err"; }
+  done
+  # The session written from there names the world given.
+  printf 'space w type:%s enter q\n' "$tmp/moved.srr" >"$tmp/mv.keys"
+  "$srse" view "$tmp/v.srck" --world "$src/worlds/latent-33.maze" --keys "$tmp/mv.keys" >/dev/null &&
+    "$srse" replay "$tmp/moved.srr" --verify >/dev/null || fail "a session written with --world does not replay"
+  # The world must still be the same file (its hash).
+  sed 's/^name: latent-33/name: other/' "$src/worlds/latent-33.maze" >"$tmp/other.maze"
+  "$srse" view "$src/replays/valenced.srr" --world "$tmp/other.maze" --keys /dev/null >/dev/null 2>"$tmp/err"
+  [ $? -eq 1 ] && grep -q "has changed since the file was written" "$tmp/err" || { fail "--world with another world"; cat "$tmp/err"; }
+) || fail "--world tests"
+"$srse" view worlds/latent-33.maze --world worlds/latent-33.maze --keys /dev/null >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -qxF "srse: view: --world: only for FILE.srr or FILE.srck, not for a WORLD-FILE (worlds/latent-33.maze)" "$tmp/err" ||
+  { fail "--world with a WORLD-FILE"; cat "$tmp/err"; }
+
 # Jumping: to an agent step (running the model forward when live), or to an event number.
 printf 'g type:30 enter\n' >"$tmp/j.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/j.keys" | tail -1 | grep -q "^ step 30 | trial 1 " || fail "jump to step 30"

@@ -21,21 +21,25 @@ class ViewCommand final : public Command {
   const char* summary() const override { return "step through a run in the terminal"; }
 
   bool setup(const std::vector<std::string>& args) override {
+    po::options_description live("Live run (a WORLD-FILE) options");
+    live.add_options()
+      ("seed", po::value(&run_.seed)->default_value(run_.seed), "seed of the animat and world")
+      ("goal", po::value(&run_.goal), "goal asserted in rewarded trials ('end' or a sign)")
+      ("goal-from-trial", po::value(&run_.goal_from_trial)->default_value(run_.goal_from_trial),
+       "first rewarded trial")
+      ("trials", po::value(&run_.trials)->default_value(1000), "number of trials")
+      ("max-steps", po::value(&run_.max_steps)->default_value(run_.max_steps), "cap on steps per trial")
+      ("plugin", po::value(&run_.plugin), "world plugin (default: from the world file)");
+    live.add(model_options(params_));
     po::options_description o("Options");
     o.add_options()
       ("help,h", "show this help")
-      ("seed", po::value(&run_.seed)->default_value(run_.seed), "live: seed of the animat and world")
-      ("goal", po::value(&run_.goal), "live: goal asserted in rewarded trials ('end' or a sign)")
-      ("goal-from-trial", po::value(&run_.goal_from_trial)->default_value(run_.goal_from_trial),
-       "live: first rewarded trial")
-      ("trials", po::value(&run_.trials)->default_value(1000), "live: number of trials")
-      ("max-steps", po::value(&run_.max_steps)->default_value(run_.max_steps), "live: cap on steps per trial")
-      ("plugin", po::value(&run_.plugin), "live: world plugin (default: from the world file)")
+      ("world", po::value(&world_), "FILE.srr/.srck: the world file, if it has moved (its hash must match)")
       ("keys", po::value(&keys_), "headless: run this key script instead of the terminal")
       ("dump-screen", po::value(&dump_), "headless: write the final screen to this file")
       ("size", po::value(&size_)->default_value("100x30"), "headless: screen size WxH")
       ("list-keys", po::bool_switch(&list_keys_), "print the key table (roff, for srse-view(1))");
-    o.add(model_options(params_));
+    o.add(live);
     po::options_description hidden;
     hidden.add_options()("file", po::value(&file_));
     po::positional_options_description pos;
@@ -44,6 +48,21 @@ class ViewCommand final : public Command {
       return false;
     if (list_keys_) return true;
     if (file_.empty()) throw UsageError("missing WORLD-FILE, FILE.srr or FILE.srck (see srse view --help)");
+    const std::string ext = std::filesystem::path(file_).extension().string();
+    kind_ = ext == ".srr" ? Kind::kReplay : ext == ".srck" ? Kind::kCheckpoint : Kind::kWorld;
+    // A recording or checkpoint brings its own run: a live-only option given with one would be
+    // ignored, so it is refused. Which options were given is known only to a variables_map.
+    po::options_description all;
+    all.add(o).add(hidden);
+    po::variables_map given;
+    po::store(po::command_line_parser(args).options(all).positional(pos).run(), given);
+    if (kind_ != Kind::kWorld) {
+      for (const auto& opt : live.options())
+        if (const std::string& n = opt->long_name(); given.count(n) && !given[n].defaulted())
+          throw UsageError("--" + n + ": only for a live run (a WORLD-FILE), not for " + file_);
+    } else if (!world_.empty()) {
+      throw UsageError("--world: only for FILE.srr or FILE.srck, not for a WORLD-FILE (" + file_ + ")");
+    }
     check_model_options(params_);
     if (run_.trials < 1) throw UsageError("--trials: must be at least 1");
     if (std::sscanf(size_.c_str(), "%dx%d", &width_, &height_) != 2 || width_ < 1 || height_ < 1 ||
@@ -63,11 +82,10 @@ class ViewCommand final : public Command {
       return 0;
     }
     std::unique_ptr<viewer::Session> session;
-    const std::string ext = std::filesystem::path(file_).extension().string();
-    if (ext == ".srr") {
-      session = viewer::Session::recorded(file_);
-    } else if (ext == ".srck") {
-      session = viewer::Session::from_checkpoint(file_);
+    if (kind_ == Kind::kReplay) {
+      session = viewer::Session::recorded(file_, world_);
+    } else if (kind_ == Kind::kCheckpoint) {
+      session = viewer::Session::from_checkpoint(file_, world_);
     } else {
       run_.world_file = file_;
       session = viewer::Session::live(run_, params_);
@@ -101,7 +119,9 @@ class ViewCommand final : public Command {
   }
 
  private:
-  std::string file_, keys_, dump_, size_;
+  enum class Kind { kWorld, kReplay, kCheckpoint };
+  std::string file_, world_, keys_, dump_, size_;
+  Kind kind_ = Kind::kWorld;
   int width_ = 100, height_ = 30;
   bool list_keys_ = false;
   RunConfig run_;

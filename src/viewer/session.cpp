@@ -9,7 +9,22 @@ namespace srse::viewer {
 
 namespace {
 constexpr std::uint64_t kSeekEvery = 100;  // events between stored states for seeking
+
+// The animat of the session file `file` in `world` (or the world file it names). Errors name
+// the file; a named world file that is not there (a relative path read from another
+// directory, or a moved file) says how to give it.
+std::unique_ptr<Animat> open_animat(const Checkpoint& c, const std::filesystem::path& file,
+                                    const std::filesystem::path& world) {
+  try {
+    return restore_animat(c, world);
+  } catch (const FormatError& e) {
+    std::error_code ec;
+    const bool missing = world.empty() && !std::filesystem::exists(c.run.world_file, ec);
+    throw FormatError(file.string() + ": " + e.what() +
+                      (missing ? " (give --world FILE if it has moved)" : ""));
+  }
 }
+}  // namespace
 
 std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& params) {
   auto s = std::unique_ptr<Session>(new Session());
@@ -23,26 +38,26 @@ std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& param
   return s;
 }
 
-std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr) {
+std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr,
+                                           const std::filesystem::path& world) {
   auto s = std::unique_ptr<Session>(new Session());
   try {
     s->data_ = decode_replay(read_file(srr), &s->header_);
-    s->animat_ = restore_animat(Checkpoint{s->header_, s->data_.run, s->data_.initial});
   } catch (const FormatError& e) {
     throw FormatError(srr.string() + ": " + e.what());
   }
+  s->animat_ = open_animat(Checkpoint{s->header_, s->data_.run, s->data_.initial}, srr, world);
+  if (!world.empty()) s->data_.run.world_file = world.string();  // what w writes and hashes
   return s;
 }
 
-std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& srck) {
+std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& srck,
+                                                  const std::filesystem::path& world) {
   auto s = std::unique_ptr<Session>(new Session());
   const Checkpoint c = read_checkpoint(srck);
-  try {
-    s->animat_ = restore_animat(c);
-  } catch (const FormatError& e) {
-    throw FormatError(srck.string() + ": " + e.what());
-  }
+  s->animat_ = open_animat(c, srck, world);
   s->data_.run = c.run;
+  if (!world.empty()) s->data_.run.world_file = world.string();
   s->data_.initial = s->animat_->snapshot();
   s->data_.checkpoint_every = kSeekEvery;
   s->live_ = true;

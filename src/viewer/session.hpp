@@ -27,10 +27,13 @@ class Session {
  public:
   /// A live session: a new animat in `run.world_file` (seed, goal, trials from `run`).
   static std::unique_ptr<Session> live(const RunConfig& run, const Params& params);
-  /// A recorded session from a replay file.
-  static std::unique_ptr<Session> recorded(const std::filesystem::path& srr);
-  /// A live session continuing from a checkpoint file.
-  static std::unique_ptr<Session> from_checkpoint(const std::filesystem::path& srck);
+  /// A recorded session from a replay file; `world`, if given, replaces the world file it names
+  /// (which must still have the same hash).
+  static std::unique_ptr<Session> recorded(const std::filesystem::path& srr,
+                                           const std::filesystem::path& world = {});
+  /// A live session continuing from a checkpoint file (`world` as for recorded()).
+  static std::unique_ptr<Session> from_checkpoint(const std::filesystem::path& srck,
+                                                  const std::filesystem::path& world = {});
 
   bool is_live() const { return live_; }
   const Animat& animat() const { return *animat_; }
