@@ -12,18 +12,30 @@ trap 'rm -rf "$tmp"; tmux kill-server 2>/dev/null' EXIT
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
-# Goldens: the screen after each key script, at 100x30. To update one on purpose:
-#   srse view FILE --keys tests/view/NAME.keys --dump-screen tests/view/NAME.golden
+# Goldens: the screen after a key script at a fixed size (NAME:KEYS:FILE:SIZE; the golden is
+# tests/view/NAME.golden, the script tests/view/KEYS.keys). To update one on purpose:
+#   srse view FILE --keys tests/view/KEYS.keys --size SIZE --dump-screen tests/view/NAME.golden
 # and read the new screen before committing it.
-for case in replay-steps:replays/valenced.srr replay-end:replays/valenced.srr help:replays/valenced.srr \
-            browser:replays/valenced.srr \
-            operator:worlds/latent-33.maze; do
-  name=${case%%:*}
-  file=${case#*:}
-  if ! "$srse" view "$file" --keys "tests/view/$name.keys" --dump-screen "$tmp/$name.txt" --size 100x30 2>"$tmp/err"; then
+for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
+            replay-steps-80x24:replay-steps:replays/valenced.srr:80x24 \
+            replay-end:replay-end:replays/valenced.srr:100x30 \
+            replay-end-80x24:replay-end:replays/valenced.srr:80x24 \
+            help:help:replays/valenced.srr:100x30 \
+            browser:browser:replays/valenced.srr:100x30 \
+            browser-80x24:browser:replays/valenced.srr:80x24 \
+            operator:operator:worlds/latent-33.maze:100x30 \
+            operator-80x24:operator:worlds/latent-33.maze:80x24; do
+  IFS=: read -r name keys file size <<<"$case"
+  if ! "$srse" view "$file" --keys "tests/view/$keys.keys" --dump-screen "$tmp/$name.txt" --size "$size" 2>"$tmp/err"; then
     fail "view $name: $(cat "$tmp/err")"; continue
   fi
   diff -u "tests/view/$name.golden" "$tmp/$name.txt" >"$tmp/diff" || { fail "screen $name differs:"; cat "$tmp/diff"; }
+done
+# At the documented minimum size no number or word is cut: the path's Pv and the goal's reward.
+for size in 80x24 100x30; do
+  "$srse" view replays/valenced.srr --keys tests/view/replay-steps.keys --size $size >"$tmp/fit.txt"
+  grep -q " 7\.000 " "$tmp/fit.txt" && grep -q " 2\.000 " "$tmp/fit.txt" && grep -q "p=1 reward " "$tmp/fit.txt" ||
+    { fail "a field is cut at $size"; cat "$tmp/fit.txt"; }
 done
 
 # An operator session written from the viewer replays exactly.
@@ -122,6 +134,8 @@ says replays/valenced.srr 'Z' "unknown key 'Z' (? for help)"
 says replays/valenced.srr 'enter' "enter does nothing here (? for help)"
 says replays/valenced.srr '-' "-: already the slowest (x1)"
 says replays/valenced.srr 'h T' "T: hides the traces, under the large browser (h for the normal layout)"
+says replays/valenced.srr 'up' "up: at the top of the hypotheses"
+says replays/valenced.srr 'h pgdn pgdn pgdn pgdn pgdn pgdn pgdn pgdn' "pgdn: at the end of the hypotheses"
 says worlds/latent-33.maze 'space x' "x: there is no goal to remove"
 says worlds/latent-33.maze 'space 2' "2: the model has control: press o to take it, then 1-9 choose a response"
 says worlds/latent-33.maze 'space o 7' "no response 7: this world has 4 (1-4)"

@@ -79,6 +79,7 @@ void run_on_terminal(Viewer& viewer) {
   while (!g_stop) {
     int h = 0, w = 0;
     getmaxyx(stdscr, h, w);
+    viewer.resize(w, h);
     Canvas screen(w, h);
     viewer.draw(screen);
     erase();
@@ -103,6 +104,7 @@ void run_on_terminal(Viewer& viewer) {
 }
 
 std::string run_script(Viewer& viewer, const std::string& script, int width, int height) {
+  viewer.resize(width, height);
   std::istringstream in(script);
   std::string word;
   while (in >> word) {

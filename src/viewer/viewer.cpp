@@ -3,36 +3,59 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <functional>
 #include <optional>
+
+#include "viewer/layout.hpp"
 
 namespace srse::viewer {
 
 namespace {
 
+// Every string goes onto the screen through here: one longer than its room ends in '~'.
 void text(Canvas& s, int x, int y, const std::string& str, CellStyle style = CellStyle::kText,
           int max_width = 1 << 20) {
-  for (int i = 0; i < static_cast<int>(str.size()) && i < max_width; ++i) s.put(x + i, y, str[i], style);
+  const std::string shown = elide(str, max_width);
+  for (int i = 0; i < static_cast<int>(shown.size()); ++i) s.put(x + i, y, shown[i], style);
 }
 
-void box(Canvas& s, int x, int y, int w, int h, const std::string& title) {
-  if (w < 2 || h < 2) return;
-  for (int i = 1; i < w - 1; ++i) {
-    s.put(x + i, y, '-', CellStyle::kPlain);
-    s.put(x + i, y + h - 1, '-', CellStyle::kPlain);
+void box(Canvas& s, Rect r, const std::string& title) {
+  if (r.w < 2 || r.h < 2) return;
+  for (int i = 1; i < r.w - 1; ++i) {
+    s.put(r.x + i, r.y, '-', CellStyle::kPlain);
+    s.put(r.x + i, r.y + r.h - 1, '-', CellStyle::kPlain);
   }
-  for (int j = 1; j < h - 1; ++j) {
-    s.put(x, y + j, '|', CellStyle::kPlain);
-    s.put(x + w - 1, y + j, '|', CellStyle::kPlain);
+  for (int j = 1; j < r.h - 1; ++j) {
+    s.put(r.x, r.y + j, '|', CellStyle::kPlain);
+    s.put(r.x + r.w - 1, r.y + j, '|', CellStyle::kPlain);
   }
-  for (int cx : {x, x + w - 1})
-    for (int cy : {y, y + h - 1}) s.put(cx, cy, '+', CellStyle::kPlain);
-  text(s, x + 2, y, " " + title + " ", CellStyle::kText, w - 4);
+  for (int cx : {r.x, r.x + r.w - 1})
+    for (int cy : {r.y, r.y + r.h - 1}) s.put(cx, cy, '+', CellStyle::kPlain);
+  text(s, r.x + 2, r.y, " " + title + " ", CellStyle::kText, r.w - 4);
 }
 
 std::string fmt(const char* f, auto... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, args...);
-  return buf;
+  const int n = std::snprintf(nullptr, 0, f, args...);
+  std::string out(n > 0 ? n : 0, '\0');
+  std::snprintf(out.data(), out.size() + 1, f, args...);
+  return out;
+}
+
+// Draws `t` at (x, y) in `w` columns and at most `lines` lines (the header first, if `header`).
+// Rows that do not fit are not left out silently: the last line counts them. Returns the lines
+// used.
+int put_table(Canvas& s, Table& t, int x, int y, int w, int lines, bool header,
+              const std::function<CellStyle(std::size_t)>& style) {
+  if (lines <= 0) return 0;
+  t.fit(w);
+  int used = 0;
+  if (header) text(s, x, y + used++, t.header(), CellStyle::kText, w);
+  const int room = lines - used;
+  const bool all = static_cast<int>(t.rows()) <= room;
+  const std::size_t shown = all ? t.rows() : static_cast<std::size_t>(std::max(room - 1, 0));
+  for (std::size_t i = 0; i < shown; ++i) text(s, x, y + used++, t.row(i), style(i), w);
+  if (!all && used < lines) text(s, x, y + used++, fmt("(%zu more)", t.rows() - shown), CellStyle::kText, w);
+  return used;
 }
 
 const std::string& response_name(const Animat& a, ResponseId r) {
@@ -199,10 +222,20 @@ void Viewer::run_command(const CommandInfo& c) {
       break;
     }
     case CommandId::kBrowser: big_browser_ = !big_browser_; break;
-    case CommandId::kScrollUp: scroll_ = std::max(0, scroll_ - 1); break;
-    case CommandId::kScrollDown: ++scroll_; break;
-    case CommandId::kPageUp: scroll_ = std::max(0, scroll_ - 10); break;
-    case CommandId::kPageDown: scroll_ += 10; break;
+    case CommandId::kScrollUp:
+    case CommandId::kScrollDown:
+    case CommandId::kPageUp:
+    case CommandId::kPageDown: {
+      const int page = browser_page();
+      const int by = c.id == CommandId::kScrollUp ? -1 : c.id == CommandId::kScrollDown ? 1
+                     : c.id == CommandId::kPageUp ? -page : page;
+      // Kept within the list, so that scrolling back always moves at once.
+      const int end = std::max(0, int(browser_rows().size()) - page);
+      const int to = std::clamp(scroll_ + by, 0, end);
+      if (to == scroll_) say(by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
+      scroll_ = to;
+      break;
+    }
     case CommandId::kSort:
       sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
                                    : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
@@ -311,12 +344,76 @@ HandleResult Viewer::handle_key(int key) {
   return r;
 }
 
-// --- drawing --------------------------------------------------------------------------------
+// --- layout and drawing ---------------------------------------------------------------------
 
-void Viewer::draw_map(Canvas& s, int x, int y, int w, int h) const {
+namespace {
+
+// A line of fields (a table of headers only): the short forms, then fewer fields, when narrow.
+std::string fields(std::vector<Column> columns, int width, const std::string& separator) {
+  Table t(std::move(columns), separator);
+  t.fit(width);
+  return t.header();
+}
+
+// The extent of the world's drawing: what it writes into a canvas larger than any panel.
+std::pair<int, int> map_extent(const World& world) {
+  Canvas probe(256, 256);
+  world.render(probe, {});
+  int w = 0, h = 0;
+  for (int j = 0; j < probe.height(); ++j)
+    for (int i = 0; i < probe.width(); ++i)
+      if (probe.at(i, j).ch != ' ') w = std::max(w, i + 1), h = std::max(h, j + 1);
+  return {w, h};
+}
+
+CellStyle plain(std::size_t) { return CellStyle::kText; }
+
+}  // namespace
+
+Layout Viewer::layout(int width, int height) const {
+  Layout l;
+  const int top = 1, bottom = height - 2;  // the last line is the status, one for messages
+  const int avail = bottom - top;
+  const auto [map_w, map_h] = map_extent(session_.animat().world());
+  // The left column is as narrow as the goals allow, for the tables beside it (at 80x24 the
+  // valenced path's five columns just fit).
+  const int left_w = std::max(map_w + 2, 23);
+  const int rest = width - left_w;
+  const int mid_w = std::min(rest / 2, std::max(34, rest * 2 / 5)), right_w = rest - mid_w;
+  // Left column: map, goals.
+  int ly = top;
+  if (show_map_) {
+    l.map = {0, ly, left_w, std::min(map_h + 2, avail - 4)};
+    ly += l.map.h;
+  }
+  if (show_goals_) l.goals = {0, ly, left_w, bottom - ly};
+  // Middle and right: traces / predictions, path / browser (or the browser across both).
+  if (big_browser_) {
+    l.browser = {left_w, top, rest, avail};
+    return l;
+  }
+  const int upper = std::min(11, avail / 2);
+  int my = top;
+  if (show_traces_) {
+    l.traces = {left_w, my, mid_w, upper};
+    my += upper;
+  }
+  if (show_predictions_) l.predictions = {left_w, my, mid_w, bottom - my};
+  int ry = top;
+  if (show_path_) {
+    l.path = {left_w + mid_w, ry, right_w, upper};
+    ry += upper;
+  }
+  l.browser = {left_w + mid_w, ry, right_w, bottom - ry};
+  return l;
+}
+
+int Viewer::browser_page() const { return std::max(layout(width_, height_).browser.h - 3, 1); }
+
+void Viewer::draw_map(Canvas& s, Rect r) const {
   const Animat& a = session_.animat();
-  box(s, x, y, w, h, "world: " + a.world().info().world_name);
-  Canvas map(w - 2, h - 2);
+  box(s, r, "world: " + a.world().info().world_name);
+  Canvas map(r.w - 2, r.h - 2);
   srse::Overlay ov;
   const Agent& agent = a.agent();
   if (const Goal* g = agent.goals().top())
@@ -328,120 +425,143 @@ void Viewer::draw_map(Canvas& s, int x, int y, int w, int h) const {
   a.world().render(map, ov);
   for (int j = 0; j < map.height(); ++j)
     for (int i = 0; i < map.width(); ++i)
-      if (map.at(i, j).ch != ' ') s.put(x + 1 + i, y + 1 + j, map.at(i, j).ch, map.at(i, j).style);
+      if (map.at(i, j).ch != ' ') s.put(r.x + 1 + i, r.y + 1 + j, map.at(i, j).ch, map.at(i, j).style);
 }
 
-void Viewer::draw_traces(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "traces");
-  const Agent& a = session_.animat().agent();
-  text(s, x + 1, y + 1, fmt("%6s  %-8s %s", "step", "response", "signs"), CellStyle::kText, w - 2);
-  for (int i = 0; i < int(a.trace().size()) && i < h - 3; ++i) {
+void Viewer::draw_traces(Canvas& s, Rect r) const {
+  box(s, r, "traces");
+  const Animat& an = session_.animat();
+  const Agent& a = an.agent();
+  Table t({{.header = "step", .right = true}, {.header = "response", .short_header = "r"},
+           {.header = "signs", .min_width = 4}});
+  for (std::size_t i = 0; i < a.trace().size(); ++i) {  // newest first
     const TraceEntry& e = a.trace().back(i);
     std::string signs;
     for (SignId sg : e.signs) signs += (signs.empty() ? "" : " ") + a.signs().sign_name(sg);
-    text(s, x + 1, y + 2 + i,
-         fmt("%6llu  %-8s %s", static_cast<unsigned long long>(e.step),
-             e.response == kNone ? "-" : response_name(session_.animat(), e.response).c_str(),
-             signs.c_str()),
-         CellStyle::kText, w - 2);
+    t.add_row({std::to_string(e.step), e.response == kNone ? "-" : response_name(an, e.response), signs});
   }
+  put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
 }
 
-void Viewer::draw_predictions(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "predictions");
+void Viewer::draw_predictions(Canvas& s, Rect r) const {
+  box(s, r, "predictions");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  int row = y + 1;
-  auto line = [&](const std::string& str, CellStyle st = CellStyle::kText) {
-    if (row < y + h - 1) text(s, x + 1, row++, str, st, w - 2);
+  const int x = r.x + 1, w = r.w - 2, end = r.y + r.h - 1;
+  int y = r.y + 1;
+  auto line = [&](const std::string& str) {
+    if (y < end) text(s, x, y++, str, CellStyle::kText, w);
   };
-  auto hyp = [&](HypothesisId id) {
+  // A hypothesis as three cells, s1 r1 s2, so that its signs can be shortened when narrow.
+  auto hyp = [&](HypothesisId id, std::vector<std::string> more) {
     const Hypothesis& hh = a.hypotheses()[id];
-    return a.signs().sign_name(hh.s1) + " " + response_name(an, hh.r1) + " " +
-           a.signs().sign_name(hh.s2);
+    std::vector<std::string> cells = {a.signs().sign_name(hh.s1), response_name(an, hh.r1),
+                                      a.signs().sign_name(hh.s2)};
+    cells.insert(cells.end(), more.begin(), more.end());
+    return cells;
   };
-  line("due now (Cm before>after):");
-  if (a.corroborations().empty()) line("  (none)");
-  for (const auto& c : a.corroborations())
-    line(fmt("%s %s %.2f>%.2f", c.success ? "ok" : "no", hyp(c.hypothesis).c_str(), c.cm_before,
-             c.cm_after),
-         c.success ? CellStyle::kText : CellStyle::kGoal);
-  line("made at this step:");
-  if (a.predictions().empty()) line("  (none)");
+  const Column sign{.min_width = 3}, resp{};
+  Table due({{}, sign, resp, sign, {.right = true, .drop = 1}, {.right = true, .tight = true}});
+  for (const auto& c : a.corroborations()) {
+    auto cells = hyp(c.hypothesis, {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)});
+    cells.insert(cells.begin(), c.success ? "ok" : "no");
+    due.add_row(cells);
+  }
+  due.fit(w);
+  line(due.shown(4) ? "due now (Cm before>after):" : "due now (Cm after):");
+  if (due.rows() == 0) line("  (none)");
+  y += put_table(s, due, x, y, w, end - y, false, [&](std::size_t i) {
+    return a.corroborations()[i].success ? CellStyle::kText : CellStyle::kGoal;
+  });
+  Table made({sign, resp, sign, {.right = true}});
   for (HypothesisId id : a.predictions())
-    line(fmt("   %s @%llu", hyp(id).c_str(),
-             static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay)));
+    made.add_row(hyp(id, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
+  line("made at this step:");
+  if (made.rows() == 0) line("  (none)");
+  y += put_table(s, made, x, y, w, end - y, false, plain);
   if (!a.created().empty()) line(fmt("created: %zu new", a.created().size()));
 }
 
-void Viewer::draw_path(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "valenced path");
+void Viewer::draw_path(Canvas& s, Rect r) const {
+  box(s, r, "valenced path");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
   const auto path = valenced_path(an);
   if (path.empty()) {
-    text(s, x + 1, y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, w - 2);
+    text(s, r.x + 1, r.y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, r.w - 2);
     return;
   }
-  text(s, x + 1, y + 1, fmt("%-10s %-4s %6s %7s %5s", "sign", "resp", "Ce", "Pv", "level"),
-       CellStyle::kText, w - 2);
-  for (int i = 0; i < int(path.size()) && i < h - 3; ++i) {
-    const auto& [sign, arc] = path[i];
-    const DynamicPolicyMap& dpm = a.dpm();
-    std::string resp = "goal", ce = "";
+  Table t({{.header = "sign", .min_width = 4}, {.header = "resp", .short_header = "r"},
+           {.header = "Ce", .right = true, .drop = 1}, {.header = "Pv", .right = true},
+           {.header = "level", .short_header = "lv", .right = true, .drop = 2}});
+  const DynamicPolicyMap& dpm = a.dpm();
+  for (const auto& [sign, arc] : path) {
+    std::string resp = "goal", ce;
     if (arc != kNone) {
       const Hypothesis& hh = a.hypotheses()[arc];
       resp = response_name(an, hh.r1);
-      ce = fmt("%6.3f", an.agent().response_cost()[hh.r1] / hh.cm);
+      ce = fmt("%.3f", a.response_cost()[hh.r1] / hh.cm);
     }
-    text(s, x + 1, y + 2 + i,
-         fmt("%-10s %-4s %6s %7.3f %5u", a.signs().sign_name(sign).c_str(), resp.c_str(),
-             ce.c_str(), dpm.pv(sign), dpm.level(sign)),
-         i == 0 ? CellStyle::kPath : CellStyle::kText, w - 2);
+    t.add_row({a.signs().sign_name(sign), resp, ce, fmt("%.3f", dpm.pv(sign)), std::to_string(dpm.level(sign))});
   }
+  put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true,
+            [](std::size_t i) { return i == 0 ? CellStyle::kPath : CellStyle::kText; });
 }
 
-void Viewer::draw_goals(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "goals");
+void Viewer::draw_goals(Canvas& s, Rect r) const {
+  box(s, r, "goals");
   const Agent& a = session_.animat().agent();
   const auto goals = a.goals().ordered();
-  int row = y + 1;
-  if (goals.empty()) text(s, x + 1, row++, "(none: exploring)", CellStyle::kText, w - 2);
-  for (std::size_t i = 0; i < goals.size() && row < y + h - 1; ++i)
-    text(s, x + 1, row++,
-         fmt("%s %-10s p=%g%s", i == 0 ? ">" : " ", a.signs().sign_name(goals[i].sign).c_str(),
-             goals[i].priority, goals[i].rewarded ? " reward" : ""),
-         i == 0 ? CellStyle::kGoal : CellStyle::kText, w - 2);
-  for (SignId sg : session_.satisfied_now())
-    if (row < y + h - 1)
-      text(s, x + 1, row++, "  satisfied: " + a.signs().sign_name(sg), CellStyle::kEnd, w - 2);
+  const auto& satisfied = session_.satisfied_now();
+  const int inner = r.h - 2;
+  int y = r.y + 1;
+  if (goals.empty()) text(s, r.x + 1, y++, "(none: exploring)", CellStyle::kText, r.w - 2);
+  Table t({{}, {.min_width = 4}, {}, {}});
+  for (std::size_t i = 0; i < goals.size(); ++i)
+    t.add_row({i == 0 ? ">" : " ", a.signs().sign_name(goals[i].sign), fmt("p=%g", goals[i].priority),
+               goals[i].rewarded ? "reward" : ""});
+  y += put_table(s, t, r.x + 1, y, r.w - 2, std::max(inner - int(satisfied.size()), 1), false,
+                 [](std::size_t i) { return i == 0 ? CellStyle::kGoal : CellStyle::kText; });
+  for (SignId sg : satisfied)
+    if (y < r.y + r.h - 1) text(s, r.x + 1, y++, "  satisfied: " + a.signs().sign_name(sg), CellStyle::kEnd, r.w - 2);
 }
 
-void Viewer::draw_browser(Canvas& s, int x, int y, int w, int h) const {
-  const char* by = sort_ == SortBy::kCm ? "Cm" : sort_ == SortBy::kActivations ? "activations" : "creation";
+void Viewer::draw_browser(Canvas& s, Rect r) const {
   const auto rows = browser_rows();
-  box(s, x, y, w, h,
-      fmt("hypotheses: %zu, by %s%s%s", rows.size(), by, filter_.empty() ? "" : ", filter ",
-          filter_.c_str()));
+  const int visible = std::max(r.h - 3, 0);
+  const int first = std::min(scroll_, std::max(0, int(rows.size()) - visible));
+  const int last = std::min(first + visible, int(rows.size()));
+  const char* by = sort_ == SortBy::kCm ? "Cm" : sort_ == SortBy::kActivations ? "activations" : "creation";
+  const std::string range = fmt("%d-%d of %zu", first + 1, last, rows.size());
+  std::vector<Column> title = {{.header = "hypotheses " + (rows.empty() ? "0" : range),
+                                .short_header = "hypotheses " + (rows.empty() ? "0" : fmt("%d-%d/%zu", first + 1, last, rows.size()))},
+                               {.header = std::string("by ") + by, .drop = 1}};
+  if (!filter_.empty()) title.push_back({.header = "filter " + filter_, .min_width = 8});
+  box(s, r, fields(title, r.w - 6, ", "));
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  const bool wide = w - 2 >= 52;  // room for the delay and the creation step
-  text(s, x + 1, y + 1,
-       fmt("%4s %-8s %-1s %-8s %5s %4s %4s%s", "id", "s1", "r", "s2", "Cm", "act", "succ",
-           wide ? "  t   made" : ""),
-       CellStyle::kText, w - 2);
-  const int visible = h - 3;
-  const int first = std::min(scroll_, std::max(0, int(rows.size()) - visible));
-  for (int i = 0; i < visible && first + i < int(rows.size()); ++i) {
-    const HypothesisId id = rows[first + i];
-    const Hypothesis& x2 = a.hypotheses()[id];
-    text(s, x + 1, y + 2 + i,
-         fmt("%4u %-8s %-1s %-8s %5.3f %4u %4u", id, a.signs().sign_name(x2.s1).c_str(),
-             response_name(an, x2.r1).c_str(), a.signs().sign_name(x2.s2).c_str(), x2.cm,
-             x2.activations, x2.successes) +
-             (wide ? fmt(" %2u %6llu", x2.delay, static_cast<unsigned long long>(x2.created)) : ""),
-         CellStyle::kText, w - 2);
+  Table t({{.header = "id", .right = true, .drop = 5}, {.header = "s1", .min_width = 4}, {.header = "r"},
+           {.header = "s2", .min_width = 4}, {.header = "Cm", .right = true},
+           {.header = "act", .right = true, .drop = 3}, {.header = "succ", .right = true, .drop = 4},
+           {.header = "t", .right = true, .drop = 6}, {.header = "made", .right = true, .drop = 7}});
+  for (int i = first; i < last; ++i) {
+    const Hypothesis& h = a.hypotheses()[rows[i]];
+    t.add_row({std::to_string(rows[i]), a.signs().sign_name(h.s1), response_name(an, h.r1),
+               a.signs().sign_name(h.s2), fmt("%.3f", h.cm), std::to_string(h.activations),
+               std::to_string(h.successes), std::to_string(h.delay), std::to_string(h.created)});
   }
+  put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
+}
+
+void Viewer::draw_title(Canvas& s) const {
+  const WorldInfo& info = session_.animat().world().info();
+  text(s, 0, 0,
+       " " + fields({{.header = "srse view"},
+                     {.header = info.world_name + " (" + info.name + " " + info.version + ")",
+                      .short_header = info.world_name, .min_width = 8},
+                     {.header = "? help  q quit"}},
+                    s.width() - 1, "  "),
+       CellStyle::kText, s.width());
 }
 
 void Viewer::draw_status(Canvas& s) const {
@@ -452,15 +572,18 @@ void Viewer::draw_status(Canvas& s) const {
   else if (const ReplayEvent* e = session_.last_event(); e && e->kind == EventKind::kStep)
     mode = mode_name(session_.last_decision().mode);
   else if (!a.agent().goals().empty()) mode = "valenced";
-  const std::string status = fmt(
-      " step %llu | trial %llu | %s | hypotheses %zu | seed %llu | event %zu/%zu | %s%s",
-      static_cast<unsigned long long>(a.agent().step()),
-      static_cast<unsigned long long>(a.trials_done() + (a.in_trial() ? 1 : 0)), mode.c_str(),
-      a.agent().hypotheses().size(), static_cast<unsigned long long>(a.seed()), session_.position(),
-      session_.size(), session_.is_live() ? "live" : "replay",
-      running_ ? fmt(" | running x%d", speed_).c_str() : "");
+  std::vector<Column> f = {
+      {.header = fmt("step %llu", static_cast<unsigned long long>(a.agent().step()))},
+      {.header = fmt("trial %llu", static_cast<unsigned long long>(a.trials_done() + (a.in_trial() ? 1 : 0)))},
+      {.header = mode},
+      {.header = fmt("hypotheses %zu", a.agent().hypotheses().size()),
+       .short_header = fmt("hyp %zu", a.agent().hypotheses().size()), .drop = 1},
+      {.header = fmt("seed %llu", static_cast<unsigned long long>(a.seed())), .drop = 2},
+      {.header = fmt("event %zu/%zu", session_.position(), session_.size())},
+      {.header = session_.is_live() ? "live" : "replay"}};
+  if (running_) f.push_back({.header = fmt("running x%d", speed_)});
   for (int i = 0; i < s.width(); ++i) s.put(i, y, ' ', CellStyle::kText);
-  text(s, 0, y, status, CellStyle::kText, s.width());
+  text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());
   if (!session_.message().empty() && s.height() > 2)
     text(s, 1, y - 1, session_.message(), CellStyle::kGoal, s.width() - 2);
 }
@@ -472,7 +595,7 @@ void Viewer::draw_help(Canvas& s) const {
   const int x = (s.width() - w) / 2, y = 0;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
-  box(s, x, y, w, h, "help (any key closes)");
+  box(s, {x, y, w, h}, "help (any key closes)");
   int row = y + 1;
   for (const auto& c : table) {
     if (row >= y + h - 2) break;  // a smaller terminal shows what fits
@@ -492,7 +615,7 @@ void Viewer::draw_chooser(Canvas& s) const {
   const int x = (s.width() - w) / 2, y = 2;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
-  box(s, x, y, w, h, fmt("assert a goal, priority %g (+/-)", chooser_priority_));
+  box(s, {x, y, w, h}, fmt("assert a goal, priority %g (+/-)", chooser_priority_));
   text(s, x + 2, y + 1, "search: " + chooser_filter_ + "_", CellStyle::kText, w - 4);
   const int visible = h - 3;
   const int first = std::max(0, chooser_index_ - visible + 1);
@@ -507,49 +630,17 @@ void Viewer::draw(Canvas& s) const {
     for (int i = 0; i < s.width(); ++i) s.put(i, j, ' ', CellStyle::kPlain);
   if (s.width() < kMinWidth || s.height() < kMinHeight) {
     text(s, 0, 0, fmt("terminal too small: %dx%d, srse view needs %dx%d", s.width(), s.height(),
-                      kMinWidth, kMinHeight));
+                      kMinWidth, kMinHeight), CellStyle::kText, s.width());
     return;
   }
-  const Animat& a = session_.animat();
-  text(s, 0, 0, fmt(" srse view  %s (%s %s)   ? help  q quit", a.world().info().world_name.c_str(),
-                    a.world().info().name.c_str(), a.world().info().version.c_str()));
-  const int top = 1, bottom = s.height() - 2;  // the last line is the status, one for messages
-  const int avail = bottom - top;
-  Canvas probe(256, 256);
-  a.world().render(probe, {});
-  int map_w = 0, map_h = 0;
-  for (int j = 0; j < 256; ++j)
-    for (int i = 0; i < 256; ++i)
-      if (probe.at(i, j).ch != ' ') map_w = std::max(map_w, i + 1), map_h = std::max(map_h, j + 1);
-  const int left_w = std::max(map_w + 2, 24);
-  const int rest = s.width() - left_w;
-  const int mid_w = std::min(rest / 2, std::max(34, rest * 2 / 5)), right_w = rest - mid_w;
-  // Left column: map, goals.
-  int ly = top;
-  if (show_map_) {
-    const int h = std::min(map_h + 2, avail - 4);
-    draw_map(s, 0, ly, left_w, h);
-    ly += h;
-  }
-  if (show_goals_) draw_goals(s, 0, ly, left_w, bottom - ly);
-  // Middle and right: traces / predictions, path / browser (or the browser across both).
-  const int upper = std::min(11, avail / 2);
-  if (big_browser_) {
-    draw_browser(s, left_w, top, rest, avail);
-  } else {
-    int my = top;
-    if (show_traces_) {
-      draw_traces(s, left_w, my, mid_w, upper);
-      my += upper;
-    }
-    if (show_predictions_) draw_predictions(s, left_w, my, mid_w, bottom - my);
-    int ry = top;
-    if (show_path_) {
-      draw_path(s, left_w + mid_w, ry, right_w, upper);
-      ry += upper;
-    }
-    draw_browser(s, left_w + mid_w, ry, right_w, bottom - ry);
-  }
+  draw_title(s);
+  const Layout l = layout(s.width(), s.height());
+  if (l.map.w > 0) draw_map(s, l.map);
+  if (l.goals.w > 0) draw_goals(s, l.goals);
+  if (l.traces.w > 0) draw_traces(s, l.traces);
+  if (l.predictions.w > 0) draw_predictions(s, l.predictions);
+  if (l.path.w > 0) draw_path(s, l.path);
+  draw_browser(s, l.browser);
   draw_status(s);
   if (overlay_ == Layer::kHelp) draw_help(s);
   if (overlay_ == Layer::kGoalChooser) draw_chooser(s);
@@ -559,7 +650,11 @@ void Viewer::draw(Canvas& s) const {
                        : prompt_for_ == PromptFor::kReplayFile ? "write replay to (session.srr): "
                                                                : "write checkpoint to (session.srck): ";
     for (int i = 0; i < s.width(); ++i) s.put(i, s.height() - 2, ' ', CellStyle::kText);
-    text(s, 1, s.height() - 2, what + prompt_ + "_");
+    // A long answer shows its end, where the typing is.
+    const std::string line = what + prompt_ + "_";
+    const int room = s.width() - 2;
+    text(s, 1, s.height() - 2,
+         int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
   }
 }
 

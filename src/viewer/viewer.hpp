@@ -17,6 +17,14 @@ namespace srse::viewer {
 inline constexpr int kMinWidth = 80, kMinHeight = 24;
 inline constexpr int kMaxSpeed = 1024;  // events per tick
 
+/// A panel's place on the screen; w == 0: not shown.
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;
+};
+struct Layout {
+  Rect map, goals, traces, predictions, path, browser;
+};
+
 struct HandleResult {
   bool redraw = true;
   bool quit = false;
@@ -25,6 +33,8 @@ struct HandleResult {
 class Viewer {
  public:
   explicit Viewer(Session& session) : session_(session) {}
+  /// The screen size the keys act on (a page of scrolling); draw() takes its canvas's size.
+  void resize(int width, int height) { width_ = width, height_ = height; }
   HandleResult handle_key(int key);
   /// One tick of the run clock: steps `speed` events when running.
   void tick();
@@ -44,17 +54,21 @@ class Viewer {
   std::vector<SignId> chooser_signs() const;
   std::vector<HypothesisId> browser_rows() const;
 
-  void draw_map(Canvas& s, int x, int y, int w, int h) const;
-  void draw_traces(Canvas& s, int x, int y, int w, int h) const;
-  void draw_predictions(Canvas& s, int x, int y, int w, int h) const;
-  void draw_path(Canvas& s, int x, int y, int w, int h) const;
-  void draw_goals(Canvas& s, int x, int y, int w, int h) const;
-  void draw_browser(Canvas& s, int x, int y, int w, int h) const;
+  Layout layout(int width, int height) const;
+  int browser_page() const;  // hypotheses shown at the current size
+  void draw_title(Canvas& s) const;
+  void draw_map(Canvas& s, Rect r) const;
+  void draw_traces(Canvas& s, Rect r) const;
+  void draw_predictions(Canvas& s, Rect r) const;
+  void draw_path(Canvas& s, Rect r) const;
+  void draw_goals(Canvas& s, Rect r) const;
+  void draw_browser(Canvas& s, Rect r) const;
   void draw_status(Canvas& s) const;
   void draw_help(Canvas& s) const;
   void draw_chooser(Canvas& s) const;
 
   Session& session_;
+  int width_ = 100, height_ = 30;
   bool running_ = false;
   int speed_ = 1;  // events per tick
   bool show_map_ = true, show_traces_ = true, show_predictions_ = true, show_path_ = true,
