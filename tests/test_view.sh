@@ -21,6 +21,8 @@ for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
             replay-end:replay-end:replays/valenced.srr:100x30 \
             replay-end-80x24:replay-end:replays/valenced.srr:80x24 \
             help:help:replays/valenced.srr:100x30 \
+            help-80x24:help:replays/valenced.srr:80x24 \
+            help-end-80x24:help-end:replays/valenced.srr:80x24 \
             browser:browser:replays/valenced.srr:100x30 \
             browser-80x24:browser:replays/valenced.srr:80x24 \
             operator:operator:worlds/latent-33.maze:100x30 \
@@ -110,6 +112,14 @@ for bad in -5 abc 1x e-3 e ''; do
   grep -qF "g: expected a step number N or an event eN, not '$bad'" "$tmp/jb.txt" &&
     tail -1 "$tmp/jb.txt" | grep -q "| event 2/11 |" || { fail "jump to '$bad' is not refused"; tail -2 "$tmp/jb.txt"; }
 done
+
+# The help scrolls (up/down, j/k, pgup/pgdn) and any other key closes it.
+printf '? pgdn k j space\n' >"$tmp/help.keys"
+"$srse" view replays/valenced.srr --keys "$tmp/help.keys" --size 80x24 | grep -q -- "+- help" &&
+  fail "space does not close the help"
+printf '? pgdn q space\n' >"$tmp/help.keys"
+"$srse" view replays/valenced.srr --keys "$tmp/help.keys" --size 80x24 | tail -1 | grep -q "| event 0/11 |" ||
+  fail "q in the help does not quit"
 
 # A key that can do nothing in this state says why on the message line.
 says() {  # FILE KEYS TEXT [view options]: the screen after the keys shows TEXT

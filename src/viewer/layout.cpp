@@ -1,6 +1,7 @@
 #include "viewer/layout.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace srse::viewer {
 
@@ -12,6 +13,21 @@ std::string elide(const std::string& s, int width) {
 
 bool Table::joined(std::size_t c, const std::vector<int>& widths) const {
   return columns_[c].tight && c > 0 && widths[c - 1] > 0;  // the column it goes on from is shown
+}
+
+std::vector<std::string> wrap(const std::string& s, int width) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  std::istringstream in(s);
+  while (in >> word) {
+    if (!line.empty() && static_cast<int>(line.size() + 1 + word.size()) > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + elide(word, width);
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
 }
 
 void Table::fit(int width) {

@@ -13,6 +13,9 @@ inline constexpr char kElided = '~';
 /// `s` if it fits in `width`, else its first width-1 characters and '~'.
 std::string elide(const std::string& s, int width);
 
+/// `s` in lines of at most `width`, broken between words (a word longer than a line is elided).
+std::vector<std::string> wrap(const std::string& s, int width);
+
 struct Column {
   std::string header = {};
   std::string short_header = {};  ///< used when the table is too wide ("" : the header)

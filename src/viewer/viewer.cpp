@@ -278,7 +278,10 @@ void Viewer::run_command(const CommandInfo& c) {
       overlay_ = Layer::kPrompt;
       prompt_for_ = PromptFor::kCheckpointFile;
       break;
-    case CommandId::kHelp: overlay_ = Layer::kHelp; break;
+    case CommandId::kHelp:
+      overlay_ = Layer::kHelp;
+      help_scroll_ = 0;
+      break;
     case CommandId::kQuit: break;
   }
 }
@@ -298,7 +301,17 @@ HandleResult Viewer::handle_key(int key) {
     tick();
     return r;
   }
-  if (overlay_ == Layer::kHelp) {
+  if (overlay_ == Layer::kHelp) {  // the scrolling keys scroll it; any other key closes it
+    const CommandInfo* c = command_for(key);
+    const CommandId id = c != nullptr ? c->id : CommandId::kHelp;
+    if (id == CommandId::kScrollUp || id == CommandId::kScrollDown || id == CommandId::kPageUp ||
+        id == CommandId::kPageDown) {
+      const HelpView v = help_view(width_, height_);
+      const int by = id == CommandId::kScrollUp ? -1 : id == CommandId::kScrollDown ? 1
+                     : id == CommandId::kPageUp ? -v.page : v.page;
+      help_scroll_ = std::clamp(help_scroll_ + by, 0, std::max(int(v.lines.size()) - v.page, 0));
+      return r;
+    }
     overlay_ = Layer::kNone;
     if (key == 'q') r.quit = true;
     return r;
@@ -588,25 +601,43 @@ void Viewer::draw_status(Canvas& s) const {
     text(s, 1, y - 1, session_.message(), CellStyle::kGoal, s.width() - 2);
 }
 
-void Viewer::draw_help(Canvas& s) const {
-  const auto& table = command_table();
-  // One row per command, the operator's keys, and the frame: 29 rows, so it covers the title.
-  const int w = std::min(s.width() - 4, 76), h = std::min(s.height() - 1, int(table.size()) + 3);
-  const int x = (s.width() - w) / 2, y = 0;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
-  box(s, {x, y, w, h}, "help (any key closes)");
-  int row = y + 1;
-  for (const auto& c : table) {
-    if (row >= y + h - 2) break;  // a smaller terminal shows what fits
-    std::string keys = key_name(c.key);
-    if (c.alt_key != kKeyNone) keys += " " + key_name(c.alt_key);
-    text(s, x + 2, row++, fmt("%-11s %-13s %s", keys.c_str(), c.name, c.help), CellStyle::kText, w - 4);
-  }
+HelpView Viewer::help_view(int width, int height) const {
+  HelpView v;
+  // Keys, name and help text in columns; a help text too long for its column goes on below.
+  constexpr int kKeys = 11, kName = 13;
+  const int w = std::min(width - 4, 96), text_w = std::max(w - 4 - kKeys - kName - 2, 8);
+  auto add = [&](const std::string& keys, const std::string& name, const std::string& help) {
+    const auto parts = wrap(help, text_w);
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      v.lines.push_back(i == 0 ? fmt("%-*s %-*s %s", kKeys, keys.c_str(), kName, name.c_str(), parts[i].c_str())
+                               : std::string(kKeys + kName + 2, ' ') + parts[i]);
+  };
+  for (const auto& c : command_table())
+    add(key_name(c.key) + (c.alt_key != kKeyNone ? " " + key_name(c.alt_key) : ""), c.name, c.help);
   std::string responses;
   const auto& rs = session_.animat().world().info().responses;
   for (std::size_t i = 0; i < rs.size() && i < 9; ++i) responses += fmt(" %zu=%s", i + 1, rs[i].name.c_str());
-  text(s, x + 2, row, "operator:   1-9 take a response:" + responses, CellStyle::kText, w - 4);
+  add("1-9", "respond", "as the operator, take a response:" + responses);
+  // It covers the title and reaches down to the status line.
+  const int h = std::min(height - 1, int(v.lines.size()) + 2);
+  v.box = {(width - w) / 2, 0, w, h};
+  v.page = std::max(h - 2, 1);
+  return v;
+}
+
+void Viewer::draw_help(Canvas& s) const {
+  const HelpView v = help_view(s.width(), s.height());
+  const Rect& r = v.box;
+  for (int j = 0; j < r.h; ++j)
+    for (int i = 0; i < r.w; ++i) s.put(r.x + i, r.y + j, ' ', CellStyle::kText);
+  const int lines = int(v.lines.size());
+  const int first = std::clamp(help_scroll_, 0, std::max(lines - v.page, 0));
+  box(s, r, lines > v.page ? "help: up/down, pgup/pgdn scroll; other keys close" : "help (any key closes)");
+  for (int i = 0; i < v.page && first + i < lines; ++i)
+    text(s, r.x + 2, r.y + 1 + i, v.lines[first + i], CellStyle::kText, r.w - 4);
+  // Where there is more, the frame says so.
+  if (first > 0) text(s, r.x + r.w - 11, r.y, " ^ more ");
+  if (first + v.page < lines) text(s, r.x + r.w - 11, r.y + r.h - 1, " v more ");
 }
 
 void Viewer::draw_chooser(Canvas& s) const {

@@ -25,6 +25,13 @@ struct Layout {
   Rect map, goals, traces, predictions, path, browser;
 };
 
+/// The help overlay at a screen size: its frame and every line (those that do not fit scroll).
+struct HelpView {
+  Rect box;
+  std::vector<std::string> lines;
+  int page = 0;  ///< lines shown at once
+};
+
 struct HandleResult {
   bool redraw = true;
   bool quit = false;
@@ -56,6 +63,7 @@ class Viewer {
 
   Layout layout(int width, int height) const;
   int browser_page() const;  // hypotheses shown at the current size
+  HelpView help_view(int width, int height) const;
   void draw_title(Canvas& s) const;
   void draw_map(Canvas& s, Rect r) const;
   void draw_traces(Canvas& s, Rect r) const;
@@ -76,6 +84,7 @@ class Viewer {
   SortBy sort_ = SortBy::kCm;
   std::string filter_;
   int scroll_ = 0;
+  int help_scroll_ = 0;  // first help line shown
   Layer overlay_ = Layer::kNone;
   PromptFor prompt_for_ = PromptFor::kJump;
   std::string prompt_;
