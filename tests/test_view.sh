@@ -61,6 +61,32 @@ printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/ck.keys" --dump-screen "$tmp/ck.txt" || fail "checkpoint from the viewer"
 "$srse" inspect "$tmp/v.srck" | grep -q "agent step 3" || fail "the viewer's checkpoint is not at step 3"
 
+# A map larger than its panel follows the robot: a 60x60 maze starting near its bottom right.
+{
+  echo "name: big-60"
+  for r in $(seq 0 59); do
+    line=""
+    for c in $(seq 0 59); do
+      if [ "$r" -eq 0 ] || [ "$r" -eq 59 ] || [ "$c" -eq 0 ] || [ "$c" -eq 59 ]; then line+="#"
+      elif [ "$r" -eq 57 ] && [ "$c" -eq 57 ]; then line+="S"
+      elif [ "$r" -eq 1 ] && [ "$c" -eq 1 ]; then line+="G"
+      else line+="."; fi
+    done
+    echo "$line"
+  done
+} >"$tmp/big.maze"
+for size in 80x24 100x30; do
+  for keys in "space space space space" "g type:300 enter"; do
+    printf '%s\n' "$keys" >"$tmp/big.keys"
+    "$srse" view "$tmp/big.maze" --keys "$tmp/big.keys" --size $size >"$tmp/big.txt" 2>&1 || fail "view big.maze: $(cat "$tmp/big.txt")"
+    # The map panel: the rows below the title down to its frame, the columns inside it.
+    awk -v w="${size%x*}" 'NR > 2 && /^\+/ { exit } NR > 2 { print substr($0, 2, int(w * 3 / 10) - 2) }' \
+      "$tmp/big.txt" | grep -q "@" || { fail "$size, '$keys': the robot is not in the map panel"; cat "$tmp/big.txt"; }
+    head -1 "$tmp/big.txt" | grep -q "big-60" || fail "big.maze: no title"
+    sed -n 2p "$tmp/big.txt" | grep -q "world: big-60 -*^-" || { fail "$size: no mark of more map above"; sed -n 2p "$tmp/big.txt"; }
+  done
+done
+
 # Live-only options with a recording or a checkpoint would be ignored: they are usage errors.
 for opt in "--seed 2" "--goal end" "--goal-from-trial 2" "--trials 3" "--max-steps 9" \
            "--plugin grid-maze" "--alpha 0.4" "--vlpb" "--reward-alpha 0.3"; do

@@ -368,15 +368,29 @@ std::string fields(std::vector<Column> columns, int width, const std::string& se
   return t.header();
 }
 
-// The extent of the world's drawing: what it writes into a canvas larger than any panel.
-std::pair<int, int> map_extent(const World& world) {
-  Canvas probe(256, 256);
-  world.render(probe, {});
+// A world draws itself whole into a canvas larger than any panel; the panel shows a part.
+constexpr int kProbeSize = 256;
+
+// The extent of a world's drawing: the cells it wrote.
+std::pair<int, int> drawn_extent(const Canvas& c) {
   int w = 0, h = 0;
-  for (int j = 0; j < probe.height(); ++j)
-    for (int i = 0; i < probe.width(); ++i)
-      if (probe.at(i, j).ch != ' ') w = std::max(w, i + 1), h = std::max(h, j + 1);
+  for (int j = 0; j < c.height(); ++j)
+    for (int i = 0; i < c.width(); ++i)
+      if (c.at(i, j).ch != ' ') w = std::max(w, i + 1), h = std::max(h, j + 1);
   return {w, h};
+}
+
+std::pair<int, int> map_extent(const World& world) {
+  Canvas probe(kProbeSize, kProbeSize);
+  world.render(probe, {});
+  return drawn_extent(probe);
+}
+
+// The first of a map's `size` cells shown in `room` cells: 0 if it all fits, else the robot
+// (at `robot`, -1 if none was drawn) centred, without showing past either edge.
+int viewport(int size, int room, int robot) {
+  if (size <= room || robot < 0) return 0;
+  return std::clamp(robot - room / 2, 0, size - room);
 }
 
 CellStyle plain(std::size_t) { return CellStyle::kText; }
@@ -389,8 +403,8 @@ Layout Viewer::layout(int width, int height) const {
   const int avail = bottom - top;
   const auto [map_w, map_h] = map_extent(session_.animat().world());
   // The left column is as narrow as the goals allow, for the tables beside it (at 80x24 the
-  // valenced path's five columns just fit).
-  const int left_w = std::max(map_w + 2, 23);
+  // valenced path's five columns just fit), and a wide map gets a viewport.
+  const int left_w = std::clamp(map_w + 2, 23, std::max(23, width * 3 / 10));
   const int rest = width - left_w;
   const int mid_w = std::min(rest / 2, std::max(34, rest * 2 / 5)), right_w = rest - mid_w;
   // Left column: map, goals.
@@ -426,7 +440,7 @@ int Viewer::browser_page() const { return std::max(layout(width_, height_).brows
 void Viewer::draw_map(Canvas& s, Rect r) const {
   const Animat& a = session_.animat();
   box(s, r, "world: " + a.world().info().world_name);
-  Canvas map(r.w - 2, r.h - 2);
+  Canvas full(kProbeSize, kProbeSize);
   srse::Overlay ov;
   const Agent& agent = a.agent();
   if (const Goal* g = agent.goals().top())
@@ -435,10 +449,26 @@ void Viewer::draw_map(Canvas& s, Rect r) const {
   for (const auto& [sign, arc] : valenced_path(a))
     for (TokenId t : agent.signs().items(sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
-  a.world().render(map, ov);
-  for (int j = 0; j < map.height(); ++j)
-    for (int i = 0; i < map.width(); ++i)
-      if (map.at(i, j).ch != ' ') s.put(r.x + 1 + i, r.y + 1 + j, map.at(i, j).ch, map.at(i, j).style);
+  a.world().render(full, ov);
+  // A map larger than its panel follows the robot.
+  const auto [map_w, map_h] = drawn_extent(full);
+  int robot_x = -1, robot_y = -1;
+  for (int j = 0; j < map_h && robot_x < 0; ++j)
+    for (int i = 0; i < map_w; ++i)
+      if (full.at(i, j).style == CellStyle::kRobot) {
+        robot_x = i, robot_y = j;
+        break;
+      }
+  const int iw = r.w - 2, ih = r.h - 2;
+  const int ox = viewport(map_w, iw, robot_x), oy = viewport(map_h, ih, robot_y);
+  for (int j = 0; j < ih && oy + j < full.height(); ++j)
+    for (int i = 0; i < iw && ox + i < full.width(); ++i)
+      if (const Cell& c = full.at(ox + i, oy + j); c.ch != ' ') s.put(r.x + 1 + i, r.y + 1 + j, c.ch, c.style);
+  // The frame marks the sides with more map beyond them.
+  if (ox > 0) s.put(r.x, r.y + r.h / 2, '<', CellStyle::kText);
+  if (ox + iw < map_w) s.put(r.x + r.w - 1, r.y + r.h / 2, '>', CellStyle::kText);
+  if (oy > 0) s.put(r.x + r.w - 3, r.y, '^', CellStyle::kText);
+  if (oy + ih < map_h) s.put(r.x + r.w - 3, r.y + r.h - 1, 'v', CellStyle::kText);
 }
 
 void Viewer::draw_traces(Canvas& s, Rect r) const {
