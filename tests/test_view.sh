@@ -131,6 +131,29 @@ printf 'g type:30 enter\n' >"$tmp/j.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/j.keys" | tail -1 | grep -q "^ step 30 | trial 1 " || fail "jump to step 30"
 printf 'space space space space space g type:e2 enter\n' >"$tmp/j2.keys"
 "$srse" view replays/valenced.srr --keys "$tmp/j2.keys" | tail -1 | grep -q "| event 2/11 |" || fail "jump to event 2"
+# A long live seek goes on a chunk of events a tick, shows its progress and is cancelled by any
+# key; a short one (above: step 30) is done at once.
+status_step() { tail -1 "$1" | sed -n 's/^ step \([0-9]*\) .*/\1/p'; }
+printf 'g type:99999999999 enter\n' >"$tmp/seek.keys"
+timeout 20 "$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
+grep -qE "^ seeking step [0-9]+ of 99999999999 -- any key cancels$" "$tmp/seek.txt" ||
+  { fail "a long seek shows no progress"; tail -2 "$tmp/seek.txt"; }
+printf 'g type:99999999999 enter tick:2 space\n' >"$tmp/seek.keys"
+timeout 20 "$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
+at=$(status_step "$tmp/seek.txt")
+[ -n "$at" ] && grep -qF "g: cancelled at step $at (of 99999999999)" "$tmp/seek.txt" ||
+  { fail "a key does not cancel a seek (or the seek did not stop there)"; tail -2 "$tmp/seek.txt"; }
+printf 'g type:2500 enter tick:5\n' >"$tmp/seek.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 2500 | trial 5 " ||
+  fail "ticks do not take a seek to its step"
+printf 'g type:2500 enter\n' >"$tmp/seek.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
+[ "$(status_step "$tmp/seek.txt")" -lt 2500 ] && grep -q "seeking step" "$tmp/seek.txt" ||
+  fail "a seek of 2500 steps is done in one tick"
+printf 'g type:2500 enter tick:5 g type:100 enter\n' >"$tmp/seek.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 100 | .* event 100/2504 " ||
+  fail "a seek back is not done at once"
+
 # A jump target is digits (after an e for an event): anything else is refused and says so.
 for bad in -5 abc 1x e-3 e ''; do
   printf 'space space g type:%s enter\n' "$bad" >"$tmp/jb.keys"
@@ -166,6 +189,7 @@ says replays/valenced.srr 'b' "at the start: there is nothing to step back to"
 says replays/valenced.srr 'g type:e11 enter space' "the end of the recording (11 events)"
 says replays/valenced.srr 'g type:e11 enter n' "the end of the recording (11 events)"
 says replays/valenced.srr 'g type:e11 enter r' "r: the end of the recording (11 events)"
+says replays/valenced.srr 'g type:99999 enter' "g: stopped at step 4036: the end of the recording (11 events)"
 says replays/valenced.srr 'Z' "unknown key 'Z' (? for help)"
 says replays/valenced.srr 'enter' "enter does nothing here (? for help)"
 says replays/valenced.srr '-' "-: already the slowest (x1)"
@@ -206,6 +230,20 @@ if command -v tmux >/dev/null; then
   grep -q " step 0 | trial 0 " "$tmp/before.txt" || { fail "tmux: no status line at start"; cat "$tmp/before.txt"; }
   grep -q " step 8 | trial 1 " "$tmp/after.txt" || { fail "tmux: the step counter did not advance"; cat "$tmp/after.txt"; }
   [ "$(grep -n '@' "$tmp/before.txt")" != "$(grep -n '@' "$tmp/after.txt")" ] || fail "tmux: the robot did not move"
+  # A long seek on a terminal: the loop polls, so the screen shows progress and a key cancels.
+  tmux send-keys -t v g 99999999999 Enter
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/seek1.txt"
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/seek2.txt"
+  tmux send-keys -t v x
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/seek3.txt"
+  grep -q "seeking step .* of 99999999999 -- any key cancels" "$tmp/seek1.txt" ||
+    { fail "tmux: a long seek shows no progress"; cat "$tmp/seek1.txt"; }
+  [ "$(grep "^ step" "$tmp/seek1.txt")" != "$(grep "^ step" "$tmp/seek2.txt")" ] ||
+    fail "tmux: the seek does not advance on the screen"
+  grep -q "g: cancelled at step" "$tmp/seek3.txt" || { fail "tmux: a key does not cancel the seek"; cat "$tmp/seek3.txt"; }
   tmux send-keys -t v q
   sleep 1
   tmux capture-pane -t v -p >"$tmp/quit.txt"

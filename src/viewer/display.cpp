@@ -93,7 +93,8 @@ void run_on_terminal(Viewer& viewer) {
         attroff(attr);
       }
     refresh();
-    timeout(viewer.running() ? viewer.tick_delay_ms() : -1);
+    // A seek goes on between keys: poll, so that any key can cancel it.
+    timeout(viewer.seeking() ? 0 : viewer.running() ? viewer.tick_delay_ms() : -1);
     const int ch = getch();
     if (ch == ERR) {
       viewer.tick();

@@ -169,10 +169,16 @@ void Session::next_trial() {
     if (data_.events[position_ - 1].kind == EventKind::kEndTrial) break;
 }
 
-void Session::seek_step(Step step) {
-  if (animat_->agent().step() > step) seek(0);
-  while (animat_->agent().step() < step && forward()) {
+bool Session::seek_step(Step step, std::size_t max_events) {
+  if (animat_->agent().step() > step) {  // back: to the last stored state before the step
+    std::size_t at = 0;
+    for (const auto& [k, state] : data_.checkpoints)
+      if (state.agent.step < step) at = k;
+    seek(at);
   }
+  for (std::size_t i = 0; i < max_events && animat_->agent().step() < step; ++i)
+    if (!forward()) return true;  // message() says why
+  return animat_->agent().step() >= step;
 }
 
 bool Session::operator_step(ResponseId r) {

@@ -58,9 +58,11 @@ class Session {
   void seek(std::size_t position);
   /// Forward to the end of the current trial (or as far as the run goes).
   void next_trial();
-  /// To the first event after which the agent's step counter is at least `step` (live runs go
-  /// on running the model to get there; recorded runs stop at their end).
-  void seek_step(Step step);
+  /// Towards the first event after which the agent's step counter is at least `step` (live
+  /// runs go on running the model to get there; recorded runs stop at their end), at most
+  /// `max_events` events forward a call, so that a long seek can show progress and be
+  /// cancelled. True when done: there, or stopped (message() says why).
+  bool seek_step(Step step, std::size_t max_events);
 
   Control control() const { return control_; }
   void set_control(Control c) { control_ = c; }

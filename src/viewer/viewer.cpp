@@ -100,6 +100,10 @@ std::vector<std::pair<SignId, HypothesisId>> valenced_path(const Animat& animat)
 int Viewer::tick_delay_ms() const { return 200; }
 
 void Viewer::tick() {
+  if (seeking_) {
+    seek_some();
+    return;
+  }
   if (!running_) return;
   for (int i = 0; i < speed_; ++i) {
     if (!session_.forward()) {
@@ -149,12 +153,23 @@ void Viewer::jump(const std::string& to) {  // "N": the agent's step N; "eN": ev
     return;
   }
   if (!event) {
-    session_.seek_step(*n);
+    running_ = false;
+    seeking_ = *n;
+    seek_some();  // a short seek is done at once
     return;
   }
   session_.seek(*n);
   if (*n > session_.size())
     session_.set_message(fmt("g: there are %zu events; this is the last", session_.size()));
+}
+
+void Viewer::seek_some() {
+  if (!session_.seek_step(*seeking_, kSeekChunk)) return;
+  const Step at = session_.animat().agent().step();
+  if (at < *seeking_)
+    session_.set_message(fmt("g: stopped at step %llu: ", static_cast<unsigned long long>(at)) +
+                         session_.message());
+  seeking_.reset();
 }
 
 void Viewer::finish_prompt() {
@@ -299,6 +314,13 @@ HandleResult Viewer::handle_key(int key) {
   if (key == kKeyResize) return r;
   if (key == kKeyTick) {
     tick();
+    return r;
+  }
+  if (seeking_ && key != 'q') {  // any key cancels a seek (q quits)
+    session_.set_message(fmt("g: cancelled at step %llu (of %llu)",
+                             static_cast<unsigned long long>(session_.animat().agent().step()),
+                             static_cast<unsigned long long>(*seeking_)));
+    seeking_.reset();
     return r;
   }
   if (overlay_ == Layer::kHelp) {  // the scrolling keys scroll it; any other key closes it
@@ -627,8 +649,11 @@ void Viewer::draw_status(Canvas& s) const {
   if (running_) f.push_back({.header = fmt("running x%d", speed_)});
   for (int i = 0; i < s.width(); ++i) s.put(i, y, ' ', CellStyle::kText);
   text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());
-  if (!session_.message().empty() && s.height() > 2)
-    text(s, 1, y - 1, session_.message(), CellStyle::kGoal, s.width() - 2);
+  const std::string message =
+      seeking_ ? fmt("seeking step %llu of %llu -- any key cancels",
+                     static_cast<unsigned long long>(a.agent().step()), static_cast<unsigned long long>(*seeking_))
+               : session_.message();
+  if (!message.empty() && s.height() > 2) text(s, 1, y - 1, message, CellStyle::kGoal, s.width() - 2);
 }
 
 HelpView Viewer::help_view(int width, int height) const {

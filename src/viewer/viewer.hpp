@@ -5,6 +5,7 @@
 // the session.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace srse::viewer {
 
 inline constexpr int kMinWidth = 80, kMinHeight = 24;
 inline constexpr int kMaxSpeed = 1024;  // events per tick
+inline constexpr std::size_t kSeekChunk = 1000;  // events per tick of a long g
 
 /// A panel's place on the screen; w == 0: not shown.
 struct Rect {
@@ -47,6 +49,8 @@ class Viewer {
   void tick();
   void draw(Canvas& screen) const;
   bool running() const { return running_; }
+  /// A g on its way (a tick takes it kSeekChunk events further; any key but q cancels it).
+  bool seeking() const { return seeking_.has_value(); }
   int tick_delay_ms() const;
 
  private:
@@ -58,6 +62,7 @@ class Viewer {
   void operator_key(int key);
   void finish_prompt();
   void jump(const std::string& to);
+  void seek_some();
   std::vector<SignId> chooser_signs() const;
   std::vector<HypothesisId> browser_rows() const;
 
@@ -78,6 +83,7 @@ class Viewer {
   Session& session_;
   int width_ = 100, height_ = 30;
   bool running_ = false;
+  std::optional<Step> seeking_;  // the agent step a g is on its way to
   int speed_ = 1;  // events per tick
   bool show_map_ = true, show_traces_ = true, show_predictions_ = true, show_path_ = true,
        show_goals_ = true, big_browser_ = false;
