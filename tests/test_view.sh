@@ -212,6 +212,10 @@ grep -q "terminal too small: 60x20, srse view needs 80x24" "$tmp/small.txt" || f
 "$srse" view worlds/latent-33.maze --keys <(echo "nosuchkey") >"$tmp/out" 2>"$tmp/err"
 [ $? -eq 1 ] && grep -q "unknown key 'nosuchkey'" "$tmp/err" || fail "unknown key"
 "$srse" view >/dev/null 2>&1; [ $? -eq 2 ] || fail "no file: exit 2"
+for size in 80x24junk 80 x24 0x24 80x-1 1001x24; do
+  "$srse" view worlds/latent-33.maze --keys /dev/null --size "$size" >/dev/null 2>"$tmp/err"
+  [ $? -eq 2 ] && grep -qxF "srse: view: --size: expected WxH, e.g. 100x30" "$tmp/err" || fail "--size $size accepted"
+done
 
 # The man page lists every key of the command table.
 "$srse" view --list-keys >"$tmp/keys.roff"

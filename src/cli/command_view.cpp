@@ -65,8 +65,10 @@ class ViewCommand final : public Command {
     }
     check_model_options(params_);
     if (run_.trials < 1) throw UsageError("--trials: must be at least 1");
-    if (std::sscanf(size_.c_str(), "%dx%d", &width_, &height_) != 2 || width_ < 1 || height_ < 1 ||
-        width_ > 1000 || height_ > 1000)
+    int used = 0;  // all of it: "80x24junk" is not a size either
+    if (std::sscanf(size_.c_str(), "%dx%d%n", &width_, &height_, &used) != 2 ||
+        used != static_cast<int>(size_.size()) || width_ < 1 || height_ < 1 || width_ > 1000 ||
+        height_ > 1000)
       throw UsageError("--size: expected WxH, e.g. 100x30");
     if (!dump_.empty() && keys_.empty()) throw UsageError("--dump-screen: needs --keys SCRIPT");
     return true;
