@@ -107,8 +107,9 @@ done
   for f in "$src/replays/valenced.srr" "$tmp/v.srck"; do
     "$srse" view "$f" --keys /dev/null >/dev/null 2>"$tmp/err"
     rc=$?
-    [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
-      grep -qF "world file worlds/latent-33.maze: no such file (give --world FILE if it has moved)" "$tmp/err" ||
+    [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -qF "worlds/latent-33.maze" "$tmp/err" &&
+      [ "$(grep -o "(give --world FILE if it has moved)" "$tmp/err" | wc -l)" -eq 1 ] &&
+      grep -q "(give --world FILE if it has moved)$" "$tmp/err" ||
       { fail "view $f from elsewhere: exit $rc, the error does not mention --world"; cat "$tmp/err"; }
     "$srse" view "$f" --world "$src/worlds/latent-33.maze" --keys /dev/null >"$tmp/out" 2>"$tmp/err" &&
       tail -1 "$tmp/out" | grep -q "^ step " || { fail "view $f --world"; cat "$tmp/err"; }

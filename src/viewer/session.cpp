@@ -19,9 +19,10 @@ std::unique_ptr<Animat> open_animat(const Checkpoint& c, const std::filesystem::
     return restore_animat(c, world);
   } catch (const FormatError& e) {
     std::error_code ec;
-    const bool missing = world.empty() && !std::filesystem::exists(c.run.world_file, ec);
-    throw FormatError(file.string() + ": " + e.what() +
-                      (missing ? " (give --world FILE if it has moved)" : ""));
+    const std::string what = e.what();
+    const bool missing = world.empty() && !std::filesystem::exists(c.run.world_file, ec) &&
+                         what.find("--world") == std::string::npos;  // unless it says so already
+    throw FormatError(file.string() + ": " + what + (missing ? " (give --world FILE if it has moved)" : ""));
   }
 }
 }  // namespace
