@@ -12,18 +12,32 @@ trap 'rm -rf "$tmp"; tmux kill-server 2>/dev/null' EXIT
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
-# Goldens: the screen after each key script, at 100x30. To update one on purpose:
-#   srse view FILE --keys tests/view/NAME.keys --dump-screen tests/view/NAME.golden
+# Goldens: the screen after a key script at a fixed size (NAME:KEYS:FILE:SIZE; the golden is
+# tests/view/NAME.golden, the script tests/view/KEYS.keys). To update one on purpose:
+#   srse view FILE --keys tests/view/KEYS.keys --size SIZE --dump-screen tests/view/NAME.golden
 # and read the new screen before committing it.
-for case in replay-steps:replays/valenced.srr replay-end:replays/valenced.srr help:replays/valenced.srr \
-            browser:replays/valenced.srr \
-            operator:worlds/latent-33.maze; do
-  name=${case%%:*}
-  file=${case#*:}
-  if ! "$srse" view "$file" --keys "tests/view/$name.keys" --dump-screen "$tmp/$name.txt" --size 100x30 2>"$tmp/err"; then
+for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
+            replay-steps-80x24:replay-steps:replays/valenced.srr:80x24 \
+            replay-end:replay-end:replays/valenced.srr:100x30 \
+            replay-end-80x24:replay-end:replays/valenced.srr:80x24 \
+            help:help:replays/valenced.srr:100x30 \
+            help-80x24:help:replays/valenced.srr:80x24 \
+            help-end-80x24:help-end:replays/valenced.srr:80x24 \
+            browser:browser:replays/valenced.srr:100x30 \
+            browser-80x24:browser:replays/valenced.srr:80x24 \
+            operator:operator:worlds/latent-33.maze:100x30 \
+            operator-80x24:operator:worlds/latent-33.maze:80x24; do
+  IFS=: read -r name keys file size <<<"$case"
+  if ! "$srse" view "$file" --keys "tests/view/$keys.keys" --dump-screen "$tmp/$name.txt" --size "$size" 2>"$tmp/err"; then
     fail "view $name: $(cat "$tmp/err")"; continue
   fi
   diff -u "tests/view/$name.golden" "$tmp/$name.txt" >"$tmp/diff" || { fail "screen $name differs:"; cat "$tmp/diff"; }
+done
+# At the documented minimum size no number or word is cut: the path's Pv and the goal's reward.
+for size in 80x24 100x30; do
+  "$srse" view replays/valenced.srr --keys tests/view/replay-steps.keys --size $size >"$tmp/fit.txt"
+  grep -q " 7\.000 " "$tmp/fit.txt" && grep -q " 2\.000 " "$tmp/fit.txt" && grep -q "p=1 reward " "$tmp/fit.txt" ||
+    { fail "a field is cut at $size"; cat "$tmp/fit.txt"; }
 done
 
 # An operator session written from the viewer replays exactly.
@@ -34,16 +48,162 @@ grep -q "wrote $tmp/op.srr" "$tmp/op.txt" || fail "the viewer did not say it wro
 grep -q "every hash matches" "$tmp/out" || fail "no verification line"
 "$srse" inspect "$tmp/op.srr" --json | grep -q '"events": 1[0-9]' || fail "the replay does not hold the session's events"
 
+# Removing a goal is not satisfying it, even when its sign is active (the robot's own place).
+printf 'space G type:10,4 enter x\n' >"$tmp/rm.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/rm.keys" >"$tmp/rm.txt"
+grep -q "satisfied" "$tmp/rm.txt" && { fail "a goal removed with x is shown as satisfied"; head -20 "$tmp/rm.txt"; }
+grep -q "(none: exploring)" "$tmp/rm.txt" || fail "x did not remove the goal"
+# ...while a goal reached is (the valenced trial's last step).
+grep -q "satisfied: loc:1,4" tests/view/replay-end.golden || fail "replay-end.golden lost its satisfied goal"
+
 # A checkpoint written from the viewer resumes.
 printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/ck.keys" --dump-screen "$tmp/ck.txt" || fail "checkpoint from the viewer"
 "$srse" inspect "$tmp/v.srck" | grep -q "agent step 3" || fail "the viewer's checkpoint is not at step 3"
+
+# A map larger than its panel follows the robot: a 60x60 maze starting near its bottom right.
+{
+  echo "name: big-60"
+  for r in $(seq 0 59); do
+    line=""
+    for c in $(seq 0 59); do
+      if [ "$r" -eq 0 ] || [ "$r" -eq 59 ] || [ "$c" -eq 0 ] || [ "$c" -eq 59 ]; then line+="#"
+      elif [ "$r" -eq 57 ] && [ "$c" -eq 57 ]; then line+="S"
+      elif [ "$r" -eq 1 ] && [ "$c" -eq 1 ]; then line+="G"
+      else line+="."; fi
+    done
+    echo "$line"
+  done
+} >"$tmp/big.maze"
+for size in 80x24 100x30; do
+  for keys in "space space space space" "g type:300 enter"; do
+    printf '%s\n' "$keys" >"$tmp/big.keys"
+    "$srse" view "$tmp/big.maze" --keys "$tmp/big.keys" --size $size >"$tmp/big.txt" 2>&1 || fail "view big.maze: $(cat "$tmp/big.txt")"
+    # The map panel: the rows below the title down to its frame, the columns inside it.
+    awk -v w="${size%x*}" 'NR > 2 && /^\+/ { exit } NR > 2 { print substr($0, 2, int(w * 3 / 10) - 2) }' \
+      "$tmp/big.txt" | grep -q "@" || { fail "$size, '$keys': the robot is not in the map panel"; cat "$tmp/big.txt"; }
+    head -1 "$tmp/big.txt" | grep -q "big-60" || fail "big.maze: no title"
+    sed -n 2p "$tmp/big.txt" | grep -q "world: big-60 -*^-" || { fail "$size: no mark of more map above"; sed -n 2p "$tmp/big.txt"; }
+  done
+done
+
+# Live-only options with a recording or a checkpoint would be ignored: they are usage errors.
+for opt in "--seed 2" "--goal end" "--goal-from-trial 2" "--trials 3" "--max-steps 9" \
+           "--plugin grid-maze" "--alpha 0.4" "--vlpb" "--reward-alpha 0.3"; do
+  for f in replays/valenced.srr "$tmp/v.srck"; do
+    # shellcheck disable=SC2086
+    "$srse" view "$f" $opt --keys /dev/null >/dev/null 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+      grep -qxF "srse: view: ${opt%% *}: only for a live run (a WORLD-FILE), not for $f" "$tmp/err" ||
+      { fail "view $f $opt: exit $rc, not the live-only usage error"; cat "$tmp/err"; }
+  done
+done
+"$srse" view worlds/latent-33.maze --seed 2 --alpha 0.4 --keys /dev/null >/dev/null || fail "live options on a world file"
+
+# --world: a recording or checkpoint whose world path is relative, viewed from elsewhere.
+(
+  cd "$tmp" || exit 1
+  for f in "$src/replays/valenced.srr" "$tmp/v.srck"; do
+    "$srse" view "$f" --keys /dev/null >/dev/null 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -qF "worlds/latent-33.maze" "$tmp/err" &&
+      [ "$(grep -o "(give --world FILE if it has moved)" "$tmp/err" | wc -l)" -eq 1 ] &&
+      grep -q "(give --world FILE if it has moved)$" "$tmp/err" ||
+      { fail "view $f from elsewhere: exit $rc, the error does not mention --world"; cat "$tmp/err"; }
+    "$srse" view "$f" --world "$src/worlds/latent-33.maze" --keys /dev/null >"$tmp/out" 2>"$tmp/err" &&
+      tail -1 "$tmp/out" | grep -q "^ step " || { fail "view $f --world"; cat "$tmp/err"; }
+  done
+  # The session written from there names the world given.
+  printf 'space w type:%s enter q\n' "$tmp/moved.srr" >"$tmp/mv.keys"
+  "$srse" view "$tmp/v.srck" --world "$src/worlds/latent-33.maze" --keys "$tmp/mv.keys" >/dev/null &&
+    "$srse" replay "$tmp/moved.srr" --verify >/dev/null || fail "a session written with --world does not replay"
+  # The world must still be the same file (its hash).
+  sed 's/^name: latent-33/name: other/' "$src/worlds/latent-33.maze" >"$tmp/other.maze"
+  "$srse" view "$src/replays/valenced.srr" --world "$tmp/other.maze" --keys /dev/null >/dev/null 2>"$tmp/err"
+  [ $? -eq 1 ] && grep -q "has changed since the file was written" "$tmp/err" || { fail "--world with another world"; cat "$tmp/err"; }
+) || fail "--world tests"
+"$srse" view worlds/latent-33.maze --world worlds/latent-33.maze --keys /dev/null >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -qxF "srse: view: --world: only for FILE.srr or FILE.srck, not for a WORLD-FILE (worlds/latent-33.maze)" "$tmp/err" ||
+  { fail "--world with a WORLD-FILE"; cat "$tmp/err"; }
 
 # Jumping: to an agent step (running the model forward when live), or to an event number.
 printf 'g type:30 enter\n' >"$tmp/j.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/j.keys" | tail -1 | grep -q "^ step 30 | trial 1 " || fail "jump to step 30"
 printf 'space space space space space g type:e2 enter\n' >"$tmp/j2.keys"
 "$srse" view replays/valenced.srr --keys "$tmp/j2.keys" | tail -1 | grep -q "| event 2/11 |" || fail "jump to event 2"
+# A long live seek goes on a chunk of events a tick, shows its progress and is cancelled by any
+# key; a short one (above: step 30) is done at once.
+status_step() { tail -1 "$1" | sed -n 's/^ step \([0-9]*\) .*/\1/p'; }
+printf 'g type:99999999999 enter\n' >"$tmp/seek.keys"
+timeout 20 "$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
+grep -qE "^ seeking step [0-9]+ of 99999999999 -- any key cancels$" "$tmp/seek.txt" ||
+  { fail "a long seek shows no progress"; tail -2 "$tmp/seek.txt"; }
+printf 'g type:99999999999 enter tick:2 space\n' >"$tmp/seek.keys"
+timeout 20 "$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
+at=$(status_step "$tmp/seek.txt")
+[ -n "$at" ] && grep -qF "g: cancelled at step $at (of 99999999999)" "$tmp/seek.txt" ||
+  { fail "a key does not cancel a seek (or the seek did not stop there)"; tail -2 "$tmp/seek.txt"; }
+printf 'g type:2500 enter tick:5\n' >"$tmp/seek.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 2500 | trial 5 " ||
+  fail "ticks do not take a seek to its step"
+printf 'g type:2500 enter\n' >"$tmp/seek.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
+[ "$(status_step "$tmp/seek.txt")" -lt 2500 ] && grep -q "seeking step" "$tmp/seek.txt" ||
+  fail "a seek of 2500 steps is done in one tick"
+printf 'g type:2500 enter tick:5 g type:100 enter\n' >"$tmp/seek.keys"
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 100 | .* event 100/2504 " ||
+  fail "a seek back is not done at once"
+
+# A jump target is digits (after an e for an event): anything else is refused and says so.
+for bad in -5 abc 1x e-3 e ''; do
+  printf 'space space g type:%s enter\n' "$bad" >"$tmp/jb.keys"
+  "$srse" view replays/valenced.srr --keys "$tmp/jb.keys" >"$tmp/jb.txt"
+  grep -qF "g: expected a step number N or an event eN, not '$bad'" "$tmp/jb.txt" &&
+    tail -1 "$tmp/jb.txt" | grep -q "| event 2/11 |" || { fail "jump to '$bad' is not refused"; tail -2 "$tmp/jb.txt"; }
+done
+
+# The help scrolls (up/down, j/k, pgup/pgdn) and any other key closes it.
+printf '? pgdn k j space\n' >"$tmp/help.keys"
+"$srse" view replays/valenced.srr --keys "$tmp/help.keys" --size 80x24 | grep -q -- "+- help" &&
+  fail "space does not close the help"
+printf '? pgdn q space\n' >"$tmp/help.keys"
+"$srse" view replays/valenced.srr --keys "$tmp/help.keys" --size 80x24 | tail -1 | grep -q "| event 0/11 |" ||
+  fail "q in the help does not quit"
+
+# A key that can do nothing in this state says why on the message line.
+says() {  # FILE KEYS TEXT [view options]: the screen after the keys shows TEXT
+  local file=$1 keys=$2 text=$3
+  shift 3
+  printf '%s\n' "$keys" >"$tmp/says.keys"
+  "$srse" view "$file" "$@" --keys "$tmp/says.keys" --size 80x24 >"$tmp/says.txt" 2>&1 ||
+    { fail "view $file with '$keys': $(cat "$tmp/says.txt")"; return; }
+  grep -qF -- "$text" "$tmp/says.txt" || { fail "'$keys' on $file does not say '$text'"; tail -2 "$tmp/says.txt"; }
+}
+fixed="a recorded run cannot be changed"
+says replays/valenced.srr 'o' "o: $fixed"
+says replays/valenced.srr 'G' "G: $fixed"
+says replays/valenced.srr 'x' "x: $fixed"
+says replays/valenced.srr '1' "1: $fixed"
+says replays/valenced.srr 'left' "at the start: there is nothing to step back to"
+says replays/valenced.srr 'b' "at the start: there is nothing to step back to"
+says replays/valenced.srr 'g type:e11 enter space' "the end of the recording (11 events)"
+says replays/valenced.srr 'g type:e11 enter n' "the end of the recording (11 events)"
+says replays/valenced.srr 'g type:e11 enter r' "r: the end of the recording (11 events)"
+says replays/valenced.srr 'g type:99999 enter' "g: stopped at step 4036: the end of the recording (11 events)"
+says replays/valenced.srr 'Z' "unknown key 'Z' (? for help)"
+says replays/valenced.srr 'enter' "enter does nothing here (? for help)"
+says replays/valenced.srr '-' "-: already the slowest (x1)"
+says replays/valenced.srr 'h T' "T: hides the traces, under the large browser (h for the normal layout)"
+says replays/valenced.srr 'up' "up: at the top of the hypotheses"
+says replays/valenced.srr 'h pgdn pgdn pgdn pgdn pgdn pgdn pgdn pgdn' "pgdn: at the end of the hypotheses"
+says worlds/latent-33.maze 'space x' "x: there is no goal to remove"
+says worlds/latent-33.maze 'space 2' "2: the model has control: press o to take it, then 1-9 choose a response"
+says worlds/latent-33.maze 'space o 7' "no response 7: this world has 4 (1-4)"
+says worlds/latent-33.maze 'space o r' "r: the operator has control: choose a response (1-9), or o to hand it back"
+says worlds/latent-33.maze 'space o space' "the operator has control"
+says worlds/latent-33.maze 'space G type:nosuch enter' "G: no known sign contains 'nosuch'"
+says worlds/latent-33.maze 'n space' "the run is over: trial 1 of 1 has ended" --trials 1 --max-steps 5
 
 # Too small a terminal shows a message instead of panels; not a terminal is an error.
 "$srse" view worlds/latent-33.maze --keys /dev/null --size 60x20 >"$tmp/small.txt" || fail "small screen"
@@ -53,6 +213,10 @@ grep -q "terminal too small: 60x20, srse view needs 80x24" "$tmp/small.txt" || f
 "$srse" view worlds/latent-33.maze --keys <(echo "nosuchkey") >"$tmp/out" 2>"$tmp/err"
 [ $? -eq 1 ] && grep -q "unknown key 'nosuchkey'" "$tmp/err" || fail "unknown key"
 "$srse" view >/dev/null 2>&1; [ $? -eq 2 ] || fail "no file: exit 2"
+for size in 80x24junk 80 x24 0x24 80x-1 1001x24; do
+  "$srse" view worlds/latent-33.maze --keys /dev/null --size "$size" >/dev/null 2>"$tmp/err"
+  [ $? -eq 2 ] && grep -qxF "srse: view: --size: expected WxH, e.g. 100x30" "$tmp/err" || fail "--size $size accepted"
+done
 
 # The man page lists every key of the command table.
 "$srse" view --list-keys >"$tmp/keys.roff"
@@ -71,6 +235,20 @@ if command -v tmux >/dev/null; then
   grep -q " step 0 | trial 0 " "$tmp/before.txt" || { fail "tmux: no status line at start"; cat "$tmp/before.txt"; }
   grep -q " step 8 | trial 1 " "$tmp/after.txt" || { fail "tmux: the step counter did not advance"; cat "$tmp/after.txt"; }
   [ "$(grep -n '@' "$tmp/before.txt")" != "$(grep -n '@' "$tmp/after.txt")" ] || fail "tmux: the robot did not move"
+  # A long seek on a terminal: the loop polls, so the screen shows progress and a key cancels.
+  tmux send-keys -t v g 99999999999 Enter
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/seek1.txt"
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/seek2.txt"
+  tmux send-keys -t v x
+  sleep 1
+  tmux capture-pane -t v -p >"$tmp/seek3.txt"
+  grep -q "seeking step .* of 99999999999 -- any key cancels" "$tmp/seek1.txt" ||
+    { fail "tmux: a long seek shows no progress"; cat "$tmp/seek1.txt"; }
+  [ "$(grep "^ step" "$tmp/seek1.txt")" != "$(grep "^ step" "$tmp/seek2.txt")" ] ||
+    fail "tmux: the seek does not advance on the screen"
+  grep -q "g: cancelled at step" "$tmp/seek3.txt" || { fail "tmux: a key does not cancel the seek"; cat "$tmp/seek3.txt"; }
   tmux send-keys -t v q
   sleep 1
   tmux capture-pane -t v -p >"$tmp/quit.txt"

@@ -79,6 +79,7 @@ void run_on_terminal(Viewer& viewer) {
   while (!g_stop) {
     int h = 0, w = 0;
     getmaxyx(stdscr, h, w);
+    viewer.resize(w, h);
     Canvas screen(w, h);
     viewer.draw(screen);
     erase();
@@ -92,7 +93,8 @@ void run_on_terminal(Viewer& viewer) {
         attroff(attr);
       }
     refresh();
-    timeout(viewer.running() ? viewer.tick_delay_ms() : -1);
+    // A seek goes on between keys: poll, so that any key can cancel it.
+    timeout(viewer.seeking() ? 0 : viewer.running() ? viewer.tick_delay_ms() : -1);
     const int ch = getch();
     if (ch == ERR) {
       viewer.tick();
@@ -103,6 +105,7 @@ void run_on_terminal(Viewer& viewer) {
 }
 
 std::string run_script(Viewer& viewer, const std::string& script, int width, int height) {
+  viewer.resize(width, height);
   std::istringstream in(script);
   std::string word;
   while (in >> word) {

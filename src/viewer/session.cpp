@@ -9,7 +9,23 @@ namespace srse::viewer {
 
 namespace {
 constexpr std::uint64_t kSeekEvery = 100;  // events between stored states for seeking
+
+// The animat of the session file `file` in `world` (or the world file it names). Errors name
+// the file; a named world file that is not there (a relative path read from another
+// directory, or a moved file) says how to give it.
+std::unique_ptr<Animat> open_animat(const Checkpoint& c, const std::filesystem::path& file,
+                                    const std::filesystem::path& world) {
+  try {
+    return restore_animat(c, world);
+  } catch (const FormatError& e) {
+    std::error_code ec;
+    const std::string what = e.what();
+    const bool missing = world.empty() && !std::filesystem::exists(c.run.world_file, ec) &&
+                         what.find("--world") == std::string::npos;  // unless it says so already
+    throw FormatError(file.string() + ": " + what + (missing ? " (give --world FILE if it has moved)" : ""));
+  }
 }
+}  // namespace
 
 std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& params) {
   auto s = std::unique_ptr<Session>(new Session());
@@ -23,38 +39,32 @@ std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& param
   return s;
 }
 
-std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr) {
+std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr,
+                                           const std::filesystem::path& world) {
   auto s = std::unique_ptr<Session>(new Session());
   try {
     s->viewed_ = srr;
     s->data_ = decode_replay(read_file(srr), &s->header_);
-    s->animat_ = restore_animat(Checkpoint{s->header_, s->data_.run, s->data_.initial});
   } catch (const FormatError& e) {
     throw FormatError(srr.string() + ": " + e.what());
   }
+  s->animat_ = open_animat(Checkpoint{s->header_, s->data_.run, s->data_.initial}, srr, world);
+  if (!world.empty()) s->data_.run.world_file = world.string();  // what w writes and hashes
   return s;
 }
 
-std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& srck) {
+std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& srck,
+                                                  const std::filesystem::path& world) {
   auto s = std::unique_ptr<Session>(new Session());
   s->viewed_ = srck;
   const Checkpoint c = read_checkpoint(srck);
-  try {
-    s->animat_ = restore_animat(c);
-  } catch (const FormatError& e) {
-    throw FormatError(srck.string() + ": " + e.what());
-  }
+  s->animat_ = open_animat(c, srck, world);
   s->data_.run = c.run;
+  if (!world.empty()) s->data_.run.world_file = world.string();
   s->data_.initial = s->animat_->snapshot();
   s->data_.checkpoint_every = kSeekEvery;
   s->live_ = true;
   return s;
-}
-
-bool Session::finished() const {
-  if (position_ < data_.events.size()) return false;
-  if (!live_) return true;
-  return !animat_->in_trial() && animat_->trials_done() >= data_.run.trials;
 }
 
 void Session::apply(const ReplayEvent& e) {
@@ -62,6 +72,10 @@ void Session::apply(const ReplayEvent& e) {
   for (const Goal& g : animat_->agent().goals().goals()) before.push_back(g.sign);
   last_ = apply_event(*animat_, e);
   satisfied_.clear();
+  // Only perceiving satisfies a goal (its sign became active), and only a step or the start of
+  // a trial perceives: a goal that a remove-goal event (x) or the end of a trial withdrew left
+  // the list unsatisfied, even when its sign happens to be active.
+  if (e.kind != EventKind::kStep && e.kind != EventKind::kBeginTrial) return;
   const Agent& a = animat_->agent();
   for (SignId s : before) {
     bool still = false;
@@ -90,14 +104,17 @@ void Session::seek(std::size_t position) {
 }
 
 bool Session::back() {
-  if (position_ == 0) return false;
+  if (position_ == 0) {
+    message_ = "at the start: there is nothing to step back to";
+    return false;
+  }
   seek(position_ - 1);
   return true;
 }
 
 bool Session::apply_new(ReplayEvent e) {
   if (!live_) {
-    message_ = "a recorded run cannot be changed (view it live from a checkpoint instead)";
+    message_ = kRecordedIsFixed;
     return false;
   }
   if (position_ < data_.events.size()) {  // acting in the past discards the recorded future
@@ -113,8 +130,22 @@ bool Session::apply_new(ReplayEvent e) {
   return true;
 }
 
+std::string Session::blocked() const {
+  if (position_ < data_.events.size()) return "";
+  if (!live_) return "the end of the recording (" + std::to_string(data_.events.size()) + " events)";
+  if (!animat_->in_trial())
+    return animat_->trials_done() < data_.run.trials
+               ? ""
+               : "the run is over: trial " + std::to_string(data_.run.trials) + " of " +
+                     std::to_string(data_.run.trials) + " has ended";
+  if (!animat_->trial_over() && control_ == Control::kOperator)
+    return "the operator has control: choose a response (1-9), or o to hand it back";
+  return "";
+}
+
 bool Session::forward() {
-  message_.clear();
+  message_ = blocked();
+  if (!message_.empty()) return false;
   if (position_ < data_.events.size()) {
     const ReplayEvent& e = data_.events[position_];
     apply(e);
@@ -123,20 +154,15 @@ bool Session::forward() {
       message_ = "this step differs from the recording";
     return true;
   }
-  if (!live_) return false;
-  ReplayEvent e;
+  ReplayEvent e;  // live, at the newest event: the trial protocol's next event, or a step
   if (!animat_->in_trial()) {
     const std::uint64_t t = animat_->trials_done() + 1;
-    if (t > data_.run.trials) return false;
     e.kind = EventKind::kBeginTrial;
     e.spec.rewarded = !data_.run.goal.empty() && t >= data_.run.goal_from_trial;
     e.spec.goal = data_.run.goal.empty() ? "end" : data_.run.goal;
     e.spec.max_steps = data_.run.max_steps;
   } else if (animat_->trial_over()) {
     e.kind = EventKind::kEndTrial;
-  } else if (control_ == Control::kOperator) {
-    message_ = "operator has control: choose a response (1-9), or o to hand back";
-    return false;
   }
   return apply_new(std::move(e));
 }
@@ -146,15 +172,23 @@ void Session::next_trial() {
     if (data_.events[position_ - 1].kind == EventKind::kEndTrial) break;
 }
 
-void Session::seek_step(Step step) {
-  if (animat_->agent().step() > step) seek(0);
-  while (animat_->agent().step() < step && forward()) {
+bool Session::seek_step(Step step, std::size_t max_events) {
+  if (animat_->agent().step() > step) {  // back: to the last stored state before the step
+    std::size_t at = 0;
+    for (const auto& [k, state] : data_.checkpoints)
+      if (state.agent.step < step) at = k;
+    seek(at);
   }
+  for (std::size_t i = 0; i < max_events && animat_->agent().step() < step; ++i)
+    if (!forward()) return true;  // message() says why
+  return animat_->agent().step() >= step;
 }
 
 bool Session::operator_step(ResponseId r) {
-  if (r >= animat_->world().info().responses.size()) {
-    message_ = "no such response";
+  const std::size_t n = animat_->world().info().responses.size();
+  if (r >= n) {
+    message_ = "no response " + std::to_string(r + 1) + ": this world has " + std::to_string(n) +
+               " (1-" + std::to_string(n) + ")";
     return false;
   }
   if (!animat_->in_trial() || animat_->trial_over()) return forward();

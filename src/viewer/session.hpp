@@ -19,14 +19,21 @@ namespace srse::viewer {
 
 enum class Control { kModel, kOperator };
 
+/// Why an operator action on a recorded session does nothing.
+inline constexpr const char* kRecordedIsFixed =
+    "a recorded run cannot be changed (view it live from a checkpoint instead)";
+
 class Session {
  public:
   /// A live session: a new animat in `run.world_file` (seed, goal, trials from `run`).
   static std::unique_ptr<Session> live(const RunConfig& run, const Params& params);
-  /// A recorded session from a replay file.
-  static std::unique_ptr<Session> recorded(const std::filesystem::path& srr);
-  /// A live session continuing from a checkpoint file.
-  static std::unique_ptr<Session> from_checkpoint(const std::filesystem::path& srck);
+  /// A recorded session from a replay file; `world`, if given, replaces the world file it names
+  /// (which must still have the same hash).
+  static std::unique_ptr<Session> recorded(const std::filesystem::path& srr,
+                                           const std::filesystem::path& world = {});
+  /// A live session continuing from a checkpoint file (`world` as for recorded()).
+  static std::unique_ptr<Session> from_checkpoint(const std::filesystem::path& srck,
+                                                  const std::filesystem::path& world = {});
 
   bool is_live() const { return live_; }
   const Animat& animat() const { return *animat_; }
@@ -36,20 +43,26 @@ class Session {
     return position_ == 0 ? nullptr : &data_.events[position_ - 1];
   }
   const Decision& last_decision() const { return last_; }
-  /// Goals the last event satisfied (they left the goal list and their sign is active).
+  /// Goals the last event satisfied: a step or the start of a trial perceived their sign, so
+  /// they left the goal list (a goal removed by x was not satisfied).
   const std::vector<SignId>& satisfied_now() const { return satisfied_; }
-  bool finished() const;  ///< recorded: at the end; live: every trial of the run done
+  /// Why forward() cannot go on now ("" when it can): the end of the recording or of the run,
+  /// or the operator holding control.
+  std::string blocked() const;
 
-  /// One event forward (live: generating it at the end). False if nothing more can happen.
+  /// One event forward (live: generating it at the end). False if nothing more can happen,
+  /// and message() says why (the end of the recording or of the run, operator control).
   bool forward();
-  /// One event back (a seek). False at the start.
+  /// One event back (a seek). False at the start (and message() says so).
   bool back();
   void seek(std::size_t position);
   /// Forward to the end of the current trial (or as far as the run goes).
   void next_trial();
-  /// To the first event after which the agent's step counter is at least `step` (live runs go
-  /// on running the model to get there; recorded runs stop at their end).
-  void seek_step(Step step);
+  /// Towards the first event after which the agent's step counter is at least `step` (live
+  /// runs go on running the model to get there; recorded runs stop at their end), at most
+  /// `max_events` events forward a call, so that a long seek can show progress and be
+  /// cancelled. True when done: there, or stopped (message() says why).
+  bool seek_step(Step step, std::size_t max_events);
 
   Control control() const { return control_; }
   void set_control(Control c) { control_ = c; }

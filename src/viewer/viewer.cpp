@@ -1,42 +1,77 @@
 #include "viewer/viewer.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <functional>
+#include <optional>
+
+#include "viewer/layout.hpp"
 
 namespace srse::viewer {
 
 namespace {
 
+// Every string goes onto the screen through here: one longer than its room ends in '~'.
 void text(Canvas& s, int x, int y, const std::string& str, CellStyle style = CellStyle::kText,
           int max_width = 1 << 20) {
-  for (int i = 0; i < static_cast<int>(str.size()) && i < max_width; ++i) s.put(x + i, y, str[i], style);
+  const std::string shown = elide(str, max_width);
+  for (int i = 0; i < static_cast<int>(shown.size()); ++i) s.put(x + i, y, shown[i], style);
 }
 
-void box(Canvas& s, int x, int y, int w, int h, const std::string& title) {
-  if (w < 2 || h < 2) return;
-  for (int i = 1; i < w - 1; ++i) {
-    s.put(x + i, y, '-', CellStyle::kPlain);
-    s.put(x + i, y + h - 1, '-', CellStyle::kPlain);
+void box(Canvas& s, Rect r, const std::string& title) {
+  if (r.w < 2 || r.h < 2) return;
+  for (int i = 1; i < r.w - 1; ++i) {
+    s.put(r.x + i, r.y, '-', CellStyle::kPlain);
+    s.put(r.x + i, r.y + r.h - 1, '-', CellStyle::kPlain);
   }
-  for (int j = 1; j < h - 1; ++j) {
-    s.put(x, y + j, '|', CellStyle::kPlain);
-    s.put(x + w - 1, y + j, '|', CellStyle::kPlain);
+  for (int j = 1; j < r.h - 1; ++j) {
+    s.put(r.x, r.y + j, '|', CellStyle::kPlain);
+    s.put(r.x + r.w - 1, r.y + j, '|', CellStyle::kPlain);
   }
-  for (int cx : {x, x + w - 1})
-    for (int cy : {y, y + h - 1}) s.put(cx, cy, '+', CellStyle::kPlain);
-  text(s, x + 2, y, " " + title + " ", CellStyle::kText, w - 4);
+  for (int cx : {r.x, r.x + r.w - 1})
+    for (int cy : {r.y, r.y + r.h - 1}) s.put(cx, cy, '+', CellStyle::kPlain);
+  text(s, r.x + 2, r.y, " " + title + " ", CellStyle::kText, r.w - 4);
 }
 
 std::string fmt(const char* f, auto... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, args...);
-  return buf;
+  const int n = std::snprintf(nullptr, 0, f, args...);
+  std::string out(n > 0 ? n : 0, '\0');
+  std::snprintf(out.data(), out.size() + 1, f, args...);
+  return out;
+}
+
+// Draws `t` at (x, y) in `w` columns and at most `lines` lines (the header first, if `header`).
+// Rows that do not fit are not left out silently: the last line counts them. Returns the lines
+// used.
+int put_table(Canvas& s, Table& t, int x, int y, int w, int lines, bool header,
+              const std::function<CellStyle(std::size_t)>& style) {
+  if (lines <= 0) return 0;
+  t.fit(w);
+  int used = 0;
+  if (header) text(s, x, y + used++, t.header(), CellStyle::kText, w);
+  const int room = lines - used;
+  const bool all = static_cast<int>(t.rows()) <= room;
+  const std::size_t shown = all ? t.rows() : static_cast<std::size_t>(std::max(room - 1, 0));
+  for (std::size_t i = 0; i < shown; ++i) text(s, x, y + used++, t.row(i), style(i), w);
+  if (!all && used < lines) text(s, x, y + used++, fmt("(%zu more)", t.rows() - shown), CellStyle::kText, w);
+  return used;
 }
 
 const std::string& response_name(const Animat& a, ResponseId r) {
   static const std::string none = "-";
   const auto& rs = a.world().info().responses;
   return r < rs.size() ? rs[r].name : none;
+}
+
+// A step or event number as typed: digits only. (std::stoull took "-5" as a huge number and
+// "1x" as 1, and its exception said only "stoull".)
+std::optional<std::uint64_t> parse_number(const std::string& s) {
+  std::uint64_t v = 0;
+  const char* end = s.data() + s.size();
+  const auto [at, ec] = std::from_chars(s.data(), end, v);
+  if (s.empty() || ec != std::errc() || at != end) return std::nullopt;
+  return v;
 }
 
 }  // namespace
@@ -65,6 +100,10 @@ std::vector<std::pair<SignId, HypothesisId>> valenced_path(const Animat& animat)
 int Viewer::tick_delay_ms() const { return 200; }
 
 void Viewer::tick() {
+  if (seeking_) {
+    seek_some();
+    return;
+  }
   if (!running_) return;
   for (int i = 0; i < speed_; ++i) {
     if (!session_.forward()) {
@@ -106,14 +145,38 @@ std::vector<HypothesisId> Viewer::browser_rows() const {
   return rows;
 }
 
+void Viewer::jump(const std::string& to) {  // "N": the agent's step N; "eN": event N
+  const bool event = !to.empty() && to[0] == 'e';
+  const std::optional<std::uint64_t> n = parse_number(event ? to.substr(1) : to);
+  if (!n) {
+    session_.set_message("g: expected a step number N or an event eN, not '" + to + "'");
+    return;
+  }
+  if (!event) {
+    running_ = false;
+    seeking_ = *n;
+    seek_some();  // a short seek is done at once
+    return;
+  }
+  session_.seek(*n);
+  if (*n > session_.size())
+    session_.set_message(fmt("g: there are %zu events; this is the last", session_.size()));
+}
+
+void Viewer::seek_some() {
+  if (!session_.seek_step(*seeking_, kSeekChunk)) return;
+  const Step at = session_.animat().agent().step();
+  if (at < *seeking_)
+    session_.set_message(fmt("g: stopped at step %llu: ", static_cast<unsigned long long>(at)) +
+                         session_.message());
+  seeking_.reset();
+}
+
 void Viewer::finish_prompt() {
   overlay_ = Layer::kNone;
   try {
     switch (prompt_for_) {
-      case PromptFor::kJump:  // "N": the agent's step N; "eN": event N
-        if (!prompt_.empty() && prompt_[0] == 'e') session_.seek(std::stoull(prompt_.substr(1)));
-        else if (!prompt_.empty()) session_.seek_step(std::stoull(prompt_));
-        break;
+      case PromptFor::kJump: jump(prompt_); break;
       case PromptFor::kFilter:
         filter_ = prompt_;
         scroll_ = 0;
@@ -134,27 +197,60 @@ void Viewer::finish_prompt() {
 }
 
 void Viewer::run_command(const CommandInfo& c) {
+  // What a key cannot do in this state it says, so that no key is silently ignored.
+  const std::string key = key_name(c.key) + ": ";
+  auto say = [&](const std::string& why) { session_.set_message(key + why); };
+  const bool live = session_.is_live();
   switch (c.id) {
     case CommandId::kStepForward: session_.forward(); break;
     case CommandId::kStepBack: session_.back(); break;
-    case CommandId::kRunPause: running_ = !running_; break;
-    case CommandId::kFaster: speed_ = std::min(speed_ * 2, 1024); break;
-    case CommandId::kSlower: speed_ = std::max(speed_ / 2, 1); break;
+    case CommandId::kRunPause:
+      if (running_) running_ = false;
+      else if (const std::string why = session_.blocked(); !why.empty()) say(why);
+      else running_ = true;
+      break;
+    case CommandId::kFaster:
+    case CommandId::kSlower: {
+      const int before = speed_;
+      speed_ = c.id == CommandId::kFaster ? std::min(speed_ * 2, kMaxSpeed) : std::max(speed_ / 2, 1);
+      if (speed_ == before) say(fmt("already the %s (x%d)", speed_ == 1 ? "slowest" : "fastest", speed_));
+      else say(fmt("speed x%d%s", speed_, running_ ? "" : " (r runs)"));
+      break;
+    }
     case CommandId::kJump:
       overlay_ = Layer::kPrompt;
       prompt_for_ = PromptFor::kJump;
       break;
     case CommandId::kNextTrial: session_.next_trial(); break;
     case CommandId::kTogglePanelMap: show_map_ = !show_map_; break;
-    case CommandId::kTogglePanelTraces: show_traces_ = !show_traces_; break;
-    case CommandId::kTogglePanelPredictions: show_predictions_ = !show_predictions_; break;
-    case CommandId::kTogglePanelPath: show_path_ = !show_path_; break;
     case CommandId::kTogglePanelGoals: show_goals_ = !show_goals_; break;
+    case CommandId::kTogglePanelTraces:
+    case CommandId::kTogglePanelPredictions:
+    case CommandId::kTogglePanelPath: {
+      bool& shown = c.id == CommandId::kTogglePanelTraces        ? show_traces_
+                    : c.id == CommandId::kTogglePanelPredictions ? show_predictions_
+                                                                 : show_path_;
+      shown = !shown;
+      if (big_browser_)
+        say(fmt("%s the %s, under the large browser (h for the normal layout)",
+                shown ? "shows" : "hides", c.name));
+      break;
+    }
     case CommandId::kBrowser: big_browser_ = !big_browser_; break;
-    case CommandId::kScrollUp: scroll_ = std::max(0, scroll_ - 1); break;
-    case CommandId::kScrollDown: ++scroll_; break;
-    case CommandId::kPageUp: scroll_ = std::max(0, scroll_ - 10); break;
-    case CommandId::kPageDown: scroll_ += 10; break;
+    case CommandId::kScrollUp:
+    case CommandId::kScrollDown:
+    case CommandId::kPageUp:
+    case CommandId::kPageDown: {
+      const int page = browser_page();
+      const int by = c.id == CommandId::kScrollUp ? -1 : c.id == CommandId::kScrollDown ? 1
+                     : c.id == CommandId::kPageUp ? -page : page;
+      // Kept within the list, so that scrolling back always moves at once.
+      const int end = std::max(0, int(browser_rows().size()) - page);
+      const int to = std::clamp(scroll_ + by, 0, end);
+      if (to == scroll_) say(by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
+      scroll_ = to;
+      break;
+    }
     case CommandId::kSort:
       sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
                                    : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
@@ -166,18 +262,28 @@ void Viewer::run_command(const CommandInfo& c) {
       prompt_ = filter_;
       break;
     case CommandId::kOperator:
+      if (!live) {
+        say(kRecordedIsFixed);
+        break;
+      }
       session_.set_control(session_.control() == Control::kModel ? Control::kOperator : Control::kModel);
       running_ = false;
       break;
     case CommandId::kAssertGoal:
+      if (!live) {
+        say(kRecordedIsFixed);
+        break;
+      }
       overlay_ = Layer::kGoalChooser;
       chooser_filter_.clear();
       chooser_index_ = 0;
       chooser_priority_ = 1.0;
       break;
     case CommandId::kRemoveGoal:
-      if (const Goal* g = session_.animat().agent().goals().top())
+      if (!live) say(kRecordedIsFixed);
+      else if (const Goal* g = session_.animat().agent().goals().top())
         session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
+      else say("there is no goal to remove");
       break;
     case CommandId::kWriteReplay:
       overlay_ = Layer::kPrompt;
@@ -187,9 +293,20 @@ void Viewer::run_command(const CommandInfo& c) {
       overlay_ = Layer::kPrompt;
       prompt_for_ = PromptFor::kCheckpointFile;
       break;
-    case CommandId::kHelp: overlay_ = Layer::kHelp; break;
+    case CommandId::kHelp:
+      overlay_ = Layer::kHelp;
+      help_scroll_ = 0;
+      break;
     case CommandId::kQuit: break;
   }
+}
+
+void Viewer::operator_key(int key) {
+  const std::string says = std::string(1, static_cast<char>(key)) + ": ";
+  if (!session_.is_live()) session_.set_message(says + kRecordedIsFixed);
+  else if (session_.control() != Control::kOperator)
+    session_.set_message(says + "the model has control: press o to take it, then 1-9 choose a response");
+  else session_.operator_step(static_cast<ResponseId>(key - '1'));
 }
 
 HandleResult Viewer::handle_key(int key) {
@@ -199,7 +316,24 @@ HandleResult Viewer::handle_key(int key) {
     tick();
     return r;
   }
-  if (overlay_ == Layer::kHelp) {
+  if (seeking_ && key != 'q') {  // any key cancels a seek (q quits)
+    session_.set_message(fmt("g: cancelled at step %llu (of %llu)",
+                             static_cast<unsigned long long>(session_.animat().agent().step()),
+                             static_cast<unsigned long long>(*seeking_)));
+    seeking_.reset();
+    return r;
+  }
+  if (overlay_ == Layer::kHelp) {  // the scrolling keys scroll it; any other key closes it
+    const CommandInfo* c = command_for(key);
+    const CommandId id = c != nullptr ? c->id : CommandId::kHelp;
+    if (id == CommandId::kScrollUp || id == CommandId::kScrollDown || id == CommandId::kPageUp ||
+        id == CommandId::kPageDown) {
+      const HelpView v = help_view(width_, height_);
+      const int by = id == CommandId::kScrollUp ? -1 : id == CommandId::kScrollDown ? 1
+                     : id == CommandId::kPageUp ? -v.page : v.page;
+      help_scroll_ = std::clamp(help_scroll_ + by, 0, std::max(int(v.lines.size()) - v.page, 0));
+      return r;
+    }
     overlay_ = Layer::kNone;
     if (key == 'q') r.quit = true;
     return r;
@@ -224,36 +358,111 @@ HandleResult Viewer::handle_key(int key) {
       if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
         session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
                              chooser_priority_);
+      else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
     } else if (key > 32 && key < 127) {
       chooser_filter_ += static_cast<char>(key);
       chooser_index_ = 0;
     }
     return r;
   }
-  // Operator responses: digits 1..9 take the world's responses 0..8.
-  if (session_.control() == Control::kOperator && key >= '1' && key <= '9') {
-    session_.operator_step(static_cast<ResponseId>(key - '1'));
-    return r;
-  }
   const CommandInfo* c = command_for(key);
-  if (c == nullptr) {
-    r.redraw = false;
-    return r;
-  }
-  if (c->id == CommandId::kQuit) {
+  if (c != nullptr && c->id == CommandId::kQuit) {  // the last message stays on the final screen
     r.quit = true;
     return r;
   }
-  run_command(*c);
+  session_.set_message("");  // a key's message is about that key: the last one's goes
+  if (key >= '1' && key <= '9') operator_key(key);  // digits 1..9 take the responses 0..8
+  else if (c != nullptr) run_command(*c);
+  else if (key_name(key) == "?") session_.set_message("unknown key (? for help)");
+  else if (key > 32 && key < 127) session_.set_message("unknown key '" + key_name(key) + "' (? for help)");
+  else session_.set_message(key_name(key) + " does nothing here (? for help)");
   return r;
 }
 
-// --- drawing --------------------------------------------------------------------------------
+// --- layout and drawing ---------------------------------------------------------------------
 
-void Viewer::draw_map(Canvas& s, int x, int y, int w, int h) const {
+namespace {
+
+// A line of fields (a table of headers only): the short forms, then fewer fields, when narrow.
+std::string fields(std::vector<Column> columns, int width, const std::string& separator) {
+  Table t(std::move(columns), separator);
+  t.fit(width);
+  return t.header();
+}
+
+// A world draws itself whole into a canvas larger than any panel; the panel shows a part.
+constexpr int kProbeSize = 256;
+
+// The extent of a world's drawing: the cells it wrote.
+std::pair<int, int> drawn_extent(const Canvas& c) {
+  int w = 0, h = 0;
+  for (int j = 0; j < c.height(); ++j)
+    for (int i = 0; i < c.width(); ++i)
+      if (c.at(i, j).ch != ' ') w = std::max(w, i + 1), h = std::max(h, j + 1);
+  return {w, h};
+}
+
+std::pair<int, int> map_extent(const World& world) {
+  Canvas probe(kProbeSize, kProbeSize);
+  world.render(probe, {});
+  return drawn_extent(probe);
+}
+
+// The first of a map's `size` cells shown in `room` cells: 0 if it all fits, else the robot
+// (at `robot`, -1 if none was drawn) centred, without showing past either edge.
+int viewport(int size, int room, int robot) {
+  if (size <= room || robot < 0) return 0;
+  return std::clamp(robot - room / 2, 0, size - room);
+}
+
+CellStyle plain(std::size_t) { return CellStyle::kText; }
+
+}  // namespace
+
+Layout Viewer::layout(int width, int height) const {
+  Layout l;
+  const int top = 1, bottom = height - 2;  // the last line is the status, one for messages
+  const int avail = bottom - top;
+  const auto [map_w, map_h] = map_extent(session_.animat().world());
+  // The left column is as narrow as the goals allow, for the tables beside it (at 80x24 the
+  // valenced path's five columns just fit), and a wide map gets a viewport.
+  const int left_w = std::clamp(map_w + 2, 23, std::max(23, width * 3 / 10));
+  const int rest = width - left_w;
+  const int mid_w = std::min(rest / 2, std::max(34, rest * 2 / 5)), right_w = rest - mid_w;
+  // Left column: map, goals.
+  int ly = top;
+  if (show_map_) {
+    l.map = {0, ly, left_w, std::min(map_h + 2, avail - 4)};
+    ly += l.map.h;
+  }
+  if (show_goals_) l.goals = {0, ly, left_w, bottom - ly};
+  // Middle and right: traces / predictions, path / browser (or the browser across both).
+  if (big_browser_) {
+    l.browser = {left_w, top, rest, avail};
+    return l;
+  }
+  const int upper = std::min(11, avail / 2);
+  int my = top;
+  if (show_traces_) {
+    l.traces = {left_w, my, mid_w, upper};
+    my += upper;
+  }
+  if (show_predictions_) l.predictions = {left_w, my, mid_w, bottom - my};
+  int ry = top;
+  if (show_path_) {
+    l.path = {left_w + mid_w, ry, right_w, upper};
+    ry += upper;
+  }
+  l.browser = {left_w + mid_w, ry, right_w, bottom - ry};
+  return l;
+}
+
+int Viewer::browser_page() const { return std::max(layout(width_, height_).browser.h - 3, 1); }
+
+void Viewer::draw_map(Canvas& s, Rect r) const {
   const Animat& a = session_.animat();
-  box(s, x, y, w, h, "world: " + a.world().info().world_name);
-  Canvas map(w - 2, h - 2);
+  box(s, r, "world: " + a.world().info().world_name);
+  Canvas full(kProbeSize, kProbeSize);
   srse::Overlay ov;
   const Agent& agent = a.agent();
   if (const Goal* g = agent.goals().top())
@@ -262,123 +471,162 @@ void Viewer::draw_map(Canvas& s, int x, int y, int w, int h) const {
   for (const auto& [sign, arc] : valenced_path(a))
     for (TokenId t : agent.signs().items(sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
-  a.world().render(map, ov);
-  for (int j = 0; j < map.height(); ++j)
-    for (int i = 0; i < map.width(); ++i)
-      if (map.at(i, j).ch != ' ') s.put(x + 1 + i, y + 1 + j, map.at(i, j).ch, map.at(i, j).style);
+  a.world().render(full, ov);
+  // A map larger than its panel follows the robot.
+  const auto [map_w, map_h] = drawn_extent(full);
+  int robot_x = -1, robot_y = -1;
+  for (int j = 0; j < map_h && robot_x < 0; ++j)
+    for (int i = 0; i < map_w; ++i)
+      if (full.at(i, j).style == CellStyle::kRobot) {
+        robot_x = i, robot_y = j;
+        break;
+      }
+  const int iw = r.w - 2, ih = r.h - 2;
+  const int ox = viewport(map_w, iw, robot_x), oy = viewport(map_h, ih, robot_y);
+  for (int j = 0; j < ih && oy + j < full.height(); ++j)
+    for (int i = 0; i < iw && ox + i < full.width(); ++i)
+      if (const Cell& c = full.at(ox + i, oy + j); c.ch != ' ') s.put(r.x + 1 + i, r.y + 1 + j, c.ch, c.style);
+  // The frame marks the sides with more map beyond them.
+  if (ox > 0) s.put(r.x, r.y + r.h / 2, '<', CellStyle::kText);
+  if (ox + iw < map_w) s.put(r.x + r.w - 1, r.y + r.h / 2, '>', CellStyle::kText);
+  if (oy > 0) s.put(r.x + r.w - 3, r.y, '^', CellStyle::kText);
+  if (oy + ih < map_h) s.put(r.x + r.w - 3, r.y + r.h - 1, 'v', CellStyle::kText);
 }
 
-void Viewer::draw_traces(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "traces");
-  const Agent& a = session_.animat().agent();
-  text(s, x + 1, y + 1, fmt("%6s  %-8s %s", "step", "response", "signs"), CellStyle::kText, w - 2);
-  for (int i = 0; i < int(a.trace().size()) && i < h - 3; ++i) {
+void Viewer::draw_traces(Canvas& s, Rect r) const {
+  box(s, r, "traces");
+  const Animat& an = session_.animat();
+  const Agent& a = an.agent();
+  Table t({{.header = "step", .right = true}, {.header = "response", .short_header = "r"},
+           {.header = "signs", .min_width = 4}});
+  for (std::size_t i = 0; i < a.trace().size(); ++i) {  // newest first
     const TraceEntry& e = a.trace().back(i);
     std::string signs;
     for (SignId sg : e.signs) signs += (signs.empty() ? "" : " ") + a.signs().sign_name(sg);
-    text(s, x + 1, y + 2 + i,
-         fmt("%6llu  %-8s %s", static_cast<unsigned long long>(e.step),
-             e.response == kNone ? "-" : response_name(session_.animat(), e.response).c_str(),
-             signs.c_str()),
-         CellStyle::kText, w - 2);
+    t.add_row({std::to_string(e.step), e.response == kNone ? "-" : response_name(an, e.response), signs});
   }
+  put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
 }
 
-void Viewer::draw_predictions(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "predictions");
+void Viewer::draw_predictions(Canvas& s, Rect r) const {
+  box(s, r, "predictions");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  int row = y + 1;
-  auto line = [&](const std::string& str, CellStyle st = CellStyle::kText) {
-    if (row < y + h - 1) text(s, x + 1, row++, str, st, w - 2);
+  const int x = r.x + 1, w = r.w - 2, end = r.y + r.h - 1;
+  int y = r.y + 1;
+  auto line = [&](const std::string& str) {
+    if (y < end) text(s, x, y++, str, CellStyle::kText, w);
   };
-  auto hyp = [&](HypothesisId id) {
+  // A hypothesis as three cells, s1 r1 s2, so that its signs can be shortened when narrow.
+  auto hyp = [&](HypothesisId id, std::vector<std::string> more) {
     const Hypothesis& hh = a.hypotheses()[id];
-    return a.signs().sign_name(hh.s1) + " " + response_name(an, hh.r1) + " " +
-           a.signs().sign_name(hh.s2);
+    std::vector<std::string> cells = {a.signs().sign_name(hh.s1), response_name(an, hh.r1),
+                                      a.signs().sign_name(hh.s2)};
+    cells.insert(cells.end(), more.begin(), more.end());
+    return cells;
   };
-  line("due now (Cm before>after):");
-  if (a.corroborations().empty()) line("  (none)");
-  for (const auto& c : a.corroborations())
-    line(fmt("%s %s %.2f>%.2f", c.success ? "ok" : "no", hyp(c.hypothesis).c_str(), c.cm_before,
-             c.cm_after),
-         c.success ? CellStyle::kText : CellStyle::kGoal);
-  line("made at this step:");
-  if (a.predictions().empty()) line("  (none)");
+  const Column sign{.min_width = 3}, resp{};
+  Table due({{}, sign, resp, sign, {.right = true, .drop = 1}, {.right = true, .tight = true}});
+  for (const auto& c : a.corroborations()) {
+    auto cells = hyp(c.hypothesis, {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)});
+    cells.insert(cells.begin(), c.success ? "ok" : "no");
+    due.add_row(cells);
+  }
+  due.fit(w);
+  line(due.shown(4) ? "due now (Cm before>after):" : "due now (Cm after):");
+  if (due.rows() == 0) line("  (none)");
+  y += put_table(s, due, x, y, w, end - y, false, [&](std::size_t i) {
+    return a.corroborations()[i].success ? CellStyle::kText : CellStyle::kGoal;
+  });
+  Table made({sign, resp, sign, {.right = true}});
   for (HypothesisId id : a.predictions())
-    line(fmt("   %s @%llu", hyp(id).c_str(),
-             static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay)));
+    made.add_row(hyp(id, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
+  line("made at this step:");
+  if (made.rows() == 0) line("  (none)");
+  y += put_table(s, made, x, y, w, end - y, false, plain);
   if (!a.created().empty()) line(fmt("created: %zu new", a.created().size()));
 }
 
-void Viewer::draw_path(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "valenced path");
+void Viewer::draw_path(Canvas& s, Rect r) const {
+  box(s, r, "valenced path");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
   const auto path = valenced_path(an);
   if (path.empty()) {
-    text(s, x + 1, y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, w - 2);
+    text(s, r.x + 1, r.y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, r.w - 2);
     return;
   }
-  text(s, x + 1, y + 1, fmt("%-10s %-4s %6s %7s %5s", "sign", "resp", "Ce", "Pv", "level"),
-       CellStyle::kText, w - 2);
-  for (int i = 0; i < int(path.size()) && i < h - 3; ++i) {
-    const auto& [sign, arc] = path[i];
-    const DynamicPolicyMap& dpm = a.dpm();
-    std::string resp = "goal", ce = "";
+  Table t({{.header = "sign", .min_width = 4}, {.header = "resp", .short_header = "r"},
+           {.header = "Ce", .right = true, .drop = 1}, {.header = "Pv", .right = true},
+           {.header = "level", .short_header = "lv", .right = true, .drop = 2}});
+  const DynamicPolicyMap& dpm = a.dpm();
+  for (const auto& [sign, arc] : path) {
+    std::string resp = "goal", ce;
     if (arc != kNone) {
       const Hypothesis& hh = a.hypotheses()[arc];
       resp = response_name(an, hh.r1);
-      ce = fmt("%6.3f", an.agent().response_cost()[hh.r1] / hh.cm);
+      ce = fmt("%.3f", a.response_cost()[hh.r1] / hh.cm);
     }
-    text(s, x + 1, y + 2 + i,
-         fmt("%-10s %-4s %6s %7.3f %5u", a.signs().sign_name(sign).c_str(), resp.c_str(),
-             ce.c_str(), dpm.pv(sign), dpm.level(sign)),
-         i == 0 ? CellStyle::kPath : CellStyle::kText, w - 2);
+    t.add_row({a.signs().sign_name(sign), resp, ce, fmt("%.3f", dpm.pv(sign)), std::to_string(dpm.level(sign))});
   }
+  put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true,
+            [](std::size_t i) { return i == 0 ? CellStyle::kPath : CellStyle::kText; });
 }
 
-void Viewer::draw_goals(Canvas& s, int x, int y, int w, int h) const {
-  box(s, x, y, w, h, "goals");
+void Viewer::draw_goals(Canvas& s, Rect r) const {
+  box(s, r, "goals");
   const Agent& a = session_.animat().agent();
   const auto goals = a.goals().ordered();
-  int row = y + 1;
-  if (goals.empty()) text(s, x + 1, row++, "(none: exploring)", CellStyle::kText, w - 2);
-  for (std::size_t i = 0; i < goals.size() && row < y + h - 1; ++i)
-    text(s, x + 1, row++,
-         fmt("%s %-10s p=%g%s", i == 0 ? ">" : " ", a.signs().sign_name(goals[i].sign).c_str(),
-             goals[i].priority, goals[i].rewarded ? " reward" : ""),
-         i == 0 ? CellStyle::kGoal : CellStyle::kText, w - 2);
-  for (SignId sg : session_.satisfied_now())
-    if (row < y + h - 1)
-      text(s, x + 1, row++, "  satisfied: " + a.signs().sign_name(sg), CellStyle::kEnd, w - 2);
+  const auto& satisfied = session_.satisfied_now();
+  const int inner = r.h - 2;
+  int y = r.y + 1;
+  if (goals.empty()) text(s, r.x + 1, y++, "(none: exploring)", CellStyle::kText, r.w - 2);
+  Table t({{}, {.min_width = 4}, {}, {}});
+  for (std::size_t i = 0; i < goals.size(); ++i)
+    t.add_row({i == 0 ? ">" : " ", a.signs().sign_name(goals[i].sign), fmt("p=%g", goals[i].priority),
+               goals[i].rewarded ? "reward" : ""});
+  y += put_table(s, t, r.x + 1, y, r.w - 2, std::max(inner - int(satisfied.size()), 1), false,
+                 [](std::size_t i) { return i == 0 ? CellStyle::kGoal : CellStyle::kText; });
+  for (SignId sg : satisfied)
+    if (y < r.y + r.h - 1) text(s, r.x + 1, y++, "  satisfied: " + a.signs().sign_name(sg), CellStyle::kEnd, r.w - 2);
 }
 
-void Viewer::draw_browser(Canvas& s, int x, int y, int w, int h) const {
-  const char* by = sort_ == SortBy::kCm ? "Cm" : sort_ == SortBy::kActivations ? "activations" : "creation";
+void Viewer::draw_browser(Canvas& s, Rect r) const {
   const auto rows = browser_rows();
-  box(s, x, y, w, h,
-      fmt("hypotheses: %zu, by %s%s%s", rows.size(), by, filter_.empty() ? "" : ", filter ",
-          filter_.c_str()));
+  const int visible = std::max(r.h - 3, 0);
+  const int first = std::min(scroll_, std::max(0, int(rows.size()) - visible));
+  const int last = std::min(first + visible, int(rows.size()));
+  const char* by = sort_ == SortBy::kCm ? "Cm" : sort_ == SortBy::kActivations ? "activations" : "creation";
+  const std::string range = fmt("%d-%d of %zu", first + 1, last, rows.size());
+  std::vector<Column> title = {{.header = "hypotheses " + (rows.empty() ? "0" : range),
+                                .short_header = "hypotheses " + (rows.empty() ? "0" : fmt("%d-%d/%zu", first + 1, last, rows.size()))},
+                               {.header = std::string("by ") + by, .drop = 1}};
+  if (!filter_.empty()) title.push_back({.header = "filter " + filter_, .min_width = 8});
+  box(s, r, fields(title, r.w - 6, ", "));
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  const bool wide = w - 2 >= 52;  // room for the delay and the creation step
-  text(s, x + 1, y + 1,
-       fmt("%4s %-8s %-1s %-8s %5s %4s %4s%s", "id", "s1", "r", "s2", "Cm", "act", "succ",
-           wide ? "  t   made" : ""),
-       CellStyle::kText, w - 2);
-  const int visible = h - 3;
-  const int first = std::min(scroll_, std::max(0, int(rows.size()) - visible));
-  for (int i = 0; i < visible && first + i < int(rows.size()); ++i) {
-    const HypothesisId id = rows[first + i];
-    const Hypothesis& x2 = a.hypotheses()[id];
-    text(s, x + 1, y + 2 + i,
-         fmt("%4u %-8s %-1s %-8s %5.3f %4u %4u", id, a.signs().sign_name(x2.s1).c_str(),
-             response_name(an, x2.r1).c_str(), a.signs().sign_name(x2.s2).c_str(), x2.cm,
-             x2.activations, x2.successes) +
-             (wide ? fmt(" %2u %6llu", x2.delay, static_cast<unsigned long long>(x2.created)) : ""),
-         CellStyle::kText, w - 2);
+  Table t({{.header = "id", .right = true, .drop = 5}, {.header = "s1", .min_width = 4}, {.header = "r"},
+           {.header = "s2", .min_width = 4}, {.header = "Cm", .right = true},
+           {.header = "act", .right = true, .drop = 3}, {.header = "succ", .right = true, .drop = 4},
+           {.header = "t", .right = true, .drop = 6}, {.header = "made", .right = true, .drop = 7}});
+  for (int i = first; i < last; ++i) {
+    const Hypothesis& h = a.hypotheses()[rows[i]];
+    t.add_row({std::to_string(rows[i]), a.signs().sign_name(h.s1), response_name(an, h.r1),
+               a.signs().sign_name(h.s2), fmt("%.3f", h.cm), std::to_string(h.activations),
+               std::to_string(h.successes), std::to_string(h.delay), std::to_string(h.created)});
   }
+  put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
+}
+
+void Viewer::draw_title(Canvas& s) const {
+  const WorldInfo& info = session_.animat().world().info();
+  text(s, 0, 0,
+       " " + fields({{.header = "srse view"},
+                     {.header = info.world_name + " (" + info.name + " " + info.version + ")",
+                      .short_header = info.world_name, .min_width = 8},
+                     {.header = "? help  q quit"}},
+                    s.width() - 1, "  "),
+       CellStyle::kText, s.width());
 }
 
 void Viewer::draw_status(Canvas& s) const {
@@ -389,38 +637,62 @@ void Viewer::draw_status(Canvas& s) const {
   else if (const ReplayEvent* e = session_.last_event(); e && e->kind == EventKind::kStep)
     mode = mode_name(session_.last_decision().mode);
   else if (!a.agent().goals().empty()) mode = "valenced";
-  const std::string status = fmt(
-      " step %llu | trial %llu | %s | hypotheses %zu | seed %llu | event %zu/%zu | %s%s",
-      static_cast<unsigned long long>(a.agent().step()),
-      static_cast<unsigned long long>(a.trials_done() + (a.in_trial() ? 1 : 0)), mode.c_str(),
-      a.agent().hypotheses().size(), static_cast<unsigned long long>(a.seed()), session_.position(),
-      session_.size(), session_.is_live() ? "live" : "replay",
-      running_ ? fmt(" | running x%d", speed_).c_str() : "");
+  std::vector<Column> f = {
+      {.header = fmt("step %llu", static_cast<unsigned long long>(a.agent().step()))},
+      {.header = fmt("trial %llu", static_cast<unsigned long long>(a.trials_done() + (a.in_trial() ? 1 : 0)))},
+      {.header = mode},
+      {.header = fmt("hypotheses %zu", a.agent().hypotheses().size()),
+       .short_header = fmt("hyp %zu", a.agent().hypotheses().size()), .drop = 1},
+      {.header = fmt("seed %llu", static_cast<unsigned long long>(a.seed())), .drop = 2},
+      {.header = fmt("event %zu/%zu", session_.position(), session_.size())},
+      {.header = session_.is_live() ? "live" : "replay"}};
+  if (running_) f.push_back({.header = fmt("running x%d", speed_)});
   for (int i = 0; i < s.width(); ++i) s.put(i, y, ' ', CellStyle::kText);
-  text(s, 0, y, status, CellStyle::kText, s.width());
-  if (!session_.message().empty() && s.height() > 2)
-    text(s, 1, y - 1, session_.message(), CellStyle::kGoal, s.width() - 2);
+  text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());
+  const std::string message =
+      seeking_ ? fmt("seeking step %llu of %llu -- any key cancels",
+                     static_cast<unsigned long long>(a.agent().step()), static_cast<unsigned long long>(*seeking_))
+               : session_.message();
+  if (!message.empty() && s.height() > 2) text(s, 1, y - 1, message, CellStyle::kGoal, s.width() - 2);
 }
 
-void Viewer::draw_help(Canvas& s) const {
-  const auto& table = command_table();
-  // One row per command, the operator's keys, and the frame: 29 rows, so it covers the title.
-  const int w = std::min(s.width() - 4, 76), h = std::min(s.height() - 1, int(table.size()) + 3);
-  const int x = (s.width() - w) / 2, y = 0;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
-  box(s, x, y, w, h, "help (any key closes)");
-  int row = y + 1;
-  for (const auto& c : table) {
-    if (row >= y + h - 2) break;  // a smaller terminal shows what fits
-    std::string keys = key_name(c.key);
-    if (c.alt_key != kKeyNone) keys += " " + key_name(c.alt_key);
-    text(s, x + 2, row++, fmt("%-11s %-13s %s", keys.c_str(), c.name, c.help), CellStyle::kText, w - 4);
-  }
+HelpView Viewer::help_view(int width, int height) const {
+  HelpView v;
+  // Keys, name and help text in columns; a help text too long for its column goes on below.
+  constexpr int kKeys = 11, kName = 13;
+  const int w = std::min(width - 4, 96), text_w = std::max(w - 4 - kKeys - kName - 2, 8);
+  auto add = [&](const std::string& keys, const std::string& name, const std::string& help) {
+    const auto parts = wrap(help, text_w);
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      v.lines.push_back(i == 0 ? fmt("%-*s %-*s %s", kKeys, keys.c_str(), kName, name.c_str(), parts[i].c_str())
+                               : std::string(kKeys + kName + 2, ' ') + parts[i]);
+  };
+  for (const auto& c : command_table())
+    add(key_name(c.key) + (c.alt_key != kKeyNone ? " " + key_name(c.alt_key) : ""), c.name, c.help);
   std::string responses;
   const auto& rs = session_.animat().world().info().responses;
   for (std::size_t i = 0; i < rs.size() && i < 9; ++i) responses += fmt(" %zu=%s", i + 1, rs[i].name.c_str());
-  text(s, x + 2, row, "operator:   1-9 take a response:" + responses, CellStyle::kText, w - 4);
+  add("1-9", "respond", "as the operator, take a response:" + responses);
+  // It covers the title and reaches down to the status line.
+  const int h = std::min(height - 1, int(v.lines.size()) + 2);
+  v.box = {(width - w) / 2, 0, w, h};
+  v.page = std::max(h - 2, 1);
+  return v;
+}
+
+void Viewer::draw_help(Canvas& s) const {
+  const HelpView v = help_view(s.width(), s.height());
+  const Rect& r = v.box;
+  for (int j = 0; j < r.h; ++j)
+    for (int i = 0; i < r.w; ++i) s.put(r.x + i, r.y + j, ' ', CellStyle::kText);
+  const int lines = int(v.lines.size());
+  const int first = std::clamp(help_scroll_, 0, std::max(lines - v.page, 0));
+  box(s, r, lines > v.page ? "help: up/down, pgup/pgdn scroll; other keys close" : "help (any key closes)");
+  for (int i = 0; i < v.page && first + i < lines; ++i)
+    text(s, r.x + 2, r.y + 1 + i, v.lines[first + i], CellStyle::kText, r.w - 4);
+  // Where there is more, the frame says so.
+  if (first > 0) text(s, r.x + r.w - 11, r.y, " ^ more ");
+  if (first + v.page < lines) text(s, r.x + r.w - 11, r.y + r.h - 1, " v more ");
 }
 
 void Viewer::draw_chooser(Canvas& s) const {
@@ -429,7 +701,7 @@ void Viewer::draw_chooser(Canvas& s) const {
   const int x = (s.width() - w) / 2, y = 2;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
-  box(s, x, y, w, h, fmt("assert a goal, priority %g (+/-)", chooser_priority_));
+  box(s, {x, y, w, h}, fmt("assert a goal, priority %g (+/-)", chooser_priority_));
   text(s, x + 2, y + 1, "search: " + chooser_filter_ + "_", CellStyle::kText, w - 4);
   const int visible = h - 3;
   const int first = std::max(0, chooser_index_ - visible + 1);
@@ -444,49 +716,17 @@ void Viewer::draw(Canvas& s) const {
     for (int i = 0; i < s.width(); ++i) s.put(i, j, ' ', CellStyle::kPlain);
   if (s.width() < kMinWidth || s.height() < kMinHeight) {
     text(s, 0, 0, fmt("terminal too small: %dx%d, srse view needs %dx%d", s.width(), s.height(),
-                      kMinWidth, kMinHeight));
+                      kMinWidth, kMinHeight), CellStyle::kText, s.width());
     return;
   }
-  const Animat& a = session_.animat();
-  text(s, 0, 0, fmt(" srse view  %s (%s %s)   ? help  q quit", a.world().info().world_name.c_str(),
-                    a.world().info().name.c_str(), a.world().info().version.c_str()));
-  const int top = 1, bottom = s.height() - 2;  // the last line is the status, one for messages
-  const int avail = bottom - top;
-  Canvas probe(256, 256);
-  a.world().render(probe, {});
-  int map_w = 0, map_h = 0;
-  for (int j = 0; j < 256; ++j)
-    for (int i = 0; i < 256; ++i)
-      if (probe.at(i, j).ch != ' ') map_w = std::max(map_w, i + 1), map_h = std::max(map_h, j + 1);
-  const int left_w = std::max(map_w + 2, 24);
-  const int rest = s.width() - left_w;
-  const int mid_w = std::min(rest / 2, std::max(34, rest * 2 / 5)), right_w = rest - mid_w;
-  // Left column: map, goals.
-  int ly = top;
-  if (show_map_) {
-    const int h = std::min(map_h + 2, avail - 4);
-    draw_map(s, 0, ly, left_w, h);
-    ly += h;
-  }
-  if (show_goals_) draw_goals(s, 0, ly, left_w, bottom - ly);
-  // Middle and right: traces / predictions, path / browser (or the browser across both).
-  const int upper = std::min(11, avail / 2);
-  if (big_browser_) {
-    draw_browser(s, left_w, top, rest, avail);
-  } else {
-    int my = top;
-    if (show_traces_) {
-      draw_traces(s, left_w, my, mid_w, upper);
-      my += upper;
-    }
-    if (show_predictions_) draw_predictions(s, left_w, my, mid_w, bottom - my);
-    int ry = top;
-    if (show_path_) {
-      draw_path(s, left_w + mid_w, ry, right_w, upper);
-      ry += upper;
-    }
-    draw_browser(s, left_w + mid_w, ry, right_w, bottom - ry);
-  }
+  draw_title(s);
+  const Layout l = layout(s.width(), s.height());
+  if (l.map.w > 0) draw_map(s, l.map);
+  if (l.goals.w > 0) draw_goals(s, l.goals);
+  if (l.traces.w > 0) draw_traces(s, l.traces);
+  if (l.predictions.w > 0) draw_predictions(s, l.predictions);
+  if (l.path.w > 0) draw_path(s, l.path);
+  draw_browser(s, l.browser);
   draw_status(s);
   if (overlay_ == Layer::kHelp) draw_help(s);
   if (overlay_ == Layer::kGoalChooser) draw_chooser(s);
@@ -496,7 +736,11 @@ void Viewer::draw(Canvas& s) const {
                        : prompt_for_ == PromptFor::kReplayFile ? "write replay to (session.srr): "
                                                                : "write checkpoint to (session.srck): ";
     for (int i = 0; i < s.width(); ++i) s.put(i, s.height() - 2, ' ', CellStyle::kText);
-    text(s, 1, s.height() - 2, what + prompt_ + "_");
+    // A long answer shows its end, where the typing is.
+    const std::string line = what + prompt_ + "_";
+    const int room = s.width() - 2;
+    text(s, 1, s.height() - 2,
+         int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
   }
 }
 

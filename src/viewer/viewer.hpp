@@ -5,6 +5,7 @@
 // the session.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,23 @@
 namespace srse::viewer {
 
 inline constexpr int kMinWidth = 80, kMinHeight = 24;
+inline constexpr int kMaxSpeed = 1024;  // events per tick
+inline constexpr std::size_t kSeekChunk = 1000;  // events per tick of a long g
+
+/// A panel's place on the screen; w == 0: not shown.
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;
+};
+struct Layout {
+  Rect map, goals, traces, predictions, path, browser;
+};
+
+/// The help overlay at a screen size: its frame and every line (those that do not fit scroll).
+struct HelpView {
+  Rect box;
+  std::vector<std::string> lines;
+  int page = 0;  ///< lines shown at once
+};
 
 struct HandleResult {
   bool redraw = true;
@@ -24,11 +42,15 @@ struct HandleResult {
 class Viewer {
  public:
   explicit Viewer(Session& session) : session_(session) {}
+  /// The screen size the keys act on (a page of scrolling); draw() takes its canvas's size.
+  void resize(int width, int height) { width_ = width, height_ = height; }
   HandleResult handle_key(int key);
   /// One tick of the run clock: steps `speed` events when running.
   void tick();
   void draw(Canvas& screen) const;
   bool running() const { return running_; }
+  /// A g on its way (a tick takes it kSeekChunk events further; any key but q cancels it).
+  bool seeking() const { return seeking_.has_value(); }
   int tick_delay_ms() const;
 
  private:
@@ -37,28 +59,38 @@ class Viewer {
   enum class SortBy { kCm, kActivations, kCreated };
 
   void run_command(const CommandInfo& c);
+  void operator_key(int key);
   void finish_prompt();
+  void jump(const std::string& to);
+  void seek_some();
   std::vector<SignId> chooser_signs() const;
   std::vector<HypothesisId> browser_rows() const;
 
-  void draw_map(Canvas& s, int x, int y, int w, int h) const;
-  void draw_traces(Canvas& s, int x, int y, int w, int h) const;
-  void draw_predictions(Canvas& s, int x, int y, int w, int h) const;
-  void draw_path(Canvas& s, int x, int y, int w, int h) const;
-  void draw_goals(Canvas& s, int x, int y, int w, int h) const;
-  void draw_browser(Canvas& s, int x, int y, int w, int h) const;
+  Layout layout(int width, int height) const;
+  int browser_page() const;  // hypotheses shown at the current size
+  HelpView help_view(int width, int height) const;
+  void draw_title(Canvas& s) const;
+  void draw_map(Canvas& s, Rect r) const;
+  void draw_traces(Canvas& s, Rect r) const;
+  void draw_predictions(Canvas& s, Rect r) const;
+  void draw_path(Canvas& s, Rect r) const;
+  void draw_goals(Canvas& s, Rect r) const;
+  void draw_browser(Canvas& s, Rect r) const;
   void draw_status(Canvas& s) const;
   void draw_help(Canvas& s) const;
   void draw_chooser(Canvas& s) const;
 
   Session& session_;
+  int width_ = 100, height_ = 30;
   bool running_ = false;
+  std::optional<Step> seeking_;  // the agent step a g is on its way to
   int speed_ = 1;  // events per tick
   bool show_map_ = true, show_traces_ = true, show_predictions_ = true, show_path_ = true,
        show_goals_ = true, big_browser_ = false;
   SortBy sort_ = SortBy::kCm;
   std::string filter_;
   int scroll_ = 0;
+  int help_scroll_ = 0;  // first help line shown
   Layer overlay_ = Layer::kNone;
   PromptFor prompt_for_ = PromptFor::kJump;
   std::string prompt_;
