@@ -254,6 +254,16 @@ if command -v tmux >/dev/null; then
   tmux capture-pane -t v -p >"$tmp/quit.txt"
   grep -q "VIEWER-EXITED" "$tmp/quit.txt" || { fail "tmux: quit did not end the viewer"; cat "$tmp/quit.txt"; }
   grep -q "srse view" "$tmp/quit.txt" && fail "tmux: the viewer's screen is still shown after quit (terminal not restored)"
+  # SIGINT (Ctrl-C) ends the viewer like any interrupted srse: the screen restored, one line,
+  # exit status 130.
+  tmux new-session -d -s c -x 100 -y 30 "$srse view worlds/latent-33.maze; echo VIEWER-EXIT=\$?; sleep 30"
+  sleep 1
+  tmux send-keys -t c C-c
+  sleep 1
+  tmux capture-pane -t c -p >"$tmp/ctrlc.txt"
+  grep -q "VIEWER-EXIT=130" "$tmp/ctrlc.txt" || { fail "tmux: Ctrl-C did not end the viewer with 130"; cat "$tmp/ctrlc.txt"; }
+  grep -q "srse: interrupted by SIGINT" "$tmp/ctrlc.txt" || fail "tmux: Ctrl-C gave no 'interrupted' line"
+  grep -q "srse view" "$tmp/ctrlc.txt" && fail "tmux: the viewer's screen is still shown after Ctrl-C"
 else
   fail "tmux is not installed"
 fi

@@ -1,5 +1,6 @@
 // srse view — step through a run in the terminal, live or recorded, and shape behaviour as the
 // operator (srse-view(1)).
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -102,7 +103,13 @@ class ViewCommand final : public Command {
     }
     viewer::Viewer v(*session);
     if (keys_.empty()) {
-      viewer::run_on_terminal(v);
+      if (const int sig = viewer::run_on_terminal(v); sig != 0) {
+        // The screen is restored; say why the viewer ended, as any interrupted command does.
+        std::fprintf(stderr, "srse: interrupted by %s\n", sig == SIGINT    ? "SIGINT"
+                                                          : sig == SIGTERM ? "SIGTERM"
+                                                                           : "SIGHUP");
+        return 128 + sig;
+      }
       return 0;
     }
     std::string script;

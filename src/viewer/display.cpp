@@ -13,7 +13,7 @@ namespace srse::viewer {
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int sig) { g_stop = sig; }
 
 int map_key(int ch) {
   switch (ch) {
@@ -69,7 +69,7 @@ struct CursesSession {
 
 }  // namespace
 
-void run_on_terminal(Viewer& viewer) {
+int run_on_terminal(Viewer& viewer) {
   if (!::isatty(0) || !::isatty(1)) throw std::runtime_error("view: not a terminal (use --keys and --dump-screen)");
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -102,6 +102,7 @@ void run_on_terminal(Viewer& viewer) {
     }
     if (viewer.handle_key(map_key(ch)).quit) break;
   }
+  return static_cast<int>(g_stop);
 }
 
 std::string run_script(Viewer& viewer, const std::string& script, int width, int height) {

@@ -10,19 +10,14 @@ namespace srse::viewer {
 namespace {
 constexpr std::uint64_t kSeekEvery = 100;  // events between stored states for seeking
 
-// The animat of the session file `file` in `world` (or the world file it names). Errors name
-// the file; a named world file that is not there (a relative path read from another
-// directory, or a moved file) says how to give it.
+// The animat of the session file `file` in `world` (or the world file it names); errors name
+// the file (restore_animat says when a missing world file can be given with --world).
 std::unique_ptr<Animat> open_animat(const Checkpoint& c, const std::filesystem::path& file,
                                     const std::filesystem::path& world) {
   try {
     return restore_animat(c, world);
   } catch (const FormatError& e) {
-    std::error_code ec;
-    const std::string what = e.what();
-    const bool missing = world.empty() && !std::filesystem::exists(c.run.world_file, ec) &&
-                         what.find("--world") == std::string::npos;  // unless it says so already
-    throw FormatError(file.string() + ": " + what + (missing ? " (give --world FILE if it has moved)" : ""));
+    throw FormatError(file.string() + ": " + e.what());
   }
 }
 }  // namespace
