@@ -270,7 +270,7 @@ item8() {  # messages in the house form
   expect 1 "bom.maze:1:1: the file starts with a UTF-8 byte-order mark" -- "$srse" run "$tmp/bom.maze"
   # A world read from a pipe: read once, the same run as from the file.
   "$srse" run "$maze" --trials 3 --seed 2 | tail -1 >"$tmp/from-file"
-  cat "$maze" | "$srse" run /dev/stdin --plugin grid-maze --trials 3 --seed 2 >"$tmp/pipe.out" 2>"$tmp/err" \
+  cat "$maze" | "$srse" run /dev/stdin --trials 3 --seed 2 >"$tmp/pipe.out" 2>"$tmp/err" \
     || fail "run /dev/stdin: $(cat "$tmp/err")"
   tail -1 "$tmp/pipe.out" | cmp -s - "$tmp/from-file" || fail "a world from a pipe runs differently from the file"
   "$srse" run /dev/stdin --trials 2 --seed 2 --checkpoint "$tmp/pipe.srck" -q <"$maze" >/dev/null 2>"$tmp/err" \
