@@ -6,7 +6,7 @@ project('srse', 'cpp',
 
 cxx = meson.get_compiler('cpp')
 
-# Exact reproducibility (DESIGN.md §3): no fused multiply-add contraction, never -ffast-math.
+# Exact reproducibility (srse-model(7), DETERMINISM): no fused multiply-add contraction, never -ffast-math.
 add_project_arguments('-ffp-contract=off', '-fno-fast-math', language : 'cpp')
 
 plugin_install_dir = get_option('prefix') / get_option('libdir') / 'srse' / 'plugins'

@@ -1,4 +1,4 @@
-// A run is a function of its inputs and seed (DESIGN.md §3): the same seed twice gives the same
+// A run is a function of its inputs and seed (srse-model(7), DETERMINISM): the same seed twice gives the same
 // per-step hash sequence of the animat (agent + world); another seed gives another sequence.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// Each loader error of DESIGN.md §4 gives one clear line naming the plugin and what failed.
+// Each loader error of srse-plugin(7) gives one clear line naming the plugin and what failed.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// The model's equations and rules, each with hand-computed values (paper §2, DESIGN.md §2).
+// The model's equations and rules, each with hand-computed values (paper §2, srse-model(7)).
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The RNG and the project's bounded draws are locked by golden values (DESIGN.md §3): changing
+// The RNG and the project's bounded draws are locked by golden values (srse-model(7), DETERMINISM): changing
 // any of them changes every recorded run, so a change must show up here first.
 #include <catch2/catch.hpp>
 

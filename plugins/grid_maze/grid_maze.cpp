@@ -100,7 +100,7 @@ std::vector<std::uint8_t> GridMazeWorld::save() const {
 
 void GridMazeWorld::load(const std::vector<std::uint8_t>& bytes) {
   // Everything is checked before anything is assigned: a rejected image leaves the world as it
-  // was (DESIGN.md §4).
+  // was (srse-plugin(7), load()).
   if (bytes.size() != kSavedSize) {
     fail("saved state has " + std::to_string(bytes.size()) + " bytes, expected " +
          std::to_string(kSavedSize));

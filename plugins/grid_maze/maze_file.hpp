@@ -1,4 +1,4 @@
-// grid_maze/maze_file.hpp — the `.maze` world file format (DESIGN.md §6, srse-maze(5)).
+// grid_maze/maze_file.hpp — the `.maze` world file format (srse-maze(5)).
 //
 // A maze file is a short header of `key: value` lines followed by a grid of characters:
 //

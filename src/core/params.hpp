@@ -1,7 +1,7 @@
 // core/params.hpp — every parameter of the Dynamic Expectancy Model in one place.
 //
 // Defaults are the paper's (α 0.5, β 0.2, λ 0.25, §3.2) or, where the paper is silent, the
-// choices of DESIGN.md §2. Each field is documented in srse-model(7).
+// choices documented, with every field, in srse-model(7).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// run/animat.hpp — an SRS/E agent in a world, and the trial protocol (DESIGN.md §2 "Trials").
+// run/animat.hpp — an SRS/E agent in a world, and the trial protocol (srse-model(7), TRIALS).
 //
 // A trial: the world is reset (the robot picked up and placed at the start), the agent's traces
 // and pending predictions are cleared, and in a rewarded trial the end location's sign is

@@ -1,6 +1,6 @@
 // srse/rng.hpp — the one random number generator of srse and its bounded draws.
 //
-// Exact reproducibility (DESIGN.md §3) rests on this file: pcg32 from Debian's libpcg-cpp-dev,
+// Exact reproducibility (srse-model(7), DETERMINISM) rests on this file: pcg32 from Debian's libpcg-cpp-dev,
 // and our own bounded integer and real draws, because the standard library's distributions are
 // allowed to differ between implementations. The draws below are locked by golden-value tests
 // (tests/test_rng.cpp); changing them changes every recorded run.

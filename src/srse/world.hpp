@@ -1,4 +1,4 @@
-// srse/world.hpp — the world plugin ABI (DESIGN.md §4, srse-plugin(7)).
+// srse/world.hpp — the world plugin ABI (srse-plugin(7)).
 //
 // A world plugin is a shared module that exports
 //   extern "C" const std::uint32_t srse_world_abi;        (must equal kWorldAbi)
