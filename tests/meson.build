@@ -33,6 +33,7 @@ unit_tests = {
   'experiment' : ['test_experiment.cpp'],
   'checkpoint' : ['test_checkpoint.cpp'],
   'replay' : ['test_replay.cpp'],
+  'fields' : ['test_fields.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,

@@ -251,7 +251,13 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
 
   FrameHeader future = h;
   future.format_version = kFormatVersion + 1;
-  CHECK_THAT(rejection(reframed(future)), Catch::Matchers::StartsWith("version: format version 2 is newer"));
+  CHECK_THAT(rejection(reframed(future)),
+             Catch::Matchers::StartsWith("version: format version " +
+                                         std::to_string(kFormatVersion + 1) + " is newer"));
+  // Format 1 checkpoints hold the same payload as format 2 ones and are read.
+  FrameHeader one = h;
+  one.format_version = 1;
+  CHECK(rejection(reframed(one)).empty());
 
   FrameHeader other = h;
   other.plugin_name = "no-such-world";

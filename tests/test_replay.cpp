@@ -125,6 +125,16 @@ TEST_CASE("the replay image is stable: decode, encode gives the same bytes") {
   CHECK_THROWS_WITH(decode_replay(flipped), Catch::Matchers::StartsWith("checksum:"));
 }
 
+TEST_CASE("a format 1 replay is refused by name: its hashes cover fewer fields") {
+  std::string_view payload;
+  const std::string image = read_file(test::source_dir() / "replays" / "valenced.srr");
+  FrameHeader h = decode_frame(image, kReplayMagic, payload);
+  h.format_version = 1;
+  CHECK_THROWS_WITH(decode_replay(encode_frame(h, payload)),
+                    Catch::Matchers::StartsWith("version: format version 1 replay: its recorded "
+                                                "state hashes cover fewer fields"));
+}
+
 TEST_CASE("the shipped replays verify and end on their pinned hashes") {
   // Pinned when the replays were recorded (srse run ... --record, README "Reproducibility").
   // A change to the model, the RNG or the maze that alters a run changes these: re-record the
@@ -134,8 +144,8 @@ TEST_CASE("the shipped replays verify and end on their pinned hashes") {
     std::uint64_t final_hash;
     std::size_t events;
   } shipped[] = {
-      {"replays/explore.srr", 0xf463eeec2d78e3adull, 675},
-      {"replays/valenced.srr", 0x2da52032b1043975ull, 11},
+      {"replays/explore.srr", 0xca73f8fce913844full, 675},
+      {"replays/valenced.srr", 0x83e44f1fe97a3064ull, 11},
   };
   for (const auto& s : shipped) {
     INFO(s.file);

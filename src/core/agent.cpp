@@ -1,5 +1,7 @@
 #include "core/agent.hpp"
 
+#include "core/agent_state.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -268,76 +270,9 @@ std::vector<std::pair<Step, HypothesisId>> Agent::pending() const {
 }
 
 std::uint64_t Agent::state_hash() const {
-  StateHasher hs;
-  hs.u64(step_);
-  hs.u64(in_step_);
-  hs.u64(rng_.raw_state());
-  hs.u64(rng_.raw_increment());
-  hs.u64(signs_.token_count());
-  for (std::size_t t = 0; t < signs_.token_count(); ++t) {
-    hs.str(signs_.token_name(static_cast<TokenId>(t)));
-    hs.u64(t < token_seen_.size() ? token_seen_[t] : 0);
-  }
-  hs.u64(signs_.size());
-  for (std::size_t s = 0; s < signs_.size(); ++s) {
-    const auto& items = signs_.items(static_cast<SignId>(s));
-    hs.u64(items.size());
-    for (TokenId t : items) hs.u32(t);
-    hs.u32(s < best_level_.size() ? best_level_[s] : kNone);
-  }
-  hs.u64(store_.size());
-  for (const Hypothesis& h : store_.all()) {
-    hs.u32(h.s1);
-    hs.u32(h.r1);
-    hs.u32(h.s2);
-    hs.u32(h.delay);
-    hs.f64(h.cm);
-    hs.u32(h.activations);
-    hs.u32(h.successes);
-    hs.u64(h.created);
-    hs.u32(h.parent);
-  }
-  const auto due = pending();
-  hs.u64(due.size());
-  for (const auto& [step, h] : due) {
-    hs.u64(step);
-    hs.u32(h);
-  }
-  hs.u64(trace_.size());
-  for (std::size_t age = 0; age < trace_.size(); ++age) {
-    const TraceEntry& e = trace_.back(age);
-    hs.u64(e.step);
-    hs.u64(e.tokens.size());
-    for (TokenId t : e.tokens) hs.u32(t);
-    hs.u64(e.signs.size());
-    for (SignId s : e.signs) hs.u32(s);
-    hs.u32(e.response);
-  }
-  hs.u64(goals_.goals().size());
-  for (const Goal& g : goals_.goals()) {
-    hs.u32(g.sign);
-    hs.f64(g.priority);
-    hs.u64(g.asserted);
-    hs.u64(g.rewarded);
-  }
-  hs.u64(goals_.next_sequence());
-  hs.u64(rules_.size());
-  for (const BehaviourRule& r : rules_) {
-    hs.u32(r.sign);
-    hs.u32(r.response);
-  }
-  // The DPM is derived state, but a stale one (within dpm_rebuild_epsilon) steers behaviour, so
-  // what it holds is part of the identity of a run.
-  hs.u64(dpm_dirty_);
-  hs.u32(dpm_goal_);
-  hs.u32(dpm_.goal());
-  for (SignId s : dpm_.settled()) {
-    hs.u32(s);
-    hs.f64(dpm_.pv(s));
-    hs.u32(dpm_.level(s));
-    hs.u32(dpm_.best_arc(s));
-  }
-  return hs.value();
+  // Every field of the saved state, through its one field list (core/agent_state.hpp): what a
+  // checkpoint holds is exactly what the hash covers, the stale-within-epsilon DPM included.
+  return hash_fields(snapshot());
 }
 
 }  // namespace srse

@@ -24,11 +24,13 @@
 #include "core/trace.hpp"
 #include "srse/rng.hpp"
 #include "srse/types.hpp"
+#include "core/fields.hpp"
 
 namespace srse {
 
 /// How a response was selected.
 enum class Mode : std::uint8_t { kExploring, kRule, kValenced, kOperator };
+inline constexpr std::size_t kModeCount = 4;  ///< the number of Modes
 const char* mode_name(Mode m);
 
 struct Decision {
@@ -43,6 +45,7 @@ struct BehaviourRule {
   SignId sign = kNone;
   ResponseId response = kNone;
 };
+SRSE_FIELDS(BehaviourRule, "rule") { v("sign", s.sign), v("response", s.response); }
 
 /// The outcome of one validated prediction (for the viewer and tests).
 struct Corroboration {
@@ -51,6 +54,10 @@ struct Corroboration {
   double cm_before = 0.0;
   double cm_after = 0.0;
 };
+SRSE_FIELDS(Corroboration, "corroboration") {
+  v("hypothesis", s.hypothesis), v("success", s.success), v("cm_before", s.cm_before);
+  v("cm_after", s.cm_after);
+}
 
 struct AgentState;
 

@@ -44,4 +44,22 @@ struct AgentState {
   std::vector<HypothesisId> predicted_now;
 };
 
+/// The one list of the agent's state: Agent::state_hash hashes it, checkpoints save and load it
+/// in this order, and `srse inspect` shows it. A new field is one line here plus its check in
+/// Agent::from_state.
+SRSE_FIELDS(AgentState, "agent") {
+  v("params", s.params), v("response_cost", s.response_cost);
+  v("rng_state", s.rng_state), v("rng_increment", s.rng_increment);
+  v("tokens", s.tokens), v("token_seen", s.token_seen), v("signs", s.signs);
+  v("hypotheses", s.hypotheses), v("goals", s.goals), v("goal_sequence", s.goal_sequence);
+  v("rules", s.rules), v("trace", s.trace);
+  v("dpm", s.dpm), v("dpm_dirty", s.dpm_dirty), v("dpm_goal", s.dpm_goal);
+  v("pending", s.pending), v("best_level", s.best_level);
+  v("predicted_at", s.predicted_at), v("active_at", s.active_at);
+  v("step", s.step), v("in_step", s.in_step);
+  v("tokens_now", s.tokens_now), v("active", s.active), v("novel", s.novel);
+  v("corroborations", s.corroborations), v("created", s.created);
+  v("predicted_now", s.predicted_now);
+}
+
 }  // namespace srse

@@ -16,6 +16,7 @@
 
 #include "core/hypothesis.hpp"
 #include "srse/types.hpp"
+#include "core/fields.hpp"
 
 namespace srse {
 
@@ -86,5 +87,13 @@ class DynamicPolicyMap {
   std::size_t arcs_examined_ = 0;
   std::size_t builds_ = 0;
 };
+
+SRSE_FIELDS(DynamicPolicyMap::Node, "DPM node") {
+  v("sign", s.sign), v("pv", s.pv), v("level", s.level), v("arc", s.arc);
+}
+SRSE_FIELDS(DynamicPolicyMap::Snapshot, "DPM") {
+  v("goal", s.goal), v("settled", s.settled), v("arcs", s.arcs), v("max_level", s.max_level);
+  v("arcs_examined", s.arcs_examined), v("builds", s.builds);
+}
 
 }  // namespace srse

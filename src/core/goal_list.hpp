@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "srse/types.hpp"
+#include "core/fields.hpp"
 
 namespace srse {
 
@@ -18,6 +19,10 @@ struct Goal {
   std::uint64_t asserted = 0;  ///< assertion sequence number (earlier wins ties)
   bool rewarded = false;       ///< asserted as a rewarded location by the trial protocol
 };
+
+SRSE_FIELDS(Goal, "goal") {
+  v("sign", s.sign), v("priority", s.priority), v("asserted", s.asserted), v("rewarded", s.rewarded);
+}
 
 class GoalList {
  public:

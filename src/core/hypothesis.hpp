@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "srse/types.hpp"
+#include "core/fields.hpp"
 
 namespace srse {
 
@@ -31,6 +32,12 @@ struct Hypothesis {
   Step created = 0;                  ///< agent step at creation
   HypothesisId parent = kNone;       ///< the hypothesis this one was differentiated from
 };
+
+SRSE_FIELDS(Hypothesis, "hypothesis") {
+  v("s1", s.s1), v("r1", s.r1), v("s2", s.s2), v("delay", s.delay), v("cm", s.cm);
+  v("activations", s.activations), v("successes", s.successes), v("created", s.created);
+  v("parent", s.parent);
+}
 
 /// An entry of the by-(s1, r1) index.
 struct OutArc {

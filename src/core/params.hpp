@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "core/fields.hpp"
 
 namespace srse {
 
@@ -30,5 +31,13 @@ struct Params {
   /// Empty when every field is in range; otherwise "<field>: <why>" for the first bad field.
   std::string validate() const;
 };
+
+SRSE_FIELDS(Params, "parameter") {
+  v("alpha", s.alpha), v("beta", s.beta), v("lambda", s.lambda), v("cm_initial", s.cm_initial);
+  v("trace_length", s.trace_length), v("creation_delays", s.creation_delays);
+  v("dpm_rebuild_epsilon", s.dpm_rebuild_epsilon), v("vlpb", s.vlpb), v("vlpb_gain", s.vlpb_gain);
+  v("reward_boost", s.reward_boost), v("reward_alpha", s.reward_alpha);
+  v("goal_priority", s.goal_priority);
+}
 
 }  // namespace srse

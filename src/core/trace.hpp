@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "srse/types.hpp"
+#include "core/fields.hpp"
 
 namespace srse {
 
@@ -17,6 +18,9 @@ struct TraceEntry {
   std::vector<SignId> signs;
   ResponseId response = kNone;
 };
+SRSE_FIELDS(TraceEntry, "trace") {
+  v("step", s.step), v("tokens", s.tokens), v("signs", s.signs), v("response", s.response);
+}
 
 class Trace {
  public:

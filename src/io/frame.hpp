@@ -29,7 +29,9 @@
 
 namespace srse {
 
-inline constexpr std::uint32_t kFormatVersion = 1;
+/// 2: the state hashes recorded in replays cover every field of the saved state (format 1
+/// replays are refused; format 1 checkpoints, whose payload is the same, are read).
+inline constexpr std::uint32_t kFormatVersion = 2;
 inline constexpr std::string_view kCheckpointMagic = "SRSECKPT";
 inline constexpr std::string_view kReplayMagic = "SRSEREPL";
 

@@ -134,190 +134,104 @@ void load_bytes(A& ar, std::vector<std::uint8_t>& s) {
 }  // namespace state_archive
 
 // --- the state structs ---------------------------------------------------------------------
-// Each has save and load (split, so that loading goes through the capped counts).
+// Every struct with a field list (core/fields.hpp) is a versioned Cereal class whose fields are
+// written in list order: numbers as themselves, bools as flag bytes, strings, vectors and
+// arrays with a u64 count (arrays without), pairs as their two halves, nested structs as
+// classes. Loading walks the same list, capping every count by the smallest size an element can
+// have in the archive.
 
-template <class A>
-void save(A& ar, const Params& p, std::uint32_t) {
-  ar(p.alpha, p.beta, p.lambda, p.cm_initial, p.trace_length);
-  state_archive::save_vector(ar, p.creation_delays);
-  ar(p.dpm_rebuild_epsilon, state_archive::flag(p.vlpb), p.vlpb_gain, state_archive::flag(p.reward_boost), p.reward_alpha,
-     p.goal_priority);
-}
-template <class A>
-void load(A& ar, Params& p, std::uint32_t version) {
-  state_archive::check_version<A>(version, "parameter");
-  ar(p.alpha, p.beta, p.lambda, p.cm_initial, p.trace_length);
-  state_archive::load_vector(ar, p.creation_delays, 4);
-  ar(p.dpm_rebuild_epsilon, state_archive::flag(p.vlpb), p.vlpb_gain, state_archive::flag(p.reward_boost), p.reward_alpha,
-     p.goal_priority);
-}
+namespace state_archive {
 
-template <class A>
-void serialize(A& ar, Hypothesis& h, std::uint32_t version) {
-  state_archive::check_version<A>(version, "hypothesis");
-  ar(h.s1, h.r1, h.s2, h.delay, h.cm, h.activations, h.successes, h.created, h.parent);
-}
-template <class A>
-void serialize(A& ar, Goal& g, std::uint32_t version) {
-  state_archive::check_version<A>(version, "goal");
-  ar(g.sign, g.priority, g.asserted, state_archive::flag(g.rewarded));
-}
-template <class A>
-void serialize(A& ar, BehaviourRule& r, std::uint32_t version) {
-  state_archive::check_version<A>(version, "rule");
-  ar(r.sign, r.response);
-}
-template <class A>
-void serialize(A& ar, Corroboration& c, std::uint32_t version) {
-  state_archive::check_version<A>(version, "corroboration");
-  ar(c.hypothesis, state_archive::flag(c.success), c.cm_before, c.cm_after);
-}
-template <class A>
-void serialize(A& ar, DynamicPolicyMap::Node& n, std::uint32_t version) {
-  state_archive::check_version<A>(version, "DPM node");
-  ar(n.sign, n.pv, n.level, n.arc);
-}
-
-template <class A>
-void save(A& ar, const TraceEntry& e, std::uint32_t) {
-  ar(e.step);
-  state_archive::save_vector(ar, e.tokens);
-  state_archive::save_vector(ar, e.signs);
-  ar(e.response);
-}
-template <class A>
-void load(A& ar, TraceEntry& e, std::uint32_t version) {
-  state_archive::check_version<A>(version, "trace");
-  ar(e.step);
-  state_archive::load_vector(ar, e.tokens, 4);
-  state_archive::load_vector(ar, e.signs, 4);
-  ar(e.response);
-}
-
-template <class A>
-void save(A& ar, const DynamicPolicyMap::Snapshot& s, std::uint32_t) {
-  ar(s.goal);
-  state_archive::save_vector(ar, s.settled);
-  ar(std::uint64_t(s.arcs.size()));
-  for (const auto& [h, c] : s.arcs) ar(h, c);
-  ar(s.max_level, s.arcs_examined, s.builds);
-}
-template <class A>
-void load(A& ar, DynamicPolicyMap::Snapshot& s, std::uint32_t version) {
-  state_archive::check_version<A>(version, "DPM");
-  ar(s.goal);
-  state_archive::load_vector(ar, s.settled, 20);
-  const std::uint64_t n = state_archive::load_count(ar, 12);
-  s.arcs.clear();
-  for (std::uint64_t i = 0; i < n; ++i) {
-    std::pair<HypothesisId, double> arc;
-    ar(arc.first, arc.second);
-    s.arcs.push_back(arc);
+/// The fewest bytes a value of type T takes in a payload (a nested class's version number,
+/// written once per archive, is not counted).
+template <class T>
+constexpr std::uint64_t min_bytes() {
+  if constexpr (std::is_same_v<T, bool>) return 1;
+  else if constexpr (std::is_enum_v<T> || std::is_arithmetic_v<T>) return sizeof(T);
+  else if constexpr (std::is_same_v<T, std::string> || IsVector<T>::value) return 8;
+  else if constexpr (IsArray<T>::value) return std::tuple_size_v<T> * min_bytes<typename T::value_type>();
+  else if constexpr (IsPair<T>::value)
+    return min_bytes<typename T::first_type>() + min_bytes<typename T::second_type>();
+  else {
+    std::uint64_t n = 0;
+    T probe{};
+    for_each_field(probe, [&n](const char*, auto& f) { n += min_bytes<std::remove_cvref_t<decltype(f)>>(); });
+    return n;
   }
-  ar(s.max_level, s.arcs_examined, s.builds);
 }
 
 template <class A>
-void save(A& ar, const AgentState& s, std::uint32_t) {
-  namespace sa = state_archive;
-  ar(s.params);
-  sa::save_vector(ar, s.response_cost);
-  ar(s.rng_state, s.rng_increment);
-  ar(std::uint64_t(s.tokens.size()));
-  for (const auto& t : s.tokens) sa::save_bytes(ar, t);
-  sa::save_bytes(ar, s.token_seen);
-  ar(std::uint64_t(s.signs.size()));
-  for (const auto& items : s.signs) sa::save_vector(ar, items);
-  sa::save_vector(ar, s.hypotheses);
-  sa::save_vector(ar, s.goals);
-  ar(s.goal_sequence);
-  sa::save_vector(ar, s.rules);
-  sa::save_vector(ar, s.trace);
-  ar(s.dpm, state_archive::flag(s.dpm_dirty), s.dpm_goal);
-  ar(std::uint64_t(s.pending.size()));
-  for (const auto& [due, h] : s.pending) ar(due, h);
-  sa::save_vector(ar, s.best_level);
-  sa::save_vector(ar, s.predicted_at);
-  sa::save_vector(ar, s.active_at);
-  ar(s.step, state_archive::flag(s.in_step));
-  sa::save_vector(ar, s.tokens_now);
-  sa::save_vector(ar, s.active);
-  sa::save_vector(ar, s.novel);
-  sa::save_vector(ar, s.corroborations);
-  sa::save_vector(ar, s.created);
-  sa::save_vector(ar, s.predicted_now);
-}
-template <class A>
-void load(A& ar, AgentState& s, std::uint32_t version) {
-  namespace sa = state_archive;
-  sa::check_version<A>(version, "agent");
-  ar(s.params);
-  sa::load_vector(ar, s.response_cost, 8);
-  ar(s.rng_state, s.rng_increment);
-  const std::uint64_t n_tokens = sa::load_count(ar, 8);
-  s.tokens.resize(n_tokens);
-  for (auto& t : s.tokens) sa::load_bytes(ar, t);
-  sa::load_bytes(ar, s.token_seen);
-  const std::uint64_t n_signs = sa::load_count(ar, 8);
-  s.signs.resize(n_signs);
-  for (auto& items : s.signs) sa::load_vector(ar, items, 4);
-  sa::load_vector(ar, s.hypotheses, 48);
-  sa::load_vector(ar, s.goals, 21);
-  ar(s.goal_sequence);
-  sa::load_vector(ar, s.rules, 8);
-  sa::load_vector(ar, s.trace, 28);
-  ar(s.dpm, state_archive::flag(s.dpm_dirty), s.dpm_goal);
-  const std::uint64_t n_pending = sa::load_count(ar, 12);
-  s.pending.clear();
-  for (std::uint64_t i = 0; i < n_pending; ++i) {
-    std::pair<Step, HypothesisId> p;
-    ar(p.first, p.second);
-    s.pending.push_back(p);
+struct FieldSaver {
+  A& ar;
+  template <class T>
+  void operator()(const char*, const T& x) { put(x); }
+  template <class T>
+  void put(const T& x) {
+    if constexpr (std::is_same_v<T, bool>) {
+      ar(flag(x));
+    } else if constexpr (std::is_enum_v<T>) {
+      ar(static_cast<std::underlying_type_t<T>>(x));
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      save_bytes(ar, x);
+    } else if constexpr (IsVector<T>::value) {
+      ar(std::uint64_t(x.size()));
+      for (const auto& e : x) put(e);
+    } else if constexpr (IsArray<T>::value) {
+      for (const auto& e : x) put(e);
+    } else if constexpr (IsPair<T>::value) {
+      put(x.first);
+      put(x.second);
+    } else {
+      ar(x);  // a number, or a listed struct (a versioned class)
+    }
   }
-  sa::load_vector(ar, s.best_level, 4);
-  sa::load_vector(ar, s.predicted_at, 8);
-  sa::load_vector(ar, s.active_at, 8);
-  ar(s.step, state_archive::flag(s.in_step));
-  sa::load_vector(ar, s.tokens_now, 4);
-  sa::load_vector(ar, s.active, 4);
-  sa::load_vector(ar, s.novel, 4);
-  sa::load_vector(ar, s.corroborations, 21);
-  sa::load_vector(ar, s.created, 4);
-  sa::load_vector(ar, s.predicted_now, 4);
-}
+};
 
 template <class A>
-void save(A& ar, const TrialSpec& s, std::uint32_t) {
-  ar(state_archive::flag(s.rewarded));
-  state_archive::save_bytes(ar, s.goal);
-  ar(s.max_steps);
-}
-template <class A>
-void load(A& ar, TrialSpec& s, std::uint32_t version) {
-  state_archive::check_version<A>(version, "trial");
-  ar(state_archive::flag(s.rewarded));
-  state_archive::load_bytes(ar, s.goal);
-  ar(s.max_steps);
-}
-template <class A>
-void serialize(A& ar, TrialResult& r, std::uint32_t version) {
-  state_archive::check_version<A>(version, "trial result");
-  ar(r.trial, r.steps, state_archive::flag(r.reached_end), r.steps_by_mode[0], r.steps_by_mode[1], r.steps_by_mode[2],
-     r.steps_by_mode[3], r.hypotheses, r.signs);
-}
+struct FieldLoader {
+  A& ar;
+  template <class T>
+  void operator()(const char*, T& x) { get(x); }
+  template <class T>
+  void get(T& x) {
+    if constexpr (std::is_same_v<T, bool>) {
+      ar(flag(x));
+    } else if constexpr (std::is_enum_v<T>) {
+      std::underlying_type_t<T> raw{};
+      ar(raw);
+      x = static_cast<T>(raw);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      load_bytes(ar, x);
+    } else if constexpr (IsVector<T>::value) {
+      const std::uint64_t n = load_count(ar, min_bytes<typename T::value_type>());
+      x.clear();
+      x.reserve(n);
+      for (std::uint64_t i = 0; i < n; ++i) {
+        typename T::value_type e{};
+        get(e);
+        x.push_back(std::move(e));
+      }
+    } else if constexpr (IsArray<T>::value) {
+      for (auto& e : x) get(e);
+    } else if constexpr (IsPair<T>::value) {
+      get(x.first);
+      get(x.second);
+    } else {
+      ar(x);
+    }
+  }
+};
 
-template <class A>
-void save(A& ar, const AnimatState& s, std::uint32_t) {
-  ar(s.agent);
-  state_archive::save_bytes(ar, s.world);
-  ar(s.seed, s.trials_done, state_archive::flag(s.in_trial), s.spec, s.protocol_goal, s.current);
+}  // namespace state_archive
+
+template <class A, HasFields T>
+void save(A& ar, const T& value, std::uint32_t) {
+  for_each_field(value, state_archive::FieldSaver<A>{ar});
 }
-template <class A>
-void load(A& ar, AnimatState& s, std::uint32_t version) {
-  state_archive::check_version<A>(version, "animat");
-  ar(s.agent);
-  state_archive::load_bytes(ar, s.world);
-  ar(s.seed, s.trials_done, state_archive::flag(s.in_trial), s.spec, s.protocol_goal, s.current);
+template <class A, HasFields T>
+void load(A& ar, T& value, std::uint32_t version) {
+  state_archive::check_version<A>(version, field_list_label(static_cast<const T*>(nullptr)));
+  for_each_field(value, state_archive::FieldLoader<A>{ar});
 }
 
 }  // namespace srse

@@ -37,7 +37,7 @@ std::vector<double> response_costs(const WorldInfo& info) {
 std::string TrialResult::mode_summary() const {
   std::string only;
   int used = 0;
-  for (int m = 0; m < 4; ++m) {
+  for (std::size_t m = 0; m < kModeCount; ++m) {
     if (steps_by_mode[m] == 0) continue;
     ++used;
     only = mode_name(static_cast<Mode>(m));
@@ -123,7 +123,7 @@ Decision Animat::step(std::optional<ResponseId> operator_command) {
   const Decision d = agent_.decide(operator_command);
   in_plugin(*world_, agent_.step(), "act()", [&] { world_->act(d.response); });
   ++current_.steps;
-  ++current_.steps_by_mode[static_cast<int>(d.mode)];
+  ++current_.steps_by_mode[static_cast<std::size_t>(d.mode)];
   observe_and_perceive();
   return d;
 }
@@ -187,15 +187,6 @@ void Animat::restore(const AnimatState& s) {
   current_ = s.current;
 }
 
-std::uint64_t Animat::state_hash() const {
-  StateHasher hs;
-  hs.u64(agent_.state_hash());
-  hs.u64(world_->state_hash());
-  hs.u64(trials_done_);
-  hs.u64(in_trial_);
-  hs.u64(current_.steps);
-  hs.u32(protocol_goal_);
-  return hs.value();
-}
+std::uint64_t Animat::state_hash() const { return hash_fields(snapshot()); }
 
 }  // namespace srse

@@ -9,6 +9,7 @@
 // (the cap was reached) is withdrawn.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -31,12 +32,20 @@ struct TrialResult {
   std::uint64_t trial = 0;       ///< 1-based
   std::uint64_t steps = 0;       ///< responses taken
   bool reached_end = false;
-  std::uint64_t steps_by_mode[4] = {0, 0, 0, 0};  ///< indexed by Mode
+  std::array<std::uint64_t, kModeCount> steps_by_mode{};  ///< indexed by Mode
   std::size_t hypotheses = 0;    ///< at trial end
   std::size_t signs = 0;
   /// "exploring", "valenced", "operator", "rule", or "mixed" when more than one mode was used.
   std::string mode_summary() const;
 };
+
+SRSE_FIELDS(TrialSpec, "trial") {
+  v("rewarded", s.rewarded), v("goal", s.goal), v("max_steps", s.max_steps);
+}
+SRSE_FIELDS(TrialResult, "trial result") {
+  v("trial", s.trial), v("steps", s.steps), v("reached_end", s.reached_end);
+  v("steps_by_mode", s.steps_by_mode), v("hypotheses", s.hypotheses), v("signs", s.signs);
+}
 
 /// The complete state of an Animat: its agent, its world's saved bytes and the protocol's.
 struct AnimatState {
@@ -49,6 +58,14 @@ struct AnimatState {
   SignId protocol_goal = kNone;
   TrialResult current;
 };
+
+/// The animat's field list (core/fields.hpp): Animat::state_hash hashes it and checkpoints save
+/// it; the world is its saved bytes.
+SRSE_FIELDS(AnimatState, "animat") {
+  v("agent", s.agent), v("world", s.world), v("seed", s.seed), v("trials_done", s.trials_done);
+  v("in_trial", s.in_trial), v("spec", s.spec), v("protocol_goal", s.protocol_goal);
+  v("current", s.current);
+}
 
 class Animat {
  public:

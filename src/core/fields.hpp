@@ -1,0 +1,100 @@
+// core/fields.hpp — one field list per state struct, walked by everything that needs the
+// fields: the state hash (here), saving and loading (io/state_archive.hpp), and inspect.
+//
+// A struct of the saved state declares its fields once, in the order they are saved:
+//
+//   SRSE_FIELDS(Goal, "goal") {
+//     v("sign", s.sign); v("priority", s.priority); v("asserted", s.asserted); v("rewarded", s.rewarded);
+//   }
+//
+// which defines `for_each_field(s, v)` for Goal and const Goal, calling v(name, field) for each.
+// A field added to a list is thereby hashed, saved, loaded and shown; only its validation (in
+// the struct's from_state or restore) is written by hand.
+//
+// Field types are: integers, enums, doubles, bools, std::string, std::vector, std::array,
+// std::pair of these, and structs that have a field list themselves.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "srse/types.hpp"
+
+namespace srse {
+
+/// Defines for_each_field for `Type` (and const Type); the body sees the struct as `s` and the
+/// visitor as `v`. `label` names the struct in messages ("hypothesis state version 2 ...").
+#define SRSE_FIELDS(Type, label)                                                              \
+  constexpr const char* field_list_label(const Type*) { return label; }                      \
+  template <class S, class V>                                                                 \
+    requires std::is_same_v<std::remove_const_t<S>, Type>                                     \
+  void for_each_field(S& s, V&& v)
+
+/// True for a struct with a field list.
+template <class T>
+concept HasFields = requires(T& t) { for_each_field(t, [](const char*, auto&) {}); };
+
+template <class T>
+struct IsVector : std::false_type {};
+template <class T, class A>
+struct IsVector<std::vector<T, A>> : std::true_type {};
+template <class T>
+struct IsArray : std::false_type {};
+template <class T, std::size_t N>
+struct IsArray<std::array<T, N>> : std::true_type {};
+template <class T>
+struct IsPair : std::false_type {};
+template <class T, class U>
+struct IsPair<std::pair<T, U>> : std::true_type {};
+
+/// Feeds a value, field by field, into a StateHasher: sizes before elements, integers as u64,
+/// doubles by bit pattern, strings with their length.
+class FieldHasher {
+ public:
+  explicit FieldHasher(StateHasher& h) : h_(h) {}
+  template <class T>
+  void operator()(const char*, const T& x) { add(x); }
+
+  template <class T>
+  void add(const T& x) {
+    if constexpr (std::is_same_v<T, bool>) {
+      h_.u64(x ? 1 : 0);
+    } else if constexpr (std::is_enum_v<T>) {
+      h_.u64(static_cast<std::uint64_t>(x));
+    } else if constexpr (std::is_floating_point_v<T>) {
+      h_.f64(static_cast<double>(x));
+    } else if constexpr (std::is_integral_v<T>) {
+      h_.u64(static_cast<std::uint64_t>(x));
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      h_.str(x);
+    } else if constexpr (IsVector<T>::value) {
+      h_.u64(x.size());
+      for (const auto& e : x) add(e);
+    } else if constexpr (IsArray<T>::value) {
+      for (const auto& e : x) add(e);
+    } else if constexpr (IsPair<T>::value) {
+      add(x.first);
+      add(x.second);
+    } else {
+      static_assert(HasFields<T>, "a state field must be a number, string, container or listed struct");
+      for_each_field(x, *this);
+    }
+  }
+
+ private:
+  StateHasher& h_;
+};
+
+/// FNV-1a 64 over every field of `value` (its field list, recursively).
+template <class T>
+std::uint64_t hash_fields(const T& value) {
+  StateHasher h;
+  FieldHasher(h).add(value);
+  return h.value();
+}
+
+}  // namespace srse
