@@ -56,7 +56,7 @@ std::string_view trim_spaces(std::string_view s) {
 
 struct GridRow {
   std::string cells;
-  int line = 0;  // 1-based file line, for error positions found after the loop
+  int line = 0;  // 1-based file line, for error positions found after the last line
 };
 
 struct Position {
@@ -64,129 +64,31 @@ struct Position {
   int col = 0;  // 1-based
 };
 
-}  // namespace
+// The line that starts at `pos`, without its '\n'; moves `pos` past it. CRLF files are accepted:
+// only the '\r' that ends a line is a line-ending character.
+std::string_view next_line(std::string_view text, std::size_t& pos) {
+  const std::size_t nl = text.find('\n', pos);
+  std::string_view line =
+      text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+  pos = (nl == std::string_view::npos) ? text.size() : nl + 1;
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return line;
+}
 
-MazeFile parse_maze(std::string_view text, const std::string& filename) {
-  if (text.size() > kMaxFileBytes) fail(filename, 1, 1, "file is larger than 1 MiB");
-  if (text.substr(0, 3) == "\xEF\xBB\xBF")
-    fail(filename, 1, 1, "the file starts with a UTF-8 byte-order mark (save it without one)");
-
-  MazeFile maze;
-  std::vector<int> header_lines;  // parallel to maze.header, for the duplicate-key message
-  std::vector<GridRow> rows;
-  int pending_blank_line = 0;  // first blank line seen since the last grid row, 0 if none
-  bool any_content = false;    // any line that is not blank (comments count)
-  std::optional<Position> start, end;
-
-  int line_no = 0;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    std::string_view line =
-        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = (nl == std::string_view::npos) ? text.size() : nl + 1;
-    ++line_no;
-    // CRLF files are accepted; only the '\r' that ends a line is a line-ending character.
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-
-    if (!line.empty() && line.front() == ';') {
-      any_content = true;
-      continue;  // comments are free text, anywhere
+// A header value is free text, but not control characters (tabs were reported before this).
+void check_no_control_chars(std::string_view line, std::size_t from, const std::string& filename,
+                            int line_no) {
+  for (std::size_t i = from; i < line.size(); ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    if (c < 0x20 || c == 0x7f) {
+      fail(filename, line_no, static_cast<int>(i) + 1,
+           "unexpected control character " + describe_char(c) + " in a header line");
     }
-    if (is_blank(line)) {
-      if (!rows.empty() && pending_blank_line == 0) pending_blank_line = line_no;
-      continue;
-    }
-    any_content = true;
-    if (const auto tab = line.find('\t'); tab != std::string_view::npos) {
-      fail(filename, line_no, static_cast<int>(tab) + 1, "tab characters are not allowed");
-    }
-
-    if (const std::size_t key_len = header_key_length(line); key_len > 0) {
-      if (!rows.empty()) {
-        fail(filename, line_no, 1, "header line after the grid (header lines come first)");
-      }
-      const std::string key(line.substr(0, key_len));
-      bool allowed = false;
-      for (const auto k : kAllowedKeys) allowed = allowed || k == key;
-      if (!allowed) {
-        fail(filename, line_no, 1,
-             "unknown header key '" + key + "' (allowed: name, plugin, description)");
-      }
-      for (std::size_t i = 0; i < maze.header.size(); ++i) {
-        if (maze.header[i].first == key) {
-          fail(filename, line_no, 1,
-               "duplicate header key '" + key + "' (first given on line " +
-                   std::to_string(header_lines[i]) + ")");
-        }
-      }
-      for (std::size_t i = key_len + 1; i < line.size(); ++i) {
-        const auto c = static_cast<unsigned char>(line[i]);
-        if (c < 0x20 || c == 0x7f) {
-          fail(filename, line_no, static_cast<int>(i) + 1,
-               "unexpected control character " + describe_char(c) + " in a header line");
-        }
-      }
-      const std::string_view raw_value = line.substr(key_len + 1);
-      const std::string value(trim_spaces(raw_value));
-      // Point value errors at the value itself (or just past the ':' when it is missing).
-      const int value_col =
-          static_cast<int>(key_len + 2 + (value.empty() ? 0 : raw_value.find_first_not_of(' ')));
-      if (key == "name" && value.empty()) {
-        fail(filename, line_no, value_col, "empty value for header key 'name'");
-      }
-      if (key == "plugin" && value != kPluginName) {
-        fail(filename, line_no, value_col,
-             "plugin must be 'grid-maze', not '" + value + "'");
-      }
-      if (key == "name") maze.name = value;
-      maze.header.emplace_back(key, value);
-      header_lines.push_back(line_no);
-      continue;
-    }
-
-    // A grid row.
-    if (pending_blank_line != 0) {
-      fail(filename, pending_blank_line, 1, "blank line inside the grid");
-    }
-    if (static_cast<int>(rows.size()) >= kMaxRows) {
-      fail(filename, line_no, 1, "grid has more than " + std::to_string(kMaxRows) + " rows");
-    }
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      const int col = static_cast<int>(i) + 1;
-      if (col > kMaxCols) {
-        fail(filename, line_no, col,
-             "grid row is longer than " + std::to_string(kMaxCols) + " columns");
-      }
-      const char c = line[i];
-      if (c == 'S' || c == 'G') {
-        auto& seen = (c == 'S') ? start : end;
-        const char* what = (c == 'S') ? "start 'S'" : "end 'G'";
-        if (seen) {
-          fail(filename, line_no, col,
-               std::string("second ") + what + " (the first is at line " +
-                   std::to_string(seen->line) + ", column " + std::to_string(seen->col) + ")");
-        }
-        seen = Position{line_no, col};
-        const int row = static_cast<int>(rows.size());
-        (c == 'S' ? maze.start_row : maze.end_row) = row;
-        (c == 'S' ? maze.start_col : maze.end_col) = static_cast<int>(i);
-      } else if (c != '#' && c != '.') {
-        fail(filename, line_no, col,
-             "unexpected character " + describe_char(static_cast<unsigned char>(c)) +
-                 " in the grid (expected '#', '.', 'S' or 'G')");
-      }
-    }
-    rows.push_back(GridRow{std::string(line), line_no});
   }
+}
 
-  if (!any_content) fail(filename, 1, 1, "empty file");
-  if (rows.empty()) fail(filename, 1, 1, "the file has no grid");
-  if (maze.name.empty()) fail(filename, 1, 1, "missing 'name' header");
-  const int first_grid_line = rows.front().line;
-  if (!start) fail(filename, first_grid_line, 1, "the grid has no start 'S'");
-  if (!end) fail(filename, first_grid_line, 1, "the grid has no end 'G'");
-
+// Pads every row with walls to the longest row and lists the open cells, row-major.
+void fill_grid(MazeFile& maze, std::vector<GridRow>& rows) {
   maze.rows = static_cast<int>(rows.size());
   maze.cols = 0;
   for (const auto& r : rows) maze.cols = std::max(maze.cols, static_cast<int>(r.cells.size()));
@@ -200,9 +102,10 @@ MazeFile parse_maze(std::string_view text, const std::string& filename) {
       if (maze.is_open(r, c)) maze.open_cells.emplace_back(r, c);
     }
   }
+}
 
-  // Breadth-first search from S: a maze whose end cannot be reached can never finish a trial,
-  // which would make every run on it hang rather than fail.
+// Breadth-first search from S by N/E/S/W moves through open cells.
+bool end_reachable(const MazeFile& maze) {
   const auto index = [&](int r, int c) {
     return static_cast<std::size_t>(r) * static_cast<std::size_t>(maze.cols) +
            static_cast<std::size_t>(c);
@@ -223,10 +126,168 @@ MazeFile parse_maze(std::string_view text, const std::string& filename) {
       }
     }
   }
-  if (!seen[index(maze.end_row, maze.end_col)]) {
-    fail(filename, end->line, end->col, "end location is not reachable from the start");
+  return seen[index(maze.end_row, maze.end_col)];
+}
+
+// One parse: what the lines read so far have established. Each line is checked as it is read,
+// so that the first offending character in the file is the one reported; what can only be
+// known at the end (a missing S, an unreachable G) is checked by finish().
+class MazeParser {
+ public:
+  explicit MazeParser(const std::string& filename) : filename_(filename) {}
+
+  void read_line(std::string_view line, int line_no);
+  MazeFile finish();
+
+ private:
+  void read_header_line(std::string_view line, int line_no, std::size_t key_len);
+  void check_key(const std::string& key, int line_no) const;
+  void check_value(const std::string& key, const std::string& value, int line_no,
+                   int value_col) const;
+  void read_grid_row(std::string_view line, int line_no);
+  void mark_start_or_end(char c, Position at);
+  void check_complete() const;
+
+  const std::string& filename_;
+  MazeFile maze_;
+  std::vector<int> header_lines_;  // parallel to maze_.header, for the duplicate-key message
+  std::vector<GridRow> rows_;
+  int pending_blank_line_ = 0;  // first blank line seen since the last grid row, 0 if none
+  bool any_content_ = false;    // any line that is not blank (comments count)
+  std::optional<Position> start_, end_;
+};
+
+void MazeParser::read_line(std::string_view line, int line_no) {
+  if (!line.empty() && line.front() == ';') {
+    any_content_ = true;
+    return;  // comments are free text, anywhere
   }
-  return maze;
+  if (is_blank(line)) {
+    if (!rows_.empty() && pending_blank_line_ == 0) pending_blank_line_ = line_no;
+    return;
+  }
+  any_content_ = true;
+  if (const auto tab = line.find('\t'); tab != std::string_view::npos) {
+    fail(filename_, line_no, static_cast<int>(tab) + 1, "tab characters are not allowed");
+  }
+  if (const std::size_t key_len = header_key_length(line); key_len > 0) {
+    read_header_line(line, line_no, key_len);
+  } else {
+    read_grid_row(line, line_no);
+  }
+}
+
+void MazeParser::read_header_line(std::string_view line, int line_no, std::size_t key_len) {
+  if (!rows_.empty()) {
+    fail(filename_, line_no, 1, "header line after the grid (header lines come first)");
+  }
+  const std::string key(line.substr(0, key_len));
+  check_key(key, line_no);
+  check_no_control_chars(line, key_len + 1, filename_, line_no);
+  const std::string_view raw_value = line.substr(key_len + 1);
+  const std::string value(trim_spaces(raw_value));
+  // Point value errors at the value itself (or just past the ':' when it is missing).
+  const int value_col =
+      static_cast<int>(key_len + 2 + (value.empty() ? 0 : raw_value.find_first_not_of(' ')));
+  check_value(key, value, line_no, value_col);
+  if (key == "name") maze_.name = value;
+  maze_.header.emplace_back(key, value);
+  header_lines_.push_back(line_no);
+}
+
+void MazeParser::check_key(const std::string& key, int line_no) const {
+  if (std::find(kAllowedKeys.begin(), kAllowedKeys.end(), key) == kAllowedKeys.end()) {
+    fail(filename_, line_no, 1,
+         "unknown header key '" + key + "' (allowed: name, plugin, description)");
+  }
+  for (std::size_t i = 0; i < maze_.header.size(); ++i) {
+    if (maze_.header[i].first == key) {
+      fail(filename_, line_no, 1,
+           "duplicate header key '" + key + "' (first given on line " +
+               std::to_string(header_lines_[i]) + ")");
+    }
+  }
+}
+
+void MazeParser::check_value(const std::string& key, const std::string& value, int line_no,
+                             int value_col) const {
+  if (key == "name" && value.empty()) {
+    fail(filename_, line_no, value_col, "empty value for header key 'name'");
+  }
+  if (key == "plugin" && value != kPluginName) {
+    fail(filename_, line_no, value_col, "plugin must be 'grid-maze', not '" + value + "'");
+  }
+}
+
+void MazeParser::read_grid_row(std::string_view line, int line_no) {
+  if (pending_blank_line_ != 0) {
+    fail(filename_, pending_blank_line_, 1, "blank line inside the grid");
+  }
+  if (static_cast<int>(rows_.size()) >= kMaxRows) {
+    fail(filename_, line_no, 1, "grid has more than " + std::to_string(kMaxRows) + " rows");
+  }
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const int col = static_cast<int>(i) + 1;
+    if (col > kMaxCols) {
+      fail(filename_, line_no, col,
+           "grid row is longer than " + std::to_string(kMaxCols) + " columns");
+    }
+    const char c = line[i];
+    if (c == 'S' || c == 'G') {
+      mark_start_or_end(c, Position{line_no, col});
+    } else if (c != '#' && c != '.') {
+      fail(filename_, line_no, col,
+           "unexpected character " + describe_char(static_cast<unsigned char>(c)) +
+               " in the grid (expected '#', '.', 'S' or 'G')");
+    }
+  }
+  rows_.push_back(GridRow{std::string(line), line_no});
+}
+
+// `c` is 'S' or 'G', found at `at` in the row being read (not yet in rows_).
+void MazeParser::mark_start_or_end(char c, Position at) {
+  auto& seen = (c == 'S') ? start_ : end_;
+  const char* what = (c == 'S') ? "start 'S'" : "end 'G'";
+  if (seen) {
+    fail(filename_, at.line, at.col,
+         std::string("second ") + what + " (the first is at line " + std::to_string(seen->line) +
+             ", column " + std::to_string(seen->col) + ")");
+  }
+  seen = at;
+  (c == 'S' ? maze_.start_row : maze_.end_row) = static_cast<int>(rows_.size());
+  (c == 'S' ? maze_.start_col : maze_.end_col) = at.col - 1;
+}
+
+void MazeParser::check_complete() const {
+  if (!any_content_) fail(filename_, 1, 1, "empty file");
+  if (rows_.empty()) fail(filename_, 1, 1, "the file has no grid");
+  if (maze_.name.empty()) fail(filename_, 1, 1, "missing 'name' header");
+  const int first_grid_line = rows_.front().line;
+  if (!start_) fail(filename_, first_grid_line, 1, "the grid has no start 'S'");
+  if (!end_) fail(filename_, first_grid_line, 1, "the grid has no end 'G'");
+}
+
+MazeFile MazeParser::finish() {
+  check_complete();
+  fill_grid(maze_, rows_);
+  // A maze whose end cannot be reached can never finish a trial, which would make every run on
+  // it hang rather than fail.
+  if (!end_reachable(maze_)) {
+    fail(filename_, end_->line, end_->col, "end location is not reachable from the start");
+  }
+  return std::move(maze_);
+}
+
+}  // namespace
+
+MazeFile parse_maze(std::string_view text, const std::string& filename) {
+  if (text.size() > kMaxFileBytes) fail(filename, 1, 1, "file is larger than 1 MiB");
+  if (text.substr(0, 3) == "\xEF\xBB\xBF")
+    fail(filename, 1, 1, "the file starts with a UTF-8 byte-order mark (save it without one)");
+  MazeParser parser(filename);
+  int line_no = 0;
+  for (std::size_t pos = 0; pos < text.size();) parser.read_line(next_line(text, pos), ++line_no);
+  return parser.finish();
 }
 
 MazeFile load_maze(const std::string& path) {
