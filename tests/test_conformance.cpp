@@ -1,9 +1,12 @@
 // The generic conformance test every world plugin in the build tree must pass (OpenSpiel's
 // RandomSimTest, adapted): random simulation with invariants, reset determinism, and save/load
-// round trips that leave state_hash unchanged and the continuation identical.
+// round trips that leave state_hash unchanged and the continuation identical, and a rendering
+// that does not depend on the canvas size.
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <string>
+#include <utility>
 
 #include "run/plugin_loader.hpp"
 #include "srse/rng.hpp"
@@ -53,6 +56,47 @@ Trajectory simulate(World& w, Rng& rng, int steps) {
     t.hashes.push_back(w.state_hash());
   }
   return t;
+}
+
+// The first cell of `part` that differs from the same cell of `whole`, as "x,y: 'a' style n,
+// not 'b' style m", or "" if none does.
+std::string first_difference(const Canvas& part, const Canvas& whole) {
+  for (int y = 0; y < part.height(); ++y) {
+    for (int x = 0; x < part.width(); ++x) {
+      const Cell &a = part.at(x, y), &b = whole.at(x, y);
+      if (a.ch == b.ch && a.style == b.style) continue;
+      return std::to_string(x) + "," + std::to_string(y) + ": '" + a.ch + "' style " +
+             std::to_string(int(a.style)) + ", not '" + b.ch + "' style " +
+             std::to_string(int(b.style));
+    }
+  }
+  return "";
+}
+
+// Canvas::put clips, so a world draws in its own coordinates whatever the canvas: the viewer
+// renders into one large canvas to find the map's extent and the robot, then shows the part
+// that fits its panel. A world that laid itself out by the canvas size, or threw on a small
+// one, would break that. So: the same cells in canvases of every shape, down to none, as in
+// one of the viewer's size (256 x 256); something drawn at 80 x 24; one robot to follow.
+void check_render(const World& world, const Overlay& overlay) {
+  Canvas whole(256, 256);
+  REQUIRE_NOTHROW(world.render(whole, overlay));
+  int robots = 0;
+  for (int y = 0; y < whole.height(); ++y)
+    for (int x = 0; x < whole.width(); ++x) robots += whole.at(x, y).style == CellStyle::kRobot;
+  CHECK(robots == 1);
+  for (const auto& [w, h] : {std::pair{80, 24}, {3, 2}, {1, 1}, {0, 0}, {256, 1}, {1, 256}}) {
+    INFO("canvas " << w << " x " << h);
+    Canvas part(w, h);
+    REQUIRE_NOTHROW(world.render(part, overlay));
+    CHECK(first_difference(part, whole) == "");
+  }
+  Canvas screen(80, 24);
+  world.render(screen, overlay);
+  bool drew = false;
+  for (int y = 0; y < screen.height(); ++y)
+    drew = drew || screen.row_text(y).find_first_not_of(' ') != std::string::npos;
+  CHECK(drew);
 }
 
 }  // namespace
@@ -133,15 +177,9 @@ TEST_CASE("every plugin in the build tree conforms to the world ABI") {
       CHECK_THROWS_AS(world->load({}), WorldError);
       CHECK(world->state_hash() == before);
 
-      // render draws something the size of the canvas and never writes outside it.
-      Canvas canvas(80, 24);
       Overlay overlay;
       overlay.goal_tokens = {info.end_token, 1u << 30};
-      world->render(canvas, overlay);
-      bool drew = false;
-      for (int y = 0; y < canvas.height(); ++y)
-        drew = drew || canvas.row_text(y).find_first_not_of(' ') != std::string::npos;
-      CHECK(drew);
+      check_render(*world, overlay);
     }
   }
 }
