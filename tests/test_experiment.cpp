@@ -4,15 +4,29 @@
 // per group: an animat-trial takes well under a millisecond, so nothing is scaled down.
 #include <catch2/catch.hpp>
 
+#include <stdlib.h>
+
+#include <filesystem>
 #include <fstream>
+#include <string>
+#include <system_error>
 
 #include "io/results.hpp"
 #include "run/experiment.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
+namespace fs = std::filesystem;
 
 namespace {
+
+// A directory of this process's own, removed with its contents at the end of the test: a fixed
+// name in /tmp would collide between concurrent runs of the tests.
+struct PrivateDir {
+  std::string path = (fs::temp_directory_path() / "srse-experiment-XXXXXX").string();
+  PrivateDir() { REQUIRE(::mkdtemp(path.data()) != nullptr); }
+  ~PrivateDir() { std::error_code ignored; fs::remove_all(path, ignored); }
+};
 
 ExperimentConfig latent_config(std::vector<AgentKind> agents, unsigned jobs = 2) {
   ExperimentConfig c;
@@ -170,8 +184,9 @@ TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
   CHECK(table.find("srse animats") != std::string::npos);
   CHECK(table.find("q animats") != std::string::npos);
 
-  const auto dir = std::filesystem::temp_directory_path() / "srse_test_results";
-  std::filesystem::remove_all(dir);
+  // write_results creates the directory it is given, so it gets one inside the private one.
+  const PrivateDir tmp;
+  const auto dir = fs::path(tmp.path) / "results";
   const auto files = write_results(r, dir);
   for (const char* ext : {".csv", ".dat", ".png", ".svg", ".gp"}) {
     const auto f = dir / (std::string("latent-learning") + ext);
@@ -185,7 +200,6 @@ TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
   // No temporary file is left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir))
     CHECK(e.path().string().find(".tmp.") == std::string::npos);
-  std::filesystem::remove_all(dir);
 
   CHECK_THROWS_WITH(write_results(r, "/proc/srse-cannot-be-here"),
                     Catch::Matchers::Contains("cannot create directory"));

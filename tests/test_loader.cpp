@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <string>
+#include <system_error>
 
 #include "run/plugin_loader.hpp"
 #include "srse/types.hpp"
@@ -14,6 +16,14 @@ using namespace srse;
 namespace fs = std::filesystem;
 
 namespace {
+
+// A directory of this process's own, removed with its contents at the end of the test: a fixed
+// name in /tmp would collide between concurrent runs of the tests.
+struct PrivateDir {
+  std::string path = (fs::temp_directory_path() / "srse-loader-XXXXXX").string();
+  PrivateDir() { REQUIRE(::mkdtemp(path.data()) != nullptr); }
+  ~PrivateDir() { std::error_code ignored; fs::remove_all(path, ignored); }
+};
 
 fs::path bad(const std::string& name) { return fs::path(SRSE_TEST_PLUGIN_DIR) / (name + ".so"); }
 
@@ -60,9 +70,8 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
 TEST_CASE("every truncation of a real plugin is refused before dlopen (no SIGBUS)") {
   const fs::path real = find_plugin("grid-maze");
   const std::uintmax_t size = fs::file_size(real);
-  std::string dir = (fs::temp_directory_path() / "srse-loader-XXXXXX").string();
-  REQUIRE(::mkdtemp(dir.data()) != nullptr);  // private: tests may run concurrently
-  const fs::path cut = fs::path(dir) / "truncated.so";
+  const PrivateDir dir;
+  const fs::path cut = fs::path(dir.path) / "truncated.so";
   std::vector<std::uintmax_t> lengths = {0, 1, 4, 63, 64, 65, 200, 2000, 4096, size - 1};
   for (std::uintmax_t n = 0; n < size; n += size / 64 + 1) lengths.push_back(n);
   for (std::uintmax_t n : lengths) {
@@ -75,7 +84,6 @@ TEST_CASE("every truncation of a real plugin is refused before dlopen (no SIGBUS
   CHECK_THAT(load_error(cut), Catch::Matchers::Contains("truncated"));
   fs::copy_file(real, cut, fs::copy_options::overwrite_existing);
   CHECK_NOTHROW(check_elf_file(cut));
-  fs::remove_all(dir);
 }
 
 TEST_CASE("a plugin name read from a file is a bare name") {
@@ -135,10 +143,10 @@ TEST_CASE("plugins are found by name in the build tree and through SRSE_PLUGIN_P
 
 TEST_CASE("the world file names its plugin by a header line or its extension") {
   CHECK(plugin_for_world_file(test::latent_maze()) == "grid-maze");
-  const fs::path f = fs::temp_directory_path() / "srse_world_without_plugin.txt";
+  const PrivateDir dir;
+  const fs::path f = fs::path(dir.path) / "world_without_plugin.txt";
   { std::ofstream(f) << "name: x\n#.#\n"; }
   CHECK_THROWS_WITH(plugin_for_world_file(f), Catch::Matchers::Contains("cannot tell which plugin"));
-  fs::remove(f);
 }
 
 TEST_CASE("the library stays loaded while a world from it lives") {
