@@ -9,8 +9,7 @@
 //                            then decoded and restored, so hostile content reaches the Cereal layer,
 //                            Agent::from_state and Animat::restore.
 //   FUZZ_MAZE                the input is the text of a .maze file: srse::maze::parse_maze.
-//   FUZZ_REPLAY              the input is a replay image (.srr): srse::decode_replay (built only
-//                            once src/io/replay.hpp exists).
+//   FUZZ_REPLAY              the input is a replay image (.srr): srse::decode_replay.
 //   FUZZ_REPLAY_PAYLOAD      the input is a raw replay payload, framed with valid checksums like
 //                            FUZZ_CHECKPOINT_PAYLOAD; a replay that decodes is then opened in a
 //                            ReplayPlayer (restoring its initial state), verified (every event
@@ -26,11 +25,7 @@
 #include <string>
 #include <string_view>
 
-#if defined(FUZZ_REPLAY_PAYLOAD) && __has_include("io/replay.hpp")
-#define FUZZ_REPLAY_PAYLOAD_ON 1
-#endif
-
-#if defined(FUZZ_CHECKPOINT) || defined(FUZZ_CHECKPOINT_PAYLOAD) || defined(FUZZ_REPLAY_PAYLOAD_ON)
+#if defined(FUZZ_CHECKPOINT) || defined(FUZZ_CHECKPOINT_PAYLOAD) || defined(FUZZ_REPLAY_PAYLOAD)
 #define FUZZ_NEEDS_WORLD 1
 #include <cstdio>
 #include <cstdlib>
@@ -49,7 +44,7 @@
 #include "srse/world.hpp"
 #endif
 
-#if (defined(FUZZ_REPLAY) || defined(FUZZ_REPLAY_PAYLOAD)) && __has_include("io/replay.hpp")
+#if defined(FUZZ_REPLAY) || defined(FUZZ_REPLAY_PAYLOAD)
 #include "io/frame.hpp"
 #include "io/replay.hpp"
 #include "run/plugin_loader.hpp"
@@ -57,7 +52,7 @@
 #endif
 
 #if !defined(FUZZ_CHECKPOINT) && !defined(FUZZ_CHECKPOINT_PAYLOAD) && !defined(FUZZ_MAZE) && \
-    !(defined(FUZZ_REPLAY) && __has_include("io/replay.hpp")) && !defined(FUZZ_REPLAY_PAYLOAD_ON)
+    !defined(FUZZ_REPLAY) && !defined(FUZZ_REPLAY_PAYLOAD)
 #error "define one of FUZZ_CHECKPOINT, FUZZ_CHECKPOINT_PAYLOAD, FUZZ_MAZE, FUZZ_REPLAY, FUZZ_REPLAY_PAYLOAD"
 #endif
 
@@ -116,7 +111,7 @@ void load_checkpoint(std::string_view image, const std::filesystem::path& world_
 }
 #endif
 
-#if defined(FUZZ_REPLAY_PAYLOAD_ON)
+#if defined(FUZZ_REPLAY_PAYLOAD)
 /// Decodes a replay image and, if it is well formed, plays it as `srse replay` would.
 void play_replay(std::string_view image) {
   try {
@@ -163,7 +158,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const srse::WorldError&) {
   } catch (const std::invalid_argument&) {
   }
-#elif defined(FUZZ_REPLAY_PAYLOAD_ON)
+#elif defined(FUZZ_REPLAY_PAYLOAD)
   init_once();
   static const srse::FrameHeader header = genuine_header(srse::kReplayMagic);
   play_replay(srse::encode_frame(header, as_view(data, size)));

@@ -5,8 +5,6 @@
 # regressions/TARGET. With -Dfuzzers=true and clang: the libFuzzer executables fuzz-TARGET
 # (alias target `fuzzers`, which also builds the world plugins). scripts/fuzz sets up build-fuzz
 # (ASan + UBSan, coverage via -fsanitize=fuzzer-no-link on everything) and runs them.
-fs = import('fs')
-
 fuzz_deps = [run_dep, io_dep, cereal_dep, grid_maze_parser_dep]
 fuzz_inc = [public_inc, gen_inc]
 
@@ -14,11 +12,9 @@ fuzz_targets = {
   'checkpoint' : 'FUZZ_CHECKPOINT',
   'checkpoint_payload' : 'FUZZ_CHECKPOINT_PAYLOAD',
   'maze' : 'FUZZ_MAZE',
+  'replay' : 'FUZZ_REPLAY',
+  'replay_payload' : 'FUZZ_REPLAY_PAYLOAD',
 }
-# The replay loader is still being written: its target is built once the header exists.
-if fs.exists(meson.project_source_root() / 'src/io/replay.hpp')
-  fuzz_targets += {'replay' : 'FUZZ_REPLAY', 'replay_payload' : 'FUZZ_REPLAY_PAYLOAD'}
-endif
 
 build_fuzzers = get_option('fuzzers')
 if build_fuzzers and cxx.get_id() != 'clang'
