@@ -22,6 +22,7 @@ namespace {
 
 using srse::GridMazeWorld;
 using srse::maze::MazeFile;
+using Catch::Matchers::Message;
 using Cell = std::pair<int, int>;
 
 const std::string kLatentPath = std::string(SRSE_SOURCE_DIR) + "/worlds/latent-33.maze";
@@ -262,19 +263,11 @@ TEST_CASE("parse_maze accepts what the format allows", "[maze]") {
 
 TEST_CASE("load_maze reports files it cannot read", "[maze]") {
   const std::string missing = std::string(SRSE_SOURCE_DIR) + "/worlds/no-such-file.maze";
-  try {
-    srse::maze::load_maze(missing);
-    FAIL("no error");
-  } catch (const srse::WorldError& e) {
-    CHECK(std::string(e.what()) == missing + ": cannot open: No such file or directory");
-  }
+  CHECK_THROWS_MATCHES(srse::maze::load_maze(missing), srse::WorldError,
+                       Message(missing + ": cannot open: No such file or directory"));
   const std::string directory = std::string(SRSE_SOURCE_DIR) + "/worlds";
-  try {
-    srse::maze::load_maze(directory);
-    FAIL("no error");
-  } catch (const srse::WorldError& e) {
-    CHECK(std::string(e.what()) == directory + ": cannot open: Is a directory");
-  }
+  CHECK_THROWS_MATCHES(srse::maze::load_maze(directory), srse::WorldError,
+                       Message(directory + ": cannot open: Is a directory"));
 }
 
 // --------------------------------------------------------------------------------------------
@@ -350,23 +343,15 @@ TEST_CASE("grid-maze: out-of-range responses and unknown parameters are rejected
   world->reset(0);
   world->act(GridMazeWorld::kNorth);
   const std::uint64_t before = world->state_hash();
-  try {
-    world->act(4);
-    FAIL("no error");
-  } catch (const srse::WorldError& e) {
-    CHECK(std::string(e.what()) == "grid-maze: response 4 is out of range (0..3: N, E, S, W)");
-  }
+  CHECK_THROWS_MATCHES(world->act(4), srse::WorldError,
+                       Message("grid-maze: response 4 is out of range (0..3: N, E, S, W)"));
   CHECK_THROWS_AS(world->act(0xffffffffu), srse::WorldError);
   CHECK(world->state_hash() == before);
 
   srse::WorldConfig config = latent_config();
   config.params = {{"slip", "0.1"}};
-  try {
-    srse::create_grid_maze(config);
-    FAIL("no error");
-  } catch (const srse::WorldError& e) {
-    CHECK(std::string(e.what()) == "grid-maze: unknown parameter 'slip'");
-  }
+  CHECK_THROWS_MATCHES(srse::create_grid_maze(config), srse::WorldError,
+                       Message("grid-maze: unknown parameter 'slip'"));
 
   srse::WorldConfig missing;
   missing.world_file = "/nonexistent/x.maze";
