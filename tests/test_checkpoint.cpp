@@ -279,9 +279,8 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
 }
 
 TEST_CASE("a checkpoint write that fails midway leaves the previous checkpoint intact") {
-  const fs::path dir = fs::temp_directory_path() / "srse_test_ckpt_fail";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test::PrivateDir tmp;
+  const fs::path dir = tmp.path;
   const fs::path file = dir / "run.srck";
   Driver d(8);
   std::vector<std::uint64_t> unused;
@@ -305,5 +304,4 @@ TEST_CASE("a checkpoint write that fails midway leaves the previous checkpoint i
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   CHECK(files == 1);  // no temporary left behind
-  fs::remove_all(dir);
 }

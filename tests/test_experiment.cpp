@@ -20,14 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A directory of this process's own, removed with its contents at the end of the test: a fixed
-// name in /tmp would collide between concurrent runs of the tests.
-struct PrivateDir {
-  std::string path = (fs::temp_directory_path() / "srse-experiment-XXXXXX").string();
-  PrivateDir() { REQUIRE(::mkdtemp(path.data()) != nullptr); }
-  ~PrivateDir() { std::error_code ignored; fs::remove_all(path, ignored); }
-};
-
 ExperimentConfig latent_config(std::vector<AgentKind> agents, unsigned jobs = 2) {
   ExperimentConfig c;
   c.name = "latent-learning";
@@ -185,7 +177,7 @@ TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
   CHECK(table.find("q animats") != std::string::npos);
 
   // write_results creates the directory it is given, so it gets one inside the private one.
-  const PrivateDir tmp;
+  const test::PrivateDir tmp;
   const auto dir = fs::path(tmp.path) / "results";
   const auto files = write_results(r, dir);
   for (const char* ext : {".csv", ".dat", ".png", ".svg", ".gp"}) {

@@ -17,14 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A directory of this process's own, removed with its contents at the end of the test: a fixed
-// name in /tmp would collide between concurrent runs of the tests.
-struct PrivateDir {
-  std::string path = (fs::temp_directory_path() / "srse-loader-XXXXXX").string();
-  PrivateDir() { REQUIRE(::mkdtemp(path.data()) != nullptr); }
-  ~PrivateDir() { std::error_code ignored; fs::remove_all(path, ignored); }
-};
-
 fs::path bad(const std::string& name) { return fs::path(SRSE_TEST_PLUGIN_DIR) / (name + ".so"); }
 
 std::string load_error(const fs::path& file) {
@@ -70,7 +62,7 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
 TEST_CASE("every truncation of a real plugin is refused before dlopen (no SIGBUS)") {
   const fs::path real = find_plugin("grid-maze");
   const std::uintmax_t size = fs::file_size(real);
-  const PrivateDir dir;
+  const test::PrivateDir dir;
   const fs::path cut = fs::path(dir.path) / "truncated.so";
   std::vector<std::uintmax_t> lengths = {0, 1, 4, 63, 64, 65, 200, 2000, 4096, size - 1};
   for (std::uintmax_t n = 0; n < size; n += size / 64 + 1) lengths.push_back(n);
@@ -143,7 +135,7 @@ TEST_CASE("plugins are found by name in the build tree and through SRSE_PLUGIN_P
 
 TEST_CASE("the world file names its plugin by a header line or its extension") {
   CHECK(plugin_for_world_file(test::latent_maze()) == "grid-maze");
-  const PrivateDir dir;
+  const test::PrivateDir dir;
   const fs::path f = fs::path(dir.path) / "world_without_plugin.txt";
   { std::ofstream(f) << "name: x\n#.#\n"; }
   CHECK_THROWS_WITH(plugin_for_world_file(f), Catch::Matchers::Contains("cannot tell which plugin"));

@@ -1,7 +1,10 @@
 // Helpers shared by the tests that load real plugins from the build tree.
 #pragma once
 
+#include <stdlib.h>
+
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "run/plugin_loader.hpp"
@@ -10,6 +13,21 @@ namespace srse::test {
 
 inline std::filesystem::path source_dir() { return SRSE_SOURCE_DIR; }
 inline std::filesystem::path latent_maze() { return source_dir() / "worlds" / "latent-33.maze"; }
+
+/// A directory of this process's own, removed with its contents at the end of the test: a fixed
+/// name in /tmp would collide between concurrent runs of the tests.
+struct PrivateDir {
+  std::string path = (std::filesystem::temp_directory_path() / "srse-test-XXXXXX").string();
+  PrivateDir() {
+    if (::mkdtemp(path.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  }
+  ~PrivateDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  PrivateDir(const PrivateDir&) = delete;
+  PrivateDir& operator=(const PrivateDir&) = delete;
+};
 
 inline std::shared_ptr<World> open_latent(std::uint64_t seed = 1) {
   return open_world(latent_maze(), "", seed);
