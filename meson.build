@@ -24,7 +24,9 @@ if not cereal_dep.found()
   cereal_dep = declare_dependency()
 endif
 boost_po_dep = dependency('boost', modules : ['program_options'])
-boost_dll_dep = dependency('boost', modules : ['filesystem'])
+json_dep = dependency('nlohmann_json')  # nlohmann-json3-dev: srse inspect --json and its tests
+# Boost.DLL is header-only; what it links is Boost.Filesystem.
+boost_fs_dep = dependency('boost', modules : ['filesystem'])
 dl_dep = cxx.find_library('dl', required : false)
 thread_dep = dependency('threads')
 

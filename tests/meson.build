@@ -18,7 +18,7 @@ foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', '
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'hidden',
-    include_directories : public_inc, dependencies : [boost_dll_dep],
+    include_directories : public_inc, dependencies : [boost_fs_dep],
     build_by_default : true)
 endforeach
 
@@ -34,13 +34,14 @@ unit_tests = {
   'checkpoint' : ['test_checkpoint.cpp'],
   'replay' : ['test_replay.cpp'],
   'fields' : ['test_fields.cpp'],
+  'inspect' : ['test_inspect.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     cpp_args : test_args,
     include_directories : [public_inc, include_directories('../plugins/grid_maze')],
     link_with : [catch_main, grid_maze_parser],
-    dependencies : [run_dep, io_dep, cereal_dep])
+    dependencies : [run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
   test(name, exe, depends : world_plugins + bad_plugins, timeout : 300,
        workdir : meson.project_source_root())

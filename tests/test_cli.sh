@@ -99,7 +99,12 @@ expect 2 "missing FILE.srr" -- "$srse" replay
 (cd "$src" && "$srse" replay replays/valenced.srr --verify) >"$tmp/out" 2>&1 || { echo "FAIL: shipped replay does not verify"; cat "$tmp/out"; fails=$((fails + 1)); }
 
 # --help agrees with the man page: every long option of `srse run --help` is documented.
-for cmd in run worlds experiment resume replay inspect view; do
+# The subcommand table: what `srse --help` lists is what srse(1) lists, in the same order, and
+# every subcommand has its own page.
+help_cmds=$("$srse" --help | awk '/^Commands:/ {f = 1; next} f && /^  [a-z]/ {print $1}')
+man_cmds=$(awk '/^\.SH COMMANDS/ {f = 1; next} /^\.SH/ {f = 0} f && /^\.B [a-z]/ {print $2}' "$src/man/srse.1")
+[ -n "$help_cmds" ] && [ "$help_cmds" = "$man_cmds" ] || fail "srse --help lists '$(echo $help_cmds)', srse(1) '$(echo $man_cmds)'"
+for cmd in $help_cmds; do
   page=$src/man/srse-$cmd.1
   [ -f "$page" ] || { echo "FAIL: no man page $page"; fails=$((fails + 1)); continue; }
   for opt in $("$srse" $cmd --help | grep -oE -- '--[a-z][a-z-]+' | sort -u); do

@@ -2,8 +2,8 @@
 # helpers) can use it without loading the plugin.
 grid_maze_parser = static_library('grid_maze_parser', 'maze_file.cpp',
   include_directories : public_inc, pic : true, gnu_symbol_visibility : 'hidden',
-  dependencies : [boost_dll_dep])
+  dependencies : [boost_fs_dep])
 grid_maze_parser_dep = declare_dependency(link_with : grid_maze_parser,
-  include_directories : [public_inc, include_directories('.')], dependencies : [boost_dll_dep])
+  include_directories : [public_inc, include_directories('.')], dependencies : [boost_fs_dep])
 world_plugins += shared_module('grid_maze', 'grid_maze.cpp', link_with : grid_maze_parser,
-  dependencies : [boost_dll_dep], kwargs : plugin_kwargs)
+  dependencies : [boost_fs_dep], kwargs : plugin_kwargs)

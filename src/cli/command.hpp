@@ -13,6 +13,7 @@
 #include <boost/program_options.hpp>
 
 #include "core/params.hpp"
+#include "run/run_config.hpp"
 
 namespace srse::cli {
 
@@ -24,12 +25,20 @@ class UsageError : public std::runtime_error {
 class Command {
  public:
   virtual ~Command() = default;
-  virtual const char* name() const = 0;
-  virtual const char* summary() const = 0;
   /// Parses `args` (the words after the subcommand). Returns false if --help was printed.
   virtual bool setup(const std::vector<std::string>& args) = 0;
   virtual int run() = 0;
 };
+
+/// One row of the subcommand table: the word, the line `srse --help` shows, the factory.
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  std::unique_ptr<Command> (*make)();
+};
+/// Every subcommand, in the order `srse --help` and srse(1) list them (a test checks the man
+/// page against `srse --help`). Dispatch, help and the list all come from this table.
+const std::vector<Subcommand>& subcommands();
 
 std::unique_ptr<Command> make_run_command();
 std::unique_ptr<Command> make_worlds_command();
@@ -44,13 +53,33 @@ boost::program_options::options_description model_options(Params& p);
 /// Checks the values parsed by model_options; throws UsageError naming the option.
 void check_model_options(const Params& p);
 
+/// The options that describe a live run, shared by `run` and `view`: --plugin, --seed, --goal,
+/// --goal-from-trial, --trials, --max-steps, --param. Defaults are `run`'s values on entry;
+/// --param values collect in `params` until check_run_options.
+boost::program_options::options_description run_options(RunConfig& run,
+                                                         std::vector<std::string>& params,
+                                                         const char* title);
+/// Checks what run_options parsed (ranges, empty values) and stores --param KEY=VALUE pairs in
+/// run.world_params; throws UsageError naming the option.
+void check_run_options(RunConfig& run, const std::vector<std::string>& params,
+                       const std::vector<std::string>& args);
+
+/// Parses `args` against `visible` and one positional argument stored in `file` (shown as
+/// `usage`), printing help for --help. Returns false when --help was given. `given`, if not
+/// null, receives the parsed options (to tell an option given from its default).
+bool parse_with_file(const std::string& command, const std::string& usage,
+                     const boost::program_options::options_description& visible,
+                     std::string& file, const std::vector<std::string>& args,
+                     boost::program_options::variables_map* given = nullptr);
+
 /// Parses `args` against `visible` plus positional `positional`, printing help for --help.
 /// Returns false when --help was given. Throws UsageError for bad options.
 bool parse_options(const std::string& command, const std::string& usage,
                    const boost::program_options::options_description& visible,
                    const boost::program_options::positional_options_description& positional,
                    const boost::program_options::options_description& hidden,
-                   const std::vector<std::string>& args);
+                   const std::vector<std::string>& args,
+                   boost::program_options::variables_map* given = nullptr);
 
 /// Whether `--name` was given on the command line (as `--name V` or `--name=V`).
 bool option_given(const std::vector<std::string>& args, const std::string& name);

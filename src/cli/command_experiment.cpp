@@ -37,11 +37,6 @@ class ProgressBar {
 
 class ExperimentCommand final : public Command {
  public:
-  const char* name() const override { return "experiment"; }
-  const char* summary() const override {
-    return "run the paper's experiments: latent-learning, vlpb";
-  }
-
   bool setup(const std::vector<std::string>& args) override {
     po::options_description o("Options");
     o.add_options()

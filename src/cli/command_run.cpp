@@ -16,92 +16,60 @@ namespace {
 
 class RunCommand final : public Command {
  public:
-  const char* name() const override { return "run"; }
-  const char* summary() const override { return "run one animat in a world for N trials"; }
-
   bool setup(const std::vector<std::string>& args) override {
+    RunConfig& run = loop_.run;
     po::options_description o("Options");
+    o.add_options()("help,h", "show this help");
+    o.add(run_options(run, world_params_, "Run"));
     o.add_options()
-      ("help,h", "show this help")
-      ("plugin", po::value(&plugin_), "world plugin name or path (default: from the world file)")
-      ("trials", po::value(&trials_)->default_value(trials_), "number of trials")
-      ("goal", po::value(&goal_), "assert this goal at the start of each rewarded trial: "
-                                  "'end' (the end location) or a sign 'tok&tok'")
-      ("goal-from-trial", po::value(&goal_from_)->default_value(goal_from_),
-       "first trial in which the goal is asserted (earlier trials are unrewarded)")
-      ("seed", po::value(&seed_)->default_value(seed_), "seed of the animat and the world")
-      ("max-steps", po::value(&max_steps_)->default_value(max_steps_), "cap on steps per trial")
-      ("param", po::value(&world_params_)->composing(), "world parameter key=value (repeatable)")
       ("quiet,q", po::bool_switch(&loop_.quiet), "print only the summary")
       ("record", po::value(&loop_.record_path), "record the run as a replay file (.srr)")
       ("record-from-trial", po::value(&loop_.record_from_trial)->default_value(1),
        "start recording at the beginning of this trial")
-      ("checkpoint", po::value(&checkpoint_), "checkpoint file (.srck) to write")
-      ("checkpoint-every", po::value(&checkpoint_every_)->default_value(0),
+      ("checkpoint", po::value(&run.checkpoint_path), "checkpoint file (.srck) to write")
+      ("checkpoint-every", po::value(&run.checkpoint_every)->default_value(0),
        "also write the checkpoint every N agent steps (it is always written at the end)")
       ("stop-at", po::value(&loop_.stop_at)->default_value(0),
        "stop once the agent's step counter reaches N, writing the checkpoint (0: never)");
     o.add(model_options(params_));
-    po::options_description hidden;
-    hidden.add_options()("world", po::value(&world_file_));
-    po::positional_options_description pos;
-    pos.add("world", 1);
-    if (!parse_options("run", "WORLD-FILE [options]", o, pos, hidden, args)) return false;
-    if (world_file_.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
-    require_range("trials", trials_, 1, kMaxTrials);
-    require_range("max-steps", max_steps_, 1, kMaxStepsPerTrial);
-    if (goal_from_ < 1) throw UsageError("--goal-from-trial: must be at least 1");
-    for (const auto& [name, value] : {std::pair<const char*, const std::string&>{"goal", goal_},
-                                      {"checkpoint", checkpoint_},
-                                      {"record", loop_.record_path},
-                                      {"plugin", plugin_}})
-      require_nonempty(args, name, value);
+    if (!parse_with_file("run", "WORLD-FILE", o, run.world_file, args)) return false;
+    if (run.world_file.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
+    check_run_options(run, world_params_, args);
+    require_nonempty(args, "checkpoint", run.checkpoint_path);
+    require_nonempty(args, "record", loop_.record_path);
     check_model_options(params_);
-    if (checkpoint_every_ != 0 && checkpoint_.empty())
+    if (run.checkpoint_every != 0 && run.checkpoint_path.empty())
       throw UsageError("--checkpoint-every: needs --checkpoint FILE");
-    if (loop_.record_from_trial < 1 || loop_.record_from_trial > trials_)
-      throw UsageError("--record-from-trial: must be in 1.." + std::to_string(trials_) + " (--trials)");
-    if (loop_.stop_at != 0 && checkpoint_.empty())
+    if (loop_.record_from_trial < 1 || loop_.record_from_trial > run.trials)
+      throw UsageError("--record-from-trial: must be in 1.." + std::to_string(run.trials) +
+                       " (--trials)");
+    if (loop_.stop_at != 0 && run.checkpoint_path.empty())
       throw UsageError("--stop-at: needs --checkpoint FILE to stop into");
-    for (const auto& kv : world_params_) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw UsageError("--param: expected key=value, got '" + kv + "'");
-      params_kv_.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    }
     return true;
   }
 
   int run() override {
+    RunConfig& run = loop_.run;
     // Every output is checked before any work: not an input, not a device, and writable.
     FileRoles files;
-    files.input("the world file", world_file_);
-    if (plugin_.find('/') != std::string::npos) files.input("--plugin", plugin_);
-    files.output("--checkpoint", checkpoint_);
+    files.input("the world file", run.world_file);
+    if (run.plugin.find('/') != std::string::npos) files.input("--plugin", run.plugin);
+    files.output("--checkpoint", run.checkpoint_path);
     files.output("--record", loop_.record_path);
-    if (!checkpoint_.empty()) check_output_file(checkpoint_, "--checkpoint");
+    if (!run.checkpoint_path.empty()) check_output_file(run.checkpoint_path, "--checkpoint");
     if (!loop_.record_path.empty()) check_output_file(loop_.record_path, "--record");
     files.check();
-    auto world = open_world(world_file_, plugin_, seed_, params_kv_);
-    if (!goal_.empty()) check_goal(world->info());
-    Animat animat(world, params_, seed_);
+    auto world = open_world(run.world_file, run.plugin, run.seed, run.world_params);
     const auto& info = world->info();
-    RunConfig& run = loop_.run;
-    run.world_file = world_file_;
-    run.plugin = info.name;
-    run.world_params = params_kv_;
-    run.seed = seed_;
-    run.trials = trials_;
-    run.goal = goal_;
-    run.goal_from_trial = goal_from_;
-    run.max_steps = max_steps_;
-    run.checkpoint_every = checkpoint_every_;
-    run.checkpoint_path = checkpoint_;
+    if (!run.goal.empty()) check_goal(info);
+    run.plugin = info.name;  // from here on, the plugin's name (what files store)
+    Animat animat(world, params_, run.seed);
     if (!loop_.quiet) {
       std::printf("# srse run %s (%s %s), seed %llu, %llu trials%s\n", info.world_name.c_str(),
-                  info.name.c_str(), info.version.c_str(), static_cast<unsigned long long>(seed_),
-                  static_cast<unsigned long long>(trials_),
-                  goal_.empty() ? ", no goal" : (", goal " + goal_ + " from trial " +
-                                                 std::to_string(goal_from_)).c_str());
+                  info.name.c_str(), info.version.c_str(), static_cast<unsigned long long>(run.seed),
+                  static_cast<unsigned long long>(run.trials),
+                  run.goal.empty() ? ", no goal" : (", goal " + run.goal + " from trial " +
+                                                    std::to_string(run.goal_from_trial)).c_str());
       print_trial_header();
     }
     return run_loop(animat, loop_);
@@ -109,21 +77,17 @@ class RunCommand final : public Command {
 
  private:
   void check_goal(const WorldInfo& info) const {
-    if (goal_ == "end") return;
-    for (const std::string& part : split_sign_text(goal_)) {
+    const std::string& goal = loop_.run.goal;
+    if (goal == "end") return;
+    for (const std::string& part : split_sign_text(goal)) {
       bool known = false;
       for (const auto& t : info.tokens) known = known || t == part;
       if (!known) throw UsageError("--goal: '" + part + "' is not a token of " + info.world_name);
     }
   }
 
-  std::string world_file_, plugin_, goal_;
-  std::uint64_t trials_ = 10, goal_from_ = 1, seed_ = 1, max_steps_ = 100000;
   std::vector<std::string> world_params_;
-  std::vector<std::pair<std::string, std::string>> params_kv_;
   Params params_;
-  std::string checkpoint_;
-  std::uint64_t checkpoint_every_ = 0;
   RunLoopOptions loop_;
 };
 

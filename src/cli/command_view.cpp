@@ -18,19 +18,9 @@ namespace {
 
 class ViewCommand final : public Command {
  public:
-  const char* name() const override { return "view"; }
-  const char* summary() const override { return "step through a run in the terminal"; }
-
   bool setup(const std::vector<std::string>& args) override {
-    po::options_description live("Live run (a WORLD-FILE) options");
-    live.add_options()
-      ("seed", po::value(&run_.seed)->default_value(run_.seed), "seed of the animat and world")
-      ("goal", po::value(&run_.goal), "goal asserted in rewarded trials ('end' or a sign)")
-      ("goal-from-trial", po::value(&run_.goal_from_trial)->default_value(run_.goal_from_trial),
-       "first rewarded trial")
-      ("trials", po::value(&run_.trials)->default_value(1000), "number of trials")
-      ("max-steps", po::value(&run_.max_steps)->default_value(run_.max_steps), "cap on steps per trial")
-      ("plugin", po::value(&run_.plugin), "world plugin (default: from the world file)");
+    run_.trials = 1000;  // a viewer's run goes on as long as someone watches
+    po::options_description live = run_options(run_, world_params_, "Live run (a WORLD-FILE) options");
     live.add(model_options(params_));
     po::options_description o("Options");
     o.add_options()
@@ -41,22 +31,14 @@ class ViewCommand final : public Command {
       ("size", po::value(&size_)->default_value("100x30"), "headless: screen size WxH")
       ("list-keys", po::bool_switch(&list_keys_), "print the key table (roff, for srse-view(1))");
     o.add(live);
-    po::options_description hidden;
-    hidden.add_options()("file", po::value(&file_));
-    po::positional_options_description pos;
-    pos.add("file", 1);
-    if (!parse_options("view", "WORLD-FILE|FILE.srr|FILE.srck [options]", o, pos, hidden, args))
-      return false;
+    po::variables_map given;
+    if (!parse_with_file("view", "WORLD-FILE|FILE.srr|FILE.srck", o, file_, args, &given)) return false;
     if (list_keys_) return true;
     if (file_.empty()) throw UsageError("missing WORLD-FILE, FILE.srr or FILE.srck (see srse view --help)");
     const std::string ext = std::filesystem::path(file_).extension().string();
     kind_ = ext == ".srr" ? Kind::kReplay : ext == ".srck" ? Kind::kCheckpoint : Kind::kWorld;
     // A recording or checkpoint brings its own run: a live-only option given with one would be
-    // ignored, so it is refused. Which options were given is known only to a variables_map.
-    po::options_description all;
-    all.add(o).add(hidden);
-    po::variables_map given;
-    po::store(po::command_line_parser(args).options(all).positional(pos).run(), given);
+    // ignored, so it is refused.
     if (kind_ != Kind::kWorld) {
       for (const auto& opt : live.options())
         if (const std::string& n = opt->long_name(); given.count(n) && !given[n].defaulted())
@@ -65,7 +47,7 @@ class ViewCommand final : public Command {
       throw UsageError("--world: only for FILE.srr or FILE.srck, not for a WORLD-FILE (" + file_ + ")");
     }
     check_model_options(params_);
-    if (run_.trials < 1) throw UsageError("--trials: must be at least 1");
+    check_run_options(run_, world_params_, args);
     int used = 0;  // all of it: "80x24junk" is not a size either
     if (std::sscanf(size_.c_str(), "%dx%d%n", &width_, &height_, &used) != 2 ||
         used != static_cast<int>(size_.size()) || width_ < 1 || height_ < 1 || width_ > 1000 ||
@@ -142,6 +124,7 @@ class ViewCommand final : public Command {
   int width_ = 100, height_ = 30;
   bool list_keys_ = false;
   RunConfig run_;
+  std::vector<std::string> world_params_;
   Params params_;
 };
 

@@ -13,9 +13,6 @@ namespace {
 
 class WorldsCommand final : public Command {
  public:
-  const char* name() const override { return "worlds"; }
-  const char* summary() const override { return "list the world plugins found"; }
-
   bool setup(const std::vector<std::string>& args) override {
     po::options_description o("Options");
     o.add_options()("help,h", "show this help")

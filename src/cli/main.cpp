@@ -12,23 +12,28 @@
 #include "io/cleanup.hpp"
 #include "version.hpp"
 
-namespace {
+namespace srse::cli {
 
-std::vector<std::unique_ptr<srse::cli::Command>> all_commands() {
-  std::vector<std::unique_ptr<srse::cli::Command>> cmds;
-  cmds.push_back(srse::cli::make_run_command());
-  cmds.push_back(srse::cli::make_worlds_command());
-  cmds.push_back(srse::cli::make_experiment_command());
-  cmds.push_back(srse::cli::make_resume_command());
-  cmds.push_back(srse::cli::make_replay_command());
-  cmds.push_back(srse::cli::make_inspect_command());
-  cmds.push_back(srse::cli::make_view_command());
-  return cmds;
+const std::vector<Subcommand>& subcommands() {
+  static const std::vector<Subcommand> table = {
+      {"run", "run one animat in a world for N trials", make_run_command},
+      {"worlds", "list the world plugins found", make_worlds_command},
+      {"experiment", "run the paper's experiments: latent-learning, vlpb", make_experiment_command},
+      {"resume", "continue a run from a checkpoint file", make_resume_command},
+      {"replay", "re-execute a recorded run, or --verify it", make_replay_command},
+      {"inspect", "show a checkpoint's or a replay's contents", make_inspect_command},
+      {"view", "step through a run in the terminal", make_view_command},
+  };
+  return table;
 }
+
+}  // namespace srse::cli
+
+namespace {
 
 void usage(std::FILE* out) {
   std::fprintf(out, "Usage: srse <command> [options]\n       srse --help | --version\n\nCommands:\n");
-  for (const auto& c : all_commands()) std::fprintf(out, "  %-12s %s\n", c->name(), c->summary());
+  for (const auto& c : srse::cli::subcommands()) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
   std::fprintf(out, "\n'srse <command> --help' shows a command's options; see srse(1).\n");
 }
 
@@ -49,15 +54,16 @@ int finish(int status) {
   return status == 0 ? 1 : status;
 }
 
-int run_command(srse::cli::Command& cmd, const std::vector<std::string>& args) {
+int run_command(const srse::cli::Subcommand& sub, const std::vector<std::string>& args) {
   try {
-    if (!cmd.setup(args)) return 0;
-    return cmd.run();
+    const auto cmd = sub.make();
+    if (!cmd->setup(args)) return 0;
+    return cmd->run();
   } catch (const srse::cli::UsageError& e) {
-    std::fprintf(stderr, "srse: %s: %s\n", cmd.name(), e.what());
+    std::fprintf(stderr, "srse: %s: %s\n", sub.name, e.what());
     return 2;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "srse: %s: out of memory\n", cmd.name());
+    std::fprintf(stderr, "srse: %s: out of memory\n", sub.name);
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "srse: %s\n", e.what());
@@ -82,8 +88,8 @@ int main(int argc, char** argv) {
     std::printf("srse %s\n", srse::kVersion);
     return finish(0);
   }
-  for (auto& cmd : all_commands())
-    if (word == cmd->name()) return finish(run_command(*cmd, std::vector<std::string>(argv + 2, argv + argc)));
+  for (const auto& sub : srse::cli::subcommands())
+    if (word == sub.name) return finish(run_command(sub, std::vector<std::string>(argv + 2, argv + argc)));
   std::fprintf(stderr, "srse: %s: unknown command (see srse --help)\n", word.c_str());
   return 2;
 }

@@ -31,6 +31,47 @@ po::options_description model_options(Params& p) {
   return o;
 }
 
+po::options_description run_options(RunConfig& run, std::vector<std::string>& params,
+                                    const char* title) {
+  po::options_description o(title);
+  o.add_options()
+    ("plugin", po::value(&run.plugin), "world plugin name or path (default: from the world file)")
+    ("trials", po::value(&run.trials)->default_value(run.trials), "number of trials")
+    ("goal", po::value(&run.goal), "assert this goal at the start of each rewarded trial: "
+                                   "'end' (the end location) or a sign 'tok&tok'")
+    ("goal-from-trial", po::value(&run.goal_from_trial)->default_value(run.goal_from_trial),
+     "first trial in which the goal is asserted (earlier trials are unrewarded)")
+    ("seed", po::value(&run.seed)->default_value(run.seed), "seed of the animat and the world")
+    ("max-steps", po::value(&run.max_steps)->default_value(run.max_steps), "cap on steps per trial")
+    ("param", po::value(&params)->composing(), "world parameter key=value (repeatable)");
+  return o;
+}
+
+void check_run_options(RunConfig& run, const std::vector<std::string>& params,
+                       const std::vector<std::string>& args) {
+  require_range("trials", run.trials, 1, kMaxTrials);
+  require_range("max-steps", run.max_steps, 1, kMaxStepsPerTrial);
+  if (run.goal_from_trial < 1) throw UsageError("--goal-from-trial: must be at least 1");
+  require_nonempty(args, "goal", run.goal);
+  require_nonempty(args, "plugin", run.plugin);
+  for (const auto& kv : params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--param: expected key=value, got '" + kv + "'");
+    run.world_params.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+}
+
+bool parse_with_file(const std::string& command, const std::string& usage,
+                     const po::options_description& visible, std::string& file,
+                     const std::vector<std::string>& args, po::variables_map* given) {
+  po::options_description hidden;
+  hidden.add_options()("file", po::value(&file));
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  return parse_options(command, usage + " [options]", visible, pos, hidden, args, given);
+}
+
 void check_model_options(const Params& p) {
   if (auto why = p.validate(); !why.empty()) throw UsageError("--" + why);
 }
@@ -79,7 +120,8 @@ void require_range(const std::string& name, std::uint64_t value, std::uint64_t l
 bool parse_options(const std::string& command, const std::string& usage,
                    const po::options_description& visible,
                    const po::positional_options_description& positional,
-                   const po::options_description& hidden, const std::vector<std::string>& args) {
+                   const po::options_description& hidden, const std::vector<std::string>& args,
+                   po::variables_map* given) {
   po::options_description all;
   all.add(visible).add(hidden);
   po::variables_map vm;
@@ -96,6 +138,7 @@ bool parse_options(const std::string& command, const std::string& usage,
   } catch (const po::error& e) {
     throw UsageError(e.what());
   }
+  if (given != nullptr) *given = std::move(vm);
   return true;
 }
 

@@ -43,9 +43,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
         recorder.emplace(run, animat, o.record_checkpoint_every);
       ReplayEvent e;
       e.kind = EventKind::kBeginTrial;
-      e.spec.rewarded = !run.goal.empty() && t >= run.goal_from_trial;
-      e.spec.goal = run.goal.empty() ? "end" : run.goal;
-      e.spec.max_steps = run.max_steps;
+      e.spec = trial_spec(run, t);
       apply(std::move(e));
     } else if (animat.trial_over()) {
       ReplayEvent e;

@@ -15,22 +15,9 @@
 
 #include "io/frame.hpp"
 #include "run/animat.hpp"
+#include "run/run_config.hpp"
 
 namespace srse {
-
-/// How a run was started, so that `srse resume` can go on with it.
-struct RunConfig {
-  std::string world_file;
-  std::string plugin;  ///< the plugin's name
-  std::vector<std::pair<std::string, std::string>> world_params;
-  std::uint64_t seed = 1;
-  std::uint64_t trials = 10;
-  std::string goal;  ///< empty: no goal
-  std::uint64_t goal_from_trial = 1;
-  std::uint64_t max_steps = 100000;
-  std::uint64_t checkpoint_every = 0;  ///< steps; 0: no periodic checkpoints
-  std::string checkpoint_path;
-};
 
 struct Checkpoint {
   FrameHeader header;

@@ -14,39 +14,6 @@ struct CheckpointPayload {
 };
 
 template <class A>
-void save(A& ar, const RunConfig& r, std::uint32_t) {
-  namespace sa = state_archive;
-  sa::save_bytes(ar, r.world_file);
-  sa::save_bytes(ar, r.plugin);
-  ar(std::uint64_t(r.world_params.size()));
-  for (const auto& [k, v] : r.world_params) {
-    sa::save_bytes(ar, k);
-    sa::save_bytes(ar, v);
-  }
-  ar(r.seed, r.trials);
-  sa::save_bytes(ar, r.goal);
-  ar(r.goal_from_trial, r.max_steps, r.checkpoint_every);
-  sa::save_bytes(ar, r.checkpoint_path);
-}
-template <class A>
-void load(A& ar, RunConfig& r, std::uint32_t version) {
-  namespace sa = state_archive;
-  sa::check_version<A>(version, "run");
-  sa::load_bytes(ar, r.world_file);
-  sa::load_bytes(ar, r.plugin);
-  const std::uint64_t n = sa::load_count(ar, 16);
-  r.world_params.resize(n);
-  for (auto& [k, v] : r.world_params) {
-    sa::load_bytes(ar, k);
-    sa::load_bytes(ar, v);
-  }
-  ar(r.seed, r.trials);
-  sa::load_bytes(ar, r.goal);
-  ar(r.goal_from_trial, r.max_steps, r.checkpoint_every);
-  sa::load_bytes(ar, r.checkpoint_path);
-}
-
-template <class A>
 void serialize(A& ar, CheckpointPayload& p, std::uint32_t version) {
   state_archive::check_version<A>(version, "checkpoint");
   ar(p.run, p.animat);

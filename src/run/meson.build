@@ -6,7 +6,7 @@ run_lib = static_library('srse_run',
     '-DSRSE_INSTALL_PLUGIN_DIR="@0@"'.format(plugin_install_dir),
     '-DSRSE_BUILD_ROOT="@0@"'.format(meson.project_build_root()),
   ],
-  dependencies : [boost_dll_dep, dl_dep, thread_dep],
+  dependencies : [boost_fs_dep, dl_dep, thread_dep],
   link_with : core_lib)
 run_dep = declare_dependency(link_with : [run_lib, core_lib], include_directories : public_inc,
-                             dependencies : [boost_dll_dep, dl_dep, thread_dep])
+                             dependencies : [boost_fs_dep, dl_dep, thread_dep])

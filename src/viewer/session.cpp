@@ -153,9 +153,7 @@ bool Session::forward() {
   if (!animat_->in_trial()) {
     const std::uint64_t t = animat_->trials_done() + 1;
     e.kind = EventKind::kBeginTrial;
-    e.spec.rewarded = !data_.run.goal.empty() && t >= data_.run.goal_from_trial;
-    e.spec.goal = data_.run.goal.empty() ? "end" : data_.run.goal;
-    e.spec.max_steps = data_.run.max_steps;
+    e.spec = trial_spec(data_.run, t);
   } else if (animat_->trial_over()) {
     e.kind = EventKind::kEndTrial;
   }

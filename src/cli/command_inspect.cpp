@@ -1,0 +1,167 @@
+// srse inspect — a checkpoint's or a replay's header and contents, as text or JSON
+// (srse-inspect(1), srse-files(5)). The JSON is written with nlohmann-json; its "state" object
+// is the saved state's own field list (core/fields.hpp), so every field shows.
+#include <cstdio>
+#include <string>
+#include <type_traits>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/command.hpp"
+#include "io/replay.hpp"
+
+namespace po = boost::program_options;
+
+namespace srse::cli {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+// Any value with a field list, as JSON: structs as objects in field order, containers as arrays.
+struct ToJson {
+  template <class T>
+  static ordered_json of(const T& x) {
+    if constexpr (std::is_enum_v<T>) {
+      return static_cast<std::underlying_type_t<T>>(x);
+    } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
+      return x;
+    } else if constexpr (IsVector<T>::value || IsArray<T>::value) {
+      ordered_json a = ordered_json::array();
+      for (const auto& e : x) a.push_back(of(e));
+      return a;
+    } else if constexpr (IsPair<T>::value) {
+      return ordered_json::array({of(x.first), of(x.second)});
+    } else {
+      ordered_json o = ordered_json::object();
+      for_each_field(x, [&o](const char* name, const auto& f) { o[name] = of(f); });
+      return o;
+    }
+  }
+};
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+// What a file holds, once read and checked.
+struct Contents {
+  bool replay = false;
+  std::size_t bytes = 0;
+  FrameHeader header;
+  RunConfig run;
+  AnimatState state;  // the checkpoint's, or the replay's last stored state
+  std::size_t events = 0, checkpoints = 0;
+};
+
+Contents read_contents(const std::string& file) {
+  Contents c;
+  try {
+    const std::string image = read_file(file);
+    c.bytes = image.size();
+    c.replay = image.compare(0, 8, kReplayMagic) == 0;
+    if (c.replay) {
+      ReplayData d = decode_replay(image, &c.header);
+      c.events = d.events.size();
+      c.checkpoints = d.checkpoints.size();
+      c.state = d.checkpoints.empty() ? d.initial : d.checkpoints.back().second;
+      c.run = d.run;
+    } else {
+      Checkpoint k = decode_checkpoint(image);
+      c.header = k.header;
+      c.state = std::move(k.animat);
+      c.run = k.run;
+    }
+    (void)Agent::from_state(c.state.agent);  // every id shown below is checked first
+  } catch (const FormatError& e) {
+    throw FormatError(file + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(file + ": payload: " + e.what());
+  }
+  return c;
+}
+
+void print_text(const std::string& file, const Contents& c) {
+  const FrameHeader& h = c.header;
+  const AgentState& a = c.state.agent;
+  std::printf("file:            %s (%s, %zu bytes)\n", file.c_str(), c.replay ? "replay" : "checkpoint",
+              c.bytes);
+  std::printf("format version:  %u\nsrse version:    %s\nplugin:          %s %s\n", h.format_version,
+              h.srse_version.c_str(), h.plugin_name.c_str(), h.plugin_version.c_str());
+  std::printf("world:           %s (hash %s)\nseed:            %llu\n", c.run.world_file.c_str(),
+              hex(h.world_hash).c_str(), static_cast<unsigned long long>(c.run.seed));
+  std::printf("payload:         %llu bytes, checksum %s\n",
+              static_cast<unsigned long long>(h.payload_length), hex(h.payload_checksum).c_str());
+  if (c.replay) std::printf("events:          %zu (%zu seeking checkpoints)\n", c.events, c.checkpoints);
+  std::printf("%s trials done %llu, agent step %llu, signs %zu, hypotheses %zu, goals %zu\n",
+              c.replay ? "last stored state:" : "state:",
+              static_cast<unsigned long long>(c.state.trials_done), static_cast<unsigned long long>(a.step),
+              a.signs.size(), a.hypotheses.size(), a.goals.size());
+}
+
+ordered_json to_json(const std::string& file, const Contents& c) {
+  const FrameHeader& h = c.header;
+  const AgentState& a = c.state.agent;
+  auto sign_name = [&](SignId s) {
+    std::string n;
+    for (TokenId t : a.signs.at(s)) n += (n.empty() ? "" : "&") + a.tokens.at(t);
+    return n;
+  };
+  ordered_json j;
+  j["file"] = file;
+  j["kind"] = c.replay ? "replay" : "checkpoint";
+  j["bytes"] = c.bytes;
+  j["header"] = {{"format_version", h.format_version}, {"srse_version", h.srse_version},
+                 {"plugin", h.plugin_name},           {"plugin_version", h.plugin_version},
+                 {"world_hash", hex(h.world_hash)},   {"payload_length", h.payload_length},
+                 {"payload_checksum", hex(h.payload_checksum)}};
+  j["run"] = ToJson::of(c.run);
+  j["counts"] = {{"events", c.events},          {"checkpoints", c.checkpoints},
+                 {"trials_done", c.state.trials_done}, {"agent_step", a.step},
+                 {"tokens", a.tokens.size()},   {"signs", a.signs.size()},
+                 {"hypotheses", a.hypotheses.size()}, {"goals", a.goals.size()},
+                 {"pending", a.pending.size()}};
+  ordered_json hyps = ordered_json::array();
+  for (std::size_t i = 0; i < a.hypotheses.size(); ++i) {
+    const Hypothesis& x = a.hypotheses[i];
+    hyps.push_back({{"id", i}, {"s1", sign_name(x.s1)}, {"r1", x.r1}, {"s2", sign_name(x.s2)},
+                    {"t", x.delay}, {"cm", x.cm}, {"activations", x.activations},
+                    {"successes", x.successes}, {"created", x.created}});
+  }
+  j["hypotheses"] = std::move(hyps);
+  j["state"] = ToJson::of(c.state);
+  return j;
+}
+
+class InspectCommand final : public Command {
+ public:
+  bool setup(const std::vector<std::string>& args) override {
+    po::options_description o("Options");
+    o.add_options()("help,h", "show this help")
+        ("json", po::bool_switch(&json_),
+         "print JSON: header, run, counts, every hypothesis and the whole saved state");
+    if (!parse_with_file("inspect", "FILE.srck|FILE.srr", o, file_, args)) return false;
+    if (file_.empty()) throw UsageError("missing FILE (see srse inspect --help)");
+    return true;
+  }
+  int run() override {
+    const Contents c = read_contents(file_);
+    // Bytes that are not UTF-8 (a file name, a token) become U+FFFD: the output stays JSON.
+    if (json_)
+      std::printf("%s\n", to_json(file_, c).dump(2, ' ', false, ordered_json::error_handler_t::replace).c_str());
+    else print_text(file_, c);
+    return 0;
+  }
+
+ private:
+  std::string file_;
+  bool json_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_inspect_command() { return std::make_unique<InspectCommand>(); }
+
+}  // namespace srse::cli

@@ -1,0 +1,46 @@
+// run/run_config.hpp — how a run was started: enough for `srse resume` to go on with it and for
+// a replay to be re-executed, and the trial protocol it implies.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/fields.hpp"
+#include "run/animat.hpp"
+
+namespace srse {
+
+struct RunConfig {
+  std::string world_file;
+  std::string plugin;  ///< the plugin's name
+  std::vector<std::pair<std::string, std::string>> world_params;
+  std::uint64_t seed = 1;
+  std::uint64_t trials = 10;
+  std::string goal;  ///< empty: no goal
+  std::uint64_t goal_from_trial = 1;
+  std::uint64_t max_steps = 100000;
+  std::uint64_t checkpoint_every = 0;  ///< steps; 0: no periodic checkpoints
+  std::string checkpoint_path;
+};
+
+/// Saved in checkpoints and replays in this order (core/fields.hpp).
+SRSE_FIELDS(RunConfig, "run") {
+  v("world_file", s.world_file), v("plugin", s.plugin), v("world_params", s.world_params);
+  v("seed", s.seed), v("trials", s.trials), v("goal", s.goal);
+  v("goal_from_trial", s.goal_from_trial), v("max_steps", s.max_steps);
+  v("checkpoint_every", s.checkpoint_every), v("checkpoint_path", s.checkpoint_path);
+}
+
+/// The protocol of trial `trial` (1-based) of `run`: rewarded from goal_from_trial on when the
+/// run has a goal, which is asserted at the trial's start.
+inline TrialSpec trial_spec(const RunConfig& run, std::uint64_t trial) {
+  TrialSpec spec;
+  spec.rewarded = !run.goal.empty() && trial >= run.goal_from_trial;
+  spec.goal = run.goal.empty() ? "end" : run.goal;
+  spec.max_steps = run.max_steps;
+  return spec;
+}
+
+}  // namespace srse
