@@ -170,19 +170,11 @@ Decision Agent::decide(std::optional<ResponseId> operator_command) {
       }
     }
   }
-  if (d.response == kNone && dpm_.built()) {
-    // The active sign of least Pv; active_ ascends, so ties go to the lower sign id.
-    double best = DynamicPolicyMap::kUnreached;
-    for (SignId s : active_) {
-      const HypothesisId arc = dpm_.best_arc(s);
-      if (arc != kNone && dpm_.pv(s) < best) {
-        best = dpm_.pv(s);
-        d.via_sign = s;
-        d.via_arc = arc;
-      }
-    }
-    if (d.via_arc != kNone) {
-      d.response = store_[d.via_arc].r1;
+  if (d.response == kNone) {
+    if (const ValencedArc choice = valenced_choice(); choice.arc != kNone) {
+      d.via_sign = choice.sign;
+      d.via_arc = choice.arc;
+      d.response = store_[choice.arc].r1;
       d.mode = Mode::kValenced;
     }
   }
@@ -244,8 +236,7 @@ void Agent::rebuild_dpm_if_needed() {
     dpm_goal_ = kNone;
     return;
   }
-  if (top->sign != dpm_goal_) dpm_dirty_ = true;
-  if (!dpm_dirty_ && dpm_.built()) return;
+  if (dpm_up_to_date(*top)) return;
   dpm_.build(top->sign, store_, response_cost_, signs_.size());
   dpm_goal_ = top->sign;
   dpm_dirty_ = false;
@@ -256,6 +247,59 @@ void Agent::rebuild_dpm_if_needed() {
 const DynamicPolicyMap& Agent::plan() {
   rebuild_dpm_if_needed();
   return dpm_;
+}
+
+// The map is kept while it is for the top goal and nothing has marked it for rebuilding.
+bool Agent::dpm_up_to_date(const Goal& top) const {
+  return top.sign == dpm_goal_ && !dpm_dirty_ && dpm_.built();
+}
+
+const DynamicPolicyMap* Agent::next_dpm(DynamicPolicyMap& aside) const {
+  const Goal* top = goals_.top();
+  if (top == nullptr) return nullptr;
+  if (dpm_up_to_date(*top)) return &dpm_;
+  aside.build(top->sign, store_, response_cost_, signs_.size());
+  return &aside;
+}
+
+namespace {
+ValencedArc link(const DynamicPolicyMap& map, SignId s) {
+  return {s, map.best_arc(s), map.pv(s), map.level(s)};
+}
+
+ValencedArc least_pv(const DynamicPolicyMap& map, const std::vector<SignId>& active) {
+  ValencedArc choice;
+  // active ascends and only a strictly lower Pv replaces the choice: ties go to the lower id.
+  double best = DynamicPolicyMap::kUnreached;
+  for (SignId s : active)
+    if (map.best_arc(s) != kNone && map.pv(s) < best) {
+      best = map.pv(s);
+      choice = link(map, s);
+    }
+  return choice;
+}
+}  // namespace
+
+ValencedArc Agent::valenced_choice() const {
+  DynamicPolicyMap aside;
+  const DynamicPolicyMap* map = next_dpm(aside);
+  return map == nullptr ? ValencedArc{} : least_pv(*map, active_);
+}
+
+std::vector<ValencedArc> Agent::valenced_path() const {
+  std::vector<ValencedArc> path;
+  DynamicPolicyMap aside;
+  const DynamicPolicyMap* map = next_dpm(aside);
+  if (map == nullptr) return path;
+  // Each link's sign is settled, so a path of distinct signs has at most settled().size()
+  // links; a longer one repeats a sign (only a corrupted map could) and is cut there.
+  for (ValencedArc at = least_pv(*map, active_);
+       at.arc != kNone && path.size() < map->settled().size();) {
+    path.push_back(at);
+    at = link(*map, store_[at.arc].s2);
+    if (at.arc == kNone) path.push_back(at);
+  }
+  return path;
 }
 
 std::vector<std::pair<Step, HypothesisId>> Agent::pending() const {

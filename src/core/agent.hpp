@@ -38,6 +38,15 @@ struct Decision {
   HypothesisId via_arc = kNone;     ///< valenced: the arc taken
 };
 
+/// One link of a valenced path: a sign, its best arc (kNone at the goal), its Pv and its
+/// valence level, in the DPM the next valenced choice is made in.
+struct ValencedArc {
+  SignId sign = kNone;
+  HypothesisId arc = kNone;
+  double pv = 0.0;
+  std::uint32_t level = 0;
+};
+
 /// A behaviour rule: when `sign` is active, take `response` (paper §2.1).
 struct BehaviourRule {
   SignId sign = kNone;
@@ -93,6 +102,19 @@ class Agent {
   /// records VLPB levels). Part of the step loop; exposed for hand-built graphs in tests and
   /// benchmarks. Calling it where decide() would not changes the run.
   const DynamicPolicyMap& plan();
+  /// The valenced choice (srse-model(7), RESPONSE SELECTION): among the active signs that
+  /// have a best arc, the one of least Pv (equal Pv: the lower sign id), with that arc;
+  /// arc == kNone when there is no top goal or no active sign is on the map. The map is the one
+  /// decide() chooses in: dpm() if decide() would keep it, else the map it would build (built
+  /// here aside), so between perceive() and decide() this is the choice decide() will take
+  /// unless the operator or a rule chooses. decide() takes its valenced responses from here.
+  /// Reading it never changes the agent.
+  ValencedArc valenced_choice() const;
+  /// The valenced path from valenced_choice() in the same map: the chosen link first, then
+  /// each arc's s2 with its own best arc, down to the goal (arc kNone). Empty when there is no
+  /// choice. At most one link per settled sign: a cycle, which a built map cannot hold (every
+  /// Ce > 0), ends it.
+  std::vector<ValencedArc> valenced_path() const;
   const std::vector<double>& response_cost() const { return response_cost_; }
   std::size_t response_count() const { return response_cost_.size(); }
   Step step() const { return step_; }               ///< perceptions so far (next step's number)
@@ -125,6 +147,10 @@ class Agent {
   void validate_predictions(Step n);
   void create_hypotheses(Step n);
   void rebuild_dpm_if_needed();
+  bool dpm_up_to_date(const Goal& top) const;
+  /// The map decide() would choose in now: &dpm_, or `aside` built as decide() would build
+  /// dpm_; nullptr with no top goal.
+  const DynamicPolicyMap* next_dpm(DynamicPolicyMap& aside) const;
   void note_cost_change(HypothesisId h);
   std::vector<HypothesisId>& due_bucket(Step n) { return due_[n % due_.size()]; }
 

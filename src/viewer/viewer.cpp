@@ -76,27 +76,6 @@ std::optional<std::uint64_t> parse_number(const std::string& s) {
 
 }  // namespace
 
-std::vector<std::pair<SignId, HypothesisId>> valenced_path(const Animat& animat) {
-  std::vector<std::pair<SignId, HypothesisId>> path;
-  const Agent& agent = animat.agent();
-  const DynamicPolicyMap& dpm = agent.dpm();
-  if (!dpm.built()) return path;
-  SignId at = kNone;
-  double best = DynamicPolicyMap::kUnreached;
-  for (SignId s : agent.active_signs())
-    if (dpm.best_arc(s) != kNone && dpm.pv(s) < best) {
-      best = dpm.pv(s);
-      at = s;
-    }
-  for (int guard = 0; at != kNone && guard < 256; ++guard) {
-    const HypothesisId arc = dpm.best_arc(at);
-    path.emplace_back(at, arc);
-    if (arc == kNone) break;
-    at = agent.hypotheses()[arc].s2;
-  }
-  return path;
-}
-
 int Viewer::tick_delay_ms() const { return 200; }
 
 void Viewer::tick() {
@@ -468,8 +447,8 @@ void Viewer::draw_map(Canvas& s, Rect r) const {
   if (const Goal* g = agent.goals().top())
     for (TokenId t : agent.signs().items(g->sign))
       if (a.world_token(t) != kNone) ov.goal_tokens.push_back(a.world_token(t));
-  for (const auto& [sign, arc] : valenced_path(a))
-    for (TokenId t : agent.signs().items(sign))
+  for (const ValencedArc& link : agent.valenced_path())
+    for (TokenId t : agent.signs().items(link.sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
   a.world().render(full, ov);
   // A map larger than its panel follows the robot.
@@ -551,7 +530,7 @@ void Viewer::draw_path(Canvas& s, Rect r) const {
   box(s, r, "valenced path");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  const auto path = valenced_path(an);
+  const auto path = a.valenced_path();
   if (path.empty()) {
     text(s, r.x + 1, r.y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, r.w - 2);
     return;
@@ -559,15 +538,14 @@ void Viewer::draw_path(Canvas& s, Rect r) const {
   Table t({{.header = "sign", .min_width = 4}, {.header = "resp", .short_header = "r"},
            {.header = "Ce", .right = true, .drop = 1}, {.header = "Pv", .right = true},
            {.header = "level", .short_header = "lv", .right = true, .drop = 2}});
-  const DynamicPolicyMap& dpm = a.dpm();
-  for (const auto& [sign, arc] : path) {
+  for (const ValencedArc& link : path) {
     std::string resp = "goal", ce;
-    if (arc != kNone) {
-      const Hypothesis& hh = a.hypotheses()[arc];
+    if (link.arc != kNone) {
+      const Hypothesis& hh = a.hypotheses()[link.arc];
       resp = response_name(an, hh.r1);
       ce = fmt("%.3f", a.response_cost()[hh.r1] / hh.cm);
     }
-    t.add_row({a.signs().sign_name(sign), resp, ce, fmt("%.3f", dpm.pv(sign)), std::to_string(dpm.level(sign))});
+    t.add_row({a.signs().sign_name(link.sign), resp, ce, fmt("%.3f", link.pv), std::to_string(link.level)});
   }
   put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true,
             [](std::size_t i) { return i == 0 ? CellStyle::kPath : CellStyle::kText; });

@@ -99,7 +99,4 @@ class Viewer {
   double chooser_priority_ = 1.0;
 };
 
-/// The valenced path from the animat's current position: (sign, arc) pairs, robot first.
-std::vector<std::pair<SignId, HypothesisId>> valenced_path(const Animat& animat);
-
 }  // namespace srse::viewer
