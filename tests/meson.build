@@ -45,6 +45,13 @@ foreach name, sources : unit_tests
        workdir : meson.project_source_root())
 endforeach
 
+# The viewer's drawn path against the agent's choice: the one unit test that draws screens.
+viewer_path_exe = executable('test_viewer_path', 'test_viewer_path.cpp',
+  cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
+  dependencies : [viewer_dep, run_dep, io_dep, cereal_dep])
+test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
+     workdir : meson.project_source_root())
+
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120)
