@@ -74,6 +74,22 @@ std::optional<std::uint64_t> parse_number(const std::string& s) {
   return v;
 }
 
+// The lines a scrolling command moves by, `page` lines a page; 0 for any other command.
+int scroll_step(CommandId id, int page) {
+  switch (id) {
+    case CommandId::kScrollUp: return -1;
+    case CommandId::kScrollDown: return 1;
+    case CommandId::kPageUp: return -page;
+    case CommandId::kPageDown: return page;
+    default: return 0;
+  }
+}
+
+bool is_scroll(CommandId id) { return scroll_step(id, 1) != 0; }
+
+constexpr const char* kDefaultReplay = "session.srr";
+constexpr const char* kDefaultCheckpoint = "session.srck";
+
 }  // namespace
 
 int Viewer::tick_delay_ms() const { return 200; }
@@ -161,13 +177,7 @@ void Viewer::finish_prompt() {
         scroll_ = 0;
         break;
       case PromptFor::kReplayFile:
-        session_.write_replay(prompt_.empty() ? "session.srr" : prompt_);
-        session_.set_message("wrote " + (prompt_.empty() ? std::string("session.srr") : prompt_));
-        break;
-      case PromptFor::kCheckpointFile:
-        session_.write_checkpoint(prompt_.empty() ? "session.srck" : prompt_);
-        session_.set_message("wrote " + (prompt_.empty() ? std::string("session.srck") : prompt_));
-        break;
+      case PromptFor::kCheckpointFile: write_session_file(); break;
     }
   } catch (const std::exception& e) {
     session_.set_message(std::string("error: ") + e.what());
@@ -175,175 +185,88 @@ void Viewer::finish_prompt() {
   prompt_.clear();
 }
 
-void Viewer::run_command(const CommandInfo& c) {
-  // What a key cannot do in this state it says, so that no key is silently ignored.
-  const std::string key = key_name(c.key) + ": ";
-  auto say = [&](const std::string& why) { session_.set_message(key + why); };
-  const bool live = session_.is_live();
-  switch (c.id) {
-    case CommandId::kStepForward: session_.forward(); break;
-    case CommandId::kStepBack: session_.back(); break;
-    case CommandId::kRunPause:
-      if (running_) running_ = false;
-      else if (const std::string why = session_.blocked(); !why.empty()) say(why);
-      else running_ = true;
-      break;
-    case CommandId::kFaster:
-    case CommandId::kSlower: {
-      const int before = speed_;
-      speed_ = c.id == CommandId::kFaster ? std::min(speed_ * 2, kMaxSpeed) : std::max(speed_ / 2, 1);
-      if (speed_ == before) say(fmt("already the %s (x%d)", speed_ == 1 ? "slowest" : "fastest", speed_));
-      else say(fmt("speed x%d%s", speed_, running_ ? "" : " (r runs)"));
-      break;
-    }
-    case CommandId::kJump:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kJump;
-      break;
-    case CommandId::kNextTrial: session_.next_trial(); break;
-    case CommandId::kTogglePanelMap: show_map_ = !show_map_; break;
-    case CommandId::kTogglePanelGoals: show_goals_ = !show_goals_; break;
-    case CommandId::kTogglePanelTraces:
-    case CommandId::kTogglePanelPredictions:
-    case CommandId::kTogglePanelPath: {
-      bool& shown = c.id == CommandId::kTogglePanelTraces        ? show_traces_
-                    : c.id == CommandId::kTogglePanelPredictions ? show_predictions_
-                                                                 : show_path_;
-      shown = !shown;
-      if (big_browser_)
-        say(fmt("%s the %s, under the large browser (h for the normal layout)",
-                shown ? "shows" : "hides", c.name));
-      break;
-    }
-    case CommandId::kBrowser: big_browser_ = !big_browser_; break;
-    case CommandId::kScrollUp:
-    case CommandId::kScrollDown:
-    case CommandId::kPageUp:
-    case CommandId::kPageDown: {
-      const int page = browser_page();
-      const int by = c.id == CommandId::kScrollUp ? -1 : c.id == CommandId::kScrollDown ? 1
-                     : c.id == CommandId::kPageUp ? -page : page;
-      // Kept within the list, so that scrolling back always moves at once.
-      const int end = std::max(0, int(browser_rows().size()) - page);
-      const int to = std::clamp(scroll_ + by, 0, end);
-      if (to == scroll_) say(by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
-      scroll_ = to;
-      break;
-    }
-    case CommandId::kSort:
-      sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
-                                   : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
-      scroll_ = 0;
-      break;
-    case CommandId::kFilter:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kFilter;
-      prompt_ = filter_;
-      break;
-    case CommandId::kOperator:
-      if (!live) {
-        say(kRecordedIsFixed);
-        break;
-      }
-      session_.set_control(session_.control() == Control::kModel ? Control::kOperator : Control::kModel);
-      running_ = false;
-      break;
-    case CommandId::kAssertGoal:
-      if (!live) {
-        say(kRecordedIsFixed);
-        break;
-      }
-      overlay_ = Layer::kGoalChooser;
-      chooser_filter_.clear();
-      chooser_index_ = 0;
-      chooser_priority_ = 1.0;
-      break;
-    case CommandId::kRemoveGoal:
-      if (!live) say(kRecordedIsFixed);
-      else if (const Goal* g = session_.animat().agent().goals().top())
-        session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
-      else say("there is no goal to remove");
-      break;
-    case CommandId::kWriteReplay:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kReplayFile;
-      break;
-    case CommandId::kWriteCheckpoint:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kCheckpointFile;
-      break;
-    case CommandId::kHelp:
-      overlay_ = Layer::kHelp;
-      help_scroll_ = 0;
-      break;
-    case CommandId::kQuit: break;
-  }
+void Viewer::write_session_file() {
+  const bool replay = prompt_for_ == PromptFor::kReplayFile;
+  const std::string file = !prompt_.empty() ? prompt_ : replay ? kDefaultReplay : kDefaultCheckpoint;
+  if (replay) session_.write_replay(file);
+  else session_.write_checkpoint(file);
+  session_.set_message("wrote " + file);
 }
 
-void Viewer::operator_key(int key) {
-  const std::string says = std::string(1, static_cast<char>(key)) + ": ";
-  if (!session_.is_live()) session_.set_message(says + kRecordedIsFixed);
-  else if (session_.control() != Control::kOperator)
-    session_.set_message(says + "the model has control: press o to take it, then 1-9 choose a response");
-  else session_.operator_step(static_cast<ResponseId>(key - '1'));
-}
+// --- keys -------------------------------------------------------------------------------------
+// As in htop and tig: a key goes to the open overlay's handler, if there is one, else to the
+// command table; each handler returns what the display loop is to do.
 
 HandleResult Viewer::handle_key(int key) {
-  HandleResult r;
-  if (key == kKeyResize) return r;
+  if (key == kKeyResize) return {};
   if (key == kKeyTick) {
     tick();
-    return r;
+    return {};
   }
   if (seeking_ && key != 'q') {  // any key cancels a seek (q quits)
     session_.set_message(fmt("g: cancelled at step %llu (of %llu)",
                              static_cast<unsigned long long>(session_.animat().agent().step()),
                              static_cast<unsigned long long>(*seeking_)));
     seeking_.reset();
+    return {};
+  }
+  switch (overlay_) {
+    case Layer::kHelp: return help_key(key);
+    case Layer::kPrompt: return prompt_key(key);
+    case Layer::kGoalChooser: return chooser_key(key);
+    case Layer::kNone: break;
+  }
+  return command_key(key);
+}
+
+HandleResult Viewer::help_key(int key) {  // the scrolling keys scroll it; any other key closes it
+  HandleResult r;
+  const CommandInfo* c = command_for(key);
+  if (c != nullptr && is_scroll(c->id)) {
+    const HelpView v = help_view(width_, height_);
+    help_scroll_ = std::clamp(help_scroll_ + scroll_step(c->id, v.page), 0,
+                              std::max(int(v.lines.size()) - v.page, 0));
     return r;
   }
-  if (overlay_ == Layer::kHelp) {  // the scrolling keys scroll it; any other key closes it
-    const CommandInfo* c = command_for(key);
-    const CommandId id = c != nullptr ? c->id : CommandId::kHelp;
-    if (id == CommandId::kScrollUp || id == CommandId::kScrollDown || id == CommandId::kPageUp ||
-        id == CommandId::kPageDown) {
-      const HelpView v = help_view(width_, height_);
-      const int by = id == CommandId::kScrollUp ? -1 : id == CommandId::kScrollDown ? 1
-                     : id == CommandId::kPageUp ? -v.page : v.page;
-      help_scroll_ = std::clamp(help_scroll_ + by, 0, std::max(int(v.lines.size()) - v.page, 0));
-      return r;
-    }
-    overlay_ = Layer::kNone;
-    if (key == 'q') r.quit = true;
-    return r;
+  overlay_ = Layer::kNone;
+  if (key == 'q') r.quit = true;
+  return r;
+}
+
+HandleResult Viewer::prompt_key(int key) {
+  if (key == kKeyEnter) finish_prompt();
+  else if (key == kKeyEscape) overlay_ = Layer::kNone, prompt_.clear();
+  else if (key == kKeyBackspace) { if (!prompt_.empty()) prompt_.pop_back(); }
+  else if (key == ' ' || (key > 32 && key < 127)) prompt_ += static_cast<char>(key);
+  return {};
+}
+
+HandleResult Viewer::chooser_key(int key) {
+  const auto signs = chooser_signs();
+  if (key == kKeyEscape) overlay_ = Layer::kNone;
+  else if (key == kKeyUp) chooser_index_ = std::max(0, chooser_index_ - 1);
+  else if (key == kKeyDown) chooser_index_ = std::min<int>(chooser_index_ + 1, int(signs.size()) - 1);
+  else if (key == '+') chooser_priority_ += 1.0;
+  else if (key == '-') chooser_priority_ -= 1.0;
+  else if (key == kKeyBackspace) { if (!chooser_filter_.empty()) chooser_filter_.pop_back(); chooser_index_ = 0; }
+  else if (key == kKeyEnter) choose_goal(signs);
+  else if (key > 32 && key < 127) {
+    chooser_filter_ += static_cast<char>(key);
+    chooser_index_ = 0;
   }
-  if (overlay_ == Layer::kPrompt) {
-    if (key == kKeyEnter) finish_prompt();
-    else if (key == kKeyEscape) overlay_ = Layer::kNone, prompt_.clear();
-    else if (key == kKeyBackspace) { if (!prompt_.empty()) prompt_.pop_back(); }
-    else if (key == ' ' || (key > 32 && key < 127)) prompt_ += static_cast<char>(key);
-    return r;
-  }
-  if (overlay_ == Layer::kGoalChooser) {
-    const auto signs = chooser_signs();
-    if (key == kKeyEscape) overlay_ = Layer::kNone;
-    else if (key == kKeyUp) chooser_index_ = std::max(0, chooser_index_ - 1);
-    else if (key == kKeyDown) chooser_index_ = std::min<int>(chooser_index_ + 1, int(signs.size()) - 1);
-    else if (key == '+') chooser_priority_ += 1.0;
-    else if (key == '-') chooser_priority_ -= 1.0;
-    else if (key == kKeyBackspace) { if (!chooser_filter_.empty()) chooser_filter_.pop_back(); chooser_index_ = 0; }
-    else if (key == kKeyEnter) {
-      overlay_ = Layer::kNone;
-      if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
-        session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
-                             chooser_priority_);
-      else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
-    } else if (key > 32 && key < 127) {
-      chooser_filter_ += static_cast<char>(key);
-      chooser_index_ = 0;
-    }
-    return r;
-  }
+  return {};
+}
+
+void Viewer::choose_goal(const std::vector<SignId>& signs) {
+  overlay_ = Layer::kNone;
+  if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
+    session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
+                         chooser_priority_);
+  else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
+}
+
+HandleResult Viewer::command_key(int key) {
+  HandleResult r;
   const CommandInfo* c = command_for(key);
   if (c != nullptr && c->id == CommandId::kQuit) {  // the last message stays on the final screen
     r.quit = true;
@@ -356,6 +279,125 @@ HandleResult Viewer::handle_key(int key) {
   else if (key > 32 && key < 127) session_.set_message("unknown key '" + key_name(key) + "' (? for help)");
   else session_.set_message(key_name(key) + " does nothing here (? for help)");
   return r;
+}
+
+// What a key cannot do in this state it says, so that no key is silently ignored.
+void Viewer::say(int key, const std::string& why) { session_.set_message(key_name(key) + ": " + why); }
+
+void Viewer::run_command(const CommandInfo& c) {
+  switch (c.id) {
+    case CommandId::kStepForward: session_.forward(); break;
+    case CommandId::kStepBack: session_.back(); break;
+    case CommandId::kRunPause: run_pause(c); break;
+    case CommandId::kFaster:
+    case CommandId::kSlower: change_speed(c); break;
+    case CommandId::kJump: open_prompt(PromptFor::kJump); break;
+    case CommandId::kNextTrial: session_.next_trial(); break;
+    case CommandId::kTogglePanelMap:
+    case CommandId::kTogglePanelGoals:
+    case CommandId::kTogglePanelTraces:
+    case CommandId::kTogglePanelPredictions:
+    case CommandId::kTogglePanelPath:
+    case CommandId::kBrowser: toggle_panel(c); break;
+    case CommandId::kScrollUp:
+    case CommandId::kScrollDown:
+    case CommandId::kPageUp:
+    case CommandId::kPageDown: scroll_browser(c); break;
+    case CommandId::kSort:
+      sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
+                                   : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
+      scroll_ = 0;
+      break;
+    case CommandId::kFilter: open_prompt(PromptFor::kFilter, filter_); break;
+    case CommandId::kOperator:
+    case CommandId::kAssertGoal:
+    case CommandId::kRemoveGoal: operator_command(c); break;
+    case CommandId::kWriteReplay: open_prompt(PromptFor::kReplayFile); break;
+    case CommandId::kWriteCheckpoint: open_prompt(PromptFor::kCheckpointFile); break;
+    case CommandId::kHelp:
+      overlay_ = Layer::kHelp;
+      help_scroll_ = 0;
+      break;
+    case CommandId::kQuit: break;
+  }
+}
+
+void Viewer::run_pause(const CommandInfo& c) {
+  if (running_) running_ = false;
+  else if (const std::string why = session_.blocked(); !why.empty()) say(c.key, why);
+  else running_ = true;
+}
+
+void Viewer::change_speed(const CommandInfo& c) {
+  const int before = speed_;
+  speed_ = c.id == CommandId::kFaster ? std::min(speed_ * 2, kMaxSpeed) : std::max(speed_ / 2, 1);
+  if (speed_ == before) say(c.key, fmt("already the %s (x%d)", speed_ == 1 ? "slowest" : "fastest", speed_));
+  else say(c.key, fmt("speed x%d%s", speed_, running_ ? "" : " (r runs)"));
+}
+
+// A prompt opens empty but for the filter, which opens on the filter in force to be edited.
+void Viewer::open_prompt(PromptFor what, const std::string& text) {
+  overlay_ = Layer::kPrompt;
+  prompt_for_ = what;
+  prompt_ = text;
+}
+
+bool& Viewer::panel_shown(CommandId id) {
+  switch (id) {
+    case CommandId::kTogglePanelMap: return show_map_;
+    case CommandId::kTogglePanelGoals: return show_goals_;
+    case CommandId::kTogglePanelTraces: return show_traces_;
+    case CommandId::kTogglePanelPredictions: return show_predictions_;
+    case CommandId::kTogglePanelPath: return show_path_;
+    default: return big_browser_;
+  }
+}
+
+void Viewer::toggle_panel(const CommandInfo& c) {
+  bool& shown = panel_shown(c.id);
+  shown = !shown;
+  // The middle and right columns are under the large browser: what changes there is unseen.
+  const bool covered = c.id == CommandId::kTogglePanelTraces ||
+                       c.id == CommandId::kTogglePanelPredictions || c.id == CommandId::kTogglePanelPath;
+  if (covered && big_browser_)
+    say(c.key, fmt("%s the %s, under the large browser (h for the normal layout)",
+                   shown ? "shows" : "hides", c.name));
+}
+
+void Viewer::scroll_browser(const CommandInfo& c) {
+  const int page = browser_page();
+  const int by = scroll_step(c.id, page);
+  // Kept within the list, so that scrolling back always moves at once.
+  const int end = std::max(0, int(browser_rows().size()) - page);
+  const int to = std::clamp(scroll_ + by, 0, end);
+  if (to == scroll_) say(c.key, by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
+  scroll_ = to;
+}
+
+// Operator actions change the run, so a recorded session refuses them all alike.
+void Viewer::operator_command(const CommandInfo& c) {
+  if (!session_.is_live()) {
+    say(c.key, kRecordedIsFixed);
+  } else if (c.id == CommandId::kOperator) {
+    session_.set_control(session_.control() == Control::kModel ? Control::kOperator : Control::kModel);
+    running_ = false;
+  } else if (c.id == CommandId::kAssertGoal) {
+    overlay_ = Layer::kGoalChooser;
+    chooser_filter_.clear();
+    chooser_index_ = 0;
+    chooser_priority_ = 1.0;
+  } else if (const Goal* g = session_.animat().agent().goals().top()) {  // kRemoveGoal
+    session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
+  } else {
+    say(c.key, "there is no goal to remove");
+  }
+}
+
+void Viewer::operator_key(int key) {
+  if (!session_.is_live()) say(key, kRecordedIsFixed);
+  else if (session_.control() != Control::kOperator)
+    say(key, "the model has control: press o to take it, then 1-9 choose a response");
+  else session_.operator_step(static_cast<ResponseId>(key - '1'));
 }
 
 // --- layout and drawing ---------------------------------------------------------------------
@@ -708,18 +750,21 @@ void Viewer::draw(Canvas& s) const {
   draw_status(s);
   if (overlay_ == Layer::kHelp) draw_help(s);
   if (overlay_ == Layer::kGoalChooser) draw_chooser(s);
-  if (overlay_ == Layer::kPrompt) {
-    const char* what = prompt_for_ == PromptFor::kJump ? "jump to step N (or event eN): "
-                       : prompt_for_ == PromptFor::kFilter ? "filter by sign: "
-                       : prompt_for_ == PromptFor::kReplayFile ? "write replay to (session.srr): "
-                                                               : "write checkpoint to (session.srck): ";
-    for (int i = 0; i < s.width(); ++i) s.put(i, s.height() - 2, ' ', CellStyle::kText);
-    // A long answer shows its end, where the typing is.
-    const std::string line = what + prompt_ + "_";
-    const int room = s.width() - 2;
-    text(s, 1, s.height() - 2,
-         int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
-  }
+  if (overlay_ == Layer::kPrompt) draw_prompt(s);
+}
+
+void Viewer::draw_prompt(Canvas& s) const {
+  const std::string what = prompt_for_ == PromptFor::kJump ? "jump to step N (or event eN): "
+                           : prompt_for_ == PromptFor::kFilter ? "filter by sign: "
+                           : prompt_for_ == PromptFor::kReplayFile
+                               ? std::string("write replay to (") + kDefaultReplay + "): "
+                               : std::string("write checkpoint to (") + kDefaultCheckpoint + "): ";
+  for (int i = 0; i < s.width(); ++i) s.put(i, s.height() - 2, ' ', CellStyle::kText);
+  // A long answer shows its end, where the typing is.
+  const std::string line = what + prompt_ + "_";
+  const int room = s.width() - 2;
+  text(s, 1, s.height() - 2,
+       int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
 }
 
 }  // namespace srse::viewer

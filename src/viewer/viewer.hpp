@@ -58,9 +58,25 @@ class Viewer {
   enum class PromptFor { kJump, kFilter, kReplayFile, kCheckpointFile };
   enum class SortBy { kCm, kActivations, kCreated };
 
+  // Keys: one handler per overlay, then the command table (one function per kind of command).
+  HandleResult help_key(int key);
+  HandleResult prompt_key(int key);
+  HandleResult chooser_key(int key);
+  HandleResult command_key(int key);
   void run_command(const CommandInfo& c);
+  void run_pause(const CommandInfo& c);
+  void change_speed(const CommandInfo& c);
+  void open_prompt(PromptFor what, const std::string& text = "");
+  bool& panel_shown(CommandId toggle);
+  void toggle_panel(const CommandInfo& c);
+  void scroll_browser(const CommandInfo& c);
+  void operator_command(const CommandInfo& c);
   void operator_key(int key);
+  void choose_goal(const std::vector<SignId>& signs);
   void finish_prompt();
+  void write_session_file();
+  /// The message "<key>: <why>", for a key that cannot do its job now.
+  void say(int key, const std::string& why);
   void jump(const std::string& to);
   void seek_some();
   std::vector<SignId> chooser_signs() const;
@@ -79,6 +95,7 @@ class Viewer {
   void draw_status(Canvas& s) const;
   void draw_help(Canvas& s) const;
   void draw_chooser(Canvas& s) const;
+  void draw_prompt(Canvas& s) const;
 
   Session& session_;
   int width_ = 100, height_ = 30;
