@@ -28,9 +28,7 @@ std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& param
   s->animat_ = std::make_unique<Animat>(world, params, run.seed);
   s->data_.run = run;
   s->data_.run.plugin = world->info().name;
-  s->data_.initial = s->animat_->snapshot();
-  s->data_.checkpoint_every = kSeekEvery;
-  s->live_ = true;
+  s->start_live();
   return s;
 }
 
@@ -56,10 +54,14 @@ std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& s
   s->animat_ = open_animat(c, srck, world);
   s->data_.run = c.run;
   if (!world.empty()) s->data_.run.world_file = world.string();
-  s->data_.initial = s->animat_->snapshot();
-  s->data_.checkpoint_every = kSeekEvery;
-  s->live_ = true;
+  s->start_live();
   return s;
+}
+
+void Session::start_live() {
+  data_.initial = animat_->snapshot();
+  data_.checkpoint_every = kSeekEvery;
+  live_ = true;
 }
 
 void Session::apply(const ReplayEvent& e) {

@@ -81,6 +81,7 @@ class Session {
 
  private:
   Session() = default;
+  void start_live();  // the timeline starts at the animat as it is, and grows as it runs
   bool apply_new(ReplayEvent e);  // live: truncate, apply, record
   void apply(const ReplayEvent& e);  // applies one event, noting decisions and satisfied goals
   void restore_to(std::size_t position);

@@ -34,6 +34,12 @@ void box(Canvas& s, Rect r, const std::string& title) {
   text(s, r.x + 2, r.y, " " + title + " ", CellStyle::kText, r.w - 4);
 }
 
+// Blanks `r`: the screen before drawing, and what an overlay or a line of its own covers.
+void fill(Canvas& s, Rect r, CellStyle style) {
+  for (int j = 0; j < r.h; ++j)
+    for (int i = 0; i < r.w; ++i) s.put(r.x + i, r.y + j, ' ', style);
+}
+
 std::string fmt(const char* f, auto... args) {
   const int n = std::snprintf(nullptr, 0, f, args...);
   std::string out(n > 0 ? n : 0, '\0');
@@ -62,6 +68,17 @@ const std::string& response_name(const Animat& a, ResponseId r) {
   static const std::string none = "-";
   const auto& rs = a.world().info().responses;
   return r < rs.size() ? rs[r].name : none;
+}
+
+// A table row about hypothesis `id`: `before`, its s1 r1 s2 as three cells (so that its signs
+// can be shortened when narrow), then `after`.
+std::vector<std::string> hypothesis_row(const Animat& an, HypothesisId id, std::vector<std::string> before,
+                                        const std::vector<std::string>& after) {
+  const Agent& a = an.agent();
+  const Hypothesis& h = a.hypotheses()[id];
+  before.insert(before.end(), {a.signs().sign_name(h.s1), response_name(an, h.r1), a.signs().sign_name(h.s2)});
+  before.insert(before.end(), after.begin(), after.end());
+  return before;
 }
 
 // A step or event number as typed: digits only. (std::stoull took "-5" as a huge number and
@@ -538,21 +555,11 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   auto line = [&](const std::string& str) {
     if (y < end) text(s, x, y++, str, CellStyle::kText, w);
   };
-  // A hypothesis as three cells, s1 r1 s2, so that its signs can be shortened when narrow.
-  auto hyp = [&](HypothesisId id, std::vector<std::string> more) {
-    const Hypothesis& hh = a.hypotheses()[id];
-    std::vector<std::string> cells = {a.signs().sign_name(hh.s1), response_name(an, hh.r1),
-                                      a.signs().sign_name(hh.s2)};
-    cells.insert(cells.end(), more.begin(), more.end());
-    return cells;
-  };
   const Column sign{.min_width = 3}, resp{};
   Table due({{}, sign, resp, sign, {.right = true, .drop = 1}, {.right = true, .tight = true}});
-  for (const auto& c : a.corroborations()) {
-    auto cells = hyp(c.hypothesis, {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)});
-    cells.insert(cells.begin(), c.success ? "ok" : "no");
-    due.add_row(cells);
-  }
+  for (const auto& c : a.corroborations())
+    due.add_row(hypothesis_row(an, c.hypothesis, {c.success ? "ok" : "no"},
+                               {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)}));
   due.fit(w);
   line(due.shown(4) ? "due now (Cm before>after):" : "due now (Cm after):");
   if (due.rows() == 0) line("  (none)");
@@ -561,7 +568,7 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   });
   Table made({sign, resp, sign, {.right = true}});
   for (HypothesisId id : a.predictions())
-    made.add_row(hyp(id, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
+    made.add_row(hypothesis_row(an, id, {}, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
   line("made at this step:");
   if (made.rows() == 0) line("  (none)");
   y += put_table(s, made, x, y, w, end - y, false, plain);
@@ -631,9 +638,9 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
            {.header = "t", .right = true, .drop = 6}, {.header = "made", .right = true, .drop = 7}});
   for (int i = first; i < last; ++i) {
     const Hypothesis& h = a.hypotheses()[rows[i]];
-    t.add_row({std::to_string(rows[i]), a.signs().sign_name(h.s1), response_name(an, h.r1),
-               a.signs().sign_name(h.s2), fmt("%.3f", h.cm), std::to_string(h.activations),
-               std::to_string(h.successes), std::to_string(h.delay), std::to_string(h.created)});
+    t.add_row(hypothesis_row(an, rows[i], {std::to_string(rows[i])},
+                             {fmt("%.3f", h.cm), std::to_string(h.activations), std::to_string(h.successes),
+                              std::to_string(h.delay), std::to_string(h.created)}));
   }
   put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
 }
@@ -667,7 +674,7 @@ void Viewer::draw_status(Canvas& s) const {
       {.header = fmt("event %zu/%zu", session_.position(), session_.size())},
       {.header = session_.is_live() ? "live" : "replay"}};
   if (running_) f.push_back({.header = fmt("running x%d", speed_)});
-  for (int i = 0; i < s.width(); ++i) s.put(i, y, ' ', CellStyle::kText);
+  fill(s, {0, y, s.width(), 1}, CellStyle::kText);
   text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());
   const std::string message =
       seeking_ ? fmt("seeking step %llu of %llu -- any key cancels",
@@ -703,8 +710,7 @@ HelpView Viewer::help_view(int width, int height) const {
 void Viewer::draw_help(Canvas& s) const {
   const HelpView v = help_view(s.width(), s.height());
   const Rect& r = v.box;
-  for (int j = 0; j < r.h; ++j)
-    for (int i = 0; i < r.w; ++i) s.put(r.x + i, r.y + j, ' ', CellStyle::kText);
+  fill(s, r, CellStyle::kText);
   const int lines = int(v.lines.size());
   const int first = std::clamp(help_scroll_, 0, std::max(lines - v.page, 0));
   box(s, r, lines > v.page ? "help: up/down, pgup/pgdn scroll; other keys close" : "help (any key closes)");
@@ -719,8 +725,7 @@ void Viewer::draw_chooser(Canvas& s) const {
   const auto signs = chooser_signs();
   const int w = 40, h = std::min(s.height() - 4, 16);
   const int x = (s.width() - w) / 2, y = 2;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
+  fill(s, {x, y, w, h}, CellStyle::kText);
   box(s, {x, y, w, h}, fmt("assert a goal, priority %g (+/-)", chooser_priority_));
   text(s, x + 2, y + 1, "search: " + chooser_filter_ + "_", CellStyle::kText, w - 4);
   const int visible = h - 3;
@@ -732,8 +737,7 @@ void Viewer::draw_chooser(Canvas& s) const {
 }
 
 void Viewer::draw(Canvas& s) const {
-  for (int j = 0; j < s.height(); ++j)
-    for (int i = 0; i < s.width(); ++i) s.put(i, j, ' ', CellStyle::kPlain);
+  fill(s, {0, 0, s.width(), s.height()}, CellStyle::kPlain);
   if (s.width() < kMinWidth || s.height() < kMinHeight) {
     text(s, 0, 0, fmt("terminal too small: %dx%d, srse view needs %dx%d", s.width(), s.height(),
                       kMinWidth, kMinHeight), CellStyle::kText, s.width());
@@ -759,7 +763,7 @@ void Viewer::draw_prompt(Canvas& s) const {
                            : prompt_for_ == PromptFor::kReplayFile
                                ? std::string("write replay to (") + kDefaultReplay + "): "
                                : std::string("write checkpoint to (") + kDefaultCheckpoint + "): ";
-  for (int i = 0; i < s.width(); ++i) s.put(i, s.height() - 2, ' ', CellStyle::kText);
+  fill(s, {0, s.height() - 2, s.width(), 1}, CellStyle::kText);
   // A long answer shows its end, where the typing is.
   const std::string line = what + prompt_ + "_";
   const int room = s.width() - 2;
