@@ -34,6 +34,12 @@ void box(Canvas& s, Rect r, const std::string& title) {
   text(s, r.x + 2, r.y, " " + title + " ", CellStyle::kText, r.w - 4);
 }
 
+// Blanks `r`: the screen before drawing, and what an overlay or a line of its own covers.
+void fill(Canvas& s, Rect r, CellStyle style) {
+  for (int j = 0; j < r.h; ++j)
+    for (int i = 0; i < r.w; ++i) s.put(r.x + i, r.y + j, ' ', style);
+}
+
 std::string fmt(const char* f, auto... args) {
   const int n = std::snprintf(nullptr, 0, f, args...);
   std::string out(n > 0 ? n : 0, '\0');
@@ -64,6 +70,17 @@ const std::string& response_name(const Animat& a, ResponseId r) {
   return r < rs.size() ? rs[r].name : none;
 }
 
+// A table row about hypothesis `id`: `before`, its s1 r1 s2 as three cells (so that its signs
+// can be shortened when narrow), then `after`.
+std::vector<std::string> hypothesis_row(const Animat& an, HypothesisId id, std::vector<std::string> before,
+                                        const std::vector<std::string>& after) {
+  const Agent& a = an.agent();
+  const Hypothesis& h = a.hypotheses()[id];
+  before.insert(before.end(), {a.signs().sign_name(h.s1), response_name(an, h.r1), a.signs().sign_name(h.s2)});
+  before.insert(before.end(), after.begin(), after.end());
+  return before;
+}
+
 // A step or event number as typed: digits only. (std::stoull took "-5" as a huge number and
 // "1x" as 1, and its exception said only "stoull".)
 std::optional<std::uint64_t> parse_number(const std::string& s) {
@@ -74,28 +91,23 @@ std::optional<std::uint64_t> parse_number(const std::string& s) {
   return v;
 }
 
-}  // namespace
-
-std::vector<std::pair<SignId, HypothesisId>> valenced_path(const Animat& animat) {
-  std::vector<std::pair<SignId, HypothesisId>> path;
-  const Agent& agent = animat.agent();
-  const DynamicPolicyMap& dpm = agent.dpm();
-  if (!dpm.built()) return path;
-  SignId at = kNone;
-  double best = DynamicPolicyMap::kUnreached;
-  for (SignId s : agent.active_signs())
-    if (dpm.best_arc(s) != kNone && dpm.pv(s) < best) {
-      best = dpm.pv(s);
-      at = s;
-    }
-  for (int guard = 0; at != kNone && guard < 256; ++guard) {
-    const HypothesisId arc = dpm.best_arc(at);
-    path.emplace_back(at, arc);
-    if (arc == kNone) break;
-    at = agent.hypotheses()[arc].s2;
+// The lines a scrolling command moves by, `page` lines a page; 0 for any other command.
+int scroll_step(CommandId id, int page) {
+  switch (id) {
+    case CommandId::kScrollUp: return -1;
+    case CommandId::kScrollDown: return 1;
+    case CommandId::kPageUp: return -page;
+    case CommandId::kPageDown: return page;
+    default: return 0;
   }
-  return path;
 }
+
+bool is_scroll(CommandId id) { return scroll_step(id, 1) != 0; }
+
+constexpr const char* kDefaultReplay = "session.srr";
+constexpr const char* kDefaultCheckpoint = "session.srck";
+
+}  // namespace
 
 int Viewer::tick_delay_ms() const { return 200; }
 
@@ -182,13 +194,7 @@ void Viewer::finish_prompt() {
         scroll_ = 0;
         break;
       case PromptFor::kReplayFile:
-        session_.write_replay(prompt_.empty() ? "session.srr" : prompt_);
-        session_.set_message("wrote " + (prompt_.empty() ? std::string("session.srr") : prompt_));
-        break;
-      case PromptFor::kCheckpointFile:
-        session_.write_checkpoint(prompt_.empty() ? "session.srck" : prompt_);
-        session_.set_message("wrote " + (prompt_.empty() ? std::string("session.srck") : prompt_));
-        break;
+      case PromptFor::kCheckpointFile: write_session_file(); break;
     }
   } catch (const std::exception& e) {
     session_.set_message(std::string("error: ") + e.what());
@@ -196,175 +202,88 @@ void Viewer::finish_prompt() {
   prompt_.clear();
 }
 
-void Viewer::run_command(const CommandInfo& c) {
-  // What a key cannot do in this state it says, so that no key is silently ignored.
-  const std::string key = key_name(c.key) + ": ";
-  auto say = [&](const std::string& why) { session_.set_message(key + why); };
-  const bool live = session_.is_live();
-  switch (c.id) {
-    case CommandId::kStepForward: session_.forward(); break;
-    case CommandId::kStepBack: session_.back(); break;
-    case CommandId::kRunPause:
-      if (running_) running_ = false;
-      else if (const std::string why = session_.blocked(); !why.empty()) say(why);
-      else running_ = true;
-      break;
-    case CommandId::kFaster:
-    case CommandId::kSlower: {
-      const int before = speed_;
-      speed_ = c.id == CommandId::kFaster ? std::min(speed_ * 2, kMaxSpeed) : std::max(speed_ / 2, 1);
-      if (speed_ == before) say(fmt("already the %s (x%d)", speed_ == 1 ? "slowest" : "fastest", speed_));
-      else say(fmt("speed x%d%s", speed_, running_ ? "" : " (r runs)"));
-      break;
-    }
-    case CommandId::kJump:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kJump;
-      break;
-    case CommandId::kNextTrial: session_.next_trial(); break;
-    case CommandId::kTogglePanelMap: show_map_ = !show_map_; break;
-    case CommandId::kTogglePanelGoals: show_goals_ = !show_goals_; break;
-    case CommandId::kTogglePanelTraces:
-    case CommandId::kTogglePanelPredictions:
-    case CommandId::kTogglePanelPath: {
-      bool& shown = c.id == CommandId::kTogglePanelTraces        ? show_traces_
-                    : c.id == CommandId::kTogglePanelPredictions ? show_predictions_
-                                                                 : show_path_;
-      shown = !shown;
-      if (big_browser_)
-        say(fmt("%s the %s, under the large browser (h for the normal layout)",
-                shown ? "shows" : "hides", c.name));
-      break;
-    }
-    case CommandId::kBrowser: big_browser_ = !big_browser_; break;
-    case CommandId::kScrollUp:
-    case CommandId::kScrollDown:
-    case CommandId::kPageUp:
-    case CommandId::kPageDown: {
-      const int page = browser_page();
-      const int by = c.id == CommandId::kScrollUp ? -1 : c.id == CommandId::kScrollDown ? 1
-                     : c.id == CommandId::kPageUp ? -page : page;
-      // Kept within the list, so that scrolling back always moves at once.
-      const int end = std::max(0, int(browser_rows().size()) - page);
-      const int to = std::clamp(scroll_ + by, 0, end);
-      if (to == scroll_) say(by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
-      scroll_ = to;
-      break;
-    }
-    case CommandId::kSort:
-      sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
-                                   : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
-      scroll_ = 0;
-      break;
-    case CommandId::kFilter:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kFilter;
-      prompt_ = filter_;
-      break;
-    case CommandId::kOperator:
-      if (!live) {
-        say(kRecordedIsFixed);
-        break;
-      }
-      session_.set_control(session_.control() == Control::kModel ? Control::kOperator : Control::kModel);
-      running_ = false;
-      break;
-    case CommandId::kAssertGoal:
-      if (!live) {
-        say(kRecordedIsFixed);
-        break;
-      }
-      overlay_ = Layer::kGoalChooser;
-      chooser_filter_.clear();
-      chooser_index_ = 0;
-      chooser_priority_ = 1.0;
-      break;
-    case CommandId::kRemoveGoal:
-      if (!live) say(kRecordedIsFixed);
-      else if (const Goal* g = session_.animat().agent().goals().top())
-        session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
-      else say("there is no goal to remove");
-      break;
-    case CommandId::kWriteReplay:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kReplayFile;
-      break;
-    case CommandId::kWriteCheckpoint:
-      overlay_ = Layer::kPrompt;
-      prompt_for_ = PromptFor::kCheckpointFile;
-      break;
-    case CommandId::kHelp:
-      overlay_ = Layer::kHelp;
-      help_scroll_ = 0;
-      break;
-    case CommandId::kQuit: break;
-  }
+void Viewer::write_session_file() {
+  const bool replay = prompt_for_ == PromptFor::kReplayFile;
+  const std::string file = !prompt_.empty() ? prompt_ : replay ? kDefaultReplay : kDefaultCheckpoint;
+  if (replay) session_.write_replay(file);
+  else session_.write_checkpoint(file);
+  session_.set_message("wrote " + file);
 }
 
-void Viewer::operator_key(int key) {
-  const std::string says = std::string(1, static_cast<char>(key)) + ": ";
-  if (!session_.is_live()) session_.set_message(says + kRecordedIsFixed);
-  else if (session_.control() != Control::kOperator)
-    session_.set_message(says + "the model has control: press o to take it, then 1-9 choose a response");
-  else session_.operator_step(static_cast<ResponseId>(key - '1'));
-}
+// --- keys -------------------------------------------------------------------------------------
+// As in htop and tig: a key goes to the open overlay's handler, if there is one, else to the
+// command table; each handler returns what the display loop is to do.
 
 HandleResult Viewer::handle_key(int key) {
-  HandleResult r;
-  if (key == kKeyResize) return r;
+  if (key == kKeyResize) return {};
   if (key == kKeyTick) {
     tick();
-    return r;
+    return {};
   }
   if (seeking_ && key != 'q') {  // any key cancels a seek (q quits)
     session_.set_message(fmt("g: cancelled at step %llu (of %llu)",
                              static_cast<unsigned long long>(session_.animat().agent().step()),
                              static_cast<unsigned long long>(*seeking_)));
     seeking_.reset();
+    return {};
+  }
+  switch (overlay_) {
+    case Layer::kHelp: return help_key(key);
+    case Layer::kPrompt: return prompt_key(key);
+    case Layer::kGoalChooser: return chooser_key(key);
+    case Layer::kNone: break;
+  }
+  return command_key(key);
+}
+
+HandleResult Viewer::help_key(int key) {  // the scrolling keys scroll it; any other key closes it
+  HandleResult r;
+  const CommandInfo* c = command_for(key);
+  if (c != nullptr && is_scroll(c->id)) {
+    const HelpView v = help_view(width_, height_);
+    help_scroll_ = std::clamp(help_scroll_ + scroll_step(c->id, v.page), 0,
+                              std::max(int(v.lines.size()) - v.page, 0));
     return r;
   }
-  if (overlay_ == Layer::kHelp) {  // the scrolling keys scroll it; any other key closes it
-    const CommandInfo* c = command_for(key);
-    const CommandId id = c != nullptr ? c->id : CommandId::kHelp;
-    if (id == CommandId::kScrollUp || id == CommandId::kScrollDown || id == CommandId::kPageUp ||
-        id == CommandId::kPageDown) {
-      const HelpView v = help_view(width_, height_);
-      const int by = id == CommandId::kScrollUp ? -1 : id == CommandId::kScrollDown ? 1
-                     : id == CommandId::kPageUp ? -v.page : v.page;
-      help_scroll_ = std::clamp(help_scroll_ + by, 0, std::max(int(v.lines.size()) - v.page, 0));
-      return r;
-    }
-    overlay_ = Layer::kNone;
-    if (key == 'q') r.quit = true;
-    return r;
+  overlay_ = Layer::kNone;
+  if (key == 'q') r.quit = true;
+  return r;
+}
+
+HandleResult Viewer::prompt_key(int key) {
+  if (key == kKeyEnter) finish_prompt();
+  else if (key == kKeyEscape) overlay_ = Layer::kNone, prompt_.clear();
+  else if (key == kKeyBackspace) { if (!prompt_.empty()) prompt_.pop_back(); }
+  else if (key == ' ' || (key > 32 && key < 127)) prompt_ += static_cast<char>(key);
+  return {};
+}
+
+HandleResult Viewer::chooser_key(int key) {
+  const auto signs = chooser_signs();
+  if (key == kKeyEscape) overlay_ = Layer::kNone;
+  else if (key == kKeyUp) chooser_index_ = std::max(0, chooser_index_ - 1);
+  else if (key == kKeyDown) chooser_index_ = std::min<int>(chooser_index_ + 1, int(signs.size()) - 1);
+  else if (key == '+') chooser_priority_ += 1.0;
+  else if (key == '-') chooser_priority_ -= 1.0;
+  else if (key == kKeyBackspace) { if (!chooser_filter_.empty()) chooser_filter_.pop_back(); chooser_index_ = 0; }
+  else if (key == kKeyEnter) choose_goal(signs);
+  else if (key > 32 && key < 127) {
+    chooser_filter_ += static_cast<char>(key);
+    chooser_index_ = 0;
   }
-  if (overlay_ == Layer::kPrompt) {
-    if (key == kKeyEnter) finish_prompt();
-    else if (key == kKeyEscape) overlay_ = Layer::kNone, prompt_.clear();
-    else if (key == kKeyBackspace) { if (!prompt_.empty()) prompt_.pop_back(); }
-    else if (key == ' ' || (key > 32 && key < 127)) prompt_ += static_cast<char>(key);
-    return r;
-  }
-  if (overlay_ == Layer::kGoalChooser) {
-    const auto signs = chooser_signs();
-    if (key == kKeyEscape) overlay_ = Layer::kNone;
-    else if (key == kKeyUp) chooser_index_ = std::max(0, chooser_index_ - 1);
-    else if (key == kKeyDown) chooser_index_ = std::min<int>(chooser_index_ + 1, int(signs.size()) - 1);
-    else if (key == '+') chooser_priority_ += 1.0;
-    else if (key == '-') chooser_priority_ -= 1.0;
-    else if (key == kKeyBackspace) { if (!chooser_filter_.empty()) chooser_filter_.pop_back(); chooser_index_ = 0; }
-    else if (key == kKeyEnter) {
-      overlay_ = Layer::kNone;
-      if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
-        session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
-                             chooser_priority_);
-      else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
-    } else if (key > 32 && key < 127) {
-      chooser_filter_ += static_cast<char>(key);
-      chooser_index_ = 0;
-    }
-    return r;
-  }
+  return {};
+}
+
+void Viewer::choose_goal(const std::vector<SignId>& signs) {
+  overlay_ = Layer::kNone;
+  if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
+    session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
+                         chooser_priority_);
+  else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
+}
+
+HandleResult Viewer::command_key(int key) {
+  HandleResult r;
   const CommandInfo* c = command_for(key);
   if (c != nullptr && c->id == CommandId::kQuit) {  // the last message stays on the final screen
     r.quit = true;
@@ -377,6 +296,125 @@ HandleResult Viewer::handle_key(int key) {
   else if (key > 32 && key < 127) session_.set_message("unknown key '" + key_name(key) + "' (? for help)");
   else session_.set_message(key_name(key) + " does nothing here (? for help)");
   return r;
+}
+
+// What a key cannot do in this state it says, so that no key is silently ignored.
+void Viewer::say(int key, const std::string& why) { session_.set_message(key_name(key) + ": " + why); }
+
+void Viewer::run_command(const CommandInfo& c) {
+  switch (c.id) {
+    case CommandId::kStepForward: session_.forward(); break;
+    case CommandId::kStepBack: session_.back(); break;
+    case CommandId::kRunPause: run_pause(c); break;
+    case CommandId::kFaster:
+    case CommandId::kSlower: change_speed(c); break;
+    case CommandId::kJump: open_prompt(PromptFor::kJump); break;
+    case CommandId::kNextTrial: session_.next_trial(); break;
+    case CommandId::kTogglePanelMap:
+    case CommandId::kTogglePanelGoals:
+    case CommandId::kTogglePanelTraces:
+    case CommandId::kTogglePanelPredictions:
+    case CommandId::kTogglePanelPath:
+    case CommandId::kBrowser: toggle_panel(c); break;
+    case CommandId::kScrollUp:
+    case CommandId::kScrollDown:
+    case CommandId::kPageUp:
+    case CommandId::kPageDown: scroll_browser(c); break;
+    case CommandId::kSort:
+      sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
+                                   : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
+      scroll_ = 0;
+      break;
+    case CommandId::kFilter: open_prompt(PromptFor::kFilter, filter_); break;
+    case CommandId::kOperator:
+    case CommandId::kAssertGoal:
+    case CommandId::kRemoveGoal: operator_command(c); break;
+    case CommandId::kWriteReplay: open_prompt(PromptFor::kReplayFile); break;
+    case CommandId::kWriteCheckpoint: open_prompt(PromptFor::kCheckpointFile); break;
+    case CommandId::kHelp:
+      overlay_ = Layer::kHelp;
+      help_scroll_ = 0;
+      break;
+    case CommandId::kQuit: break;
+  }
+}
+
+void Viewer::run_pause(const CommandInfo& c) {
+  if (running_) running_ = false;
+  else if (const std::string why = session_.blocked(); !why.empty()) say(c.key, why);
+  else running_ = true;
+}
+
+void Viewer::change_speed(const CommandInfo& c) {
+  const int before = speed_;
+  speed_ = c.id == CommandId::kFaster ? std::min(speed_ * 2, kMaxSpeed) : std::max(speed_ / 2, 1);
+  if (speed_ == before) say(c.key, fmt("already the %s (x%d)", speed_ == 1 ? "slowest" : "fastest", speed_));
+  else say(c.key, fmt("speed x%d%s", speed_, running_ ? "" : " (r runs)"));
+}
+
+// A prompt opens empty but for the filter, which opens on the filter in force to be edited.
+void Viewer::open_prompt(PromptFor what, const std::string& text) {
+  overlay_ = Layer::kPrompt;
+  prompt_for_ = what;
+  prompt_ = text;
+}
+
+bool& Viewer::panel_shown(CommandId id) {
+  switch (id) {
+    case CommandId::kTogglePanelMap: return show_map_;
+    case CommandId::kTogglePanelGoals: return show_goals_;
+    case CommandId::kTogglePanelTraces: return show_traces_;
+    case CommandId::kTogglePanelPredictions: return show_predictions_;
+    case CommandId::kTogglePanelPath: return show_path_;
+    default: return big_browser_;
+  }
+}
+
+void Viewer::toggle_panel(const CommandInfo& c) {
+  bool& shown = panel_shown(c.id);
+  shown = !shown;
+  // The middle and right columns are under the large browser: what changes there is unseen.
+  const bool covered = c.id == CommandId::kTogglePanelTraces ||
+                       c.id == CommandId::kTogglePanelPredictions || c.id == CommandId::kTogglePanelPath;
+  if (covered && big_browser_)
+    say(c.key, fmt("%s the %s, under the large browser (h for the normal layout)",
+                   shown ? "shows" : "hides", c.name));
+}
+
+void Viewer::scroll_browser(const CommandInfo& c) {
+  const int page = browser_page();
+  const int by = scroll_step(c.id, page);
+  // Kept within the list, so that scrolling back always moves at once.
+  const int end = std::max(0, int(browser_rows().size()) - page);
+  const int to = std::clamp(scroll_ + by, 0, end);
+  if (to == scroll_) say(c.key, by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
+  scroll_ = to;
+}
+
+// Operator actions change the run, so a recorded session refuses them all alike.
+void Viewer::operator_command(const CommandInfo& c) {
+  if (!session_.is_live()) {
+    say(c.key, kRecordedIsFixed);
+  } else if (c.id == CommandId::kOperator) {
+    session_.set_control(session_.control() == Control::kModel ? Control::kOperator : Control::kModel);
+    running_ = false;
+  } else if (c.id == CommandId::kAssertGoal) {
+    overlay_ = Layer::kGoalChooser;
+    chooser_filter_.clear();
+    chooser_index_ = 0;
+    chooser_priority_ = 1.0;
+  } else if (const Goal* g = session_.animat().agent().goals().top()) {  // kRemoveGoal
+    session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
+  } else {
+    say(c.key, "there is no goal to remove");
+  }
+}
+
+void Viewer::operator_key(int key) {
+  if (!session_.is_live()) say(key, kRecordedIsFixed);
+  else if (session_.control() != Control::kOperator)
+    say(key, "the model has control: press o to take it, then 1-9 choose a response");
+  else session_.operator_step(static_cast<ResponseId>(key - '1'));
 }
 
 // --- layout and drawing ---------------------------------------------------------------------
@@ -468,8 +506,8 @@ void Viewer::draw_map(Canvas& s, Rect r) const {
   if (const Goal* g = agent.goals().top())
     for (TokenId t : agent.signs().items(g->sign))
       if (a.world_token(t) != kNone) ov.goal_tokens.push_back(a.world_token(t));
-  for (const auto& [sign, arc] : valenced_path(a))
-    for (TokenId t : agent.signs().items(sign))
+  for (const ValencedArc& link : agent.valenced_path())
+    for (TokenId t : agent.signs().items(link.sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
   a.world().render(full, ov);
   // A map larger than its panel follows the robot.
@@ -517,21 +555,11 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   auto line = [&](const std::string& str) {
     if (y < end) text(s, x, y++, str, CellStyle::kText, w);
   };
-  // A hypothesis as three cells, s1 r1 s2, so that its signs can be shortened when narrow.
-  auto hyp = [&](HypothesisId id, std::vector<std::string> more) {
-    const Hypothesis& hh = a.hypotheses()[id];
-    std::vector<std::string> cells = {a.signs().sign_name(hh.s1), response_name(an, hh.r1),
-                                      a.signs().sign_name(hh.s2)};
-    cells.insert(cells.end(), more.begin(), more.end());
-    return cells;
-  };
   const Column sign{.min_width = 3}, resp{};
   Table due({{}, sign, resp, sign, {.right = true, .drop = 1}, {.right = true, .tight = true}});
-  for (const auto& c : a.corroborations()) {
-    auto cells = hyp(c.hypothesis, {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)});
-    cells.insert(cells.begin(), c.success ? "ok" : "no");
-    due.add_row(cells);
-  }
+  for (const auto& c : a.corroborations())
+    due.add_row(hypothesis_row(an, c.hypothesis, {c.success ? "ok" : "no"},
+                               {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)}));
   due.fit(w);
   line(due.shown(4) ? "due now (Cm before>after):" : "due now (Cm after):");
   if (due.rows() == 0) line("  (none)");
@@ -540,7 +568,7 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   });
   Table made({sign, resp, sign, {.right = true}});
   for (HypothesisId id : a.predictions())
-    made.add_row(hyp(id, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
+    made.add_row(hypothesis_row(an, id, {}, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
   line("made at this step:");
   if (made.rows() == 0) line("  (none)");
   y += put_table(s, made, x, y, w, end - y, false, plain);
@@ -551,7 +579,7 @@ void Viewer::draw_path(Canvas& s, Rect r) const {
   box(s, r, "valenced path");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  const auto path = valenced_path(an);
+  const auto path = a.valenced_path();
   if (path.empty()) {
     text(s, r.x + 1, r.y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, r.w - 2);
     return;
@@ -559,15 +587,14 @@ void Viewer::draw_path(Canvas& s, Rect r) const {
   Table t({{.header = "sign", .min_width = 4}, {.header = "resp", .short_header = "r"},
            {.header = "Ce", .right = true, .drop = 1}, {.header = "Pv", .right = true},
            {.header = "level", .short_header = "lv", .right = true, .drop = 2}});
-  const DynamicPolicyMap& dpm = a.dpm();
-  for (const auto& [sign, arc] : path) {
+  for (const ValencedArc& link : path) {
     std::string resp = "goal", ce;
-    if (arc != kNone) {
-      const Hypothesis& hh = a.hypotheses()[arc];
+    if (link.arc != kNone) {
+      const Hypothesis& hh = a.hypotheses()[link.arc];
       resp = response_name(an, hh.r1);
       ce = fmt("%.3f", a.response_cost()[hh.r1] / hh.cm);
     }
-    t.add_row({a.signs().sign_name(sign), resp, ce, fmt("%.3f", dpm.pv(sign)), std::to_string(dpm.level(sign))});
+    t.add_row({a.signs().sign_name(link.sign), resp, ce, fmt("%.3f", link.pv), std::to_string(link.level)});
   }
   put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true,
             [](std::size_t i) { return i == 0 ? CellStyle::kPath : CellStyle::kText; });
@@ -611,9 +638,9 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
            {.header = "t", .right = true, .drop = 6}, {.header = "made", .right = true, .drop = 7}});
   for (int i = first; i < last; ++i) {
     const Hypothesis& h = a.hypotheses()[rows[i]];
-    t.add_row({std::to_string(rows[i]), a.signs().sign_name(h.s1), response_name(an, h.r1),
-               a.signs().sign_name(h.s2), fmt("%.3f", h.cm), std::to_string(h.activations),
-               std::to_string(h.successes), std::to_string(h.delay), std::to_string(h.created)});
+    t.add_row(hypothesis_row(an, rows[i], {std::to_string(rows[i])},
+                             {fmt("%.3f", h.cm), std::to_string(h.activations), std::to_string(h.successes),
+                              std::to_string(h.delay), std::to_string(h.created)}));
   }
   put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
 }
@@ -647,7 +674,7 @@ void Viewer::draw_status(Canvas& s) const {
       {.header = fmt("event %zu/%zu", session_.position(), session_.size())},
       {.header = session_.is_live() ? "live" : "replay"}};
   if (running_) f.push_back({.header = fmt("running x%d", speed_)});
-  for (int i = 0; i < s.width(); ++i) s.put(i, y, ' ', CellStyle::kText);
+  fill(s, {0, y, s.width(), 1}, CellStyle::kText);
   text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());
   const std::string message =
       seeking_ ? fmt("seeking step %llu of %llu -- any key cancels",
@@ -683,8 +710,7 @@ HelpView Viewer::help_view(int width, int height) const {
 void Viewer::draw_help(Canvas& s) const {
   const HelpView v = help_view(s.width(), s.height());
   const Rect& r = v.box;
-  for (int j = 0; j < r.h; ++j)
-    for (int i = 0; i < r.w; ++i) s.put(r.x + i, r.y + j, ' ', CellStyle::kText);
+  fill(s, r, CellStyle::kText);
   const int lines = int(v.lines.size());
   const int first = std::clamp(help_scroll_, 0, std::max(lines - v.page, 0));
   box(s, r, lines > v.page ? "help: up/down, pgup/pgdn scroll; other keys close" : "help (any key closes)");
@@ -699,8 +725,7 @@ void Viewer::draw_chooser(Canvas& s) const {
   const auto signs = chooser_signs();
   const int w = 40, h = std::min(s.height() - 4, 16);
   const int x = (s.width() - w) / 2, y = 2;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) s.put(x + i, y + j, ' ', CellStyle::kText);
+  fill(s, {x, y, w, h}, CellStyle::kText);
   box(s, {x, y, w, h}, fmt("assert a goal, priority %g (+/-)", chooser_priority_));
   text(s, x + 2, y + 1, "search: " + chooser_filter_ + "_", CellStyle::kText, w - 4);
   const int visible = h - 3;
@@ -712,8 +737,7 @@ void Viewer::draw_chooser(Canvas& s) const {
 }
 
 void Viewer::draw(Canvas& s) const {
-  for (int j = 0; j < s.height(); ++j)
-    for (int i = 0; i < s.width(); ++i) s.put(i, j, ' ', CellStyle::kPlain);
+  fill(s, {0, 0, s.width(), s.height()}, CellStyle::kPlain);
   if (s.width() < kMinWidth || s.height() < kMinHeight) {
     text(s, 0, 0, fmt("terminal too small: %dx%d, srse view needs %dx%d", s.width(), s.height(),
                       kMinWidth, kMinHeight), CellStyle::kText, s.width());
@@ -730,18 +754,21 @@ void Viewer::draw(Canvas& s) const {
   draw_status(s);
   if (overlay_ == Layer::kHelp) draw_help(s);
   if (overlay_ == Layer::kGoalChooser) draw_chooser(s);
-  if (overlay_ == Layer::kPrompt) {
-    const char* what = prompt_for_ == PromptFor::kJump ? "jump to step N (or event eN): "
-                       : prompt_for_ == PromptFor::kFilter ? "filter by sign: "
-                       : prompt_for_ == PromptFor::kReplayFile ? "write replay to (session.srr): "
-                                                               : "write checkpoint to (session.srck): ";
-    for (int i = 0; i < s.width(); ++i) s.put(i, s.height() - 2, ' ', CellStyle::kText);
-    // A long answer shows its end, where the typing is.
-    const std::string line = what + prompt_ + "_";
-    const int room = s.width() - 2;
-    text(s, 1, s.height() - 2,
-         int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
-  }
+  if (overlay_ == Layer::kPrompt) draw_prompt(s);
+}
+
+void Viewer::draw_prompt(Canvas& s) const {
+  const std::string what = prompt_for_ == PromptFor::kJump ? "jump to step N (or event eN): "
+                           : prompt_for_ == PromptFor::kFilter ? "filter by sign: "
+                           : prompt_for_ == PromptFor::kReplayFile
+                               ? std::string("write replay to (") + kDefaultReplay + "): "
+                               : std::string("write checkpoint to (") + kDefaultCheckpoint + "): ";
+  fill(s, {0, s.height() - 2, s.width(), 1}, CellStyle::kText);
+  // A long answer shows its end, where the typing is.
+  const std::string line = what + prompt_ + "_";
+  const int room = s.width() - 2;
+  text(s, 1, s.height() - 2,
+       int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
 }
 
 }  // namespace srse::viewer
