@@ -63,7 +63,7 @@ rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',
   include_directories : [public_inc, gen_inc], dependencies : [io_dep, cereal_dep])
 
 # The hardening items, one test each (tests/test_hardening.sh ITEM).
-foreach item : ['1', '2', '3', '4', '5', '6', '7', '8', '10', '11']
+foreach item : ['1', '2', '3', '4', '5', '6', '7', '8', '9', '10', '11']
   test('hardening-' + item, find_program('bash'),
        args : [files('test_hardening.sh'), item, srse_exe.full_path(), meson.project_source_root(),
                meson.project_build_root()],

@@ -69,6 +69,14 @@ item1() {  # an output path that exists and is not a regular file is refused bef
   expect 0 "" -- "$srse" run "$maze" --trials 1 -q --checkpoint "$tmp/link.srck"
   [ -L "$tmp/link.srck" ] || fail "writing through a link replaced the link"
   "$srse" inspect "$tmp/target.srck" >/dev/null 2>&1 || fail "the link's target is not the checkpoint"
+  # resume rewrites its checkpoint through the link too.
+  expect 0 "" -- "$srse" resume "$tmp/link.srck" --trials 2 -q
+  [ -L "$tmp/link.srck" ] || fail "resume replaced the link to its checkpoint"
+  "$srse" inspect "$tmp/target.srck" | grep -q "trials done 2" || fail "resume did not update the link's target"
+  # A dangling link names the file to create; the link stays.
+  ln -s new-target.srck "$tmp/dangling.srck"
+  expect 0 "" -- "$srse" run "$maze" --trials 1 -q --checkpoint "$tmp/dangling.srck"
+  [ -L "$tmp/dangling.srck" ] && [ -f "$tmp/new-target.srck" ] || fail "a dangling link was replaced instead of written through"
 }
 
 item2() {  # a plugin name read from a file is a bare name, looked up in the plugin path only
@@ -122,6 +130,20 @@ item3() {  # a truncated or malformed .so is refused before dlopen, and listing 
   [ -f "$build/tests/bad_marker.so" ] && cp "$build/tests/bad_marker.so" "$tmp/plugins/m.so"
   printf '\x02' | dd of="$tmp/plugins/m.so" bs=1 seek=16 conv=notrunc 2>/dev/null  # e_type: ET_EXEC
   expect 1 "not a shared library (ELF type 2)" -- "$srse" run "$maze" --plugin "$tmp/plugins/m.so"
+  expect 1 "t.so: truncated" -- "$srse" experiment latent-learning --world "$maze" --plugin "$tmp/plugins/t.so" \
+    --animats 1 --trials 1 --reward-trial 1 --out "$tmp/e"
+  expect 1 "t.so: truncated" -- "$srse" view "$maze" --plugin "$tmp/plugins/t.so" --keys /dev/null
+  # Files name their plugin by name: a truncated grid_maze.so first in the search path is
+  # refused by resume, replay and view alike.
+  make_files
+  mkdir -p "$tmp/first"
+  head -c 2000 "$build/plugins/grid_maze/grid_maze.so" >"$tmp/first/grid_maze.so"
+  export SRSE_PLUGIN_PATH=$tmp/first
+  expect 1 "grid_maze.so: truncated" -- "$srse" resume "$tmp/base.srck"
+  expect 1 "grid_maze.so: truncated" -- "$srse" replay "$tmp/base.srr" --verify
+  expect 1 "grid_maze.so: truncated" -- "$srse" view "$tmp/base.srr" --keys /dev/null
+  expect 1 "grid_maze.so: truncated" -- "$srse" run "$maze"
+  unset SRSE_PLUGIN_PATH
 }
 
 item4() {  # an output onto an input, or onto another output, is refused
@@ -157,6 +179,26 @@ item4() {  # an output onto an input, or onto another output, is refused
   "$srse" view "$tmp/base.srr" --keys "$tmp/w.keys" >"$tmp/screen" 2>&1
   grep -q "is the same file as" "$tmp/screen" || fail "viewer w onto its own replay: no refusal on the screen"
   cmp -s "$tmp/base.srr" "$tmp/keep.srr" || fail "the viewer overwrote the replay it shows"
+  # The world file a replay or checkpoint names, or --world, and a plugin given by path.
+  (cd "$tmp" && "$srse" run w.maze --trials 2 -q --record rel.srr --checkpoint rel.srck --stop-at 300 >/dev/null)
+  for viewed in rel.srr rel.srck; do
+    (cd "$tmp" && expect 1 "is the same file as the world file" -- "$srse" view "$viewed" --keys /dev/null --dump-screen w.maze)
+    (cd "$tmp" && expect 1 "is the same file as the world file" -- "$srse" view "$viewed" --world hard.maze --keys /dev/null --dump-screen w.maze)
+  done
+  cmp -s "$tmp/w.maze" "$tmp/w.orig" || fail "a screen dump overwrote the world file"
+  cp "$build/plugins/grid_maze/grid_maze.so" "$tmp/p.so"
+  cp "$tmp/p.so" "$tmp/p.orig"
+  expect 1 "is the same file as --plugin" -- "$srse" view "$tmp/w.maze" --plugin "$tmp/p.so" --keys /dev/null --dump-screen "$tmp/p.so"
+  cmp -s "$tmp/p.so" "$tmp/p.orig" || fail "a screen dump overwrote the plugin"
+  # w and c onto the key script or onto the screen dump.
+  printf 'space c type:%s enter\n' "$tmp/keys" >"$tmp/keys"
+  cp "$tmp/keys" "$tmp/keys.orig"
+  "$srse" view "$tmp/w.maze" --keys "$tmp/keys" >"$tmp/screen" 2>&1
+  grep -q "is the same file as --keys" "$tmp/screen" || fail "c onto the key script: no refusal on the screen"
+  cmp -s "$tmp/keys" "$tmp/keys.orig" || fail "c overwrote the key script"
+  printf 'w type:%s enter\n' "$tmp/scr" >"$tmp/k2"
+  "$srse" view "$tmp/base.srr" --keys "$tmp/k2" --dump-screen "$tmp/scr" 2>&1
+  grep -q "is the same file as --dump-screen" "$tmp/scr" || fail "w onto the --dump-screen file: no refusal on the screen"
 }
 
 item5() {  # a write error on standard output is an error
@@ -259,6 +301,23 @@ item7() {  # outputs are checked before the work
   expect 1 "no such directory" -- "$srse" run "$maze" --checkpoint "$tmp/none/x.srck"
   [ -s "$tmp/out" ] && fail "run --checkpoint in a missing directory: the run was done first"
   expect 1 "no such directory" -- "$srse" run "$maze" --record "$tmp/none/x.srr"
+  ln -s /nonexistent/zzz "$tmp/dangling-out"
+  expect 1 "--out $tmp/dangling-out: cannot create directory" -- "$srse" experiment latent-learning \
+    --world "$maze" --animats 2 --trials 2 --reward-trial 2 --no-plot --out "$tmp/dangling-out"
+  [ -s "$tmp/out" ] && fail "experiment --out DANGLING-LINK: the runs were done first"
+  # No gnuplot on the PATH: said before the runs, not after.
+  expect 1 "plot: gnuplot: not found in PATH" -- env PATH=/nonexistent "$srse" experiment latent-learning \
+    --world "$maze" --animats 2 --trials 2 --reward-trial 2 --out "$tmp/np"
+  [ -s "$tmp/out" ] && fail "experiment without gnuplot: the runs were done first"
+  # A gnuplot that fails: its first message in the one line, the numbers written, no images.
+  mkdir -p "$tmp/bin"
+  printf '#!/bin/sh\necho "Warning: something minor" >&2\necho "gp: cannot draw today" >&2\nexit 1\n' >"$tmp/bin/gnuplot"
+  chmod +x "$tmp/bin/gnuplot"
+  expect 1 "gnuplot failed on $tmp/gp/latent-learning.gp: Warning: something minor; wrote" -- \
+    env PATH="$tmp/bin:$PATH" "$srse" experiment latent-learning --world "$maze" --animats 2 --trials 2 --reward-trial 2 --out "$tmp/gp"
+  for f in csv dat gp; do [ -s "$tmp/gp/latent-learning.$f" ] || fail "a failed plot lost latent-learning.$f"; done
+  [ -e "$tmp/gp/latent-learning.png" ] && fail "a failed plot left an image"
+  return 0
 }
 
 item8() {  # messages in the house form
@@ -266,6 +325,9 @@ item8() {  # messages in the house form
   expect 2 "--animats x --trials: at most" -- "$srse" experiment latent-learning --animats 100000 --trials 1000
   expect 2 "--trials: must be in 1..1000000000" -- "$srse" run "$maze" --trials 99999999999
   expect 2 "--reward-trial: 11 (its default) must be in 1..5 (--trials)" -- "$srse" experiment latent-learning --trials 5
+  expect 2 "--trials: must be in 1..1000000000" -- "$srse" view "$maze" --trials 99999999999 --keys /dev/null
+  expect 2 "--max-steps: must be in 1..1000000000" -- "$srse" view "$maze" --max-steps 0 --keys /dev/null
+  expect 2 "--planning-steps: must be in 0..100000" -- "$srse" experiment latent-learning --planning-steps 4294967295
   printf '\xef\xbb\xbfname: bom\n#S#\n#G#\n' >"$tmp/bom.maze"
   expect 1 "bom.maze:1:1: the file starts with a UTF-8 byte-order mark" -- "$srse" run "$tmp/bom.maze"
   # A world read from a pipe: read once, the same run as from the file.
@@ -285,6 +347,28 @@ item8() {  # messages in the house form
   expect 1 "plugin bad-corridor: agent step 3: act(): the robot fell over" -- \
     "$srse" experiment latent-learning --world "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" \
     --animats 1 --trials 1 --reward-trial 1 --max-steps 10 --out "$tmp/e"
+  for agent in q dyna-q; do  # the baselines go through the same checks
+    expect 1 "plugin bad-corridor: agent step 3: observe() reported token 7" -- \
+      "$srse" experiment latent-learning --world "$tmp/c.world" --plugin "$build/tests/bad_unknown_token.so" \
+      --agent $agent --animats 1 --trials 1 --reward-trial 1 --max-steps 10 --no-plot --out "$tmp/e"
+  done
+  # A failing command whose output also fails says one thing: its own error.
+  "$srse" run "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" >/dev/full 2>"$tmp/err"
+  [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "a failing run to /dev/full printed: $(cat "$tmp/err")"
+}
+
+item9() {  # the viewer (its keys, layout and seeks are in tests/test_view.sh): plugin failures
+  printf 'name: c\n' >"$tmp/c.world"
+  printf 'g type:100 enter\n' >"$tmp/g.keys"
+  "$srse" view "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" --keys "$tmp/g.keys" --size 200x30 >"$tmp/screen" 2>"$tmp/err" \
+    || fail "view with a failing plugin exited non-zero: $(cat "$tmp/err")"
+  grep -q "plugin bad-corridor: agent step 3: act(): the robot fell over" "$tmp/screen" \
+    || fail "a plugin failure during g is not shown: $(tail -3 "$tmp/screen")"
+  grep -q "seeking step" "$tmp/screen" && fail "the seek goes on after the plugin failed"
+  printf 'g type:100 enter space space b\n' >"$tmp/g2.keys"
+  "$srse" view "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" --keys "$tmp/g2.keys" >"$tmp/screen" 2>"$tmp/err" \
+    || fail "stepping after a plugin failure: $(cat "$tmp/err")"
+  grep -q " step 2 | " "$tmp/screen" || fail "after the failure the viewer cannot step back: $(tail -1 "$tmp/screen")"
 }
 
 item10() {  # the documentation agrees with the behaviour

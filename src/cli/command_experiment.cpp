@@ -100,6 +100,7 @@ class ExperimentCommand final : public Command {
     if (!unit(config_.q.alpha)) throw UsageError("--q-alpha: must be in [0, 1]");
     if (!unit(config_.q.gamma)) throw UsageError("--q-gamma: must be in [0, 1]");
     if (!unit(config_.q.epsilon)) throw UsageError("--q-epsilon: must be in [0, 1]");
+    require_range("planning-steps", config_.q.planning_steps, 0, 100000);
     if (agent_ == "all") {
       config_.agents = {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ};
     } else {
@@ -117,6 +118,7 @@ class ExperimentCommand final : public Command {
     // The outputs are checked before hours of work: the directory can be made and written, no
     // file there is a device or an input.
     probe_output_directory(out_, "--out");
+    if (!no_plot_) check_plotter();
     FileRoles roles;
     roles.input("--world", config_.world_file);
     for (const auto& f : results_files(config_.name, out_, !no_plot_)) {

@@ -102,10 +102,10 @@ class ReplayCommand final : public Command {
         if (!quiet_ && !verify_) print_trial_line(player->animat().trial_result());
       }
     }
-    std::printf("%s %zu events (%llu steps, %llu trials): every hash matches; final state hash "
+    std::printf("%s %zu events (%llu steps, %llu trial%s): every hash matches; final state hash "
                 "%016llx\n",
                 verify_ ? "verified" : "replayed", n, static_cast<unsigned long long>(steps),
-                static_cast<unsigned long long>(trials),
+                static_cast<unsigned long long>(trials), trials == 1 ? "" : "s",
                 static_cast<unsigned long long>(player->animat().state_hash()));
     return 0;
   }

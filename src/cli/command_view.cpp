@@ -55,6 +55,8 @@ class ViewCommand final : public Command {
       throw UsageError("--size: expected WxH, e.g. 100x30");
     if (!dump_.empty() && keys_.empty()) throw UsageError("--dump-screen: needs --keys SCRIPT");
     require_nonempty(args, "dump-screen", dump_);
+    require_nonempty(args, "keys", keys_);
+    require_nonempty(args, "world", world_);
     return true;
   }
 
@@ -67,13 +69,21 @@ class ViewCommand final : public Command {
       }
       return 0;
     }
-    // Outputs are checked before any work: not an input, not a device, and writable.
-    FileRoles files;
-    files.input("the viewed file", file_);
-    if (!keys_.empty() && keys_ != "-") files.input("--keys", keys_);
-    files.output("--dump-screen", dump_);
+    // Outputs are checked before any work: not a device, writable, and (once the session knows
+    // its world file) not any file the session reads.
     if (!dump_.empty()) check_output_file(dump_, "--dump-screen");
-    files.check();
+    const std::string keys_file = keys_ == "-" ? "" : keys_;
+    const std::string plugin_file = run_.plugin.find('/') != std::string::npos ? run_.plugin : "";
+    auto check_roles = [&](const std::string& world_file) {
+      FileRoles files;
+      files.input("the viewed file", file_);
+      files.input("the world file", world_file);
+      files.input("--keys", keys_file);
+      files.input("--plugin", plugin_file);
+      files.output("--dump-screen", dump_);
+      files.check();
+    };
+    check_roles(world_);  // before anything is opened, then with the world the session names
     std::unique_ptr<viewer::Session> session;
     if (kind_ == Kind::kReplay) {
       session = viewer::Session::recorded(file_, world_);
@@ -83,6 +93,11 @@ class ViewCommand final : public Command {
       run_.world_file = file_;
       session = viewer::Session::live(run_, params_);
     }
+    check_roles(session->run().world_file);
+    // The viewer's w and c are refused these too.
+    session->protect("--keys", keys_file);
+    session->protect("--plugin", plugin_file);
+    session->protect("--dump-screen", dump_);
     viewer::Viewer v(*session);
     if (keys_.empty()) {
       if (const int sig = viewer::run_on_terminal(v); sig != 0) {

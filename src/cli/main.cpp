@@ -45,6 +45,7 @@ int finish(int status) {
   const bool flush_failed = std::fflush(stdout) != 0;
   int err = flush_failed ? errno : 0;
   if (!flush_failed && !std::ferror(stdout) && std::cout) return status;
+  if (status != 0) return status;  // the command already failed, with its own one line
   if (err == 0) {
     // The write that failed was an earlier one, and its errno is gone. The output is already
     // incomplete; one more byte tells why (ENOSPC, EIO, EPIPE, ...).

@@ -47,11 +47,15 @@ fs::path output_target(const fs::path& path) {
   struct stat st {};
   if (::lstat(path.c_str(), &st) != 0) return path;  // nothing there yet
   fs::path target = path;
-  if (S_ISLNK(st.st_mode)) {
+  // Follow links one by one, so that a dangling one still names the file to create.
+  for (int hops = 0; S_ISLNK(st.st_mode); ++hops) {
     std::error_code ec;
-    target = fs::weakly_canonical(path, ec);  // a dangling link: write the file it names
-    if (ec) throw std::runtime_error(path.string() + ": cannot resolve the symbolic link: " + ec.message());
-    if (::stat(target.c_str(), &st) != 0) return target;
+    const fs::path next = fs::read_symlink(target, ec);
+    if (ec || hops == 40)
+      throw std::runtime_error(path.string() + ": cannot resolve the symbolic link" +
+                               (ec ? ": " + ec.message() : std::string(" (a loop)")));
+    target = next.is_absolute() ? next : target.parent_path() / next;
+    if (::lstat(target.c_str(), &st) != 0) return target;  // dangling: write what it names
   }
   if (!S_ISREG(st.st_mode)) throw std::runtime_error(path.string() + ": not a regular file");
   return target;
@@ -142,7 +146,9 @@ void probe_output_directory(const fs::path& dir, const std::string& label) {
   // what is missing; nothing is created here.
   fs::path existing = fs::absolute(dir);
   std::error_code ec;
-  while (!fs::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
+  // symlink_status: a dangling link exists (and is not a directory to create things in).
+  while (!fs::exists(fs::symlink_status(existing, ec)) && existing.has_relative_path())
+    existing = existing.parent_path();
   if (!fs::is_directory(existing, ec))
     throw std::runtime_error(what + ": cannot create directory: " + existing.string() +
                              " is not a directory");

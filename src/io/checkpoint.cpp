@@ -66,7 +66,8 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
                       ", this is " + plugin.name() + " " + plugin.version());
   if (source->hash() != c.header.world_hash)
     throw FormatError("world: " + world_file.string() +
-                      " has changed since the file was written (its hash differs)");
+                      " has changed since the file was written (its hash differs" +
+                      (world_override.empty() ? "; give --world FILE for the original)" : ")"));
   auto world = source->create(c.run.seed, c.run.world_params);
   if (world->info().name != c.header.plugin_name)
     throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " +

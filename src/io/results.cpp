@@ -1,11 +1,13 @@
 #include "io/results.hpp"
 
 #include <signal.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -35,12 +37,16 @@ std::string series_name(const ExperimentResult& r, std::size_t a, std::size_t g)
                                     : group;
 }
 
-// Runs argv[0] with the arguments, waits, and throws unless it exits 0. The child is registered
-// with io/cleanup.hpp from before it exists, so an interrupted srse never leaves it running.
-void run_program(const std::vector<std::string>& argv) {
+// Runs argv[0] with the arguments and waits; throws unless it exits 0, with the first line it
+// wrote on standard error (its other output, warnings included, is not shown). The child is
+// registered with io/cleanup.hpp from before it exists, so an interrupted srse never leaves it
+// running.
+void run_program(const std::vector<std::string>& argv, const std::string& what) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  int err[2];
+  if (::pipe2(err, O_CLOEXEC) != 0) throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(errno));
   std::unique_ptr<ChildGuard> guard;
   pid_t pid = -1;
   {
@@ -51,12 +57,25 @@ void run_program(const std::vector<std::string>& argv) {
       sigset_t none;
       sigemptyset(&none);
       ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
+      ::dup2(err[1], 2);
       ::execvp(args[0], args.data());
       ::_exit(127);
     }
-    if (pid < 0) throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(errno));
+    const int fork_errno = errno;
+    ::close(err[1]);
+    if (pid < 0) {
+      ::close(err[0]);
+      throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(fork_errno));
+    }
     guard = std::make_unique<ChildGuard>(pid);
   }
+  std::string messages;  // read to the end first: a child blocked on a full pipe never exits
+  char buf[4096];
+  for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) != 0;) {
+    if (n > 0 && messages.size() < 65536) messages.append(buf, static_cast<std::size_t>(n));
+    if (n < 0 && errno != EINTR) break;
+  }
+  ::close(err[0]);
   // Wait without reaping first: while the child is a zombie its pid cannot be reused, so the
   // signal handler can never kill an unrelated process that got the same pid.
   siginfo_t info{};
@@ -68,9 +87,13 @@ void run_program(const std::vector<std::string>& argv) {
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    throw std::runtime_error(argv[0] + ": not found (install gnuplot-nox)");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(argv[0] + ": failed on " + argv.back());
+    throw std::runtime_error(argv[0] + ": not found (install gnuplot-nox, or give --no-plot)");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string first = messages.substr(0, messages.find('\n'));
+    first.erase(0, first.find_first_not_of(" \t"));
+    throw std::runtime_error(argv[0] + " failed on " + what +
+                             (first.empty() ? std::string() : ": " + first));
+  }
 }
 
 // A gnuplot single-quoted string: a quote inside is written twice.
@@ -121,6 +144,20 @@ std::string results_table(const ExperimentResult& r) {
   }
   out += "(* rewarded trial)\n";
   return out;
+}
+
+void check_plotter() {
+  if (const char* path = std::getenv("PATH")) {
+    std::string_view rest = path;
+    while (true) {
+      const auto colon = rest.find(':');
+      const std::string dir(rest.substr(0, colon));
+      if (::access(((dir.empty() ? std::string(".") : dir) + "/gnuplot").c_str(), X_OK) == 0) return;
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  throw std::runtime_error("plot: gnuplot: not found in PATH (install gnuplot-nox, or give --no-plot)");
 }
 
 std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot) {
@@ -201,15 +238,25 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
                    "data=" + gnuplot_quote(pending[1]->temporary()) + "; png=" +
                        gnuplot_quote(pending[3]->temporary()) + "; svg=" +
                        gnuplot_quote(pending[4]->temporary()),
-                   pending[2]->temporary()});
+                   pending[2]->temporary()},
+                  files[2].string());
+      for (std::size_t i : {3, 4}) {
+        std::error_code ec;
+        if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
+          throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) +
+                                   " image");
+      }
     } catch (const std::exception& e) {
-      throw std::runtime_error(std::string("plot: ") + e.what());
-    }
-    for (std::size_t i : {3, 4}) {
-      std::error_code ec;
-      if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
-        throw std::runtime_error("plot: gnuplot wrote no " + files[i].extension().string().substr(1) +
-                                 " image");
+      // The numbers are worth keeping: the CSV, the data and the script are written (rerun the
+      // script to draw), and images of an older run are removed rather than left beside them.
+      commit_all({pending[0].get(), pending[1].get(), pending[2].get()});
+      for (std::size_t i : {3, 4}) {
+        std::error_code ec;
+        fs::remove(files[i], ec);
+      }
+      throw std::runtime_error(std::string("plot: ") + e.what() + "; wrote " + files[0].string() +
+                               ", " + files[1].filename().string() + " and " +
+                               files[2].filename().string() + ", no images");
     }
   }
   std::vector<PendingFile*> all;

@@ -17,6 +17,9 @@ std::string results_csv(const ExperimentResult& result);
 /// The compact table: per agent, a row per trial with each group's mean steps and the share of
 /// animats on the shortest route.
 std::string results_table(const ExperimentResult& result);
+/// Throws std::runtime_error "plot: gnuplot: not found in PATH ..." unless an executable gnuplot
+/// is on the PATH: checked before an experiment runs, not after.
+void check_plotter();
 /// The files write_results writes for experiment `name` in `dir` (the CSV first).
 std::vector<std::filesystem::path> results_files(const std::string& name,
                                                  const std::filesystem::path& dir, bool plot);
@@ -24,7 +27,8 @@ std::vector<std::filesystem::path> results_files(const std::string& name,
 /// plot on its own), and runs gnuplot for DIR/NAME.png and DIR/NAME.svg. All are written under
 /// temporary names and renamed together at the end, so DIR holds either the old set or the
 /// complete new one. Returns the paths written. Throws std::runtime_error when the directory
-/// cannot be created or written, a file there is not a regular file, or gnuplot fails.
+/// cannot be created or written, or a file there is not a regular file; when gnuplot fails,
+/// the CSV, data and script are still written (older images are removed) and then it throws.
 std::vector<std::filesystem::path> write_results(const ExperimentResult& result,
                                                  const std::filesystem::path& dir,
                                                  bool plot = true);

@@ -2,31 +2,11 @@
 
 #include <stdexcept>
 
-#include "run/plugin_loader.hpp"
+#include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 
 namespace srse {
 
-namespace {
-
-// Calls into the plugin: whatever it throws reaches the user as one line naming the plugin, the
-// call and the agent's step.
-template <class F>
-auto in_plugin(const World& world, Step step, const char* call, F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const PluginError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw PluginError("plugin " + world.info().name + ": agent step " + std::to_string(step) +
-                      ": " + call + ": " + e.what());
-  } catch (...) {
-    throw PluginError("plugin " + world.info().name + ": agent step " + std::to_string(step) +
-                      ": " + call + ": threw an unknown exception");
-  }
-}
-
-}  // namespace
 
 std::vector<double> response_costs(const WorldInfo& info) {
   std::vector<double> costs;
@@ -79,22 +59,9 @@ SignId Animat::goal_sign(const std::string& text) {
 }
 
 void Animat::observe_and_perceive() {
-  in_plugin(*world_, agent_.step(), "observe()", [&] { world_->observe(world_tokens_); });
+  WorldCalls(*world_).observe(world_tokens_, agent_.step());
   tokens_.clear();
-  for (std::size_t i = 0; i < world_tokens_.size(); ++i) {
-    const std::uint32_t w = world_tokens_[i];
-    if (w >= agent_token_of_.size())
-      throw PluginError("plugin " + world_->info().name + ": agent step " +
-                        std::to_string(agent_.step()) + ": observe() reported token " +
-                        std::to_string(w) + ", but the world declares " +
-                        std::to_string(agent_token_of_.size()) + " tokens");
-    if (i > 0 && w <= world_tokens_[i - 1])
-      throw PluginError("plugin " + world_->info().name + ": agent step " +
-                        std::to_string(agent_.step()) + ": observe() reported tokens " +
-                        std::to_string(world_tokens_[i - 1]) + " and " + std::to_string(w) +
-                        " out of order or twice (they must be sorted and unique)");
-    tokens_.push_back(agent_token_of_[w]);
-  }
+  for (std::uint32_t w : world_tokens_) tokens_.push_back(agent_token_of_[w]);
   agent_.perceive(tokens_);
 }
 
@@ -104,7 +71,7 @@ void Animat::begin_trial(const TrialSpec& spec) {
   current_ = TrialResult{};
   current_.trial = trials_done_ + 1;
   in_trial_ = true;
-  in_plugin(*world_, agent_.step(), "reset()", [&] { world_->reset(mix_seed(seed_, current_.trial)); });
+  WorldCalls(*world_).reset(mix_seed(seed_, current_.trial), agent_.step());
   agent_.start_trial();
   protocol_goal_ = kNone;
   if (spec.rewarded) {
@@ -115,13 +82,12 @@ void Animat::begin_trial(const TrialSpec& spec) {
 }
 
 bool Animat::trial_over() const {
-  return in_plugin(*world_, agent_.step(), "done()", [&] { return world_->done(); }) ||
-         current_.steps >= spec_.max_steps;
+  return WorldCalls(*world_).done(agent_.step()) || current_.steps >= spec_.max_steps;
 }
 
 Decision Animat::step(std::optional<ResponseId> operator_command) {
   const Decision d = agent_.decide(operator_command);
-  in_plugin(*world_, agent_.step(), "act()", [&] { world_->act(d.response); });
+  WorldCalls(*world_).act(d.response, agent_.step());
   ++current_.steps;
   ++current_.steps_by_mode[static_cast<std::size_t>(d.mode)];
   observe_and_perceive();

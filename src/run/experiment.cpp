@@ -12,6 +12,7 @@
 
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
+#include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 
 namespace srse {
@@ -97,24 +98,26 @@ AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::ui
   QAgent agent(c.q, static_cast<std::uint32_t>(world.info().responses.size()), seed, planning);
   AnimatRun run;
   std::vector<std::uint32_t> obs;
+  WorldCalls calls(world);
+  std::uint64_t step = 0;  // over all trials, as the SRS/E agent counts its steps
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
-    world.reset(mix_seed(seed, t));  // the same world seeds as the SRS/E animat's trials
-    world.observe(obs);
+    calls.reset(mix_seed(seed, t), step);  // the same world seeds as the SRS/E animat's trials
+    calls.observe(obs, step);
     std::uint32_t s = agent.state_of(obs);
     std::uint64_t steps = 0;
     const bool rewarded = g.rewarded(t);
-    while (!world.done() && steps < c.max_steps) {
+    while (!calls.done(step) && steps < c.max_steps) {
       const std::uint32_t a = agent.choose(s);
-      world.act(a);
+      calls.act(a, ++step);
       ++steps;
-      world.observe(obs);
+      calls.observe(obs, step);
       const std::uint32_t s2 = agent.state_of(obs);
-      const bool done = world.done();
+      const bool done = calls.done(step);
       agent.learn(s, a, rewarded && done ? 1.0 : 0.0, s2, done);
       s = s2;
     }
     run.steps.push_back(steps);
-    run.reached.push_back(world.done());
+    run.reached.push_back(calls.done(step));
     run.hashes.push_back(0);
   }
   return run;

@@ -82,6 +82,23 @@ void Session::apply(const ReplayEvent& e) {
   }
 }
 
+bool Session::apply_or_stop(const ReplayEvent& e) {
+  try {
+    apply(e);
+    return true;
+  } catch (const std::exception& ex) {
+    // The event may have stopped half way (the agent decided, the world threw): rebuild the
+    // state before it from the nearest stored one, so the viewer shows a consistent animat.
+    failure_ = ex.what();
+    const auto [from, at] = nearest_state(data_, position_);
+    const std::size_t target = position_;
+    animat_->restore(*from);
+    for (position_ = at; position_ < target; ++position_) apply(data_.events[position_]);
+    message_ = "the run cannot go on: " + failure_;
+    return false;
+  }
+}
+
 void Session::restore_to(std::size_t position) {
   const auto [from, at] = nearest_state(data_, position);
   if (!(position >= position_ && position_ >= at)) {
@@ -119,7 +136,7 @@ bool Session::apply_new(ReplayEvent e) {
     while (!data_.checkpoints.empty() && data_.checkpoints.back().first > position_)
       data_.checkpoints.pop_back();
   }
-  apply(e);
+  if (!apply_or_stop(e)) return false;
   stamp_event(e, *animat_);
   data_.events.push_back(std::move(e));
   position_ = data_.events.size();
@@ -129,6 +146,7 @@ bool Session::apply_new(ReplayEvent e) {
 
 std::string Session::blocked() const {
   if (position_ < data_.events.size()) return "";
+  if (!failure_.empty()) return "the run cannot go on: " + failure_;
   if (!live_) return "the end of the recording (" + std::to_string(data_.events.size()) + " events)";
   if (!animat_->in_trial())
     return animat_->trials_done() < data_.run.trials
@@ -145,7 +163,7 @@ bool Session::forward() {
   if (!message_.empty()) return false;
   if (position_ < data_.events.size()) {
     const ReplayEvent& e = data_.events[position_];
-    apply(e);
+    if (!apply_or_stop(e)) return false;
     ++position_;
     if (!live_ && animat_->state_hash() != e.animat_hash)
       message_ = "this step differs from the recording";
@@ -211,7 +229,8 @@ void Session::check_output(const std::filesystem::path& path) const {
   FileRoles roles;
   roles.input("the viewed file", viewed_);
   roles.input("the world file", data_.run.world_file);
-  roles.output("output", path);
+  for (const auto& [label, file] : protected_) roles.input(label, file);
+  roles.output("the file to write", path);
   roles.check();
 }
 

@@ -76,6 +76,11 @@ class Session {
   void write_replay(const std::filesystem::path& path) const;
   void write_checkpoint(const std::filesystem::path& path) const;
   const RunConfig& run() const { return data_.run; }
+  /// A file the viewer's w and c must never write over (besides the viewed file and its world):
+  /// the key script, the screen dump, a plugin given by path.
+  void protect(std::string label, std::filesystem::path path) {
+    if (!path.empty()) protected_.emplace_back(std::move(label), std::move(path));
+  }
   const std::string& message() const { return message_; }
   void set_message(std::string m) { message_ = std::move(m); }
 
@@ -85,6 +90,9 @@ class Session {
   bool apply_new(ReplayEvent e);  // live: truncate, apply, record
   void apply(const ReplayEvent& e);  // applies one event, noting decisions and satisfied goals
   void restore_to(std::size_t position);
+  // apply(), or, when the event throws (a plugin error), the state before it restored, the
+  // failure noted (nothing goes past this event again) and false.
+  bool apply_or_stop(const ReplayEvent& e);
   void check_output(const std::filesystem::path& path) const;  // never onto what is viewed
 
   bool live_ = false;
@@ -97,6 +105,8 @@ class Session {
   std::vector<SignId> satisfied_;
   Control control_ = Control::kModel;
   std::string message_;
+  std::string failure_;
+  std::vector<std::pair<std::string, std::filesystem::path>> protected_;  // why the run cannot go past its newest event (a plugin failed there)
 };
 
 }  // namespace srse::viewer
