@@ -17,8 +17,10 @@
 
 namespace srse::cli {
 
-class UsageError : public std::runtime_error {
- public:
+namespace po = boost::program_options;
+
+/// A bad command line: exit status 2.
+struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
@@ -47,6 +49,9 @@ std::unique_ptr<Command> make_resume_command();
 std::unique_ptr<Command> make_replay_command();
 std::unique_ptr<Command> make_inspect_command();
 std::unique_ptr<Command> make_view_command();
+
+/// A command's options, -h/--help first.
+po::options_description command_options(const char* title = "Options");
 
 /// The model options shared by every command that makes an animat (srse-model(7)).
 boost::program_options::options_description model_options(Params& p);

@@ -10,8 +10,6 @@
 #include "io/results.hpp"
 #include "run/experiment.hpp"
 
-namespace po = boost::program_options;
-
 namespace srse::cli {
 
 namespace {
@@ -35,12 +33,10 @@ class ProgressBar {
   bool tty_;
 };
 
-class ExperimentCommand final : public Command {
- public:
+struct ExperimentCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
-    po::options_description o("Options");
+    auto o = command_options();
     o.add_options()
-      ("help,h", "show this help")
       ("animats", po::value(&config_.animats)->default_value(config_.animats),
        "animats per group")
       ("trials", po::value(&config_.trials)->default_value(config_.trials), "trials per animat")

@@ -8,17 +8,14 @@
 #include "io/atomic_file.hpp"
 #include "io/replay.hpp"
 
-namespace po = boost::program_options;
-
 namespace srse::cli {
 
 namespace {
 
-class ResumeCommand final : public Command {
- public:
+struct ResumeCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
-    po::options_description o("Options");
-    o.add_options()("help,h", "show this help")
+    auto o = command_options();
+    o.add_options()
         ("trials", po::value(&trials_)->default_value(0), "run until this many trials are done in all "
                                         "(0: the run's own number)")
         ("world", po::value(&world_), "the world file, if it has moved (its hash must match)")
@@ -70,11 +67,10 @@ class ResumeCommand final : public Command {
   RunLoopOptions loop_;
 };
 
-class ReplayCommand final : public Command {
- public:
+struct ReplayCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
-    po::options_description o("Options");
-    o.add_options()("help,h", "show this help")
+    auto o = command_options();
+    o.add_options()
         ("verify", po::bool_switch(&verify_),
          "check every event's hashes; exit 0 when all match, 1 at the first divergence")
         ("world", po::value(&world_), "the world file, if it has moved (its hash must match)")

@@ -10,8 +10,6 @@
 #include "cli/command.hpp"
 #include "io/replay.hpp"
 
-namespace po = boost::program_options;
-
 namespace srse::cli {
 
 namespace {
@@ -135,11 +133,10 @@ ordered_json to_json(const std::string& file, const Contents& c) {
   return j;
 }
 
-class InspectCommand final : public Command {
- public:
+struct InspectCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
-    po::options_description o("Options");
-    o.add_options()("help,h", "show this help")
+    auto o = command_options();
+    o.add_options()
         ("json", po::bool_switch(&json_),
          "print JSON: header, run, counts, every hypothesis and the whole saved state");
     if (!parse_with_file("inspect", "FILE.srck|FILE.srr", o, file_, args)) return false;

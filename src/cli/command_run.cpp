@@ -8,18 +8,14 @@
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
 
-namespace po = boost::program_options;
-
 namespace srse::cli {
 
 namespace {
 
-class RunCommand final : public Command {
- public:
+struct RunCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
     RunConfig& run = loop_.run;
-    po::options_description o("Options");
-    o.add_options()("help,h", "show this help");
+    auto o = command_options();
     o.add(run_options(run, world_params_, "Run"));
     o.add_options()
       ("quiet,q", po::bool_switch(&loop_.quiet), "print only the summary")

@@ -10,21 +10,17 @@
 #include "io/atomic_file.hpp"
 #include "viewer/display.hpp"
 
-namespace po = boost::program_options;
-
 namespace srse::cli {
 
 namespace {
 
-class ViewCommand final : public Command {
- public:
+struct ViewCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
     run_.trials = 1000;  // a viewer's run goes on as long as someone watches
     po::options_description live = run_options(run_, world_params_, "Live run (a WORLD-FILE) options");
     live.add(model_options(params_));
-    po::options_description o("Options");
+    auto o = command_options();
     o.add_options()
-      ("help,h", "show this help")
       ("world", po::value(&world_), "FILE.srr/.srck: the world file, if it has moved (its hash must match)")
       ("keys", po::value(&keys_), "headless: run this key script instead of the terminal")
       ("dump-screen", po::value(&dump_), "headless: write the final screen to this file")

@@ -5,17 +5,14 @@
 #include "run/plugin_loader.hpp"
 #include "srse/world.hpp"
 
-namespace po = boost::program_options;
-
 namespace srse::cli {
 
 namespace {
 
-class WorldsCommand final : public Command {
- public:
+struct WorldsCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
-    po::options_description o("Options");
-    o.add_options()("help,h", "show this help")
+    auto o = command_options();
+    o.add_options()
         ("path", po::bool_switch(&show_path_), "also print the directories searched");
     return parse_options("worlds", "[options]", o, {}, {}, args);
   }

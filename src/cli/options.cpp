@@ -6,6 +6,12 @@ namespace po = boost::program_options;
 
 namespace srse::cli {
 
+po::options_description command_options(const char* title) {
+  po::options_description o(title);
+  o.add_options()("help,h", "show this help");
+  return o;
+}
+
 po::options_description model_options(Params& p) {
   po::options_description o("Model options (srse-model(7))");
   o.add_options()

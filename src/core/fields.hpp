@@ -51,39 +51,55 @@ struct IsPair : std::false_type {};
 template <class T, class U>
 struct IsPair<std::pair<T, U>> : std::true_type {};
 
-/// Feeds a value, field by field, into a StateHasher: sizes before elements, integers as u64,
-/// doubles by bit pattern, strings with their length.
+/// Writes a value into a sink, the one order and shape shared by the state hash and the saved
+/// payload: a container's size before its elements (an array has none), a pair's two halves,
+/// and a listed struct through the sink's nested() (which recurses, or hands it to an archive).
+/// A Sink has number(x), boolean(b), string(s), size(n) and nested(x).
+template <class Sink, class T>
+void write_value(Sink& sink, const T& x) {
+  if constexpr (std::is_same_v<T, bool>) {
+    sink.boolean(x);
+  } else if constexpr (std::is_enum_v<T>) {
+    sink.number(static_cast<std::underlying_type_t<T>>(x));
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    sink.number(x);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    sink.string(x);
+  } else if constexpr (IsVector<T>::value) {
+    sink.size(x.size());
+    for (const auto& e : x) write_value(sink, e);
+  } else if constexpr (IsArray<T>::value) {
+    for (const auto& e : x) write_value(sink, e);
+  } else if constexpr (IsPair<T>::value) {
+    write_value(sink, x.first);
+    write_value(sink, x.second);
+  } else {
+    static_assert(HasFields<T>, "a state field must be a number, string, container or listed struct");
+    sink.nested(x);
+  }
+}
+
+/// Every field of a listed struct, in list order.
+template <class Sink, class T>
+void write_fields(Sink& sink, const T& x) {
+  for_each_field(x, [&sink](const char*, const auto& f) { write_value(sink, f); });
+}
+
+/// The state hash's sink: integers and sizes as u64, doubles by bit pattern, strings with their
+/// length, nested structs field by field.
 class FieldHasher {
  public:
   explicit FieldHasher(StateHasher& h) : h_(h) {}
-  template <class T>
-  void operator()(const char*, const T& x) { add(x); }
-
-  template <class T>
-  void add(const T& x) {
-    if constexpr (std::is_same_v<T, bool>) {
-      h_.u64(x ? 1 : 0);
-    } else if constexpr (std::is_enum_v<T>) {
-      h_.u64(static_cast<std::uint64_t>(x));
-    } else if constexpr (std::is_floating_point_v<T>) {
-      h_.f64(static_cast<double>(x));
-    } else if constexpr (std::is_integral_v<T>) {
-      h_.u64(static_cast<std::uint64_t>(x));
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      h_.str(x);
-    } else if constexpr (IsVector<T>::value) {
-      h_.u64(x.size());
-      for (const auto& e : x) add(e);
-    } else if constexpr (IsArray<T>::value) {
-      for (const auto& e : x) add(e);
-    } else if constexpr (IsPair<T>::value) {
-      add(x.first);
-      add(x.second);
-    } else {
-      static_assert(HasFields<T>, "a state field must be a number, string, container or listed struct");
-      for_each_field(x, *this);
-    }
+  template <class N>
+  void number(N x) {
+    if constexpr (std::is_floating_point_v<N>) h_.f64(static_cast<double>(x));
+    else h_.u64(static_cast<std::uint64_t>(x));
   }
+  void boolean(bool b) { h_.u64(b ? 1 : 0); }
+  void string(const std::string& s) { h_.str(s); }
+  void size(std::size_t n) { h_.u64(n); }
+  template <class T>
+  void nested(const T& x) { write_fields(*this, x); }
 
  private:
   StateHasher& h_;
@@ -93,7 +109,8 @@ class FieldHasher {
 template <class T>
 std::uint64_t hash_fields(const T& value) {
   StateHasher h;
-  FieldHasher(h).add(value);
+  FieldHasher sink(h);
+  write_value(sink, value);
   return h.value();
 }
 

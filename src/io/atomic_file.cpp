@@ -63,7 +63,7 @@ fs::path output_target(const fs::path& path) {
 
 PendingFile::PendingFile(const fs::path& path) : path_(path), target_(output_target(path)) {
   tmp_ = target_.string() + ".tmp." + std::to_string(::getpid());
-  guard_ = std::make_unique<TemporaryGuard>(tmp_);
+  guard_ = std::make_unique<CleanupGuard>(CleanupGuard::TemporaryFile{}, tmp_);
   // O_EXCL with O_NOFOLLOW: a stale temporary (a crashed srse with the same pid) is replaced,
   // but a link planted under the temporary's name is never followed.
   int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
@@ -117,7 +117,7 @@ namespace {
 // Creates and removes a probe file in `dir`; returns 0 or the errno of the failure.
 int probe_directory(const fs::path& dir) {
   const std::string probe = (dir / (".srse-probe." + std::to_string(::getpid()))).string();
-  TemporaryGuard guard(probe);
+  CleanupGuard guard(CleanupGuard::TemporaryFile{}, probe);
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) return errno;
   ::close(fd);

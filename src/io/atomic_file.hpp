@@ -40,7 +40,7 @@ class PendingFile {
  private:
   std::filesystem::path path_, target_;
   std::string tmp_;
-  std::unique_ptr<TemporaryGuard> guard_;
+  std::unique_ptr<CleanupGuard> guard_;
   bool committed_ = false;
 };
 

@@ -68,7 +68,7 @@ void install_signal_cleanup() {
   }
 }
 
-TemporaryGuard::TemporaryGuard(const std::string& path) : slot_(-1) {
+CleanupGuard::CleanupGuard(TemporaryFile, const std::string& path) : child_(false), slot_(-1) {
   if (path.size() >= kPathMax) throw std::runtime_error(path + ": path too long");
   for (int i = 0; i < kSlots; ++i) {
     int expected = 0;
@@ -82,9 +82,7 @@ TemporaryGuard::TemporaryGuard(const std::string& path) : slot_(-1) {
   throw std::runtime_error(path + ": too many temporary files at once");
 }
 
-TemporaryGuard::~TemporaryGuard() { g_temp_state[slot_].store(0); }
-
-ChildGuard::ChildGuard(pid_t pid) : slot_(-1) {
+CleanupGuard::CleanupGuard(ChildProcess, pid_t pid) : child_(true), slot_(-1) {
   for (int i = 0; i < kSlots; ++i) {
     pid_t expected = 0;
     if (g_child[i].compare_exchange_strong(expected, pid)) {
@@ -96,7 +94,10 @@ ChildGuard::ChildGuard(pid_t pid) : slot_(-1) {
   throw std::runtime_error("too many child processes at once");
 }
 
-ChildGuard::~ChildGuard() { g_child[slot_].store(0); }
+CleanupGuard::~CleanupGuard() {
+  if (child_) g_child[slot_].store(0);
+  else g_temp_state[slot_].store(0);
+}
 
 SignalBlock::SignalBlock() {
   static_assert(sizeof(saved_) >= sizeof(sigset_t));

@@ -20,28 +20,21 @@ namespace srse {
 /// Installs the handlers described above. Call once, early in main().
 void install_signal_cleanup();
 
-/// A temporary file to remove if srse is interrupted while it exists. Registering fails
-/// (throws std::runtime_error) only when every slot is taken or the path is too long.
-class TemporaryGuard {
+/// While it lives, one thing srse must not leave behind if it is interrupted: a temporary file
+/// (removed) or a child process (killed and reaped). Registering throws std::runtime_error only
+/// when every slot is taken (a child is then killed at once) or a path is too long.
+class CleanupGuard {
  public:
-  explicit TemporaryGuard(const std::string& path);
-  ~TemporaryGuard();
-  TemporaryGuard(const TemporaryGuard&) = delete;
-  TemporaryGuard& operator=(const TemporaryGuard&) = delete;
+  struct TemporaryFile {};
+  struct ChildProcess {};
+  CleanupGuard(TemporaryFile, const std::string& path);
+  CleanupGuard(ChildProcess, pid_t pid);
+  ~CleanupGuard();
+  CleanupGuard(const CleanupGuard&) = delete;
+  CleanupGuard& operator=(const CleanupGuard&) = delete;
 
  private:
-  int slot_;
-};
-
-/// A child process to kill (and reap) if srse is interrupted while it runs.
-class ChildGuard {
- public:
-  explicit ChildGuard(pid_t pid);
-  ~ChildGuard();
-  ChildGuard(const ChildGuard&) = delete;
-  ChildGuard& operator=(const ChildGuard&) = delete;
-
- private:
+  bool child_;
   int slot_;
 };
 

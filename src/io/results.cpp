@@ -47,7 +47,7 @@ void run_program(const std::vector<std::string>& argv, const std::string& what) 
   args.push_back(nullptr);
   int err[2];
   if (::pipe2(err, O_CLOEXEC) != 0) throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(errno));
-  std::unique_ptr<ChildGuard> guard;
+  std::unique_ptr<CleanupGuard> guard;
   pid_t pid = -1;
   {
     SignalBlock block;  // no interruption between fork and registration
@@ -67,7 +67,7 @@ void run_program(const std::vector<std::string>& argv, const std::string& what) 
       ::close(err[0]);
       throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(fork_errno));
     }
-    guard = std::make_unique<ChildGuard>(pid);
+    guard = std::make_unique<CleanupGuard>(CleanupGuard::ChildProcess{}, pid);
   }
   std::string messages;  // read to the end first: a child blocked on a full pipe never exits
   char buf[4096];

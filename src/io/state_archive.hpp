@@ -160,31 +160,17 @@ constexpr std::uint64_t min_bytes() {
   }
 }
 
+// The payload's sink for write_value (core/fields.hpp): the same order as the state hash.
 template <class A>
 struct FieldSaver {
   A& ar;
+  template <class N>
+  void number(N x) { ar(x); }
+  void boolean(bool b) { ar(flag(b)); }
+  void string(const std::string& s) { save_bytes(ar, s); }
+  void size(std::size_t n) { ar(std::uint64_t(n)); }
   template <class T>
-  void operator()(const char*, const T& x) { put(x); }
-  template <class T>
-  void put(const T& x) {
-    if constexpr (std::is_same_v<T, bool>) {
-      ar(flag(x));
-    } else if constexpr (std::is_enum_v<T>) {
-      ar(static_cast<std::underlying_type_t<T>>(x));
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      save_bytes(ar, x);
-    } else if constexpr (IsVector<T>::value) {
-      ar(std::uint64_t(x.size()));
-      for (const auto& e : x) put(e);
-    } else if constexpr (IsArray<T>::value) {
-      for (const auto& e : x) put(e);
-    } else if constexpr (IsPair<T>::value) {
-      put(x.first);
-      put(x.second);
-    } else {
-      ar(x);  // a number, or a listed struct (a versioned class)
-    }
-  }
+  void nested(const T& x) { ar(x); }  // a versioned class: its version, then its fields
 };
 
 template <class A>
@@ -226,7 +212,8 @@ struct FieldLoader {
 
 template <class A, HasFields T>
 void save(A& ar, const T& value, std::uint32_t) {
-  for_each_field(value, state_archive::FieldSaver<A>{ar});
+  state_archive::FieldSaver<A> sink{ar};
+  write_fields(sink, value);
 }
 template <class A, HasFields T>
 void load(A& ar, T& value, std::uint32_t version) {
