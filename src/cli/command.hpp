@@ -69,6 +69,9 @@ boost::program_options::options_description run_options(RunConfig& run,
 void check_run_options(RunConfig& run, const std::vector<std::string>& params,
                        const std::vector<std::string>& args);
 
+/// --param KEY=VALUE words as pairs; throws UsageError for a word without '=' or key.
+std::vector<std::pair<std::string, std::string>> world_params(const std::vector<std::string>& params);
+
 /// Parses `args` against `visible` and one positional argument stored in `file` (shown as
 /// `usage`), printing help for --help. Returns false when --help was given. `given`, if not
 /// null, receives the parsed options (to tell an option given from its default).

@@ -35,32 +35,7 @@ class ProgressBar {
 
 struct ExperimentCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
-    auto o = command_options();
-    o.add_options()
-      ("animats", po::value(&config_.animats)->default_value(config_.animats),
-       "animats per group")
-      ("trials", po::value(&config_.trials)->default_value(config_.trials), "trials per animat")
-      ("reward-trial", po::value(&reward_trial_)->default_value(reward_trial_),
-       "latent-learning: first rewarded trial of group 2")
-      ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
-      ("world", po::value(&config_.world_file)->default_value(config_.world_file), "world file")
-      ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
-      ("seed", po::value(&config_.seed)->default_value(config_.seed),
-       "experiment seed; animat i uses mix_seed(seed, i) in every group")
-      ("max-steps", po::value(&config_.max_steps)->default_value(config_.max_steps),
-       "cap on steps per trial")
-      ("out", po::value(&out_)->default_value(out_), "directory for the CSV and the plots")
-      ("no-plot", po::bool_switch(&no_plot_), "write the CSV only (no gnuplot)")
-      ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
-      ("q-alpha", po::value(&config_.q.alpha)->default_value(config_.q.alpha, "0.1"),
-       "Q-learning/Dyna-Q learning rate")
-      ("q-gamma", po::value(&config_.q.gamma)->default_value(config_.q.gamma, "0.9"), "discount")
-      ("q-epsilon", po::value(&config_.q.epsilon)->default_value(config_.q.epsilon, "0.1"),
-       "exploration probability")
-      ("planning-steps",
-       po::value(&config_.q.planning_steps)->default_value(config_.q.planning_steps),
-       "Dyna-Q planning updates per real step");
-    o.add(model_options(config_.params));
+    auto o = options();
     po::options_description hidden;
     hidden.add_options()("experiment", po::value(&config_.name));
     po::positional_options_description pos;
@@ -70,42 +45,12 @@ struct ExperimentCommand final : Command {
     if (config_.name.empty()) throw UsageError("missing experiment (latent-learning or vlpb)");
     if (config_.name != "latent-learning" && config_.name != "vlpb")
       throw UsageError("unknown experiment '" + config_.name + "' (latent-learning or vlpb)");
-    require_range("animats", config_.animats, 1, kMaxAnimats);
-    require_range("trials", config_.trials, 1, kMaxExperimentTrials);
-    if (std::uint64_t(config_.animats) * config_.trials > kMaxAnimatTrials)
-      throw UsageError("--animats x --trials: at most " + std::to_string(kMaxAnimatTrials) +
-                       " animat-trials per group, got " + std::to_string(config_.animats) + " x " +
-                       std::to_string(config_.trials));
-    require_range("max-steps", config_.max_steps, 1, kMaxStepsPerTrial);
-    require_range("jobs", config_.jobs, 1, 256);
-    require_nonempty(args, "out", out_);
-    if (out_.empty()) throw UsageError("--out: must not be empty");
-    require_nonempty(args, "world", config_.world_file);
-    require_nonempty(args, "plugin", config_.plugin);
-    if (config_.name == "latent-learning" && (reward_trial_ < 1 || reward_trial_ > config_.trials)) {
-      const bool given = option_given(args, "reward-trial");
-      throw UsageError("--reward-trial: " + std::to_string(reward_trial_) +
-                       (given ? "" : " (its default)") + " must be in 1.." +
-                       std::to_string(config_.trials) + " (--trials)" +
-                       (given ? "" : "; give --reward-trial N"));
-    }
+    check_counts(args);
     check_model_options(config_.params);
     if (config_.params.vlpb)
       throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
-    auto unit = [](double v) { return v >= 0.0 && v <= 1.0; };
-    if (!unit(config_.q.alpha)) throw UsageError("--q-alpha: must be in [0, 1]");
-    if (!unit(config_.q.gamma)) throw UsageError("--q-gamma: must be in [0, 1]");
-    if (!unit(config_.q.epsilon)) throw UsageError("--q-epsilon: must be in [0, 1]");
-    require_range("planning-steps", config_.q.planning_steps, 0, 100000);
-    if (agent_ == "all") {
-      config_.agents = {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ};
-    } else {
-      try {
-        config_.agents = {parse_agent(agent_)};
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--agent: ") + e.what());
-      }
-    }
+    check_baselines();
+    config_.world_params = world_params(params_);
     config_.groups = config_.name == "vlpb" ? vlpb_groups() : latent_learning_groups(reward_trial_);
     return true;
   }
@@ -141,6 +86,77 @@ struct ExperimentCommand final : Command {
   }
 
  private:
+  po::options_description options() {
+    auto o = command_options();
+    o.add_options()
+      ("animats", po::value(&config_.animats)->default_value(config_.animats),
+       "animats per group")
+      ("trials", po::value(&config_.trials)->default_value(config_.trials), "trials per animat")
+      ("reward-trial", po::value(&reward_trial_)->default_value(reward_trial_),
+       "latent-learning: first rewarded trial of group 2")
+      ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
+      ("world", po::value(&config_.world_file)->default_value(config_.world_file), "world file")
+      ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
+      ("param", po::value(&params_)->composing(), "world parameter key=value (repeatable)")
+      ("seed", po::value(&config_.seed)->default_value(config_.seed),
+       "experiment seed; animat i uses mix_seed(seed, i) in every group")
+      ("max-steps", po::value(&config_.max_steps)->default_value(config_.max_steps),
+       "cap on steps per trial")
+      ("out", po::value(&out_)->default_value(out_), "directory for the CSV and the plots")
+      ("no-plot", po::bool_switch(&no_plot_), "write the CSV only (no gnuplot)")
+      ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
+      ("q-alpha", po::value(&config_.q.alpha)->default_value(config_.q.alpha, "0.1"),
+       "Q-learning/Dyna-Q learning rate")
+      ("q-gamma", po::value(&config_.q.gamma)->default_value(config_.q.gamma, "0.9"), "discount")
+      ("q-epsilon", po::value(&config_.q.epsilon)->default_value(config_.q.epsilon, "0.1"),
+       "exploration probability")
+      ("planning-steps",
+       po::value(&config_.q.planning_steps)->default_value(config_.q.planning_steps),
+       "Dyna-Q planning updates per real step");
+    o.add(model_options(config_.params));
+    return o;
+  }
+
+  void check_counts(const std::vector<std::string>& args) {
+    require_range("animats", config_.animats, 1, kMaxAnimats);
+    require_range("trials", config_.trials, 1, kMaxExperimentTrials);
+    if (std::uint64_t(config_.animats) * config_.trials > kMaxAnimatTrials)
+      throw UsageError("--animats x --trials: at most " + std::to_string(kMaxAnimatTrials) +
+                       " animat-trials per group, got " + std::to_string(config_.animats) + " x " +
+                       std::to_string(config_.trials));
+    require_range("max-steps", config_.max_steps, 1, kMaxStepsPerTrial);
+    require_range("jobs", config_.jobs, 1, 256);
+    require_nonempty(args, "out", out_);
+    if (out_.empty()) throw UsageError("--out: must not be empty");
+    require_nonempty(args, "world", config_.world_file);
+    require_nonempty(args, "plugin", config_.plugin);
+    if (config_.name == "latent-learning" && (reward_trial_ < 1 || reward_trial_ > config_.trials)) {
+      const bool given = option_given(args, "reward-trial");
+      throw UsageError("--reward-trial: " + std::to_string(reward_trial_) +
+                       (given ? "" : " (its default)") + " must be in 1.." +
+                       std::to_string(config_.trials) + " (--trials)" +
+                       (given ? "" : "; give --reward-trial N"));
+    }
+  }
+
+  void check_baselines() {
+    auto unit = [](double v) { return v >= 0.0 && v <= 1.0; };
+    if (!unit(config_.q.alpha)) throw UsageError("--q-alpha: must be in [0, 1]");
+    if (!unit(config_.q.gamma)) throw UsageError("--q-gamma: must be in [0, 1]");
+    if (!unit(config_.q.epsilon)) throw UsageError("--q-epsilon: must be in [0, 1]");
+    require_range("planning-steps", config_.q.planning_steps, 0, 100000);
+    if (agent_ == "all") {
+      config_.agents = {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ};
+      return;
+    }
+    try {
+      config_.agents = {parse_agent(agent_)};
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--agent: ") + e.what());
+    }
+  }
+
+  std::vector<std::string> params_;
   ExperimentConfig config_ = [] {
     ExperimentConfig c;
     c.world_file = "worlds/latent-33.maze";

@@ -57,69 +57,72 @@ struct ViewCommand final : Command {
   }
 
   int run() override {
-    if (list_keys_) {
-      for (const auto& c : viewer::command_table()) {
-        std::string keys = viewer::key_name(c.key);
-        if (c.alt_key != viewer::kKeyNone) keys += ", " + viewer::key_name(c.alt_key);
-        std::printf(".TP\n.B %s\n%s (%s).\n", keys.c_str(), c.help, c.name);
-      }
-      return 0;
-    }
+    if (list_keys_) return print_key_table();
     // Outputs are checked before any work: not a device, writable, and (once the session knows
     // its world file) not any file the session reads.
     if (!dump_.empty()) check_output_file(dump_, "--dump-screen");
-    const std::string keys_file = keys_ == "-" ? "" : keys_;
-    const std::string plugin_file = run_.plugin.find('/') != std::string::npos ? run_.plugin : "";
-    auto check_roles = [&](const std::string& world_file) {
-      FileRoles files;
-      files.input("the viewed file", file_);
-      files.input("the world file", world_file);
-      files.input("--keys", keys_file);
-      files.input("--plugin", plugin_file);
-      files.output("--dump-screen", dump_);
-      files.check();
-    };
-    check_roles(world_);  // before anything is opened, then with the world the session names
-    std::unique_ptr<viewer::Session> session;
-    if (kind_ == Kind::kReplay) {
-      session = viewer::Session::recorded(file_, world_);
-    } else if (kind_ == Kind::kCheckpoint) {
-      session = viewer::Session::from_checkpoint(file_, world_);
-    } else {
-      run_.world_file = file_;
-      session = viewer::Session::live(run_, params_);
-    }
+    check_roles(world_);
+    std::unique_ptr<viewer::Session> session = open_session();
     check_roles(session->run().world_file);
     // The viewer's w and c are refused these too.
-    session->protect("--keys", keys_file);
-    session->protect("--plugin", plugin_file);
+    session->protect("--keys", keys_file());
+    session->protect("--plugin", plugin_file());
     session->protect("--dump-screen", dump_);
     viewer::Viewer v(*session);
-    if (keys_.empty()) {
-      if (const int sig = viewer::run_on_terminal(v); sig != 0) {
-        // The screen is restored; say why the viewer ended, as any interrupted command does.
-        std::fprintf(stderr, "srse: interrupted by %s\n", sig == SIGINT    ? "SIGINT"
-                                                          : sig == SIGTERM ? "SIGTERM"
-                                                                           : "SIGHUP");
-        return 128 + sig;
-      }
-      return 0;
+    return keys_.empty() ? on_terminal(v) : headless(v);
+  }
+
+ private:
+  static int print_key_table() {
+    for (const auto& c : viewer::command_table()) {
+      std::string keys = viewer::key_name(c.key);
+      if (c.alt_key != viewer::kKeyNone) keys += ", " + viewer::key_name(c.alt_key);
+      std::printf(".TP\n.B %s\n%s (%s).\n", keys.c_str(), c.help, c.name);
     }
-    std::string script;
+    return 0;
+  }
+
+  std::string keys_file() const { return keys_ == "-" ? "" : keys_; }
+  std::string plugin_file() const { return run_.plugin.find('/') != std::string::npos ? run_.plugin : ""; }
+
+  void check_roles(const std::string& world_file) const {
+    FileRoles files;
+    files.input("the viewed file", file_);
+    files.input("the world file", world_file);
+    files.input("--keys", keys_file());
+    files.input("--plugin", plugin_file());
+    files.output("--dump-screen", dump_);
+    files.check();
+  }
+
+  std::unique_ptr<viewer::Session> open_session() {
+    if (kind_ == Kind::kReplay) return viewer::Session::recorded(file_, world_);
+    if (kind_ == Kind::kCheckpoint) return viewer::Session::from_checkpoint(file_, world_);
+    run_.world_file = file_;
+    return viewer::Session::live(run_, params_);
+  }
+
+  static int on_terminal(viewer::Viewer& v) {
+    const int sig = viewer::run_on_terminal(v);
+    if (sig == 0) return 0;
+    // The screen is restored; say why the viewer ended, as any interrupted command does.
+    std::fprintf(stderr, "srse: interrupted by %s\n",
+                 sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP");
+    return 128 + sig;
+  }
+
+  int headless(viewer::Viewer& v) const {
+    std::ostringstream ss;
     if (keys_ == "-") {
-      std::ostringstream ss;
       ss << std::cin.rdbuf();
-      script = ss.str();
     } else {
       std::ifstream in(keys_);
       if (!in) throw std::runtime_error(keys_ + ": cannot open the key script");
-      std::ostringstream ss;
       ss << in.rdbuf();
-      script = ss.str();
     }
     std::string screen;
     try {
-      screen = viewer::run_script(v, script, width_, height_);
+      screen = viewer::run_script(v, ss.str(), width_, height_);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(keys_ + ": " + e.what());
     }
@@ -128,7 +131,6 @@ struct ViewCommand final : Command {
     return 0;
   }
 
- private:
   enum class Kind { kWorld, kReplay, kCheckpoint };
   std::string file_, world_, keys_, dump_, size_;
   Kind kind_ = Kind::kWorld;

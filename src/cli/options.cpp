@@ -60,12 +60,18 @@ void check_run_options(RunConfig& run, const std::vector<std::string>& params,
   if (run.goal_from_trial < 1) throw UsageError("--goal-from-trial: must be at least 1");
   require_nonempty(args, "goal", run.goal);
   require_nonempty(args, "plugin", run.plugin);
-  for (const auto& kv : params) {
-    const auto eq = kv.find('=');
+  run.world_params = world_params(params);
+}
+
+std::vector<std::pair<std::string, std::string>> world_params(const std::vector<std::string>& params) {
+  std::vector<std::pair<std::string, std::string>> kv;
+  for (const auto& p : params) {
+    const auto eq = p.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw UsageError("--param: expected key=value, got '" + kv + "'");
-    run.world_params.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      throw UsageError("--param: expected key=value, got '" + p + "'");
+    kv.emplace_back(p.substr(0, eq), p.substr(eq + 1));
   }
+  return kv;
 }
 
 bool parse_with_file(const std::string& command, const std::string& usage,

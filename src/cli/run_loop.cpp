@@ -19,55 +19,22 @@ void print_trial_line(const TrialResult& r) {
               r.reached_end ? "" : "  (step cap)");
 }
 
-int run_loop(Animat& animat, const RunLoopOptions& o) {
-  const RunConfig& run = o.run;
-  std::optional<ReplayRecorder> recorder;
-  auto apply = [&](ReplayEvent e) {
-    return recorder ? recorder->apply(animat, std::move(e)) : apply_event(animat, e);
-  };
-  auto checkpoint = [&] {
-    if (!run.checkpoint_path.empty())
-      write_checkpoint(run.checkpoint_path, encode_checkpoint(run, animat));
-  };
-  // Resuming mid-trial: the recording starts here, from the state as it is.
-  if (!o.record_path.empty() && animat.in_trial() && animat.trials_done() + 1 >= o.record_from_trial)
-    recorder.emplace(run, animat, o.record_checkpoint_every);
+namespace {
+
+// Steps per trial over the run, split by whether the trial was rewarded.
+struct TrialStatistics {
   double sum_all = 0, sum_goal = 0, sum_free = 0;
   std::uint64_t n_all = 0, n_goal = 0, n_free = 0, capped = 0;
-  bool stopped = false;
-  while (true) {
-    if (!animat.in_trial()) {
-      if (animat.trials_done() >= run.trials) break;
-      const std::uint64_t t = animat.trials_done() + 1;
-      if (!o.record_path.empty() && !recorder && t >= o.record_from_trial)
-        recorder.emplace(run, animat, o.record_checkpoint_every);
-      ReplayEvent e;
-      e.kind = EventKind::kBeginTrial;
-      e.spec = trial_spec(run, t);
-      apply(std::move(e));
-    } else if (animat.trial_over()) {
-      ReplayEvent e;
-      e.kind = EventKind::kEndTrial;
-      const bool rewarded = animat.trial_spec().rewarded;
-      apply(std::move(e));
-      const TrialResult& r = animat.trial_result();
-      sum_all += double(r.steps);
-      (rewarded ? sum_goal : sum_free) += double(r.steps);
-      ++n_all;
-      ++(rewarded ? n_goal : n_free);
-      if (!r.reached_end) ++capped;
-      if (!o.quiet) print_trial_line(r);
-    } else {
-      apply(ReplayEvent{});
-      const Step step = animat.agent().step();
-      if (run.checkpoint_every != 0 && step % run.checkpoint_every == 0) checkpoint();
-      if (o.stop_at != 0 && step >= o.stop_at) {
-        stopped = true;
-        break;
-      }
-    }
+
+  void add(const TrialResult& r, bool rewarded) {
+    sum_all += double(r.steps);
+    (rewarded ? sum_goal : sum_free) += double(r.steps);
+    ++n_all;
+    ++(rewarded ? n_goal : n_free);
+    if (!r.reached_end) ++capped;
   }
-  if (n_all > 0) {
+  void print() const {
+    if (n_all == 0) return;
     std::printf("mean steps per trial: %.2f over %llu trials", sum_all / double(n_all),
                 static_cast<unsigned long long>(n_all));
     if (n_free > 0 && n_goal > 0)
@@ -78,27 +45,88 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
       std::printf("; %llu trial(s) hit --max-steps", static_cast<unsigned long long>(capped));
     std::printf("\n");
   }
+};
+
+// The run's events go through here: recorded once recording has begun, applied directly before.
+class EventSink {
+ public:
+  EventSink(Animat& animat, const RunLoopOptions& o) : animat_(animat), o_(o) {
+    // Resuming mid-trial: the recording starts here, from the state as it is.
+    if (!o.record_path.empty() && animat.in_trial() && animat.trials_done() + 1 >= o.record_from_trial)
+      recorder_.emplace(o.run, animat, o.record_checkpoint_every);
+  }
+  void begin_trial(std::uint64_t t) {
+    if (!o_.record_path.empty() && !recorder_ && t >= o_.record_from_trial)
+      recorder_.emplace(o_.run, animat_, o_.record_checkpoint_every);
+    ReplayEvent e;
+    e.kind = EventKind::kBeginTrial;
+    e.spec = trial_spec(o_.run, t);
+    apply(std::move(e));
+  }
+  void apply(ReplayEvent e) {
+    if (recorder_) recorder_->apply(animat_, std::move(e));
+    else apply_event(animat_, e);
+  }
+  // Writes the replay, or says why there is none.
+  void finish(bool stopped) const {
+    if (recorder_) {
+      recorder_->write(o_.record_path, animat_);
+      std::printf("recorded %zu events to %s\n", recorder_->size(), o_.record_path.c_str());
+    } else if (!o_.record_path.empty() && stopped) {
+      std::fprintf(stderr, "srse: %s: nothing recorded: the run stopped before trial %llu began\n",
+                   o_.record_path.c_str(), static_cast<unsigned long long>(o_.record_from_trial));
+    } else if (!o_.record_path.empty()) {
+      std::fprintf(stderr, "srse: %s: nothing recorded: no trial was left to run (%llu of %llu "
+                   "trials were done)\n", o_.record_path.c_str(),
+                   static_cast<unsigned long long>(animat_.trials_done()),
+                   static_cast<unsigned long long>(o_.run.trials));
+    }
+  }
+
+ private:
+  Animat& animat_;
+  const RunLoopOptions& o_;
+  std::optional<ReplayRecorder> recorder_;
+};
+
+}  // namespace
+
+int run_loop(Animat& animat, const RunLoopOptions& o) {
+  const RunConfig& run = o.run;
+  EventSink events(animat, o);
+  auto checkpoint = [&] {
+    if (!run.checkpoint_path.empty())
+      write_checkpoint(run.checkpoint_path, encode_checkpoint(run, animat));
+  };
+  TrialStatistics stats;
+  bool stopped = false;
+  while (!stopped) {
+    if (!animat.in_trial()) {
+      if (animat.trials_done() >= run.trials) break;
+      events.begin_trial(animat.trials_done() + 1);
+    } else if (animat.trial_over()) {
+      const bool rewarded = animat.trial_spec().rewarded;
+      ReplayEvent e;
+      e.kind = EventKind::kEndTrial;
+      events.apply(std::move(e));
+      stats.add(animat.trial_result(), rewarded);
+      if (!o.quiet) print_trial_line(animat.trial_result());
+    } else {
+      events.apply(ReplayEvent{});
+      const Step step = animat.agent().step();
+      if (run.checkpoint_every != 0 && step % run.checkpoint_every == 0) checkpoint();
+      stopped = o.stop_at != 0 && step >= o.stop_at;
+    }
+  }
+  stats.print();
   checkpoint();  // the final (or stopping) state, whenever a checkpoint file was given
-  if (stopped) {
+  if (stopped)
     std::printf("stopped at agent step %llu in trial %llu%s%s\n",
                 static_cast<unsigned long long>(animat.agent().step()),
                 static_cast<unsigned long long>(animat.trials_done() + (animat.in_trial() ? 1 : 0)),
                 run.checkpoint_path.empty() ? "" : "; resume with: srse resume ",
                 run.checkpoint_path.c_str());
-  }
-  if (recorder) {
-    recorder->write(o.record_path, animat);
-    std::printf("recorded %zu events to %s\n", recorder->size(), o.record_path.c_str());
-  } else if (!o.record_path.empty()) {
-    if (stopped)
-      std::fprintf(stderr, "srse: %s: nothing recorded: the run stopped before trial %llu began\n",
-                   o.record_path.c_str(), static_cast<unsigned long long>(o.record_from_trial));
-    else
-      std::fprintf(stderr, "srse: %s: nothing recorded: no trial was left to run (%llu of %llu "
-                   "trials were done)\n", o.record_path.c_str(),
-                   static_cast<unsigned long long>(animat.trials_done()),
-                   static_cast<unsigned long long>(run.trials));
-  }
+  events.finish(stopped);
   std::printf("hypotheses: %zu, signs: %zu, final state hash: %016llx\n",
               animat.agent().hypotheses().size(), animat.agent().signs().size(),
               static_cast<unsigned long long>(animat.state_hash()));

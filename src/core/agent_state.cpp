@@ -51,6 +51,9 @@ AgentState Agent::snapshot() const {
   return s;
 }
 
+// One check per field, in the order of the field list (core/agent_state.hpp), each using only
+// what the ones before it established (the sign count, the hypothesis count, ...): kept as one
+// linear checklist so that it can be read against the list; that is why it is long.
 Agent Agent::from_state(const AgentState& s) {
   Agent a(s.params, s.response_cost, 0);  // validates the parameters and response costs
   if ((s.rng_increment & 1u) == 0) bad("RNG increment is even (not a pcg32 stream)");

@@ -162,22 +162,61 @@ TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
   return s;
 }
 
+namespace {
+
+// One animat's trials: the agent of `agent`, in group `group`, on a world of its own.
+AnimatRun run_animat(const ExperimentConfig& c, const WorldSource& source, std::size_t agent,
+                     std::size_t group, std::uint64_t seed) {
+  auto world = source.create(seed, c.world_params);
+  const Group& g = c.groups[group];
+  switch (c.agents[agent]) {
+    case AgentKind::kSrse: return run_srse(world, c, g, seed);
+    case AgentKind::kQ: return run_q(*world, c, g, seed, false);
+    case AgentKind::kDynaQ: return run_q(*world, c, g, seed, true);
+  }
+  return {};
+}
+
+// Per agent, group and trial, the statistics over the animats.
+void summarise_runs(ExperimentResult& result) {
+  const ExperimentConfig& c = result.config;
+  result.stats.assign(c.agents.size(), std::vector<std::vector<TrialStats>>(c.groups.size()));
+  for (std::size_t a = 0; a < c.agents.size(); ++a) {
+    for (std::size_t g = 0; g < c.groups.size(); ++g) {
+      for (std::uint32_t t = 0; t < c.trials; ++t) {
+        std::vector<std::uint64_t> steps;
+        std::vector<std::uint8_t> reached;
+        for (const AnimatRun& run : result.runs[a][g]) {
+          steps.push_back(run.steps[t]);
+          reached.push_back(run.reached[t]);
+        }
+        TrialStats s = summarise(std::move(steps), result.shortest_route, reached);
+        s.trial = t + 1;
+        result.stats[a][g].push_back(s);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 ExperimentResult run_experiment(const ExperimentConfig& c,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   if (c.animats == 0 || c.trials == 0 || c.groups.empty() || c.agents.empty())
     throw std::invalid_argument("an experiment needs animats, trials, groups and agents");
   // The world file is read once; every animat's world is made from those bytes.
   const auto source = WorldSource::open(c.world_file, c.plugin);
-  auto make_world = [&](std::uint64_t seed) { return source->create(seed); };
 
   ExperimentResult result;
   result.config = c;
-  result.shortest_route = shortest_route(*make_world(0));
+  result.shortest_route = shortest_route(*source->create(0, c.world_params));
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
   result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(
                                    n_groups, std::vector<AnimatRun>(c.animats)));
   const std::size_t total = n_agents * n_groups * c.animats;
 
+  // Jobs are handed out in order; each writes only its own slot, so the result does not depend
+  // on the number of threads.
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex report;
   std::exception_ptr failure;
@@ -188,15 +227,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
       const std::size_t agent = job / (c.animats * n_groups);
       const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
       try {
-        auto world = make_world(seed);
-        const Group& g = c.groups[group];
-        AnimatRun run;
-        switch (c.agents[agent]) {
-          case AgentKind::kSrse: run = run_srse(world, c, g, seed); break;
-          case AgentKind::kQ: run = run_q(*world, c, g, seed, false); break;
-          case AgentKind::kDynaQ: run = run_q(*world, c, g, seed, true); break;
-        }
-        result.runs[agent][group][animat] = std::move(run);
+        result.runs[agent][group][animat] = run_animat(c, *source, agent, group, seed);
       } catch (...) {
         std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();
@@ -215,23 +246,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
   worker();
   for (auto& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
-
-  result.stats.assign(n_agents, std::vector<std::vector<TrialStats>>(n_groups));
-  for (std::size_t a = 0; a < n_agents; ++a) {
-    for (std::size_t g = 0; g < n_groups; ++g) {
-      for (std::uint32_t t = 0; t < c.trials; ++t) {
-        std::vector<std::uint64_t> steps;
-        std::vector<std::uint8_t> reached;
-        for (const AnimatRun& run : result.runs[a][g]) {
-          steps.push_back(run.steps[t]);
-          reached.push_back(run.reached[t]);
-        }
-        TrialStats s = summarise(std::move(steps), result.shortest_route, reached);
-        s.trial = t + 1;
-        result.stats[a][g].push_back(s);
-      }
-    }
-  }
+  summarise_runs(result);
   return result;
 }
 

@@ -37,6 +37,7 @@ struct ExperimentConfig {
   std::string name;            ///< "latent-learning", "vlpb"
   std::string world_file;
   std::string plugin;          ///< empty: from the world file
+  std::vector<std::pair<std::string, std::string>> world_params;  ///< passed to every world
   std::vector<AgentKind> agents{AgentKind::kSrse};
   std::vector<Group> groups;
   std::uint32_t animats = 100;
