@@ -253,7 +253,7 @@ std::unique_ptr<GridFixture> make_grid_fixture(const GridSpec& spec) {
   f->sign.reserve(cells);
   for (std::uint32_t c = 0; c < cells; ++c) {
     f->token.push_back(agent.intern_token("c" + std::to_string(c)));
-    f->sign.push_back(agent.signs().make_sign({f->token.back()}));
+    f->sign.push_back(agent.make_sign({f->token.back()}));
   }
 
   // The order in which (s1, r) pairs receive their hypotheses: pair by pair (clustered), or the

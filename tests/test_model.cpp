@@ -15,7 +15,7 @@ struct Fixture {
   explicit Fixture(Params p = quiet()) : agent(p, {1.0, 2.0}, 7) {
     for (const char* name : {"A", "B", "C", "D", "E", "F", "G", "H"}) {
       const TokenId t = agent.intern_token(name);
-      sign[static_cast<unsigned char>(name[0])] = agent.signs().make_sign({t});
+      sign[static_cast<unsigned char>(name[0])] = agent.make_sign({t});
     }
   }
   static Params quiet() {
@@ -414,7 +414,7 @@ TEST_CASE("conjunction signs are active only when all their tokens are") {
   Fixture f;
   auto& a = f.agent;
   const TokenId ta = a.signs().find_token("A"), tb = a.signs().find_token("B");
-  const SignId ab = a.signs().make_sign({tb, ta});
+  const SignId ab = a.make_sign({tb, ta});
   a.perceive({ta});
   CHECK(a.active_signs() == std::vector<SignId>{f.sign['A']});
   a.decide(0);

@@ -141,7 +141,7 @@ Agent tie_prone_agent(Rng& rng, std::vector<SignId>& sign) {
   Agent a(p, {1.0, 2.0}, 11);
   sign.clear();
   for (int i = 0; i < kSigns; ++i)
-    sign.push_back(a.signs().make_sign({a.intern_token("s" + std::to_string(i))}));
+    sign.push_back(a.make_sign({a.intern_token("s" + std::to_string(i))}));
   const double cms[] = {0.5, 1.0};
   const std::uint32_t arcs = 4 + uniform_below(rng, 10);
   for (std::uint32_t k = 0; k < arcs; ++k) {
@@ -221,7 +221,7 @@ TEST_CASE("valenced path: two active signs of equal Pv, and one sign with two eq
   p.lambda = 0.0;
   Agent a(p, {1.0, 1.0}, 5);
   for (const char* name : {"A", "B", "G"})
-    sign.push_back(a.signs().make_sign({a.intern_token(name)}));
+    sign.push_back(a.make_sign({a.intern_token(name)}));
   const SignId A = sign[0], B = sign[1], G = sign[2];
   const HypothesisId b_to_g = a.create_hypothesis(B, 1, G, 1, 1.0);  // Pv(B) = 1
   const HypothesisId a_to_g1 = a.create_hypothesis(A, 1, G, 1, 1.0);  // Pv(A) = 1, twice

@@ -93,23 +93,25 @@ void Agent::validate_predictions(Step n) {
   corroborations_.clear();
   auto& bucket = due_bucket(n);
   for (HypothesisId h : bucket) {
-    Hypothesis& hyp = store_[h];
+    const Hypothesis& hyp = store_[h];
     predicted_at_[hyp.s2] = n + 1;
     const bool success = active_at_[hyp.s2] == n + 1;
     const double before = hyp.cm;
+    double cm = before;
     if (success) {
       const bool boosted = params_.reward_boost && goals_.rewarded(hyp.s2);
       const double a = boosted ? params_.reward_alpha : params_.alpha;
-      hyp.cm = hyp.cm + a * (1.0 - hyp.cm);  // eqn 2a
-      ++hyp.successes;
+      cm = cm + a * (1.0 - cm);  // eqn 2a
+      store_.count_success(h);
     } else {
-      hyp.cm = hyp.cm - params_.beta * hyp.cm;  // eqn 2b
+      cm = cm - params_.beta * cm;  // eqn 2b
       // Below the smallest normal double Cm is zero in all but arithmetic cost: flush it, so
       // a long-failing hypothesis neither slows every step with subnormals nor leaves an arc
       // of near-infinite cost in the DPM.
-      if (hyp.cm < std::numeric_limits<double>::min()) hyp.cm = 0.0;
+      if (cm < std::numeric_limits<double>::min()) cm = 0.0;
     }
-    corroborations_.push_back(Corroboration{h, success, before, hyp.cm});
+    store_.set_cm(h, cm);
+    corroborations_.push_back(Corroboration{h, success, before, cm});
     note_cost_change(h);
   }
   bucket.clear();  // validated predictions are discarded
@@ -190,7 +192,7 @@ Decision Agent::decide(std::optional<ResponseId> operator_command) {
   for (SignId s1 : active_) {
     for (const OutArc& arc : store_.activated_by(s1, d.response)) {
       due_bucket(n + arc.delay).push_back(arc.id);
-      ++store_[arc.id].activations;
+      store_.count_activation(arc.id);
       predicted_now_.push_back(arc.id);
     }
   }
@@ -217,7 +219,7 @@ HypothesisId Agent::create_hypothesis(SignId s1, ResponseId r1, SignId s2, std::
 }
 
 void Agent::set_cm(HypothesisId h, double cm) {
-  store_[h].cm = cm;
+  store_.set_cm(h, cm);
   note_cost_change(h);
 }
 

@@ -89,7 +89,9 @@ class Agent {
 
   // --- building by hand (tests, benchmarks, differentiation later) ---------------------------
   TokenId intern_token(std::string_view name) { return signs_.intern_token(name); }
-  SignTable& signs() { return signs_; }
+  /// The sign of these tokens (sorted, unique), made if it is new (a goal may name a sign the
+  /// agent has not seen active yet).
+  SignId make_sign(std::vector<TokenId> items) { return signs_.make_sign(std::move(items)); }
   /// Creates s1 + r1 ->t s2 with Cm = cm (kNone if it exists already).
   HypothesisId create_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay,
                                  double cm);

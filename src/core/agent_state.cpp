@@ -86,7 +86,7 @@ Agent Agent::from_state(const AgentState& s) {
     if (h.parent != kNone && h.parent >= i) bad("hypothesis parent out of range");
     if (a.store_.add(h.s1, h.r1, h.s2, h.delay, h.cm, h.created, h.parent) != i)
       bad("a hypothesis appears twice");
-    a.store_[static_cast<HypothesisId>(i)] = h;
+    a.store_.restore_counts(static_cast<HypothesisId>(i), h.activations, h.successes);
   }
   const std::size_t n_hyps = s.hypotheses.size();
 

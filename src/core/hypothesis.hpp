@@ -67,8 +67,17 @@ class HypothesisStore {
   /// All hypotheses with context s1, sorted by (r1, s2, t).
   std::span<const OutArc> from(SignId s1) const;
 
-  Hypothesis& operator[](HypothesisId h) { return hyps_[h]; }
+  /// Read-only: s1, r1, s2 and t are copied into the indices and must never change.
   const Hypothesis& operator[](HypothesisId h) const { return hyps_[h]; }
+  /// What corroboration changes (eqns 2a/2b), and nothing else.
+  void set_cm(HypothesisId h, double cm) { hyps_[h].cm = cm; }
+  void count_activation(HypothesisId h) { ++hyps_[h].activations; }
+  void count_success(HypothesisId h) { ++hyps_[h].successes; }
+  /// For a restored state: the counters a saved hypothesis had.
+  void restore_counts(HypothesisId h, std::uint32_t activations, std::uint32_t successes) {
+    hyps_[h].activations = activations;
+    hyps_[h].successes = successes;
+  }
   std::size_t size() const { return hyps_.size(); }
   const std::vector<Hypothesis>& all() const { return hyps_; }
   /// Bytes held by the store and its indices (for the benchmark's bytes per hypothesis).

@@ -46,7 +46,7 @@ SignId Animat::goal_sign(const std::string& text) {
   if (text == "end") {
     const TokenId t = agent_token_of_.at(world_->info().end_token);
     const SignId s = agent_.signs().token_sign(t);
-    return s != kNone ? s : agent_.signs().make_sign({t});
+    return s != kNone ? s : agent_.make_sign({t});
   }
   std::vector<TokenId> items;
   for (const std::string& part : split_sign_text(text)) {
@@ -55,7 +55,7 @@ SignId Animat::goal_sign(const std::string& text) {
       throw std::invalid_argument("'" + part + "' is not a token of this world");
     items.push_back(t);
   }
-  return agent_.signs().make_sign(std::move(items));
+  return agent_.make_sign(std::move(items));
 }
 
 void Animat::observe_and_perceive() {
