@@ -91,10 +91,12 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
 void Agent::validate_predictions(Step n) {
   corroborations_.clear();
+  due_now_.clear();
   auto& bucket = due_bucket(n);
   for (HypothesisId h : bucket) {
     const Hypothesis& hyp = store_[h];
     predicted_at_[hyp.s2] = n + 1;
+    due_now_.emplace_back(hyp.s2, hyp.delay);
     const bool success = active_at_[hyp.s2] == n + 1;
     const double before = hyp.cm;
     double cm = before;
@@ -115,6 +117,7 @@ void Agent::validate_predictions(Step n) {
     note_cost_change(h);
   }
   bucket.clear();  // validated predictions are discarded
+  std::sort(due_now_.begin(), due_now_.end());
 }
 
 double Agent::learning_probability(SignId s2) const {
@@ -129,9 +132,14 @@ void Agent::create_hypotheses(Step n) {
   created_.clear();
   for (SignId s2 : active_) {
     const bool novel = std::binary_search(novel_.begin(), novel_.end(), s2);
-    const bool unexpected = predicted_at_[s2] != n + 1;
-    if (!novel && !unexpected) continue;
     for (std::uint32_t t : params_.creation_delays) {
+      // Unexpected is judged per delay: s2 was expected t steps ahead only if a prediction of
+      // s2 at delay t fell due now. A prediction at another delay says nothing about what
+      // happened t steps ago, so it must not take away the opportunity to learn s1 + r1 ->t s2
+      // (with only t = 1 this is the per-sign test: no prediction of s2 was due).
+      const bool unexpected =
+          !std::binary_search(due_now_.begin(), due_now_.end(), std::make_pair(s2, t));
+      if (!novel && !unexpected) continue;
       if (n < t) continue;
       const TraceEntry* past = trace_.at_step(n - t);
       if (past == nullptr || past->response == kNone) continue;
@@ -175,10 +183,12 @@ Decision Agent::decide(std::optional<ResponseId> operator_command) {
     }
   }
   if (d.response == kNone) {
-    if (const ValencedArc choice = valenced_choice(); choice.arc != kNone) {
+    // A course whose next response no hypothesis names (response kNone) is kept by exploring.
+    if (const ValencedArc choice = valenced_choice();
+        choice.arc != kNone && choice.response != kNone) {
       d.via_sign = choice.sign;
       d.via_arc = choice.arc;
-      d.response = store_[choice.arc].r1;
+      d.response = choice.response;
       d.mode = Mode::kValenced;
     }
   }
@@ -228,7 +238,7 @@ void Agent::note_cost_change(HypothesisId h) {
   const Hypothesis& hyp = store_[h];
   if (!dpm_.reached(hyp.s2)) return;  // an arc into a sign the DPM never reached cannot matter
   const double built = dpm_.built_cost(h);
-  const double now = hyp.cm > 0.0 ? response_cost_[hyp.r1] / hyp.cm : DynamicPolicyMap::kUnreached;
+  const double now = hyp.cm > 0.0 ? cost_estimate(hyp, response_cost_) : DynamicPolicyMap::kUnreached;
   if (std::isnan(built) || !(std::fabs(now - built) <= params_.dpm_rebuild_epsilon))
     dpm_dirty_ = true;
 }
@@ -267,27 +277,70 @@ const DynamicPolicyMap* Agent::next_dpm(DynamicPolicyMap& aside) const {
 }
 
 namespace {
-ValencedArc link(const DynamicPolicyMap& map, SignId s) {
-  return {s, map.best_arc(s), map.pv(s), map.level(s)};
+ValencedArc link(const DynamicPolicyMap& map, const HypothesisStore& store, SignId s) {
+  const HypothesisId arc = map.best_arc(s);
+  return {s, arc, map.pv(s), map.level(s), arc == kNone ? kNone : store[arc].r1};
 }
+}  // namespace
 
-ValencedArc least_pv(const DynamicPolicyMap& map, const std::vector<SignId>& active) {
+ValencedArc Agent::least_cost(const DynamicPolicyMap& map) const {
   ValencedArc choice;
   // active ascends and only a strictly lower Pv replaces the choice: ties go to the lower id.
   double best = DynamicPolicyMap::kUnreached;
-  for (SignId s : active)
+  for (SignId s : active_)
     if (map.best_arc(s) != kNone && map.pv(s) < best) {
       best = map.pv(s);
-      choice = link(map, s);
+      choice = link(map, store_, s);
     }
+  // A course in progress: a pending prediction s1 + r1 ->t s2 made at step m is still an arc
+  // towards the goal until it falls due at m + t. Keeping it costs the Ce of the d = m + t − n
+  // steps left, d · response_cost(r1) / Cm, plus Pv(s2). It is taken only if strictly cheaper
+  // than every active sign's own path, so the active signs' ties and order stay as above. With
+  // t = 1 alone no prediction is pending at a response selection, and nothing changes.
+  const Step n = step_ - 1;
+  for (std::size_t d = 1; d < due_.size(); ++d) {
+    for (HypothesisId h : due_[(n + d) % due_.size()]) {
+      const Hypothesis& hyp = store_[h];
+      if (!map.reached(hyp.s2) || std::isnan(map.built_cost(h))) continue;  // not an arc
+      const double rest =
+          response_cost_[hyp.r1] * static_cast<double>(d) / hyp.cm + map.pv(hyp.s2);
+      if (!(rest < best)) continue;
+      best = rest;
+      choice = {hyp.s1, h, rest, map.level(hyp.s2) + 1,
+                course_response(hyp, static_cast<std::uint32_t>(d))};
+    }
+  }
   return choice;
 }
-}  // namespace
+
+// The response that keeps a course s1 + r1 ->t s2 with d steps left: what the hypotheses of
+// the signs active now say makes s2 active in exactly d steps (the least Ce, then the lower
+// id). kNone when none says so: the hypothesis names only the first response of its t, and
+// its Cm was earned under whatever followed it (mostly exploration), so the animat falls back
+// on the default exploratory regime for that step (§2.1), which is also how it learns the
+// missing link; repeating r1 would be a guess the hypothesis does not make.
+ResponseId Agent::course_response(const Hypothesis& course, std::uint32_t d) const {
+  ResponseId response = kNone;
+  double best = DynamicPolicyMap::kUnreached;
+  HypothesisId best_id = kNone;
+  for (SignId s : active_)
+    for (const OutArc& out : store_.from(s)) {
+      if (out.s2 != course.s2 || out.delay != d) continue;
+      const double ce = cost_estimate(store_[out.id], response_cost_);
+      if (!std::isfinite(ce)) continue;
+      if (ce < best || (ce == best && out.id < best_id)) {
+        best = ce;
+        best_id = out.id;
+        response = out.r1;
+      }
+    }
+  return response;
+}
 
 ValencedArc Agent::valenced_choice() const {
   DynamicPolicyMap aside;
   const DynamicPolicyMap* map = next_dpm(aside);
-  return map == nullptr ? ValencedArc{} : least_pv(*map, active_);
+  return map == nullptr ? ValencedArc{} : least_cost(*map);
 }
 
 std::vector<ValencedArc> Agent::valenced_path() const {
@@ -297,10 +350,10 @@ std::vector<ValencedArc> Agent::valenced_path() const {
   if (map == nullptr) return path;
   // Each link's sign is settled, so a path of distinct signs has at most settled().size()
   // links; a longer one repeats a sign (only a corrupted map could) and is cut there.
-  for (ValencedArc at = least_pv(*map, active_);
+  for (ValencedArc at = least_cost(*map);
        at.arc != kNone && path.size() < map->settled().size();) {
     path.push_back(at);
-    at = link(*map, store_[at.arc].s2);
+    at = link(*map, store_, store_[at.arc].s2);
     if (at.arc == kNone) path.push_back(at);
   }
   return path;

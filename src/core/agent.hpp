@@ -6,7 +6,8 @@
 //                       μ-hypotheses are created for novel and unexpected signs (probability λ,
 //                       or λ' under VLPB).
 //   decide(command)   — the response: operator command > behaviour rule > valenced (from the
-//                       DPM) > default exploration (uniform random); then every hypothesis made
+//                       DPM, or keeping a delayed arc's course until its prediction is due) >
+//                       default exploration (uniform random); then every hypothesis made
 //                       active by an active sign and the response predicts its s2 for n + t.
 // start_trial() clears the traces and pending predictions (the animat is picked up and placed);
 // hypotheses, signs and goals are kept.
@@ -42,11 +43,15 @@ struct Decision {
 
 /// One link of a valenced path: a sign, its best arc (kNone at the goal), its Pv and its
 /// valence level, in the DPM the next valenced choice is made in.
+/// For a course in progress (a pending delayed prediction kept, srse-model(7)), the first link
+/// is the arc's s1 (no longer active), pv is what is left of the course plus Pv(s2), and
+/// `response` is the one that keeps the course.
 struct ValencedArc {
   SignId sign = kNone;
   HypothesisId arc = kNone;
   double pv = 0.0;
   std::uint32_t level = 0;
+  ResponseId response = kNone;  ///< the valenced response (kNone at the goal)
 };
 
 /// A behaviour rule: when `sign` is active, take `response` (paper §2.1).
@@ -112,7 +117,9 @@ class Agent {
   /// benchmarks. Calling it where decide() would not changes the run.
   const DynamicPolicyMap& plan();
   /// The valenced choice (srse-model(7), RESPONSE SELECTION): among the active signs that
-  /// have a best arc, the one of least Pv (equal Pv: the lower sign id), with that arc;
+  /// have a best arc, the one of least Pv (equal Pv: the lower sign id), with that arc — unless
+  /// a course in progress (a pending prediction of a delayed arc of the map) costs strictly
+  /// less to keep, and then that arc with the response that keeps it;
   /// arc == kNone when there is no top goal or no active sign is on the map. The map is the one
   /// decide() chooses in: dpm() if decide() would keep it, else the map it would build (built
   /// here aside), so between perceive() and decide() this is the choice decide() will take
@@ -160,6 +167,10 @@ class Agent {
   /// The map decide() would choose in now: &dpm_, or `aside` built as decide() would build
   /// dpm_; nullptr with no top goal.
   const DynamicPolicyMap* next_dpm(DynamicPolicyMap& aside) const;
+  /// The valenced choice in `map`: the active sign of least Pv, or a course in progress that
+  /// is cheaper still.
+  ValencedArc least_cost(const DynamicPolicyMap& map) const;
+  ResponseId course_response(const Hypothesis& course, std::uint32_t d) const;
   void note_cost_change(HypothesisId h);
   std::vector<HypothesisId>& due_bucket(Step n) { return due_[n % due_.size()]; }
 
@@ -177,7 +188,9 @@ class Agent {
   std::vector<std::vector<HypothesisId>> due_;  // pending predictions, ring by due step
   std::vector<std::uint8_t> token_seen_;        // per token
   std::vector<std::uint32_t> best_level_;       // per sign (VLPB)
-  std::vector<Step> predicted_at_;              // per sign: last step it was predicted for + 1
+  // per sign: last step it was predicted for + 1 (a record for inspection; whether s2 was
+  // expected is judged per delay, from due_now_)
+  std::vector<Step> predicted_at_;
   std::vector<Step> active_at_;                 // per sign: last step it was active + 1
   Step step_ = 0;
   bool in_step_ = false;  // perceive() done, decide() not yet
@@ -189,6 +202,9 @@ class Agent {
   std::vector<HypothesisId> created_;
   std::vector<HypothesisId> predicted_now_;
   std::vector<SignId> candidates_;  // scratch for creation
+  // Scratch: (s2, t) of every prediction due at this perception, sorted. Filled by validation
+  // and read by creation in the same perceive(), so it is never part of the saved state.
+  std::vector<std::pair<SignId, std::uint32_t>> due_now_;
 };
 
 }  // namespace srse

@@ -118,7 +118,7 @@ void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
     for (const InArc& in : store.predicting(s2)) {
       const HypothesisId h = in.id;
       ++arcs_examined_;
-      const double ce = response_cost[in.r1] / store[h].cm;  // eqn 4
+      const double ce = cost_estimate(store[h], response_cost);  // eqn 4 over t steps
       // Cm = 0 (or so small that Ce overflows) is no arc at all: nothing is reached through it.
       if (!std::isfinite(ce)) continue;
       arc_stamp_[h] = epoch_;

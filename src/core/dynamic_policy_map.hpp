@@ -1,11 +1,14 @@
 // core/dynamic_policy_map.hpp — the Dynamic Policy Map of paper §2.2.
 //
 // Built by uniform-cost spreading activation backwards from the top goal over every μ-hypothesis
-// known: an arc per hypothesis from s1 to s2 with cost estimate
-//     Ce = response_cost(r1) / Cm                                   (eqn 4)
+// known: an arc per hypothesis s1 + r1 ->t s2 from s1 to s2 with cost estimate
+//     Ce = t · response_cost(r1) / Cm                               (eqn 4, per step of t)
+// (an arc of delay t commits the animat to t responses before its prediction is validated, so
+// it costs t responses' effort; with t = 1 this is eqn 4 exactly, srse-model(7))
 // and for each sign reached the policy value
 //     Pv(s1) = min over paths to the goal of the summed Ce           (eqn 3)
-// with its valence level (the number of arcs on that least-cost path; the goal has level 0) and
+// with its valence level (the number of arcs on that least-cost path, whatever their t; the goal
+// has level 0) and
 // the first arc of that path (its best arc). Ties in Pv are broken by the lower hypothesis id.
 // Construction visits each arc into a reached sign once, so it costs O(H_reached · log S),
 // within the ½·H·V bound of eqn 5.
@@ -19,6 +22,12 @@
 #include "core/fields.hpp"
 
 namespace srse {
+
+/// Ce of hypothesis `h` (eqn 4 over its t steps): t · response_cost(r1) / Cm; infinite for
+/// Cm = 0. For t = 1 the product is exact, so Ce is bit for bit response_cost(r1) / Cm.
+inline double cost_estimate(const Hypothesis& h, const std::vector<double>& response_cost) {
+  return response_cost[h.r1] * static_cast<double>(h.delay) / h.cm;
+}
 
 class DynamicPolicyMap {
  public:
