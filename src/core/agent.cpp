@@ -68,11 +68,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
     novel_.push_back(s);
   }
   std::sort(novel_.begin(), novel_.end());
-  if (best_level_.size() < signs_.size()) {
-    best_level_.resize(signs_.size(), kNone);
-    predicted_at_.resize(signs_.size(), 0);
-    active_at_.resize(signs_.size(), 0);
-  }
+  grow_per_sign();
 
   signs_.activate(tokens_, active_);
   for (SignId s : active_) active_at_[s] = n + 1;
@@ -87,6 +83,15 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   predicted_now_.clear();
   step_ = n + 1;
   in_step_ = true;
+}
+
+// The per-sign arrays grow together: plan() before the first perception (a hand-built graph)
+// must not leave predicted_at_ and active_at_ shorter than best_level_.
+void Agent::grow_per_sign() {
+  if (best_level_.size() >= signs_.size()) return;
+  best_level_.resize(signs_.size(), kNone);
+  predicted_at_.resize(signs_.size(), 0);
+  active_at_.resize(signs_.size(), 0);
 }
 
 void Agent::validate_predictions(Step n) {
@@ -254,7 +259,7 @@ void Agent::rebuild_dpm_if_needed() {
   dpm_.build(top->sign, store_, response_cost_, signs_.size());
   dpm_goal_ = top->sign;
   dpm_dirty_ = false;
-  if (best_level_.size() < signs_.size()) best_level_.resize(signs_.size(), kNone);
+  grow_per_sign();
   for (SignId s : dpm_.settled()) best_level_[s] = std::min(best_level_[s], dpm_.level(s));
 }
 

@@ -160,6 +160,7 @@ class Agent {
   static Agent from_state(const AgentState& state);
 
  private:
+  void grow_per_sign();
   void validate_predictions(Step n);
   void create_hypotheses(Step n);
   void rebuild_dpm_if_needed();
