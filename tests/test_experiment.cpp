@@ -66,8 +66,10 @@ TEST_CASE("latent learning: groups are clones until their conditions differ") {
   CHECK(r.stats[0][1][11].mean != r.stats[0][2][11].mean);
 }
 
-TEST_CASE("latent learning: group 2 drops sharply at the first rewarded trials; 1 is gradual; 3 is flat") {
-  const ExperimentResult& r = latent_result();
+namespace {
+// Figure 3's shape (§3.2), which every latent-learning run must show: group 2's first rewarded
+// trials fall abruptly, group 3 (never rewarded) stays flat, group 1 improves gradually.
+void check_figure3_shape(const ExperimentResult& r) {
   const auto& g1 = r.stats[0][0];
   const auto& g2 = r.stats[0][1];
   const auto& g3 = r.stats[0][2];
@@ -80,23 +82,33 @@ TEST_CASE("latent learning: group 2 drops sharply at the first rewarded trials; 
   // Group 2, unrewarded, explores like group 3 (they are clones) ...
   CHECK(g2_before == g3_before);
   // ... and the first rewarded trials fall abruptly: trial 12's mean is below a fifth of its
-  // own mean over trials 1-10, and the typical animat (the median) takes the shortest route.
-  // A fair reading of figure 3: an abrupt change "to near optimal performance (9 steps)" —
-  // the mean stays above 9 because a minority have not yet linked start and end.
+  // own mean over trials 1-10.
   CHECK(g2[11].mean < 0.2 * g2_before);
-  CHECK(g2[11].median == r.shortest_route);
-  CHECK(g2[11].optimal >= 0.7);
-  CHECK(g2[10].mean < 0.2 * g2_before);  // the drop is already at trial 11
   // Group 3, never rewarded, shows no such drop.
   CHECK(g3[11].mean > 0.6 * g3_before);
-  CHECK(g3[11].optimal < 0.05);
   // Group 1 improves gradually: later trials are faster than early ones, but there is no
-  // single abrupt fall — every trial-to-trial drop over trials 2-10 is less than the one group
-  // 2 makes at trial 11, and at trial 12 more group-2 animats take the shortest route (the
-  // paper's 97% against 87%).
+  // single abrupt fall — every trial-to-trial drop over trials 2-10 is less than half the one
+  // group 2 makes at trial 11.
   CHECK(mean_over(g1, 8, 10) < 0.6 * mean_over(g1, 1, 3));
   const double g2_drop = g2[9].mean - g2[10].mean;
   for (int t = 2; t <= 10; ++t) CHECK(g1[t - 2].mean - g1[t - 1].mean < 0.5 * g2_drop);
+}
+}  // namespace
+
+TEST_CASE("latent learning: group 2 drops sharply at the first rewarded trials; 1 is gradual; 3 is flat") {
+  const ExperimentResult& r = latent_result();
+  check_figure3_shape(r);
+  const auto& g1 = r.stats[0][0];
+  const auto& g2 = r.stats[0][1];
+  const auto& g3 = r.stats[0][2];
+  // The typical group-2 animat (the median) takes the shortest route at trial 12. A fair
+  // reading of figure 3: an abrupt change "to near optimal performance (9 steps)" — the mean
+  // stays above 9 because a minority have not yet linked start and end.
+  CHECK(g2[11].median == r.shortest_route);
+  CHECK(g2[11].optimal >= 0.7);
+  CHECK(g2[10].mean < 0.2 * mean_over(g2, 1, 10));  // the drop is already at trial 11
+  CHECK(g3[11].optimal < 0.05);
+  // At trial 12 more group-2 animats take the shortest route (the paper's 97% against 87%).
   CHECK(g2[11].optimal > g1[11].optimal);
 }
 
@@ -195,4 +207,61 @@ TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
 
   CHECK_THROWS_WITH(write_results(r, "/proc/srse-cannot-be-here"),
                     Catch::Matchers::Contains("cannot create directory"));
+}
+
+namespace {
+const ExperimentResult& delayed_result() {
+  static const ExperimentResult r = [] {
+    ExperimentConfig c = latent_config({AgentKind::kSrse});
+    c.params.creation_delays = {1, 2};
+    return run_experiment(c);
+  }();
+  return r;
+}
+}  // namespace
+
+TEST_CASE("delays 1-2: every group keeps figure 3's shape, and group 1 is no slower than t = 1") {
+  // Eqn 1's t: hypotheses that predict two steps ahead as well as one. They add knowledge, so
+  // the latent-learning contrast the paper reports must survive them.
+  const ExperimentResult& r = delayed_result();
+  check_figure3_shape(r);
+  // Once learnt, the delayed arcs must not make group 1 slower than with t = 1 alone.
+  const auto& with_t1 = latent_result().stats[0][0];
+  for (int t = 11; t <= 14; ++t) {
+    INFO("trial " << t << ": delays 1-2 " << r.stats[0][0][t - 1].mean << ", t = 1 "
+                  << with_t1[t - 1].mean);
+    CHECK(r.stats[0][0][t - 1].mean <= 1.5 * with_t1[t - 1].mean);
+  }
+}
+
+TEST_CASE("delays 1-2: alpha and beta change which routes the animats take") {
+  // §3.2: α and β "primarily determine which path the animat will select through the DPM".
+  // That needs predictions that can fail: with t = 1 in a deterministic maze none does, and
+  // α 0.1 and 0.9 give the same steps; delayed predictions fail when the course after r1
+  // differs, so Cm, the DPM and the routes depend on α and β.
+  auto steps_for = [](double alpha, double beta, std::vector<std::uint32_t> delays) {
+    ExperimentConfig c = latent_config({AgentKind::kSrse});
+    c.groups = {c.groups[0]};  // group 1, rewarded every trial
+    c.params.alpha = alpha;
+    c.params.beta = beta;
+    c.params.creation_delays = std::move(delays);
+    const ExperimentResult r = run_experiment(c);
+    std::vector<std::vector<std::uint64_t>> steps;
+    for (const AnimatRun& run : r.runs[0][0]) steps.push_back(run.steps);
+    return steps;
+  };
+  auto differing = [](const auto& a, const auto& b) {
+    int n = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
+    return n;
+  };
+  CHECK(differing(steps_for(0.1, 0.2, {1}), steps_for(0.9, 0.2, {1})) == 0);
+  const auto low = steps_for(0.1, 0.2, {1, 2});
+  const int by_alpha = differing(low, steps_for(0.9, 0.2, {1, 2}));
+  const int by_beta = differing(steps_for(0.5, 0.2, {1, 2}), steps_for(0.5, 0.8, {1, 2}));
+  INFO("animats (of 100) whose steps differ: alpha 0.1 vs 0.9 " << by_alpha << ", beta 0.2 vs 0.8 "
+                                                               << by_beta);
+  // More than a stray animat: the rates steer the choice of route, not one chaotic divergence.
+  CHECK(by_alpha >= 5);
+  CHECK(by_beta >= 5);
 }

@@ -460,3 +460,145 @@ TEST_CASE("a Cm that decays below the smallest normal double is zero, and zero C
   a.set_cm(k, 0.5);
   CHECK(a.plan().reached(f.sign['D']));
 }
+
+// Delayed hypotheses (eqn 1's t, srse-model(7)): a corridor A - B - G, r0 moves east, r1 west;
+// walking west from A stays at A. The animat starts at B.
+namespace {
+struct Corridor {
+  explicit Corridor(std::uint64_t seed, Params p = Fixture::quiet()) : agent(p, {1.0, 1.0}, seed) {
+    for (const char* name : {"A", "B", "G"}) sign.push_back(agent.make_sign({agent.intern_token(name)}));
+  }
+  void see() { agent.perceive({agent.signs().items(sign[at])[0]}); }
+  /// The shuttle case: A +r0 ->2 G (Cm 0.5) and B +r1 -> A (Cm 1), G the goal; returns the
+  /// delayed arc.
+  HypothesisId shuttle_arcs() {
+    const HypothesisId a_to_g = agent.create_hypothesis(sign[0], 0, sign[2], 2, 0.5);
+    agent.create_hypothesis(sign[1], 1, sign[0], 1, 1.0);
+    agent.assert_goal(sign[2], 1.0);
+    return a_to_g;
+  }
+  /// Places the animat at A and takes the valenced response there (the delayed arc).
+  Decision start_at_a() {
+    at = 0;
+    see();
+    const Decision d = agent.decide();
+    act(d.response);
+    see();
+    return d;
+  }
+  void act(ResponseId r) { at = r == 0 ? std::min(at + 1, 2) : std::max(at - 1, 0); }
+  /// Steps until G is reached from B, or `cap` if it is not.
+  int run_to_goal(int cap) {
+    agent.assert_goal(sign[2], 1.0);
+    agent.start_trial();
+    at = 1;
+    see();
+    for (int step = 1; step <= cap; ++step) {
+      act(agent.decide().response);
+      see();
+      if (at == 2) return step;
+    }
+    return cap;
+  }
+  Agent agent;
+  std::vector<SignId> sign;
+  int at = 1;
+};
+}  // namespace
+
+TEST_CASE("delayed arc: Ce counts its t responses, and the animat keeps its course to G") {
+  // A +r0 ->2 G beside B +r1 -> A. Re-planning at B after A +r0 sends the animat back to A (B's
+  // own path is B -> A -> G), so a planner that re-plans at every sign shuttles A <-> B forever
+  // although G is two steps from A. Keeping the course, B's step is explored (no hypothesis
+  // says how to go on), and G is reached as soon as it takes r0.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Corridor c(seed);
+    const HypothesisId a_to_g = c.shuttle_arcs();
+    const DynamicPolicyMap& dpm = c.agent.plan();
+    CHECK(dpm.built_cost(a_to_g) == Approx(2 * 1.0 / 0.5));  // Ce = t · cost / Cm
+    CHECK(dpm.pv(c.sign[1]) == Approx(1.0 + 4.0));
+    CHECK(dpm.level(c.sign[1]) == 2);  // a valence level is an arc, whatever its t
+    INFO("seed " << seed);
+    CHECK(c.run_to_goal(200) < 200);
+  }
+  // The step in between: the course (1 step left, 1/Cm = 2) is cheaper than Pv(B) = 5.
+  Corridor c(1);
+  const HypothesisId a_to_g = c.shuttle_arcs();
+  REQUIRE(c.start_at_a().via_arc == a_to_g);  // now at B, G due next step
+  const ValencedArc course = c.agent.valenced_choice();
+  CHECK(course.arc == a_to_g);
+  CHECK(course.pv == Approx(2.0));
+  CHECK(course.response == kNone);  // nothing names B's step: it is explored
+  CHECK(c.agent.decide().mode == Mode::kExploring);
+}
+
+TEST_CASE("delayed arc: the step in between follows a hypothesis that predicts s2 in time") {
+  Corridor c(1);
+  const HypothesisId a_to_g = c.shuttle_arcs();
+  c.agent.create_hypothesis(c.sign[1], 0, c.sign[2], 1, 0.1);  // Ce 10: Pv(B) = 5 via A
+  // B -> A (valenced), A +r0 (the course), then B +r0 -> G keeps it: G in exactly 3 steps.
+  CHECK(c.run_to_goal(50) == 3);
+  CHECK(c.agent.hypotheses()[a_to_g].successes == 1);
+}
+
+TEST_CASE("delayed arc: a failed prediction lowers Cm and ends the course") {
+  Corridor c(3);
+  const HypothesisId a_to_g = c.shuttle_arcs();
+  REQUIRE(c.start_at_a().via_arc == a_to_g);  // A +r0: the course
+  c.agent.decide(1);  // an operator sends it back west: G will not come
+  c.act(1);
+  c.see();  // at A: the prediction of G fails (and B +r1 -> A's succeeds)
+  bool failed = false;
+  for (const Corroboration& k : c.agent.corroborations())
+    if (k.hypothesis == a_to_g) failed = !k.success;
+  CHECK(failed);
+  CHECK(c.agent.hypotheses()[a_to_g].cm == Approx(0.4));
+  CHECK(c.agent.pending().empty());
+  // Re-planned from A with the new Cm: the arc again, now Ce = 2 / 0.4.
+  const ValencedArc again = c.agent.valenced_choice();
+  CHECK(again.sign == c.sign[0]);
+  CHECK(again.pv == Approx(5.0));
+}
+
+// The issue's X +E ->2 G and Y +E ->1 G, with X = C, Y = D and E = r0: the walk C, D, G taking
+// r0 throughout, with one hypothesis into G known; returns (s1, t) of what was created into G.
+namespace {
+std::vector<std::pair<SignId, std::uint32_t>> created_into_g(char known_s1, std::uint32_t known_t,
+                                                             SignId* c, SignId* d) {
+  Params p = creating(1.0);
+  p.creation_delays = {1, 2};
+  Fixture f(p);
+  auto& a = f.agent;
+  for (char x : {'C', 'D', 'G'}) {  // seen once, so that none is novel below
+    f.see(x);
+    a.decide(1);
+  }
+  const HypothesisId known = a.create_hypothesis(f.sign[int(known_s1)], 0, f.sign['G'], known_t, 0.5);
+  a.start_trial();
+  for (char x : {'C', 'D'}) {
+    f.see(x);
+    a.decide(0);
+  }
+  f.see('G');  // the known hypothesis was due (and is corroborated)
+  CHECK(a.corroborations().size() == 1);
+  CHECK(a.corroborations()[0].hypothesis == known);
+  std::vector<std::pair<SignId, std::uint32_t>> out;
+  for (HypothesisId h : a.created())
+    if (a.hypotheses()[h].s2 == f.sign['G']) out.emplace_back(a.hypotheses()[h].s1, a.hypotheses()[h].delay);
+  *c = f.sign['C'];
+  *d = f.sign['D'];
+  return out;
+}
+}  // namespace
+
+TEST_CASE("unexpected is judged per delay: a prediction at delay 2 leaves the delay-1 opportunity") {
+  SignId c = kNone, d = kNone;
+  using Made = std::vector<std::pair<SignId, std::uint32_t>>;
+  // C +r0 ->2 G predicted G; nothing predicted it at delay 1: D +r0 ->1 G is made, and there is
+  // no opportunity at delay 2.
+  const Made after_delay_2 = created_into_g('C', 2, &c, &d);
+  CHECK(after_delay_2 == Made{{d, 1}});
+  // And the other way round: D +r0 ->1 G predicted it, the delay-2 opportunity remains.
+  const Made after_delay_1 = created_into_g('D', 1, &c, &d);
+  CHECK(after_delay_1 == Made{{c, 2}});
+}
