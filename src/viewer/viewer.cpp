@@ -592,7 +592,7 @@ void Viewer::draw_path(Canvas& s, Rect r) const {
     if (link.arc != kNone) {
       const Hypothesis& hh = a.hypotheses()[link.arc];
       resp = response_name(an, hh.r1);
-      ce = fmt("%.3f", a.response_cost()[hh.r1] / hh.cm);
+      ce = fmt("%.3f", cost_estimate(hh, a.response_cost()));  // eqn 4 over the arc's t
     }
     t.add_row({a.signs().sign_name(link.sign), resp, ce, fmt("%.3f", link.pv), std::to_string(link.level)});
   }
