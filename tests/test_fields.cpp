@@ -25,7 +25,7 @@ struct Perturb {
   bool done = false;
 
   template <class T>
-  void operator()(const char* name, T& x) {
+  void operator()(const char* name, T& x, std::uint32_t = 1) {
     if (done) return;
     const std::string outer = path;
     path += std::string(path.empty() ? "" : ".") + name;
@@ -84,14 +84,58 @@ AnimatState rich_state() {
   return a.snapshot();
 }
 
+// Every vector of a value that is empty, by path: a leaf inside an empty vector is never
+// perturbed, so the fixture must leave none.
+struct EmptyVectors {
+  std::vector<std::string> found;
+  std::string path;
+  template <class T>
+  void operator()(const char* name, const T& x, std::uint32_t = 1) {
+    const std::string outer = path;
+    path += std::string(path.empty() ? "" : ".") + name;
+    visit(x);
+    path = outer;
+  }
+  template <class T>
+  void visit(const T& x) {
+    if constexpr (IsVector<T>::value) {
+      if (x.empty()) found.push_back(path);
+      else visit(x[0]);
+    } else if constexpr (IsArray<T>::value) {
+      visit(x[0]);
+    } else if constexpr (IsPair<T>::value) {
+      visit(x.first);
+      visit(x.second);
+    } else if constexpr (HasFields<T>) {
+      for_each_field(x, *this);
+    }
+  }
+};
+
+// The rich state, with one element in each vector the run left empty (what the elements hold
+// does not matter: only their bytes and hash are compared).
+AnimatState full_state() {
+  AnimatState s = rich_state();
+  AgentState& a = s.agent;
+  if (a.rules.empty()) a.rules.push_back(BehaviourRule{1, 0});
+  if (a.pending.empty()) a.pending.emplace_back(a.step + 1, 0);
+  if (a.novel.empty()) a.novel.push_back(0);
+  if (a.corroborations.empty()) a.corroborations.push_back(Corroboration{0, true, 0.5, 0.75});
+  if (a.created.empty()) a.created.push_back(0);
+  if (a.predicted_now.empty()) a.predicted_now.push_back(0);
+  if (a.params.creation_delays.empty()) a.params.creation_delays.push_back(1);
+  if (s.spec.goal.empty()) s.spec.goal = "end";
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("every field of the saved state is hashed and saved") {
-  const AnimatState base = rich_state();
-  REQUIRE_FALSE(base.agent.hypotheses.empty());
-  REQUIRE_FALSE(base.agent.trace.empty());
-  REQUIRE_FALSE(base.agent.goals.empty());
-  REQUIRE_FALSE(base.agent.dpm.settled.empty());
+  const AnimatState base = full_state();
+  EmptyVectors empty;
+  empty.visit(base);
+  INFO("empty vectors in the fixture: " << Catch::Detail::stringify(empty.found));
+  REQUIRE(empty.found.empty());
   const std::uint64_t hash = hash_fields(base);
   const std::string bytes = payload::encode(base);
   std::size_t leaves = 0;
@@ -106,7 +150,7 @@ TEST_CASE("every field of the saved state is hashed and saved") {
     CHECK(payload::encode(changed) != bytes);
   }
   // The agent, its nested structs and the protocol: far more leaves than top-level fields.
-  CHECK(leaves > 80);
+  CHECK(leaves > 100);
 }
 
 TEST_CASE("the agent's and the animat's state hashes are those of their field lists") {
@@ -117,4 +161,35 @@ TEST_CASE("the agent's and the animat's state hashes are those of their field li
   // And a saved state loads back to the same hash.
   const AnimatState s = a.snapshot();
   CHECK(hash_fields(payload::decode<AnimatState>(payload::encode(s), "animat")) == hash_fields(s));
+}
+
+// A struct that gained a field in its class version 2: files of version 1 load with the default.
+// (In namespace srse, where the generic save and load are found for it.)
+namespace srse {
+struct EvolvingV1 {
+  std::uint32_t a = 0;
+  double b = 0;
+};
+struct Evolving {
+  std::uint32_t a = 0;
+  double b = 0;
+  std::vector<std::uint32_t> c{7};
+};
+SRSE_FIELDS(EvolvingV1, "evolving") { v("a", s.a), v("b", s.b); }
+SRSE_FIELDS(Evolving, "evolving") { v("a", s.a), v("b", s.b), v("c", s.c, 2); }
+}  // namespace srse
+CEREAL_CLASS_VERSION(srse::EvolvingV1, 1)
+CEREAL_CLASS_VERSION(srse::Evolving, 2)
+
+TEST_CASE("a field added in a later class version loads from older files with its default") {
+  const std::string v1 = payload::encode(EvolvingV1{3, 0.5});
+  const auto old = payload::decode<Evolving>(v1, "evolving");
+  CHECK(old.a == 3);
+  CHECK(old.b == 0.5);
+  CHECK(old.c == std::vector<std::uint32_t>{7});
+  const auto now = payload::decode<Evolving>(payload::encode(Evolving{4, 1.5, {1, 2}}), "evolving");
+  CHECK(now.c == std::vector<std::uint32_t>{1, 2});
+  // A version newer than the class's is refused by name.
+  CHECK_THROWS_WITH(payload::decode<EvolvingV1>(payload::encode(Evolving{}), "evolving"),
+                    Catch::Matchers::Contains("evolving state version 2 is newer than this srse (reads 1)"));
 }

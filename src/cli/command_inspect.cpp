@@ -32,7 +32,7 @@ struct ToJson {
       return ordered_json::array({of(x.first), of(x.second)});
     } else {
       ordered_json o = ordered_json::object();
-      for_each_field(x, [&o](const char* name, const auto& f) { o[name] = of(f); });
+      for_each_field(x, [&o](const char* name, const auto& f, auto...) { o[name] = of(f); });
       return o;
     }
   }

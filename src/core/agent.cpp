@@ -216,6 +216,15 @@ Decision Agent::decide(std::optional<ResponseId> operator_command) {
   return d;
 }
 
+SignId Agent::make_sign(std::vector<TokenId> items) {
+  if (items.empty()) throw std::invalid_argument("make_sign: a sign needs at least one token");
+  for (TokenId t : items)
+    if (t >= signs_.token_count()) throw std::invalid_argument("make_sign: unknown token");
+  std::sort(items.begin(), items.end());
+  items.erase(std::unique(items.begin(), items.end()), items.end());
+  return signs_.make_sign(std::move(items));
+}
+
 void Agent::assert_goal(SignId sign, double priority, bool rewarded) {
   if (sign >= signs_.size()) throw std::out_of_range("assert_goal: unknown sign");
   goals_.assert_goal(sign, priority, rewarded);

@@ -32,6 +32,8 @@ namespace srse {
 /// How a response was selected.
 enum class Mode : std::uint8_t { kExploring, kRule, kValenced, kOperator };
 inline constexpr std::size_t kModeCount = 4;  ///< the number of Modes
+static_assert(static_cast<std::size_t>(Mode::kOperator) + 1 == kModeCount,
+              "kModeCount must follow the last Mode");
 const char* mode_name(Mode m);
 
 struct Decision {
@@ -96,7 +98,8 @@ class Agent {
   TokenId intern_token(std::string_view name) { return signs_.intern_token(name); }
   /// The sign of these tokens (sorted, unique), made if it is new (a goal may name a sign the
   /// agent has not seen active yet).
-  SignId make_sign(std::vector<TokenId> items) { return signs_.make_sign(std::move(items)); }
+  /// Throws std::invalid_argument for no items or a token the agent does not know.
+  SignId make_sign(std::vector<TokenId> items);
   /// Creates s1 + r1 ->t s2 with Cm = cm (kNone if it exists already).
   HypothesisId create_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay,
                                  double cm);

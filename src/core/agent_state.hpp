@@ -45,8 +45,11 @@ struct AgentState {
 };
 
 /// The one list of the agent's state: Agent::state_hash hashes it, checkpoints save and load it
-/// in this order, and `srse inspect` shows it. A new field is one line here plus its check in
-/// Agent::from_state.
+/// in this order, and `srse inspect` shows it. A new field of the agent is its member in Agent,
+/// its member above and its line here, its copy in Agent::snapshot and its check in
+/// Agent::from_state; what is listed here is then hashed, saved and loaded without more code
+/// (tests/test_fields.cpp checks every leaf). A member of Agent left out of AgentState is
+/// neither hashed nor saved, and no test can see it: that is the one rule to keep by hand.
 SRSE_FIELDS(AgentState, "agent") {
   v("params", s.params), v("response_cost", s.response_cost);
   v("rng_state", s.rng_state), v("rng_increment", s.rng_increment);

@@ -11,6 +11,11 @@
 // A field added to a list is thereby hashed, saved, loaded and shown; only its validation (in
 // the struct's from_state or restore) is written by hand.
 //
+// A field added to a struct that files already hold is written v("name", s.name, N), where N is
+// the struct's new class version (CEREAL_CLASS_VERSION, raised to N in io/state_archive.hpp):
+// a file written before it loads with the field at its default. Visitors therefore take an
+// optional third argument, the version the field first appears in (1 when absent).
+//
 // Field types are: integers, enums, doubles, bools, std::string, std::vector, std::array,
 // std::pair of these, and structs that have a field list themselves.
 #pragma once
@@ -36,7 +41,7 @@ namespace srse {
 
 /// True for a struct with a field list.
 template <class T>
-concept HasFields = requires(T& t) { for_each_field(t, [](const char*, auto&) {}); };
+concept HasFields = requires(T& t) { for_each_field(t, [](const char*, auto&, auto...) {}); };
 
 template <class T>
 struct IsVector : std::false_type {};
@@ -82,7 +87,7 @@ void write_value(Sink& sink, const T& x) {
 /// Every field of a listed struct, in list order.
 template <class Sink, class T>
 void write_fields(Sink& sink, const T& x) {
-  for_each_field(x, [&sink](const char*, const auto& f) { write_value(sink, f); });
+  for_each_field(x, [&sink](const char*, const auto& f, auto...) { write_value(sink, f); });
 }
 
 /// The state hash's sink: integers and sizes as u64, doubles by bit pattern, strings with their

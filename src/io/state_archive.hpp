@@ -155,7 +155,9 @@ constexpr std::uint64_t min_bytes() {
   else {
     std::uint64_t n = 0;
     T probe{};
-    for_each_field(probe, [&n](const char*, auto& f) { n += min_bytes<std::remove_cvref_t<decltype(f)>>(); });
+    for_each_field(probe, [&n](const char*, auto& f, auto...) {
+      n += min_bytes<std::remove_cvref_t<decltype(f)>>();
+    });
     return n;
   }
 }
@@ -173,11 +175,16 @@ struct FieldSaver {
   void nested(const T& x) { ar(x); }  // a versioned class: its version, then its fields
 };
 
+// Loads the fields a class of version `version` has: one that first appears in a later version
+// keeps its default.
 template <class A>
 struct FieldLoader {
   A& ar;
+  std::uint32_t version;
   template <class T>
-  void operator()(const char*, T& x) { get(x); }
+  void operator()(const char*, T& x, std::uint32_t since = 1) {
+    if (since <= version) get(x);
+  }
   template <class T>
   void get(T& x) {
     if constexpr (std::is_same_v<T, bool>) {
@@ -217,8 +224,13 @@ void save(A& ar, const T& value, std::uint32_t) {
 }
 template <class A, HasFields T>
 void load(A& ar, T& value, std::uint32_t version) {
-  state_archive::check_version<A>(version, field_list_label(static_cast<const T*>(nullptr)));
-  for_each_field(value, state_archive::FieldLoader<A>{ar});
+  const char* what = field_list_label(static_cast<const T*>(nullptr));
+  const std::uint32_t current = cereal::detail::Version<T>::version;
+  if (version > current)
+    throw FormatError(std::string("payload: ") + what + " state version " + std::to_string(version) +
+                      " is newer than this srse (reads " + std::to_string(current) + ")");
+  if (version == 0) throw FormatError(std::string("payload: ") + what + " state version 0");
+  for_each_field(value, state_archive::FieldLoader<A>{ar, version});
 }
 
 }  // namespace srse
