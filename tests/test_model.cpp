@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
+#include <vector>
 
 #include "core/agent.hpp"
 
@@ -601,4 +603,103 @@ TEST_CASE("unexpected is judged per delay: a prediction at delay 2 leaves the de
   // And the other way round: D +r0 ->1 G predicted it, the delay-2 opportunity remains.
   const Made after_delay_1 = created_into_g('D', 1, &c, &d);
   CHECK(after_delay_1 == Made{{c, 2}});
+}
+
+// --- the availability mask (decide's `available`, the world's legal_responses) ---------------
+
+namespace {
+// An agent of four responses with no goal and no creation: every decision explores.
+struct Explorer {
+  explicit Explorer(std::uint64_t seed) : agent(Fixture::quiet(), {1.0, 1.0, 1.0, 1.0}, seed) {
+    token = agent.intern_token("A");
+  }
+  Decision step(std::span<const ResponseId> available = {}) {
+    agent.perceive({token});
+    return agent.decide(std::nullopt, available);
+  }
+  Agent agent;
+  TokenId token = kNone;
+};
+}  // namespace
+
+TEST_CASE("mask: default exploration draws only available responses, uniformly among them") {
+  Explorer e(3);
+  const std::vector<ResponseId> two{1, 3};
+  int counts[4] = {0, 0, 0, 0};
+  for (int i = 0; i < 2000; ++i) {
+    const Decision d = e.step(two);
+    REQUIRE(d.mode == Mode::kExploring);
+    REQUIRE(d.response < 4);
+    ++counts[d.response];
+  }
+  CHECK(counts[0] == 0);
+  CHECK(counts[2] == 0);
+  CHECK(counts[1] > 850);
+  CHECK(counts[3] > 850);
+
+  // One response available: always that one, and the draw takes nothing from the stream.
+  const std::vector<ResponseId> one{2};
+  for (int i = 0; i < 200; ++i) {
+    const std::uint64_t before = e.agent.rng().raw_state();
+    REQUIRE(e.step(one).response == 2);
+    REQUIRE(e.agent.rng().raw_state() == before);
+  }
+}
+
+TEST_CASE("mask: the full list gives exactly the run of no mask (state hashes)") {
+  const std::vector<ResponseId> all{0, 1, 2, 3};
+  Explorer with(11), without(11);
+  for (int i = 0; i < 500; ++i) {
+    REQUIRE(with.step(all).response == without.step().response);
+    REQUIRE(with.agent.state_hash() == without.agent.state_hash());
+  }
+  // On the latent-learning world, through the animat and the plugin: tests/test_latent.cpp.
+}
+
+TEST_CASE("mask: an entry out of range throws std::out_of_range and changes nothing") {
+  Explorer e(5);
+  e.agent.perceive({e.token});
+  const std::uint64_t before = e.agent.state_hash();
+  const std::vector<ResponseId> bad{1, 4};
+  CHECK_THROWS_AS(e.agent.decide(std::nullopt, bad), std::out_of_range);
+  CHECK_THROWS_AS(e.agent.decide(4), std::out_of_range);  // the operator's, as before
+  CHECK(e.agent.state_hash() == before);
+  const std::vector<ResponseId> ok{1};
+  CHECK(e.agent.decide(std::nullopt, ok).response == 1);  // still in the step: it can go on
+}
+
+TEST_CASE("mask: operator commands, behaviour rules and valenced choices are not restricted") {
+  Fixture f;
+  build_graph(f);
+  auto& a = f.agent;
+  const std::vector<ResponseId> only0{0};
+  f.see('C');
+  Decision d = a.decide(std::nullopt, only0);
+  CHECK(d.mode == Mode::kValenced);
+  CHECK(d.response == 1);  // C +r1-> G, although only r0 is available
+  f.see('E');
+  d = a.decide(1, only0);
+  CHECK(d.mode == Mode::kOperator);
+  CHECK(d.response == 1);
+  a.add_behaviour_rule({f.sign['E'], 1});
+  f.see('E');
+  d = a.decide(std::nullopt, only0);
+  CHECK(d.mode == Mode::kRule);
+  CHECK(d.response == 1);
+}
+
+TEST_CASE("mask: a course kept by exploring draws among the available responses") {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    for (const ResponseId only : {0u, 1u}) {
+      INFO("seed " << seed << ", only r" << only);
+      Corridor c(seed);
+      const HypothesisId a_to_g = c.shuttle_arcs();
+      REQUIRE(c.start_at_a().via_arc == a_to_g);  // at B, the course's step that nothing names
+      REQUIRE(c.agent.valenced_choice().response == kNone);
+      const std::vector<ResponseId> available{only};
+      const Decision d = c.agent.decide(std::nullopt, available);
+      CHECK(d.mode == Mode::kExploring);
+      CHECK(d.response == only);
+    }
+  }
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <vector>
 
 #include "srse/rng.hpp"
 
@@ -79,4 +80,18 @@ TEST_CASE("uniform_unit is in [0, 1); bernoulli's edges consume no draws") {
   CHECK(bernoulli(a, 1.0));
   CHECK_FALSE(bernoulli(a, -1.0));
   CHECK(a() == b());  // no draw was consumed
+}
+
+TEST_CASE("uniform_among: the full list is uniform_below's draw; one entry consumes nothing") {
+  srse::Rng a(42, 54), b(42, 54);
+  const std::vector<std::uint32_t> all{0, 1, 2, 3}, some{1, 3}, one{2};
+  for (int i = 0; i < 1000; ++i) REQUIRE(srse::uniform_among(a, all, 4) == srse::uniform_below(b, 4));
+  for (int i = 0; i < 1000; ++i) REQUIRE(srse::uniform_among(a, {}, 4) == srse::uniform_below(b, 4));
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint32_t r = srse::uniform_among(a, some, 4);
+    REQUIRE(r == some[srse::uniform_below(b, 2)]);
+  }
+  const std::uint64_t before = a.raw_state();
+  CHECK(srse::uniform_among(a, one, 4) == 2);
+  CHECK(a.raw_state() == before);
 }

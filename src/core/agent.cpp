@@ -164,16 +164,20 @@ void Agent::create_hypotheses(Step n) {
   }
 }
 
-Decision Agent::decide(std::optional<ResponseId> operator_command) {
+Decision Agent::decide(std::optional<ResponseId> operator_command,
+                       std::span<const ResponseId> available) {
   if (!in_step_) throw std::logic_error("decide: no perception to respond to");
+  // Both are checked before anything changes.
+  if (operator_command && *operator_command >= response_cost_.size())
+    throw std::out_of_range("decide: operator response out of range");
+  for (ResponseId r : available)
+    if (r >= response_cost_.size()) throw std::out_of_range("decide: available response out of range");
   const Step n = step_ - 1;
   // The map is kept up to date at every decision, whoever chooses the response, so that it (and
   // the VLPB levels it records) is a function of the run alone; with no goal it is discarded.
   rebuild_dpm_if_needed();
   Decision d;
   if (operator_command) {
-    if (*operator_command >= response_cost_.size())
-      throw std::out_of_range("decide: operator response out of range");
     d.response = *operator_command;
     d.mode = Mode::kOperator;
   }
@@ -198,7 +202,8 @@ Decision Agent::decide(std::optional<ResponseId> operator_command) {
     }
   }
   if (d.response == kNone) {
-    d.response = uniform_below(rng_, static_cast<std::uint32_t>(response_cost_.size()));
+    // Default exploration draws among the available responses only (the world's mask).
+    d.response = uniform_among(rng_, available, static_cast<std::uint32_t>(response_cost_.size()));
     d.mode = Mode::kExploring;
   }
 

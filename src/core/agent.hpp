@@ -5,15 +5,18 @@
 //                       at n are validated (eqns 2a/2b); satisfied goals are removed; new
 //                       μ-hypotheses are created for novel and unexpected signs (probability λ,
 //                       or λ' under VLPB).
-//   decide(command)   — the response: operator command > behaviour rule > valenced (from the
+//   decide(command, available)
+//                     — the response: operator command > behaviour rule > valenced (from the
 //                       DPM, or keeping a delayed arc's course until its prediction is due) >
-//                       default exploration (uniform random); then every hypothesis made
-//                       active by an active sign and the response predicts its s2 for n + t.
+//                       default exploration (uniform random among the available responses,
+//                       the world's mask); then every hypothesis made active by an active sign
+//                       and the response predicts its s2 for n + t.
 // start_trial() clears the traces and pending predictions (the animat is picked up and placed);
 // hypotheses, signs and goals are kept.
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -87,7 +90,16 @@ class Agent {
   void start_trial();
   /// `tokens`: the active tokens (interned ids), any order, duplicates allowed.
   void perceive(const std::vector<TokenId>& tokens);
-  Decision decide(std::optional<ResponseId> operator_command = std::nullopt);
+  /// The response for the perception just made (srse-model(7), RESPONSE SELECTION).
+  /// `available`: the responses the world says are available now (its legal_responses()), each
+  /// < response_count(); empty means all. Only default exploration, and so a course kept by
+  /// exploring, is restricted to them: it draws available[uniform_below(rng, size)], which for
+  /// the full list is the draw of no mask. Operator commands, behaviour rules and valenced
+  /// choices are not (a hypothesis names a response the animat has taken). Throws
+  /// std::out_of_range, before anything changes, for an entry or an operator command out of
+  /// range.
+  Decision decide(std::optional<ResponseId> operator_command = std::nullopt,
+                  std::span<const ResponseId> available = {});
 
   // --- goals and rules -----------------------------------------------------------------------
   void assert_goal(SignId sign, double priority, bool rewarded = false);

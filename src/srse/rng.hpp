@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include <pcg_random.hpp>
 
@@ -47,6 +48,16 @@ inline std::uint32_t uniform_below(Rng& rng, std::uint32_t n) {
     }
   }
   return static_cast<std::uint32_t>(m >> 32);
+}
+
+/// One of `available` drawn uniformly, available[uniform_below(rng, size)], or, when it is empty,
+/// uniform_below(rng, n): the mask of srse-plugin(7), legal_responses(). With the full list
+/// 0 .. n-1 it is exactly the draw uniform_below(rng, n), so a world that lists every response
+/// gives the same run as no mask; a list of one consumes no draw. The caller checks the entries.
+inline std::uint32_t uniform_among(Rng& rng, std::span<const std::uint32_t> available,
+                                   std::uint32_t n) {
+  if (available.empty()) return uniform_below(rng, n);
+  return available[uniform_below(rng, static_cast<std::uint32_t>(available.size()))];
 }
 
 /// A uniform real in [0, 1) with 53 random bits (two draws).
