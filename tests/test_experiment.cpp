@@ -8,11 +8,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
 #include "io/results.hpp"
 #include "run/experiment.hpp"
+#include "run/q_agent.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -264,4 +267,56 @@ TEST_CASE("delays 1-2: alpha and beta change which routes the animats take") {
   // More than a stray animat: the rates steer the choice of route, not one chaotic divergence.
   CHECK(by_alpha >= 5);
   CHECK(by_beta >= 5);
+}
+
+// The mask (legal_responses) for the baselines: the ε-draw and the greedy argmax range over the
+// available responses; the full list is the same run as none.
+TEST_CASE("Q agent: exploration and the greedy choice respect the mask") {
+  QParams p;
+  p.epsilon = 0.5;
+  QAgent q(p, 4, 9);
+  const std::uint32_t s = q.state_of({0}), s2 = q.state_of({1});
+  const std::vector<std::uint32_t> odd{1, 3};
+  int counts[4] = {0, 0, 0, 0};
+  for (int i = 0; i < 2000; ++i) ++counts[q.choose(s, odd)];
+  CHECK(counts[0] == 0);
+  CHECK(counts[2] == 0);
+  CHECK(counts[1] > 850);
+  CHECK(counts[3] > 850);
+
+  // Greedy (ε = 0): response 0 has the highest Q, but only the best available one is taken.
+  QParams greedy_params;
+  greedy_params.epsilon = 0.0;
+  QAgent g(greedy_params, 4, 9);
+  const std::uint32_t t = g.state_of({0}), t2 = g.state_of({1});
+  g.learn(t, 0, 1.0, t2, true);  // Q(t,0) = 0.1
+  g.learn(t, 2, 0.5, t2, true);  // Q(t,2) = 0.05
+  CHECK(g.choose(t) == 0);
+  const std::vector<std::uint32_t> no0{1, 2, 3};
+  for (int i = 0; i < 50; ++i) CHECK(g.choose(t, no0) == 2);
+  std::set<std::uint32_t> tied;  // 1 and 3 tie at 0: drawn between them, never 0 or 2
+  for (int i = 0; i < 200; ++i) tied.insert(g.choose(t, odd));
+  CHECK(tied == std::set<std::uint32_t>{1, 3});
+  const std::vector<std::uint32_t> bad{4};
+  CHECK_THROWS_AS(g.choose(t, bad), std::out_of_range);
+  (void)s2;
+}
+
+TEST_CASE("Q agent: the full mask is the same run as no mask") {
+  for (const bool planning : {false, true}) {
+    QAgent with(QParams{}, 4, 21, planning), without(QParams{}, 4, 21, planning);
+    const std::vector<std::uint32_t> all{0, 1, 2, 3};
+    std::uint32_t s = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const std::uint32_t sa = with.state_of({s}), sb = without.state_of({s});
+      const std::uint32_t a = with.choose(sa, all);
+      REQUIRE(a == without.choose(sb));
+      s = (s + a + 1) % 7;  // a small made-up world
+      const std::uint32_t na = with.state_of({s}), nb = without.state_of({s});
+      with.learn(sa, a, s == 6 ? 1.0 : 0.0, na, s == 6);
+      without.learn(sb, a, s == 6 ? 1.0 : 0.0, nb, s == 6);
+    }
+    for (std::uint32_t st = 0; st < with.state_count(); ++st)
+      for (std::uint32_t a = 0; a < 4; ++a) REQUIRE(with.q(st, a) == without.q(st, a));
+  }
 }

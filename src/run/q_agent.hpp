@@ -4,6 +4,11 @@
 // States are the world's observations (each distinct sorted token set is one state), actions
 // are the world's responses. Selection is ε-greedy with the project's RNG; greedy ties are
 // broken uniformly at random, so an agent that knows nothing (all Q equal) walks at random.
+// Both the ε-draw and the greedy argmax range over the responses the world lists as available
+// (legal_responses(), srse-plugin(7)); with every response listed it is the same run as without
+// a mask. The bootstrap max_a' Q(s',a') is over every response: a response never taken keeps
+// Q = q_initial, and a planning update does not know the mask of its s' (so with an optimistic
+// q_initial the estimate of a masked state stays optimistic).
 // One-step Q update:
 //   Q(s,a) += α_q · (r + γ · max_a' Q(s',a') − Q(s,a))        (no bootstrap at a terminal s')
 // with r = 1 only on reaching the end location in a rewarded trial, 0 otherwise. Dyna-Q adds a
@@ -11,8 +16,11 @@
 // updates on (s,a) pairs drawn uniformly from those experienced.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "srse/rng.hpp"
@@ -41,17 +49,24 @@ class QAgent {
     return it->second;
   }
 
-  /// ε-greedy response in state s.
-  std::uint32_t choose(std::uint32_t s) {
-    if (bernoulli(rng_, params_.epsilon)) return uniform_below(rng_, responses_);
-    // Greedy, ties broken uniformly: count the maxima, then draw one of them.
-    const double best = max_q(s);
+  /// ε-greedy response in state s among `available` (ascending, each < responses; empty: all).
+  /// Throws std::out_of_range for an entry out of range.
+  std::uint32_t choose(std::uint32_t s, std::span<const std::uint32_t> available = {}) {
+    for (std::uint32_t a : available)
+      if (a >= responses_) throw std::out_of_range("choose: available response out of range");
+    if (bernoulli(rng_, params_.epsilon)) return uniform_among(rng_, available, responses_);
+    // Greedy, ties broken uniformly: count the maxima, then draw one of them. The i-th
+    // candidate is available[i], or response i when every response is available.
+    const auto count = available.empty() ? responses_ : static_cast<std::uint32_t>(available.size());
+    const auto at = [&](std::uint32_t i) { return available.empty() ? i : available[i]; };
+    double best = q(s, at(0));
+    for (std::uint32_t i = 1; i < count; ++i) best = std::max(best, q(s, at(i)));
     std::uint32_t ties = 0;
-    for (std::uint32_t a = 0; a < responses_; ++a) ties += q(s, a) == best;
+    for (std::uint32_t i = 0; i < count; ++i) ties += q(s, at(i)) == best;
     std::uint32_t pick = uniform_below(rng_, ties);
-    for (std::uint32_t a = 0; a < responses_; ++a)
-      if (q(s, a) == best && pick-- == 0) return a;
-    return 0;
+    for (std::uint32_t i = 0; i < count; ++i)
+      if (q(s, at(i)) == best && pick-- == 0) return at(i);
+    return at(0);
   }
 
   /// Learns from one real step: taking a in s gave reward r and state s2 (terminal or not).
