@@ -14,7 +14,7 @@ test_args = [
 # Deliberately broken plugins for the loader's error tests (not in the plugin search path).
 bad_plugins = []
 foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
-               'marker', 'throws_in_act', 'unknown_token']
+               'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'hidden',

@@ -1,7 +1,8 @@
 // The generic conformance test every world plugin in the build tree must pass (OpenSpiel's
 // RandomSimTest, adapted): random simulation with invariants, reset determinism, and save/load
-// round trips that leave state_hash unchanged and the continuation identical, and a rendering
-// that does not depend on the canvas size.
+// round trips that leave state_hash unchanged and the continuation identical, the availability
+// mask (legal_responses) and what acting on an unavailable response does, and a rendering that
+// does not depend on the canvas size.
 #include <catch2/catch.hpp>
 
 #include <map>
@@ -39,9 +40,53 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
   return out;
 }
 
+// World parameters the conformance test also runs each of a plugin's worlds with, besides none:
+// a plugin with options lists here the ones that change its behaviour (srse-plugin(7)).
+const std::map<std::string, std::vector<std::vector<std::pair<std::string, std::string>>>>
+    kExtraParams = {
+};
+
+std::vector<std::uint32_t> legal(const World& w) {
+  std::vector<std::uint32_t> responses{0xdead};  // legal_responses() replaces, not appends
+  w.legal_responses(responses);
+  return responses;
+}
+
+// Sorted, unique, below `count`: what observe() and legal_responses() both promise.
+bool is_id_set(const std::vector<std::uint32_t>& ids, std::size_t count) {
+  return std::is_sorted(ids.begin(), ids.end()) &&
+         std::adjacent_find(ids.begin(), ids.end()) == ids.end() &&
+         std::all_of(ids.begin(), ids.end(), [&](std::uint32_t t) { return t < count; });
+}
+
+// The mask now: a set of responses, not empty while the trial is not over.
+void check_mask(const World& w) {
+  const auto mask = legal(w);
+  REQUIRE(is_id_set(mask, w.info().responses.size()));
+  if (!w.done()) REQUIRE_FALSE(mask.empty());
+}
+
+// Acting on each response the mask leaves out does not throw and leaves a valid observation;
+// the state is restored after each.
+void check_unavailable(World& w) {
+  const auto mask = legal(w);
+  const auto saved = w.save();
+  std::vector<std::uint32_t> obs;
+  for (std::uint32_t r = 0; r < w.info().responses.size(); ++r) {
+    if (std::binary_search(mask.begin(), mask.end(), r)) continue;
+    INFO("unavailable response " << r);
+    REQUIRE_NOTHROW(w.act(r));
+    REQUIRE_NOTHROW(w.observe(obs));
+    REQUIRE(is_id_set(obs, w.info().tokens.size()));
+    check_mask(w);
+    w.load(saved);
+  }
+}
+
 struct Trajectory {
   std::vector<std::uint64_t> hashes;
   std::vector<std::vector<std::uint32_t>> observations;
+  std::vector<std::vector<std::uint32_t>> masks;
   bool operator==(const Trajectory&) const = default;
 };
 
@@ -54,6 +99,7 @@ Trajectory simulate(World& w, Rng& rng, int steps) {
     w.observe(obs);
     t.observations.push_back(obs);
     t.hashes.push_back(w.state_hash());
+    t.masks.push_back(legal(w));
   }
   return t;
 }
@@ -99,6 +145,83 @@ void check_render(const World& world, const Overlay& overlay) {
   CHECK(drew);
 }
 
+// Everything the ABI promises, for one world configuration.
+void check_world(const Plugin& plugin, const WorldConfig& config) {
+  auto world = plugin.create(config);
+  const WorldInfo& info = world->info();
+
+  // Info: a name, the exported version, responses with positive costs, a valid end token.
+  CHECK(info.name == plugin.name());
+  CHECK(info.version == plugin.version());
+  REQUIRE_FALSE(info.responses.empty());
+  for (const auto& r : info.responses) CHECK(r.cost > 0.0);
+  REQUIRE_FALSE(info.tokens.empty());
+  CHECK(info.end_token < info.tokens.size());
+
+  // Random simulation: observations sorted, unique, in range; done only at the end token; the
+  // mask a set of responses, not empty before the end; acting on what it leaves out is defined
+  // (checked in the first episodes, where every step restores the state after each try).
+  Rng rng(17, 1);
+  for (int episode = 0; episode < 20; ++episode) {
+    world->reset(mix_seed(3, episode));
+    std::vector<std::uint32_t> obs;
+    for (int step = 0; step < 2000 && !world->done(); ++step) {
+      world->observe(obs);
+      REQUIRE(is_id_set(obs, info.tokens.size()));
+      check_mask(*world);
+      if (episode < 3) check_unavailable(*world);
+      world->act(uniform_below(rng, static_cast<std::uint32_t>(info.responses.size())));
+    }
+    check_mask(*world);
+    if (world->done()) {
+      world->observe(obs);
+      CHECK(std::binary_search(obs.begin(), obs.end(), info.end_token));
+    }
+  }
+  CHECK_THROWS_AS(world->act(static_cast<std::uint32_t>(info.responses.size())), WorldError);
+
+  // reset with a seed is deterministic: two worlds, same seed, same actions, same hashes and
+  // masks.
+  auto other = plugin.create(config);
+  for (std::uint64_t seed : {1ull, 2ull, 99ull}) {
+    world->reset(seed);
+    other->reset(seed);
+    CHECK(world->state_hash() == other->state_hash());
+    CHECK(legal(*world) == legal(*other));
+    Rng ra(seed, 2), rb(seed, 2);
+    CHECK(simulate(*world, ra, 300) == simulate(*other, rb, 300));
+  }
+
+  // save/load round trip at several points: same hash and mask, identical continuation.
+  for (int cut : {0, 1, 7, 50}) {
+    world->reset(11);
+    Rng r(cut, 9);
+    simulate(*world, r, cut);
+    const auto bytes = world->save();
+    const auto hash = world->state_hash();
+    auto restored = plugin.create(config);
+    restored->reset(12345);
+    restored->load(bytes);
+    CHECK(restored->state_hash() == hash);
+    CHECK(restored->save() == bytes);
+    CHECK(legal(*restored) == legal(*world));
+    Rng ca(cut, 10), cb(cut, 10);
+    CHECK(simulate(*world, ca, 200) == simulate(*restored, cb, 200));
+  }
+
+  // Bad saved state is rejected and leaves the state unchanged.
+  const auto before = world->state_hash();
+  auto garbage = world->save();
+  garbage.resize(garbage.size() / 2);
+  CHECK_THROWS_AS(world->load(garbage), WorldError);
+  CHECK_THROWS_AS(world->load({}), WorldError);
+  CHECK(world->state_hash() == before);
+
+  Overlay overlay;
+  overlay.goal_tokens = {info.end_token, 1u << 30};
+  check_render(*world, overlay);
+}
+
 }  // namespace
 
 TEST_CASE("every plugin in the build tree conforms to the world ABI") {
@@ -108,78 +231,19 @@ TEST_CASE("every plugin in the build tree conforms to the world ABI") {
     INFO("plugin " << so);
     REQUIRE_FALSE(worlds.empty());  // a plugin ships at least one world file to test with
     auto plugin = Plugin::load(so);
+    std::vector<std::vector<std::pair<std::string, std::string>>> param_sets{{}};
+    if (auto it = kExtraParams.find(plugin->name()); it != kExtraParams.end())
+      param_sets.insert(param_sets.end(), it->second.begin(), it->second.end());
     for (const auto& file : worlds) {
-      INFO("world " << file);
-      WorldConfig config;
-      config.world_file = file.string();
-      config.seed = 5;
-      auto world = plugin->create(config);
-      const WorldInfo& info = world->info();
-
-      // Info: a name, the exported version, responses with positive costs, a valid end token.
-      CHECK(info.name == plugin->name());
-      CHECK(info.version == plugin->version());
-      REQUIRE_FALSE(info.responses.empty());
-      for (const auto& r : info.responses) CHECK(r.cost > 0.0);
-      REQUIRE_FALSE(info.tokens.empty());
-      CHECK(info.end_token < info.tokens.size());
-
-      // Random simulation: observations sorted, unique, in range; done only at the end token.
-      Rng rng(17, 1);
-      for (int episode = 0; episode < 20; ++episode) {
-        world->reset(mix_seed(3, episode));
-        std::vector<std::uint32_t> obs;
-        for (int step = 0; step < 2000 && !world->done(); ++step) {
-          world->observe(obs);
-          REQUIRE(std::is_sorted(obs.begin(), obs.end()));
-          REQUIRE(std::adjacent_find(obs.begin(), obs.end()) == obs.end());
-          for (auto t : obs) REQUIRE(t < info.tokens.size());
-          world->act(uniform_below(rng, static_cast<std::uint32_t>(info.responses.size())));
-        }
-        if (world->done()) {
-          world->observe(obs);
-          CHECK(std::binary_search(obs.begin(), obs.end(), info.end_token));
-        }
+      for (const auto& params : param_sets) {
+        INFO("world " << file << ", " << params.size() << " parameter(s)"
+                      << (params.empty() ? "" : ": " + params[0].first + "=" + params[0].second));
+        WorldConfig config;
+        config.world_file = file.string();
+        config.params = params;
+        config.seed = 5;
+        check_world(*plugin, config);
       }
-      CHECK_THROWS_AS(world->act(static_cast<std::uint32_t>(info.responses.size())), WorldError);
-
-      // reset with a seed is deterministic: two worlds, same seed, same actions, same hashes.
-      auto other = plugin->create(config);
-      for (std::uint64_t seed : {1ull, 2ull, 99ull}) {
-        world->reset(seed);
-        other->reset(seed);
-        CHECK(world->state_hash() == other->state_hash());
-        Rng ra(seed, 2), rb(seed, 2);
-        CHECK(simulate(*world, ra, 300) == simulate(*other, rb, 300));
-      }
-
-      // save/load round trip at several points: same hash, identical continuation.
-      for (int cut : {0, 1, 7, 50}) {
-        world->reset(11);
-        Rng r(cut, 9);
-        simulate(*world, r, cut);
-        const auto bytes = world->save();
-        const auto hash = world->state_hash();
-        auto restored = plugin->create(config);
-        restored->reset(12345);
-        restored->load(bytes);
-        CHECK(restored->state_hash() == hash);
-        CHECK(restored->save() == bytes);
-        Rng ca(cut, 10), cb(cut, 10);
-        CHECK(simulate(*world, ca, 200) == simulate(*restored, cb, 200));
-      }
-
-      // Bad saved state is rejected and leaves the state unchanged.
-      const auto before = world->state_hash();
-      auto garbage = world->save();
-      garbage.resize(garbage.size() / 2);
-      CHECK_THROWS_AS(world->load(garbage), WorldError);
-      CHECK_THROWS_AS(world->load({}), WorldError);
-      CHECK(world->state_hash() == before);
-
-      Overlay overlay;
-      overlay.goal_tokens = {info.end_token, 1u << 30};
-      check_render(*world, overlay);
     }
   }
 }

@@ -352,6 +352,19 @@ item8() {  # messages in the house form
       "$srse" experiment latent-learning --world "$tmp/c.world" --plugin "$build/tests/bad_unknown_token.so" \
       --agent $agent --animats 1 --trials 1 --reward-trial 1 --max-steps 10 --no-plot --out "$tmp/e"
   done
+  # A mask (legal_responses) that breaks the contract: one line naming the call, for every agent.
+  local mask_range="plugin bad-corridor: agent step 4: legal_responses() listed response 5, but the world declares 2 responses"
+  local mask_empty="plugin bad-corridor: agent step 4: legal_responses() listed no response, but the trial is not over"
+  expect 1 "$mask_range" -- "$srse" run "$tmp/c.world" --plugin "$build/tests/bad_mask_out_of_range.so"
+  expect 1 "$mask_empty" -- "$srse" run "$tmp/c.world" --plugin "$build/tests/bad_mask_empty.so"
+  for agent in srse q dyna-q; do
+    expect 1 "$mask_range" -- "$srse" experiment latent-learning --world "$tmp/c.world" \
+      --plugin "$build/tests/bad_mask_out_of_range.so" --agent $agent --animats 1 --trials 1 \
+      --reward-trial 1 --max-steps 10 --no-plot --out "$tmp/e"
+    expect 1 "$mask_empty" -- "$srse" experiment latent-learning --world "$tmp/c.world" \
+      --plugin "$build/tests/bad_mask_empty.so" --agent $agent --animats 1 --trials 1 \
+      --reward-trial 1 --max-steps 10 --no-plot --out "$tmp/e"
+  done
   # A failing command whose output also fails says one thing: its own error.
   "$srse" run "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" >/dev/full 2>"$tmp/err"
   [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "a failing run to /dev/full printed: $(cat "$tmp/err")"

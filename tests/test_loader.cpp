@@ -37,14 +37,17 @@ std::string load_error(const fs::path& file) {
 
 TEST_CASE("loader errors: each names the plugin and the failure") {
   using Catch::Matchers::Contains;
+  const std::string mismatch = "ABI mismatch: plugin has " + std::to_string(kWorldAbi + 1000) +
+                               ", srse needs " + std::to_string(kWorldAbi);
+  CHECK(mismatch == "ABI mismatch: plugin has 1002, srse needs 2");  // ABI 2: legal_responses()
   const struct {
     fs::path file;
-    const char* expected;
+    std::string expected;
   } cases[] = {
       {fs::path(SRSE_TEST_PLUGIN_DIR) / "does_not_exist.so", "no such file"},
       {test::source_dir() / "tests" / "plugins" / "not_a_library.so", "not a shared library"},
       {bad("bad_no_abi"), "no srse_world_abi symbol"},
-      {bad("bad_abi_mismatch"), "ABI mismatch: plugin has 1001, srse needs 1"},
+      {bad("bad_abi_mismatch"), mismatch},
       {bad("bad_no_factory"), "factory srse_create_world missing"},
       {bad("bad_throws"), "plugin bad-throws: refusing to create a world"},
       {bad("bad_throws_int"), "plugin bad-throws-int: threw an unknown exception"},
@@ -54,7 +57,7 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
     INFO(c.file);
     const std::string msg = load_error(c.file);
     CHECK_THAT(msg, Contains(c.expected));
-    if (std::string(c.expected).rfind("plugin bad-", 0) != 0)
+    if (c.expected.rfind("plugin bad-", 0) != 0)
       CHECK_THAT(msg, Contains(c.file.string()));
   }
 }

@@ -89,6 +89,10 @@ void GridMazeWorld::act(std::uint32_t response) {
 
 bool GridMazeWorld::done() const { return row_ == maze_.end_row && col_ == maze_.end_col; }
 
+void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
+  responses = {kNorth, kEast, kSouth, kWest};
+}
+
 std::vector<std::uint8_t> GridMazeWorld::save() const {
   std::vector<std::uint8_t> out(kMagic.begin(), kMagic.end());
   out.reserve(kSavedSize);

@@ -72,6 +72,8 @@ class GridMazeWorld : public World {
   /// move is blocked and also after done(). response >= 4 throws WorldError, state unchanged.
   void act(std::uint32_t response) override;
   bool done() const override;
+  /// All four responses, always: the robot does not sense its walls.
+  void legal_responses(std::vector<std::uint32_t>& responses) const override;
   std::vector<std::uint8_t> save() const override;
   /// Rejects (WorldError, state unchanged) bytes of the wrong size or magic, or a robot cell
   /// outside the grid or on a wall.

@@ -86,8 +86,12 @@ bool Animat::trial_over() const {
 }
 
 Decision Animat::step(std::optional<ResponseId> operator_command) {
-  const Decision d = agent_.decide(operator_command);
-  WorldCalls(*world_).act(d.response, agent_.step());
+  // The mask is asked for at every step, whoever then chooses: it is a function of the world's
+  // state, so it is not saved, and the same checks apply to every step of a run.
+  WorldCalls calls(*world_);
+  calls.legal_responses(available_, agent_.step());
+  const Decision d = agent_.decide(operator_command, available_);
+  calls.act(d.response, agent_.step());
   ++current_.steps;
   ++current_.steps_by_mode[static_cast<std::size_t>(d.mode)];
   observe_and_perceive();

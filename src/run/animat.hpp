@@ -3,7 +3,9 @@
 // A trial: the world is reset (the robot picked up and placed at the start), the agent's traces
 // and pending predictions are cleared, and in a rewarded trial the end location's sign is
 // asserted as the goal. Then, until the world is done or the step cap is reached:
-//   observe → perceive → (done? stop) → decide → act.
+//   observe → perceive → (done? stop) → legal_responses → decide → act.
+// Default exploration draws among the world's legal responses (its mask); nothing else is
+// restricted by it (srse-model(7)). The mask is not part of the state: the world gives it anew.
 // The observation that reaches the end location is perceived in full before the trial ends; the
 // trial's step count is the number of responses. A protocol goal still held when the trial ends
 // (the cap was reached) is withdrawn.
@@ -76,7 +78,8 @@ class Animat {
   void begin_trial(const TrialSpec& spec);
   /// True when the world is done or the step cap is reached.
   bool trial_over() const;
-  /// One step: decide (with an optional operator command), act, observe, perceive.
+  /// One step: the world's legal responses, decide (with an optional operator command; default
+  /// exploration draws among the legal responses), act, observe, perceive.
   Decision step(std::optional<ResponseId> operator_command = std::nullopt);
   /// Ends the trial and returns its result.
   TrialResult end_trial();
@@ -121,6 +124,7 @@ class Animat {
   std::vector<std::uint32_t> world_token_of_;  // agent token → world token
   std::vector<std::uint32_t> world_tokens_;    // scratch
   std::vector<TokenId> tokens_;                // scratch
+  std::vector<ResponseId> available_;          // scratch: the world's legal responses
   std::uint64_t trials_done_ = 0;
   bool in_trial_ = false;
   TrialSpec spec_;

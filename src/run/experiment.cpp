@@ -97,7 +97,7 @@ AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::ui
                 bool planning) {
   QAgent agent(c.q, static_cast<std::uint32_t>(world.info().responses.size()), seed, planning);
   AnimatRun run;
-  std::vector<std::uint32_t> obs;
+  std::vector<std::uint32_t> obs, available;
   WorldCalls calls(world);
   std::uint64_t step = 0;  // over all trials, as the SRS/E agent counts its steps
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
@@ -107,7 +107,8 @@ AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::ui
     std::uint64_t steps = 0;
     const bool rewarded = g.rewarded(t);
     while (!calls.done(step) && steps < c.max_steps) {
-      const std::uint32_t a = agent.choose(s);
+      calls.legal_responses(available, step + 1);  // the step it is chosen for, as act()'s
+      const std::uint32_t a = agent.choose(s, available);
       calls.act(a, ++step);
       ++steps;
       calls.observe(obs, step);

@@ -1,7 +1,8 @@
 // run/world_calls.hpp — the host's side of every call into a world plugin during a run.
 //
-// Whatever the plugin throws, and observations that break the ABI's contract (a token out of
-// range, tokens unsorted or repeated), reach the user as one PluginError naming the plugin, the
+// Whatever the plugin throws, and observations or availability masks that break the ABI's
+// contract (a token or response out of range, unsorted or repeated; no response available while
+// the trial is not over), reach the user as one PluginError naming the plugin, the
 // agent's step and the call: "plugin NAME: agent step N: act(): why". Both the SRS/E animat and
 // the Q-learning baselines go through here, so every agent sees the same checks.
 #pragma once
@@ -31,19 +32,34 @@ class WorldCalls {
   /// observe(), then the contract: every token below the world's count, ascending, unique.
   void observe(std::vector<std::uint32_t>& tokens, std::uint64_t step) const {
     call("observe()", step, [&] { world_.observe(tokens); });
-    const std::size_t count = world_.info().tokens.size();
-    for (std::size_t i = 0; i < tokens.size(); ++i) {
-      if (tokens[i] >= count)
-        throw error(step, "observe() reported token " + std::to_string(tokens[i]) +
-                              ", but the world declares " + std::to_string(count) + " tokens");
-      if (i > 0 && tokens[i] <= tokens[i - 1])
-        throw error(step, "observe() reported tokens " + std::to_string(tokens[i - 1]) + " and " +
-                              std::to_string(tokens[i]) +
-                              " out of order or twice (they must be sorted and unique)");
-    }
+    check_ids(tokens, world_.info().tokens.size(), step, "observe() reported", "token");
+  }
+  /// legal_responses(), then the contract: every response below the world's count, ascending,
+  /// unique, and at least one while the world is not done.
+  void legal_responses(std::vector<std::uint32_t>& responses, std::uint64_t step) const {
+    call("legal_responses()", step, [&] { world_.legal_responses(responses); });
+    check_ids(responses, world_.info().responses.size(), step, "legal_responses() listed",
+              "response");
+    if (responses.empty() && !done(step))
+      throw error(step, "legal_responses() listed no response, but the trial is not over (a "
+                        "world lists at least one response until done())");
   }
 
  private:
+  // `ids` (reported by `what`, e.g. "observe() reported") must be below `count`, sorted, unique.
+  void check_ids(const std::vector<std::uint32_t>& ids, std::size_t count, std::uint64_t step,
+                 const std::string& what, const std::string& noun) const {
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      if (ids[i] >= count)
+        throw error(step, what + " " + noun + " " + std::to_string(ids[i]) +
+                              ", but the world declares " + std::to_string(count) + " " + noun +
+                              "s");
+      if (i > 0 && ids[i] <= ids[i - 1])
+        throw error(step, what + " " + noun + "s " + std::to_string(ids[i - 1]) + " and " +
+                              std::to_string(ids[i]) +
+                              " out of order or twice (they must be sorted and unique)");
+    }
+  }
   PluginError error(std::uint64_t step, const std::string& why) const {
     return PluginError("plugin " + world_.info().name + ": agent step " + std::to_string(step) +
                        ": " + why);

@@ -10,6 +10,11 @@
 //
 // The interface is small and entirely pure virtual: a plugin author implements every function;
 // nothing defaults to "not implemented".
+//
+// ABI 2 (from 1) added legal_responses(): the responses available now, an action mask like
+// Gymnasium's or OpenSpiel's legal actions. A world with no notion of availability lists every
+// response, and then behaves exactly as an ABI-1 world did. Acting on a response that is in range
+// but not available is defined (the world does what it documents; act() does not throw).
 #pragma once
 
 #include <cstdint>
@@ -24,7 +29,7 @@
 namespace srse {
 
 /// Bumped whenever anything in this header changes layout or meaning.
-inline constexpr std::uint32_t kWorldAbi = 1;
+inline constexpr std::uint32_t kWorldAbi = 2;
 
 struct ResponseInfo {
   std::string name;   ///< e.g. "N"
@@ -103,7 +108,15 @@ class World {
   /// The tokens active now, sorted ascending, no duplicates (indices into info().tokens).
   virtual void observe(std::vector<std::uint32_t>& tokens) const = 0;
   /// Performs a response (index into info().responses). Out-of-range responses throw WorldError.
+  /// A response in range that legal_responses() does not list must not throw: the world does
+  /// what it documents for it (grid-maze: the robot stays where it is).
   virtual void act(std::uint32_t response) = 0;
+  /// Replaces the contents of `responses` with the responses available now: ascending, unique,
+  /// each < info().responses.size(), and not empty while !done(). A function of the state alone
+  /// (the same after load() of a save(), and for two worlds in the same state). A world with no
+  /// notion of availability lists every response (0 .. n-1), and then behaves exactly as an
+  /// ABI-1 world did. The host's default exploration draws only among these; see srse-plugin(7).
+  virtual void legal_responses(std::vector<std::uint32_t>& responses) const = 0;
   /// True once the trial is over (the robot is at the end location).
   virtual bool done() const = 0;
   /// The full mutable state as bytes, and back. load() throws WorldError on bad bytes and then

@@ -17,9 +17,12 @@ __attribute__((constructor)) static void leave_marker() {
 
 namespace {
 
-#if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN)
+#if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
+    defined(BAD_MASK_EMPTY)
+#define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
-// response: act() throws, or observe() reports a token the world never declared.
+// response: act() throws, observe() reports a token the world never declared, or
+// legal_responses() lists a response it does not have or none at all.
 class BadCorridor final : public srse::World {
  public:
   BadCorridor() {
@@ -41,6 +44,14 @@ class BadCorridor final : public srse::World {
     }
 #endif
     tokens.push_back(at_);
+  }
+  void legal_responses(std::vector<std::uint32_t>& responses) const override {
+    responses = {0, 1};
+#if defined(BAD_MASK_OUT_OF_RANGE)
+    if (acts_ >= 3) responses = {0, 5};
+#elif defined(BAD_MASK_EMPTY)
+    if (acts_ >= 3) responses.clear();
+#endif
   }
   void act(std::uint32_t r) override {
     if (r > 1) throw srse::WorldError("no such response");
@@ -75,7 +86,7 @@ class BadCorridor final : public srse::World {
   throw srse::WorldError("refusing to create a world");
 #elif defined(BAD_THROWS_INT)
   throw 42;
-#elif defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN)
+#elif defined(BAD_CORRIDOR)
   return std::make_unique<BadCorridor>();
 #else
   return nullptr;
