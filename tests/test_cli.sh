@@ -34,6 +34,20 @@ printf 'name: bad\n#S#\n#x#\n#G#\n' >"$tmp/bad.maze"
 expect 1 "bad.maze:3:2:" -- "$srse" run "$tmp/bad.maze"
 expect 1 "unknown parameter" -- "$srse" run "$maze" --param size=3
 expect 1 "plugin nowhere: not found" -- "$srse" run "$maze" --plugin nowhere
+# The grid-maze mask: a parameter and a header line; bad values in the house forms.
+expect 1 "plugin grid-maze: parameter mask: 'wall' is not walls or none" -- "$srse" run "$maze" --param mask=wall
+printf 'name: m\nmask: sometimes\n#S.G#\n' >"$tmp/mask.maze"
+expect 1 "mask.maze:2:7: mask must be 'walls' or 'none', not 'sometimes'" -- "$srse" run "$tmp/mask.maze"
+expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4
+cp "$tmp/out" "$tmp/no-mask"
+expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4 --param mask=none
+cmp -s "$tmp/out" "$tmp/no-mask" || { echo "FAIL: --param mask=none is not the run without it"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4 --param mask=walls --record "$tmp/walls.srr"
+cmp -s "$tmp/out" "$tmp/no-mask" && { echo "FAIL: --param mask=walls changed nothing"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" replay "$tmp/walls.srr" --verify
+printf 'name: m\nmask: walls\n#SG#\n' >"$tmp/walls.maze"  # only E is available at S
+expect 0 "" -- "$srse" run "$tmp/walls.maze" --trials 3 -q
+grep -q '^mean steps per trial: 1\.00 ' "$tmp/out" || { echo "FAIL: mask: walls in a 2-cell corridor: $(cat "$tmp/out")"; fails=$((fails + 1)); }
 printf 'name: x\n' >"$tmp/world.txt"
 expect 1 "cannot tell which plugin" -- "$srse" run "$tmp/world.txt"
 

@@ -44,6 +44,7 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
 // a plugin with options lists here the ones that change its behaviour (srse-plugin(7)).
 const std::map<std::string, std::vector<std::vector<std::pair<std::string, std::string>>>>
     kExtraParams = {
+        {"grid-maze", {{{"mask", "walls"}}}},
 };
 
 std::vector<std::uint32_t> legal(const World& w) {

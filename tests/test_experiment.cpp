@@ -320,3 +320,19 @@ TEST_CASE("Q agent: the full mask is the same run as no mask") {
       for (std::uint32_t a = 0; a < 4; ++a) REQUIRE(with.q(st, a) == without.q(st, a));
   }
 }
+
+TEST_CASE("experiments pass the world's mask to every agent") {
+  // With --param mask=walls the walks are different (shorter) for SRS/E, Q and Dyna-Q alike.
+  for (const AgentKind agent : {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ}) {
+    ExperimentConfig none = latent_config({agent});
+    none.trials = 3;
+    none.groups = {Group{"g", "never rewarded", 0, false}};
+    ExperimentConfig walls = none;
+    walls.world_params = {{"mask", "walls"}};
+    const ExperimentResult a = run_experiment(none), b = run_experiment(walls);
+    const double mean_none = mean_over(a.stats[0][0], 1, 3), mean_walls = mean_over(b.stats[0][0], 1, 3);
+    INFO("agent " << agent_name(agent) << ": none " << mean_none << ", walls " << mean_walls);
+    CHECK(mean_walls < 0.8 * mean_none);
+    CHECK(a.shortest_route == b.shortest_route);
+  }
+}

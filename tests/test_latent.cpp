@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "run/animat.hpp"
 #include "test_support.hpp"
@@ -52,4 +54,49 @@ TEST_CASE("after unrewarded exploration, the first rewarded trial is near the sh
   CHECK(fraction_near(goal) >= 0.75);
   CHECK(fraction_near(explore) < 0.05);
   CHECK(mean(goal) * 4 < mean(explore));
+}
+
+// The grid-maze mask (--param mask=walls): default exploration draws only moves that do not run
+// into a wall, so an exploring step always moves the robot (every available move of latent-33
+// leads to an open cell). Without it a random walk bumps into walls on a large share of steps:
+// the check can tell the two apart.
+namespace {
+struct ExploringSteps {
+  std::uint64_t total = 0;
+  std::uint64_t stayed = 0;  // the observation did not change: the move hit a wall
+};
+
+ExploringSteps exploring_steps(const std::string& mask) {
+  ExploringSteps count;
+  std::vector<std::uint32_t> before, after;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Animat animat(test::open_latent(seed, {{"mask", mask}}), Params{}, seed);
+    for (int t = 0; t < 4; ++t) {
+      TrialSpec spec;
+      spec.rewarded = t == 3;  // the last trial has a goal: exploring steps between valenced ones
+      spec.max_steps = 5000;
+      animat.begin_trial(spec);
+      while (!animat.trial_over()) {
+        animat.world().observe(before);
+        const Decision d = animat.step();
+        animat.world().observe(after);
+        if (d.mode != Mode::kExploring) continue;
+        ++count.total;
+        count.stayed += before == after;
+      }
+      animat.end_trial();
+    }
+  }
+  return count;
+}
+}  // namespace
+
+TEST_CASE("mask walls: on latent-33 no exploring step runs into a wall") {
+  const ExploringSteps walls = exploring_steps("walls");
+  const ExploringSteps none = exploring_steps("none");
+  INFO("walls: " << walls.stayed << " of " << walls.total << " exploring steps hit a wall; none: "
+                 << none.stayed << " of " << none.total);
+  CHECK(walls.total > 1000);
+  CHECK(walls.stayed == 0);
+  CHECK(none.stayed * 4 > none.total);  // over a quarter of a random walk's moves hit a wall
 }

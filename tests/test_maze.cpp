@@ -95,6 +95,13 @@ std::uint32_t token_named(const srse::World& w, const std::string& name) {
   return srse::kNone;
 }
 
+// legal_responses(), from a vector that must be replaced, not appended to.
+std::vector<std::uint32_t> legal(const srse::World& w) {
+  std::vector<std::uint32_t> responses{7, 7, 7};
+  w.legal_responses(responses);
+  return responses;
+}
+
 std::vector<std::uint32_t> observed(const srse::World& w) {
   std::vector<std::uint32_t> tokens{99, 98};  // observe() must replace, not append
   w.observe(tokens);
@@ -169,11 +176,18 @@ TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maz
       {"duplicate key", "name: a\n; c\nname: b\nSG\n",
        "t.maze:3:1: duplicate header key 'name' (first given on line 1)"},
       {"unknown key", "name: a\ncolour: red\nSG\n",
-       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description)"},
+       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask)"},
       {"keys are case-sensitive", "Name: a\nSG\n",
-       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description)"},
+       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask)"},
       {"another plugin's file", "name: a\nplugin: t-maze\nSG\n",
        "t.maze:2:9: plugin must be 'grid-maze', not 't-maze'"},
+      {"bad mask", "name: a\nmask:  wall\nSG\n",
+       "t.maze:2:8: mask must be 'walls' or 'none', not 'wall'"},
+      {"empty mask", "name: a\nmask:\nSG\n", "t.maze:2:6: mask must be 'walls' or 'none', not ''"},
+      {"mask is case-sensitive", "name: a\nmask: Walls\nSG\n",
+       "t.maze:2:7: mask must be 'walls' or 'none', not 'Walls'"},
+      {"duplicate mask", "name: a\nmask: walls\nmask: none\nSG\n",
+       "t.maze:3:1: duplicate header key 'mask' (first given on line 2)"},
       {"bad character", "name: a\n#####\n#S.x#\n#..G#\n",
        "t.maze:3:4: unexpected character 'x' in the grid (expected '#', '.', 'S' or 'G')"},
       {"space in the grid", "name: a\nS G\n",
@@ -470,4 +484,114 @@ TEST_CASE("grid-maze: render", "[maze][world]") {
   srse::Canvas small(3, 2);
   world->render(small, overlay);
   CHECK(small.row_text(1) == "#..");
+}
+
+// --------------------------------------------------------------------------------------------
+// The mask (legal_responses)
+// --------------------------------------------------------------------------------------------
+
+TEST_CASE("grid-maze: mask walls lists exactly the moves that do not hit a wall", "[maze][world]") {
+  srse::WorldConfig config = latent_config();
+  config.params = {{"mask", "walls"}};
+  GridMazeWorld w(srse::maze::load_maze(kLatentPath), config);
+  CHECK(w.mask() == srse::maze::Mask::kWalls);
+  constexpr auto N = GridMazeWorld::kNorth, E = GridMazeWorld::kEast, S = GridMazeWorld::kSouth,
+                 W = GridMazeWorld::kWest;
+  using List = std::vector<std::uint32_t>;
+  w.reset(0);  // S (10,4): N up the middle, E and W along the bottom row
+  CHECK(legal(w) == List{N, E, W});
+  w.act(N);  // (9,4): a corridor cell
+  CHECK(legal(w) == List{N, S});
+  w.reset(0);
+  w.act(E);
+  w.act(E);  // (10,6): the bottom-right corner
+  CHECK(legal(w) == List{N, W});
+  for (int i = 0; i < 6; ++i) w.act(N);  // (4,6): the top of the right arm
+  CHECK(legal(w) == List{S, W});
+  w.act(W);  // (4,5)
+  CHECK(legal(w) == List{E, W});
+  w.act(W);  // (4,4): the junction of the middle and the right arm
+  CHECK(legal(w) == List{N, E, S});
+  for (int i = 0; i < 3; ++i) w.act(N);  // G (1,4)
+  CHECK(w.done());
+  CHECK(legal(w) == List{S, W});
+
+  // Every open cell of the maze: exactly the directions whose neighbour is open.
+  const MazeFile& m = w.maze();
+  const int dr[] = {-1, 0, 1, 0}, dc[] = {0, 1, 0, -1};
+  for (const auto& [r, c] : m.open_cells) {
+    INFO("cell " << r << "," << c);
+    std::vector<std::uint8_t> state = w.save();
+    state[4] = static_cast<std::uint8_t>(r);
+    state[8] = static_cast<std::uint8_t>(c);
+    w.load(state);
+    List expected;
+    for (std::uint32_t d = 0; d < 4; ++d)
+      if (m.is_open(r + dr[d], c + dc[d])) expected.push_back(d);
+    CHECK(legal(w) == expected);
+  }
+}
+
+TEST_CASE("grid-maze: mask none, the default, lists all four everywhere", "[maze][world]") {
+  const std::vector<std::uint32_t> all{0, 1, 2, 3};
+  const auto world = srse::create_grid_maze(latent_config());  // latent-33 has no mask: line
+  auto& w = dynamic_cast<GridMazeWorld&>(*world);
+  CHECK(w.mask() == srse::maze::Mask::kNone);
+  w.reset(0);
+  CHECK(legal(w) == all);
+  w.act(GridMazeWorld::kNorth);
+  CHECK(legal(w) == all);
+  srse::WorldConfig none = latent_config();
+  none.params = {{"mask", "none"}};
+  GridMazeWorld explicit_none(srse::maze::load_maze(kLatentPath), none);
+  explicit_none.act(GridMazeWorld::kEast);
+  CHECK(legal(explicit_none) == all);
+}
+
+TEST_CASE("grid-maze: the mask header line, and the parameter that overrides it", "[maze][world]") {
+  const std::string text = "name: m\nmask: walls\n#####\n#S.G#\n#####\n";
+  const MazeFile m = srse::maze::parse_maze(text, "t.maze");
+  CHECK(m.mask == srse::maze::Mask::kWalls);
+  CHECK(m.header.back() == std::pair<std::string, std::string>{"mask", "walls"});
+  CHECK(legal(GridMazeWorld(m, srse::WorldConfig{})) == std::vector<std::uint32_t>{GridMazeWorld::kEast});
+  srse::WorldConfig none;
+  none.params = {{"mask", "none"}};
+  CHECK(legal(GridMazeWorld(m, none)) == std::vector<std::uint32_t>{0, 1, 2, 3});
+  CHECK(srse::maze::parse_maze("name: m\nmask: none\nSG\n", "t.maze").mask == srse::maze::Mask::kNone);
+
+  // A cell with no open neighbour (only a loaded state can put the robot there): all four.
+  srse::WorldConfig walls;
+  walls.params = {{"mask", "walls"}};
+  GridMazeWorld island(srse::maze::parse_maze("name: i\nS.G#.\n", "t.maze"), walls);
+  std::vector<std::uint8_t> state = island.save();
+  state[8] = 4;
+  island.load(state);
+  CHECK(legal(island) == std::vector<std::uint32_t>{0, 1, 2, 3});
+}
+
+TEST_CASE("grid-maze: acting on an unavailable response leaves the robot where it is", "[maze][world]") {
+  srse::WorldConfig config = latent_config();
+  config.params = {{"mask", "walls"}};
+  GridMazeWorld w(srse::maze::load_maze(kLatentPath), config);
+  w.reset(0);
+  w.act(GridMazeWorld::kNorth);  // (9,4): E and W are walls
+  for (const auto r : {GridMazeWorld::kEast, GridMazeWorld::kWest}) {
+    REQUIRE_NOTHROW(w.act(r));
+    CHECK(w.robot_row() == 9);
+    CHECK(w.robot_col() == 4);
+  }
+  CHECK(w.steps() == 3);  // and each still counts as a step
+}
+
+TEST_CASE("grid-maze: bad mask parameters are rejected with one line", "[maze][world]") {
+  const auto rejects = [](std::vector<std::pair<std::string, std::string>> params,
+                          const std::string& message) {
+    srse::WorldConfig config = latent_config();
+    config.params = std::move(params);
+    CHECK_THROWS_MATCHES(srse::create_grid_maze(config), srse::WorldError, Message(message));
+  };
+  rejects({{"mask", "wall"}}, "grid-maze: parameter mask: 'wall' is not walls or none");
+  rejects({{"mask", ""}}, "grid-maze: parameter mask: '' is not walls or none");
+  rejects({{"mask", "walls"}, {"mask", "none"}}, "grid-maze: parameter 'mask' given twice");
+  rejects({{"mask", "walls"}, {"slip", "0.1"}}, "grid-maze: unknown parameter 'slip'");
 }

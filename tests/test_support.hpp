@@ -29,8 +29,9 @@ struct PrivateDir {
   PrivateDir& operator=(const PrivateDir&) = delete;
 };
 
-inline std::shared_ptr<World> open_latent(std::uint64_t seed = 1) {
-  return open_world(latent_maze(), "", seed);
+inline std::shared_ptr<World> open_latent(
+    std::uint64_t seed = 1, std::vector<std::pair<std::string, std::string>> params = {}) {
+  return open_world(latent_maze(), "", seed, std::move(params));
 }
 
 }  // namespace srse::test

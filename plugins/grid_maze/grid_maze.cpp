@@ -35,9 +35,17 @@ GridMazeWorld::GridMazeWorld(const WorldConfig& config)
     : GridMazeWorld(maze::load_maze(config.world_file), config) {}
 
 GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
-    : maze_(std::move(maze)), seed_(config.seed) {
-  // The world has no parameters; a misspelt key must not silently run the wrong experiment.
-  for (const auto& [key, value] : config.params) fail("unknown parameter '" + key + "'");
+    : maze_(std::move(maze)), seed_(config.seed), mask_(maze_.mask) {
+  // One parameter, mask; a misspelt key must not silently run the wrong experiment.
+  bool mask_given = false;
+  for (const auto& [key, value] : config.params) {
+    if (key != "mask") fail("unknown parameter '" + key + "'");
+    if (mask_given) fail("parameter 'mask' given twice");
+    const auto mask = maze::parse_mask(value);
+    if (!mask) fail("parameter mask: '" + value + "' is not walls or none");
+    mask_ = *mask;
+    mask_given = true;
+  }
 
   info_.name = kPluginName;
   info_.version = kPluginVersion;
@@ -90,7 +98,16 @@ void GridMazeWorld::act(std::uint32_t response) {
 bool GridMazeWorld::done() const { return row_ == maze_.end_row && col_ == maze_.end_col; }
 
 void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
-  responses = {kNorth, kEast, kSouth, kWest};
+  const auto open = [&](std::uint32_t r) {
+    return maze_.is_open(row_ + kDeltaRow[r], col_ + kDeltaCol[r]);
+  };
+  bool any_open = false;
+  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r) any_open = any_open || open(r);
+  // On a cell with no open neighbour every move leaves the robot there: all are listed.
+  const bool all = mask_ == maze::Mask::kNone || !any_open;
+  responses.clear();
+  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r)
+    if (all || open(r)) responses.push_back(r);
 }
 
 std::vector<std::uint8_t> GridMazeWorld::save() const {

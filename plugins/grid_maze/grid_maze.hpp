@@ -8,9 +8,19 @@
 // and a move into a wall, or off the edge of the grid, leaves it where it is. A trial starts with
 // the robot on the start cell 'S' and is over when it stands on the end location 'G'.
 //
-// Parameters (WorldConfig::params): none. Any key is rejected with
-// `grid-maze: unknown parameter 'KEY'`. The world has no randomness; the seed is kept only so the
-// world behaves like every other plugin.
+// Availability (legal_responses(), the ABI's action mask) is the `mask` setting: `none` (the
+// default) lists all four responses always, exactly as before the mask existed; `walls` lists
+// only the moves that do not run into a wall or off the grid — the robot senses its walls, as
+// the paper's robot did with its infrared range detectors. (On a cell with no open neighbour,
+// which only a loaded state can put the robot on, all four are listed: each leaves it there.)
+// Acting on an unlisted response is what it always was: the robot stays where it is, and the
+// step counts. The setting is configuration, not state: it is neither saved nor hashed.
+//
+// Parameters (WorldConfig::params): `mask=walls|none`, which overrides the file's `mask:` header
+// line. A bad value is rejected with `grid-maze: parameter mask: 'X' is not walls or none`, a
+// repeated key with `grid-maze: parameter 'mask' given twice`, and any other key with
+// `grid-maze: unknown parameter 'KEY'`. The world has no randomness; the seed is kept only so
+// the world behaves like every other plugin.
 //
 // The latent-learning maze, worlds/latent-33.maze (33 locations; 9 steps from S to G up the
 // middle, 13 by the right arm, 15 by the left arm):
@@ -56,8 +66,8 @@ class GridMazeWorld : public World {
   static constexpr std::size_t kSavedSize = 20;
 
   /// Loads `config.world_file` and checks `config.params`. Throws WorldError on a bad file
-  /// (`file:line:col: reason`, or `file: cannot open: ...`) or an unknown parameter. The robot
-  /// starts on 'S'.
+  /// (`file:line:col: reason`, or `file: cannot open: ...`), an unknown parameter or a bad
+  /// `mask` value. The robot starts on 'S'.
   explicit GridMazeWorld(const WorldConfig& config);
   /// The same from an already parsed maze (`config.world_file` is not read).
   GridMazeWorld(maze::MazeFile maze, const WorldConfig& config);
@@ -72,7 +82,8 @@ class GridMazeWorld : public World {
   /// move is blocked and also after done(). response >= 4 throws WorldError, state unchanged.
   void act(std::uint32_t response) override;
   bool done() const override;
-  /// All four responses, always: the robot does not sense its walls.
+  /// Under mask walls, the directions whose cell is open (all four on a cell with none); under
+  /// mask none, all four.
   void legal_responses(std::vector<std::uint32_t>& responses) const override;
   std::vector<std::uint8_t> save() const override;
   /// Rejects (WorldError, state unchanged) bytes of the wrong size or magic, or a robot cell
@@ -90,6 +101,8 @@ class GridMazeWorld : public World {
   int robot_col() const { return col_; }
   std::uint64_t steps() const { return steps_; }
   std::uint64_t seed() const { return seed_; }
+  /// The mask in force: the `mask` parameter if given, else the file's `mask:` line, else none.
+  maze::Mask mask() const { return mask_; }
   /// The token of an open cell, or kNone for walls and cells outside the grid.
   std::uint32_t token_at(int row, int col) const;
 
@@ -100,6 +113,7 @@ class GridMazeWorld : public World {
   int row_ = 0, col_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t seed_ = 0;
+  maze::Mask mask_ = maze::Mask::kNone;
 };
 
 /// The plugin's factory (exported as `srse_create_world`): a GridMazeWorld from `config`.

@@ -15,7 +15,7 @@
 namespace srse::maze {
 namespace {
 
-constexpr std::array<std::string_view, 3> kAllowedKeys = {"name", "plugin", "description"};
+constexpr std::array<std::string_view, 4> kAllowedKeys = {"name", "plugin", "description", "mask"};
 constexpr std::string_view kPluginName = "grid-maze";
 
 [[noreturn]] void fail(const std::string& file, int line, int col, const std::string& reason) {
@@ -191,6 +191,7 @@ void MazeParser::read_header_line(std::string_view line, int line_no, std::size_
       static_cast<int>(key_len + 2 + (value.empty() ? 0 : raw_value.find_first_not_of(' ')));
   check_value(key, value, line_no, value_col);
   if (key == "name") maze_.name = value;
+  if (key == "mask") maze_.mask = *parse_mask(value);
   maze_.header.emplace_back(key, value);
   header_lines_.push_back(line_no);
 }
@@ -198,7 +199,7 @@ void MazeParser::read_header_line(std::string_view line, int line_no, std::size_
 void MazeParser::check_key(const std::string& key, int line_no) const {
   if (std::find(kAllowedKeys.begin(), kAllowedKeys.end(), key) == kAllowedKeys.end()) {
     fail(filename_, line_no, 1,
-         "unknown header key '" + key + "' (allowed: name, plugin, description)");
+         "unknown header key '" + key + "' (allowed: name, plugin, description, mask)");
   }
   for (std::size_t i = 0; i < maze_.header.size(); ++i) {
     if (maze_.header[i].first == key) {
@@ -216,6 +217,9 @@ void MazeParser::check_value(const std::string& key, const std::string& value, i
   }
   if (key == "plugin" && value != kPluginName) {
     fail(filename_, line_no, value_col, "plugin must be 'grid-maze', not '" + value + "'");
+  }
+  if (key == "mask" && !parse_mask(value)) {
+    fail(filename_, line_no, value_col, "mask must be 'walls' or 'none', not '" + value + "'");
   }
 }
 
@@ -279,6 +283,12 @@ MazeFile MazeParser::finish() {
 }
 
 }  // namespace
+
+std::optional<Mask> parse_mask(std::string_view text) {
+  if (text == "none") return Mask::kNone;
+  if (text == "walls") return Mask::kWalls;
+  return std::nullopt;
+}
 
 MazeFile parse_maze(std::string_view text, const std::string& filename) {
   if (text.size() > kMaxFileBytes) fail(filename, 1, 1, "file is larger than 1 MiB");

@@ -6,6 +6,7 @@
 //   name: latent-33          (required)
 //   plugin: grid-maze        (optional; if present it must say grid-maze)
 //   description: free text   (optional)
+//   mask: walls              (optional: walls or none, the default; see grid_maze.hpp)
 //   #########
 //   #...G####
 //   #.##.####
@@ -18,7 +19,8 @@
 //
 // Rules the parser enforces, each failure reported as a WorldError whose what() is exactly one
 // line `file:line:col: reason` (1-based line and column of the offending character):
-//   - only the keys name, plugin and description; each at most once; `name` non-empty;
+//   - only the keys name, plugin, description and mask; each at most once; `name` non-empty;
+//     `mask` is `walls` or `none`;
 //   - header lines come before the grid; the first line that is neither a comment, nor blank,
 //     nor `key: value` starts the grid;
 //   - blank lines (empty or spaces only) may come anywhere before the grid and after it, but a
@@ -30,6 +32,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -41,6 +44,13 @@ inline constexpr int kMaxRows = 256;
 inline constexpr int kMaxCols = 256;
 inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;  // 1 MiB
 
+/// Which responses the world lists as available (World::legal_responses): every one (kNone), or
+/// only those that do not move into a wall or off the grid (kWalls).
+enum class Mask { kNone, kWalls };
+
+/// "none" or "walls" (the `mask` header value and the `mask` parameter); nullopt otherwise.
+std::optional<Mask> parse_mask(std::string_view text);
+
 /// A parsed, validated maze file. Every invariant listed in the file comment above holds.
 struct MazeFile {
   std::string name;                                          ///< the `name` header value
@@ -51,6 +61,7 @@ struct MazeFile {
   int start_row = 0, start_col = 0;  ///< the 'S' cell
   int end_row = 0, end_col = 0;      ///< the 'G' cell
   std::vector<std::pair<int, int>> open_cells;  ///< every non-wall cell (row, col), row-major
+  Mask mask = Mask::kNone;                      ///< the `mask` header, kNone when absent
 
   /// True if (row, col) is inside the grid and not a wall. Anything outside is a wall.
   bool is_open(int row, int col) const {
