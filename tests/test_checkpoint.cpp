@@ -103,7 +103,7 @@ std::string checkpoint_at(Driver& d, std::size_t k, std::vector<std::uint64_t>& 
 
 TEST_CASE("the same seed twice: identical per-step hash sequences over 1000+ steps") {
   Driver a(9), b(9);
-  a.run.trials = b.run.trials = 12;
+  a.run.trials = b.run.trials = 30;
   const auto ha = a.hashes_from(*a.animat), hb = b.hashes_from(*b.animat);
   REQUIRE(ha.size() > 1000);
   CHECK(ha == hb);
@@ -266,7 +266,7 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
   FrameHeader version = h;
   version.plugin_version = "0.9.0";
   CHECK_THAT(rejection(reframed(version)),
-             Catch::Matchers::StartsWith("plugin: written by grid-maze 0.9.0, this is grid-maze 1.0.0"));
+             Catch::Matchers::StartsWith("plugin: written by grid-maze 0.9.0, this is grid-maze 1.1.0"));
 
   FrameHeader world = h;
   world.world_hash ^= 1;

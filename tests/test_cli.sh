@@ -14,7 +14,7 @@ expect 2 "srse: frobnicate: unknown command" -- "$srse" frobnicate
 expect 0 "" -- "$srse" run --help
 expect 0 "" -- "$srse" worlds --help
 expect 0 "" -- "$srse" worlds
-grep -q '^grid-maze *1.0.0' "$tmp/out" || { echo "FAIL: srse worlds does not list grid-maze 1.0.0"; fails=$((fails + 1)); }
+grep -q '^grid-maze *1.1.0' "$tmp/out" || { echo "FAIL: srse worlds does not list grid-maze 1.1.0"; fails=$((fails + 1)); }
 expect 2 "missing WORLD-FILE" -- "$srse" run
 expect 2 "unrecognised option" -- "$srse" run "$maze" --no-such-option
 expect 2 "--trials" -- "$srse" run "$maze" --trials 0
@@ -40,8 +40,10 @@ printf 'name: m\nmask: sometimes\n#S.G#\n' >"$tmp/mask.maze"
 expect 1 "mask.maze:2:7: mask must be 'walls' or 'none', not 'sometimes'" -- "$srse" run "$tmp/mask.maze"
 expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4
 cp "$tmp/out" "$tmp/no-mask"
+expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4 --param mask=walls  # what the file says
+cmp -s "$tmp/out" "$tmp/no-mask" || { echo "FAIL: --param mask=walls is not the run of latent-33's own mask: walls"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4 --param mask=none
-cmp -s "$tmp/out" "$tmp/no-mask" || { echo "FAIL: --param mask=none is not the run without it"; fails=$((fails + 1)); }
+cmp -s "$tmp/out" "$tmp/no-mask" && { echo "FAIL: --param mask=none does not override the file's mask: walls"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" run "$maze" --trials 3 --seed 4 --param mask=walls --record "$tmp/walls.srr"
 cmp -s "$tmp/out" "$tmp/no-mask" && { echo "FAIL: --param mask=walls changed nothing"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" replay "$tmp/walls.srr" --verify
@@ -78,7 +80,7 @@ expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --worl
 for f in latent-learning.csv latent-learning.png latent-learning.svg latent-learning.gp latent-learning.dat; do
   [ -s "$tmp/exp1/$f" ] || { echo "FAIL: experiment did not write $f"; fails=$((fails + 1)); }
 done
-head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
+head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
 [ "$(wc -l <"$tmp/exp1/latent-learning.csv")" -eq $((1 + 3 * 3 * 12)) ] || { echo "FAIL: CSV rows"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --world "$maze" --agent all --out "$tmp/exp2" --jobs 2
 cmp -s "$tmp/exp1/latent-learning.csv" "$tmp/exp2/latent-learning.csv" || { echo "FAIL: --jobs 2 changed the results"; fails=$((fails + 1)); }

@@ -70,30 +70,35 @@ TEST_CASE("latent learning: groups are clones until their conditions differ") {
 }
 
 namespace {
-// Figure 3's shape (§3.2), which every latent-learning run must show: group 2's first rewarded
-// trials fall abruptly, group 3 (never rewarded) stays flat, group 1 improves gradually.
+// Figure 3's shape (§3.2), which every latent-learning run must show: group 2's first trials
+// with the goal fall abruptly, group 3 (never rewarded) stays flat, group 1 improves gradually.
+// Group 2's goal is first asserted at trial 11 (protocol "asserted") or 12 ("found": the reward
+// is found at the end of trial 11).
 void check_figure3_shape(const ExperimentResult& r) {
   const auto& g1 = r.stats[0][0];
   const auto& g2 = r.stats[0][1];
   const auto& g3 = r.stats[0][2];
+  const int first_goal = r.config.protocol == RewardProtocol::kFound ? 12 : 11;
   const double g2_before = mean_over(g2, 1, 10), g3_before = mean_over(g3, 1, 10);
   INFO("group 2 trials 1-10 " << g2_before << ", trial 12 " << g2[11].mean << " (median "
                               << g2[11].median << ", optimal " << g2[11].optimal << ")");
   INFO("group 1 trials 1-3 " << mean_over(g1, 1, 3) << ", 8-10 " << mean_over(g1, 8, 10)
                              << ", trial 12 " << g1[11].mean);
   INFO("group 3 trials 1-10 " << g3_before << ", trial 12 " << g3[11].mean);
-  // Group 2, unrewarded, explores like group 3 (they are clones) ...
+  // Group 2, with no goal, explores like group 3 (they are clones) ...
   CHECK(g2_before == g3_before);
-  // ... and the first rewarded trials fall abruptly: trial 12's mean is below a fifth of its
-  // own mean over trials 1-10.
+  for (int t = 1; t < first_goal; ++t) CHECK(g2[t - 1].mean == g3[t - 1].mean);
+  // ... and its first trials with the goal fall abruptly: trial 12's mean is below a fifth of
+  // its own mean over trials 1-10.
+  CHECK(g2[first_goal - 1].mean < 0.2 * g2_before);
   CHECK(g2[11].mean < 0.2 * g2_before);
   // Group 3, never rewarded, shows no such drop.
   CHECK(g3[11].mean > 0.6 * g3_before);
   // Group 1 improves gradually: later trials are faster than early ones, but there is no
   // single abrupt fall — every trial-to-trial drop over trials 2-10 is less than half the one
-  // group 2 makes at trial 11.
+  // group 2 makes at its first trial with the goal.
   CHECK(mean_over(g1, 8, 10) < 0.6 * mean_over(g1, 1, 3));
-  const double g2_drop = g2[9].mean - g2[10].mean;
+  const double g2_drop = g2[first_goal - 2].mean - g2[first_goal - 1].mean;
   for (int t = 2; t <= 10; ++t) CHECK(g1[t - 2].mean - g1[t - 1].mean < 0.5 * g2_drop);
 }
 }  // namespace
@@ -109,10 +114,33 @@ TEST_CASE("latent learning: group 2 drops sharply at the first rewarded trials; 
   // stays above 9 because a minority have not yet linked start and end.
   CHECK(g2[11].median == r.shortest_route);
   CHECK(g2[11].optimal >= 0.7);
-  CHECK(g2[10].mean < 0.2 * mean_over(g2, 1, 10));  // the drop is already at trial 11
   CHECK(g3[11].optimal < 0.05);
   // At trial 12 more group-2 animats take the shortest route (the paper's 97% against 87%).
   CHECK(g2[11].optimal > g1[11].optimal);
+}
+
+TEST_CASE("latent learning: both reward protocols, on both layouts, keep figure 3's shape") {
+  // The protocol decides only when group 2's goal is first asserted; the shape must not depend
+  // on it, nor on the layout of the three-path maze.
+  for (const char* maze : {"latent-33.maze", "latent-33-v1.maze"}) {
+    for (RewardProtocol protocol : {RewardProtocol::kFound, RewardProtocol::kAsserted}) {
+      INFO(maze << ", reward protocol " << protocol_name(protocol));
+      ExperimentConfig c = latent_config({AgentKind::kSrse});
+      c.world_file = (test::source_dir() / "worlds" / maze).string();
+      c.protocol = protocol;
+      const ExperimentResult r = run_experiment(c);
+      check_figure3_shape(r);
+      const auto& g2 = r.stats[0][1];
+      const auto& g3 = r.stats[0][2];
+      if (protocol == RewardProtocol::kFound) {
+        // Trial 11 is the reward day: the reward is found on arrival, so group 2 still runs it
+        // exactly as its clones in group 3 do.
+        CHECK(g2[10].mean == g3[10].mean);
+      } else {
+        CHECK(g2[10].mean < 0.2 * mean_over(g2, 1, 10));  // the drop is at trial 11
+      }
+    }
+  }
 }
 
 TEST_CASE("latent learning: the Q-learning animats' group 2 shows no sharp drop at trial 12") {
@@ -185,7 +213,12 @@ TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
   const std::string csv = results_csv(r);
   CHECK(csv.rfind(std::string(kResultsCsvHeader) + "\n", 0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 2 * 3 * 12);
-  CHECK(csv.find("latent-learning,q,group 2,\"no reward until trial 11\",12,1,5,") !=
+  // rewarded (reward in the end location) and goal (asserted at trial start), under "found":
+  CHECK(csv.find("latent-learning,q,group 2,\"no reward until trial 11\",11,1,0,5,") !=
+        std::string::npos);
+  CHECK(csv.find("latent-learning,q,group 2,\"no reward until trial 11\",12,1,1,5,") !=
+        std::string::npos);
+  CHECK(csv.find("latent-learning,srse,group 1,\"rewarded every trial\",1,1,0,5,") !=
         std::string::npos);
   const std::string table = results_table(r);
   CHECK(table.find("srse animats") != std::string::npos);
@@ -327,6 +360,7 @@ TEST_CASE("experiments pass the world's mask to every agent") {
     ExperimentConfig none = latent_config({agent});
     none.trials = 3;
     none.groups = {Group{"g", "never rewarded", 0, false}};
+    none.world_params = {{"mask", "none"}};  // over latent-33.maze's `mask: walls`
     ExperimentConfig walls = none;
     walls.world_params = {{"mask", "walls"}};
     const ExperimentResult a = run_experiment(none), b = run_experiment(walls);

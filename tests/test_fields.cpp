@@ -76,7 +76,7 @@ struct Perturb {
 // stopped in the middle of a step.
 AnimatState rich_state() {
   Animat a(test::open_latent(3), Params{}, 3);
-  for (int t = 0; t < 4; ++t) a.run_trial(TrialSpec{});
+  for (int t = 0; t < 10; ++t) a.run_trial(TrialSpec{});
   TrialSpec rewarded;
   rewarded.rewarded = true;
   a.begin_trial(rewarded);

@@ -26,6 +26,8 @@ using Catch::Matchers::Message;
 using Cell = std::pair<int, int>;
 
 const std::string kLatentPath = std::string(SRSE_SOURCE_DIR) + "/worlds/latent-33.maze";
+// The world tests below use the first layout, which is kept unchanged (worlds/latent-33-v1.maze).
+const std::string kFirstLayoutPath = std::string(SRSE_SOURCE_DIR) + "/worlds/latent-33-v1.maze";
 
 // The message of the WorldError that parsing `text` throws, or "(no error)".
 std::string parse_error(std::string_view text) {
@@ -77,7 +79,7 @@ void simple_paths(const MazeFile& m, int r, int c, std::set<Cell>& on_path, int 
 
 srse::WorldConfig latent_config() {
   srse::WorldConfig config;
-  config.world_file = kLatentPath;
+  config.world_file = kFirstLayoutPath;
   config.seed = 7;
   return config;
 }
@@ -123,34 +125,53 @@ std::string rows_of(const std::string& row, int n) {
 TEST_CASE("latent-33.maze: 33 locations, S at the bottom, G at the top", "[maze]") {
   const MazeFile m = srse::maze::load_maze(kLatentPath);
   CHECK(m.name == "latent-33");
-  REQUIRE(m.header.size() == 2);
+  REQUIRE(m.header.size() >= 2);
   CHECK(m.header[0] == std::pair<std::string, std::string>{"name", "latent-33"});
   CHECK(m.header[1] == std::pair<std::string, std::string>{"plugin", "grid-maze"});
-  CHECK(m.rows == 12);
-  CHECK(m.cols == 9);
   CHECK(m.open_cells.size() == 33);
-  CHECK(m.start_row == 10);
-  CHECK(m.start_col == 4);
-  CHECK(m.end_row == 1);
-  CHECK(m.end_col == 4);
-  CHECK(m.grid[10] == "#...S..##");
-  CHECK(m.grid[1] == "#...G####");
+  CHECK(m.mask == srse::maze::Mask::kWalls);  // the robot senses its walls (§3.2)
+  CHECK(m.start_row == m.rows - 2);  // the bottom row of the maze
+  CHECK(m.end_row == 1);             // the top row
   // open_cells is row-major.
-  CHECK(m.open_cells.front() == Cell{1, 1});
-  CHECK(m.open_cells.back() == Cell{10, 6});
   for (std::size_t i = 1; i < m.open_cells.size(); ++i) CHECK(m.open_cells[i - 1] < m.open_cells[i]);
 }
 
-TEST_CASE("latent-33.maze: routes of 9 (middle), 13 (right) and 15 (left) steps", "[maze]") {
+TEST_CASE("latent-33.maze: three paths that converge before the end, the shortest 9 steps",
+          "[maze]") {
   const MazeFile m = srse::maze::load_maze(kLatentPath);
+  CHECK(shortest_route(m) == 9);
+  // Exactly three simple paths from the start to the end, of three different lengths.
+  std::set<Cell> on_path{{m.start_row, m.start_col}};
+  std::vector<int> lengths;
+  simple_paths(m, m.start_row, m.start_col, on_path, 0, lengths);
+  std::multiset<int> sorted(lengths.begin(), lengths.end());
+  REQUIRE(sorted.size() == 3);
+  CHECK(*sorted.begin() == 9);
+  CHECK(std::set<int>(lengths.begin(), lengths.end()).size() == 3);
+  // The end has one way in: the final alley all three paths share. Blocking the cell before
+  // the end leaves no route; blocking any other single cell leaves at least one.
+  std::vector<Cell> ways_in;
+  for (const auto& [dr, dc] : std::vector<Cell>{{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+    const Cell c{m.end_row + dr, m.end_col + dc};
+    if (std::find(m.open_cells.begin(), m.open_cells.end(), c) != m.open_cells.end())
+      ways_in.push_back(c);
+  }
+  REQUIRE(ways_in.size() == 1);
+  CHECK(shortest_route(m, {ways_in[0]}) == -1);
+}
+
+TEST_CASE("latent-33-v1.maze: the first layout, routes of 9, 13 and 15 steps", "[maze]") {
+  const MazeFile m = srse::maze::load_maze(kFirstLayoutPath);
+  CHECK(m.name == "latent-33-v1");
+  CHECK(m.open_cells.size() == 33);
+  CHECK(m.grid[10] == "#...S..##");
+  CHECK(m.grid[1] == "#...G####");
   CHECK(shortest_route(m) == 9);
   // Block the middle below the point where the right arm rejoins it (row 4).
   CHECK(shortest_route(m, {{5, 4}}) == 13);
   // Block the middle and the right arm: only the left arm is left.
   CHECK(shortest_route(m, {{7, 4}, {7, 6}}) == 15);
   CHECK(shortest_route(m, {{7, 4}, {7, 6}, {7, 1}}) == -1);
-
-  // And there are no other routes: exactly three simple paths, of those lengths.
   std::set<Cell> on_path{{m.start_row, m.start_col}};
   std::vector<int> lengths;
   simple_paths(m, m.start_row, m.start_col, on_path, 0, lengths);
@@ -292,8 +313,8 @@ TEST_CASE("grid-maze: info", "[maze][world]") {
   const auto world = srse::create_grid_maze(latent_config());
   const srse::WorldInfo& info = world->info();
   CHECK(info.name == "grid-maze");
-  CHECK(info.version == "1.0.0");
-  CHECK(info.world_name == "latent-33");
+  CHECK(info.version == "1.1.0");
+  CHECK(info.world_name == "latent-33-v1");
   REQUIRE(info.tokens.size() == 33);
   CHECK(info.tokens.front() == "loc:1,1");
   CHECK(info.tokens[1] == "loc:1,2");
@@ -436,7 +457,7 @@ TEST_CASE("grid-maze: save and load", "[maze][world]") {
     CHECK_THROWS_WITH(w.load({}), "grid-maze: saved state has 0 bytes, expected 20");
     CHECK_THROWS_WITH(w.load(with(8, 5)),
                       "grid-maze: saved state puts the robot at row 9, column 5, which is not an "
-                      "open cell of maze 'latent-33'");
+                      "open cell of maze 'latent-33-v1'");
   }
 }
 
@@ -493,7 +514,7 @@ TEST_CASE("grid-maze: render", "[maze][world]") {
 TEST_CASE("grid-maze: mask walls lists exactly the moves that do not hit a wall", "[maze][world]") {
   srse::WorldConfig config = latent_config();
   config.params = {{"mask", "walls"}};
-  GridMazeWorld w(srse::maze::load_maze(kLatentPath), config);
+  GridMazeWorld w(srse::maze::load_maze(kFirstLayoutPath), config);
   CHECK(w.mask() == srse::maze::Mask::kWalls);
   constexpr auto N = GridMazeWorld::kNorth, E = GridMazeWorld::kEast, S = GridMazeWorld::kSouth,
                  W = GridMazeWorld::kWest;
@@ -534,7 +555,7 @@ TEST_CASE("grid-maze: mask walls lists exactly the moves that do not hit a wall"
 
 TEST_CASE("grid-maze: mask none, the default, lists all four everywhere", "[maze][world]") {
   const std::vector<std::uint32_t> all{0, 1, 2, 3};
-  const auto world = srse::create_grid_maze(latent_config());  // latent-33 has no mask: line
+  const auto world = srse::create_grid_maze(latent_config());  // latent-33-v1 has no mask: line
   auto& w = dynamic_cast<GridMazeWorld&>(*world);
   CHECK(w.mask() == srse::maze::Mask::kNone);
   w.reset(0);
@@ -543,7 +564,7 @@ TEST_CASE("grid-maze: mask none, the default, lists all four everywhere", "[maze
   CHECK(legal(w) == all);
   srse::WorldConfig none = latent_config();
   none.params = {{"mask", "none"}};
-  GridMazeWorld explicit_none(srse::maze::load_maze(kLatentPath), none);
+  GridMazeWorld explicit_none(srse::maze::load_maze(kFirstLayoutPath), none);
   explicit_none.act(GridMazeWorld::kEast);
   CHECK(legal(explicit_none) == all);
 }
@@ -572,7 +593,7 @@ TEST_CASE("grid-maze: the mask header line, and the parameter that overrides it"
 TEST_CASE("grid-maze: acting on an unavailable response leaves the robot where it is", "[maze][world]") {
   srse::WorldConfig config = latent_config();
   config.params = {{"mask", "walls"}};
-  GridMazeWorld w(srse::maze::load_maze(kLatentPath), config);
+  GridMazeWorld w(srse::maze::load_maze(kFirstLayoutPath), config);
   w.reset(0);
   w.act(GridMazeWorld::kNorth);  // (9,4): E and W are walls
   for (const auto r : {GridMazeWorld::kEast, GridMazeWorld::kWest}) {

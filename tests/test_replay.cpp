@@ -94,9 +94,11 @@ TEST_CASE("a divergence is reported at its event, naming what differs") {
 }
 
 TEST_CASE("seeking to any event gives the state stepping there gives") {
-  const std::string image = record(6, 2, 2, 40);
+  const std::string image = record(6, 4, 4, 40);
   FrameHeader h;
   const ReplayData d = decode_replay(image, &h);
+  const std::size_t n = d.events.size();
+  REQUIRE(n > 200);  // several seek points (every 40 events) to choose from
   ReplayPlayer stepper(d, h);
   std::vector<std::uint64_t> hashes{stepper.animat().state_hash()};
   while (stepper.position() < stepper.size()) {
@@ -105,7 +107,7 @@ TEST_CASE("seeking to any event gives the state stepping there gives") {
   }
   ReplayPlayer seeker(d, h);
   for (std::size_t k : {std::size_t(5), std::size_t(200), std::size_t(0), std::size_t(41),
-                        std::size_t(40), d.events.size(), std::size_t(120), std::size_t(119)}) {
+                        std::size_t(40), n, std::size_t(120), std::size_t(119), n - 1}) {
     seeker.seek(k);
     INFO("seek to " << k);
     CHECK(seeker.position() == k);
@@ -144,8 +146,8 @@ TEST_CASE("the shipped replays verify and end on their pinned hashes") {
     std::uint64_t final_hash;
     std::size_t events;
   } shipped[] = {
-      {"replays/explore.srr", 0xca73f8fce913844full, 675},
-      {"replays/valenced.srr", 0x83e44f1fe97a3064ull, 11},
+      {"replays/explore.srr", 0x9156f15428f6efabull, 275},
+      {"replays/valenced.srr", 0x67d4e0b3ce4a800full, 11},
   };
   for (const auto& s : shipped) {
     INFO(s.file);

@@ -36,12 +36,12 @@ done
 # At the documented minimum size no number or word is cut: the path's Pv and the goal's reward.
 for size in 80x24 100x30; do
   "$srse" view replays/valenced.srr --keys tests/view/replay-steps.keys --size $size >"$tmp/fit.txt"
-  grep -q " 7\.000 " "$tmp/fit.txt" && grep -q " 2\.000 " "$tmp/fit.txt" && grep -q "p=1 reward " "$tmp/fit.txt" ||
+  grep -q " 6\.016 " "$tmp/fit.txt" && grep -q " 1\.016 " "$tmp/fit.txt" && grep -q "p=1 reward " "$tmp/fit.txt" ||
     { fail "a field is cut at $size"; cat "$tmp/fit.txt"; }
 done
 
 # An operator session written from the viewer replays exactly.
-printf 'space o 1 1 2 4 3 G type:loc:10,4 enter o space space space w type:%s enter q\n' "$tmp/op.srr" >"$tmp/op.keys"
+printf 'space o 1 1 2 4 3 G type:loc:10,5 enter o space space space w type:%s enter q\n' "$tmp/op.srr" >"$tmp/op.keys"
 "$srse" view worlds/latent-33.maze --seed 3 --keys "$tmp/op.keys" --dump-screen "$tmp/op.txt" || fail "operator session"
 grep -q "wrote $tmp/op.srr" "$tmp/op.txt" || fail "the viewer did not say it wrote the replay"
 "$srse" replay "$tmp/op.srr" --verify >"$tmp/out" 2>&1 || { fail "operator session does not verify"; cat "$tmp/out"; }
@@ -49,12 +49,12 @@ grep -q "every hash matches" "$tmp/out" || fail "no verification line"
 "$srse" inspect "$tmp/op.srr" --json | grep -q '"events": 1[0-9]' || fail "the replay does not hold the session's events"
 
 # Removing a goal is not satisfying it, even when its sign is active (the robot's own place).
-printf 'space G type:10,4 enter x\n' >"$tmp/rm.keys"
+printf 'space G type:10,5 enter x\n' >"$tmp/rm.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/rm.keys" >"$tmp/rm.txt"
 grep -q "satisfied" "$tmp/rm.txt" && { fail "a goal removed with x is shown as satisfied"; head -20 "$tmp/rm.txt"; }
 grep -q "(none: exploring)" "$tmp/rm.txt" || fail "x did not remove the goal"
 # ...while a goal reached is (the valenced trial's last step).
-grep -q "satisfied: loc:1,4" tests/view/replay-end.golden || fail "replay-end.golden lost its satisfied goal"
+grep -q "satisfied: loc:1,5" tests/view/replay-end.golden || fail "replay-end.golden lost its satisfied goal"
 
 # A checkpoint written from the viewer resumes.
 printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
@@ -145,14 +145,14 @@ at=$(status_step "$tmp/seek.txt")
 [ -n "$at" ] && grep -qF "g: cancelled at step $at (of 99999999999)" "$tmp/seek.txt" ||
   { fail "a key does not cancel a seek (or the seek did not stop there)"; tail -2 "$tmp/seek.txt"; }
 printf 'g type:2500 enter tick:5\n' >"$tmp/seek.keys"
-"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 2500 | trial 5 " ||
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 2500 | trial 13 " ||
   fail "ticks do not take a seek to its step"
 printf 'g type:2500 enter\n' >"$tmp/seek.keys"
 "$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" >"$tmp/seek.txt"
 [ "$(status_step "$tmp/seek.txt")" -lt 2500 ] && grep -q "seeking step" "$tmp/seek.txt" ||
   fail "a seek of 2500 steps is done in one tick"
 printf 'g type:2500 enter tick:5 g type:100 enter\n' >"$tmp/seek.keys"
-"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 100 | .* event 100/2504 " ||
+"$srse" view worlds/latent-33.maze --keys "$tmp/seek.keys" | tail -1 | grep -q "^ step 100 | .* event 100/2512 " ||
   fail "a seek back is not done at once"
 
 # A jump target is digits (after an e for an event): anything else is refused and says so.
@@ -190,7 +190,7 @@ says replays/valenced.srr 'b' "at the start: there is nothing to step back to"
 says replays/valenced.srr 'g type:e11 enter space' "the end of the recording (11 events)"
 says replays/valenced.srr 'g type:e11 enter n' "the end of the recording (11 events)"
 says replays/valenced.srr 'g type:e11 enter r' "r: the end of the recording (11 events)"
-says replays/valenced.srr 'g type:99999 enter' "g: stopped at step 4036: the end of the recording (11 events)"
+says replays/valenced.srr 'g type:99999 enter' "g: stopped at step 1744: the end of the recording (11 events)"
 says replays/valenced.srr 'Z' "unknown key 'Z' (? for help)"
 says replays/valenced.srr 'enter' "enter does nothing here (? for help)"
 says replays/valenced.srr '-' "-: already the slowest (x1)"

@@ -183,5 +183,5 @@ std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
 }  // namespace srse
 
 // The exported version string must be a literal; keep it equal to info().version.
-static_assert(std::string_view(srse::GridMazeWorld::kPluginVersion) == "1.0.0");
-SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.0.0")
+static_assert(std::string_view(srse::GridMazeWorld::kPluginVersion) == "1.1.0");
+SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.1.0")

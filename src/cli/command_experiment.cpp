@@ -50,6 +50,11 @@ struct ExperimentCommand final : Command {
     if (config_.params.vlpb)
       throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
     check_baselines();
+    try {
+      config_.protocol = parse_protocol(protocol_);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--reward-protocol: ") + e.what());
+    }
     config_.world_params = world_params(params_);
     config_.groups = config_.name == "vlpb" ? vlpb_groups() : latent_learning_groups(reward_trial_);
     return true;
@@ -94,6 +99,9 @@ struct ExperimentCommand final : Command {
       ("trials", po::value(&config_.trials)->default_value(config_.trials), "trials per animat")
       ("reward-trial", po::value(&reward_trial_)->default_value(reward_trial_),
        "latent-learning: first rewarded trial of group 2")
+      ("reward-protocol", po::value(&protocol_)->default_value(protocol_),
+       "when the goal is asserted: 'found' (reward found on arrival, goal from the next trial) "
+       "or 'asserted' (goal asserted at the start of each rewarded trial)")
       ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
       ("world", po::value(&config_.world_file)->default_value(config_.world_file), "world file")
       ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
@@ -164,6 +172,7 @@ struct ExperimentCommand final : Command {
   }();
   std::uint32_t reward_trial_ = 11;
   std::string agent_ = "srse";
+  std::string protocol_ = "found";
   std::string out_ = "results";
   bool no_plot_ = false;
 };

@@ -20,7 +20,7 @@ namespace srse {
 namespace fs = std::filesystem;
 
 const char* const kResultsCsvHeader =
-    "experiment,agent,group,label,trial,rewarded,animats,mean,median,ci95_low,ci95_high,"
+    "experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,"
     "p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route";
 
 namespace {
@@ -111,9 +111,10 @@ std::string results_csv(const ExperimentResult& r) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
       const Group& group = r.config.groups[g];
       for (const TrialStats& s : r.stats[a][g]) {
-        out += format("%s,%s,%s,\"%s\",%u,%d,%u,%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%llu\n",
+        out += format("%s,%s,%s,\"%s\",%u,%d,%d,%u,%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%llu\n",
                       r.config.name.c_str(), agent_name(r.config.agents[a]), group.name.c_str(),
-                      group.label.c_str(), s.trial, group.rewarded(s.trial) ? 1 : 0, s.animats,
+                      group.label.c_str(), s.trial, group.rewarded(s.trial) ? 1 : 0,
+                      group.goal_asserted(s.trial, r.config.protocol) ? 1 : 0, s.animats,
                       s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
                       s.reached, static_cast<unsigned long long>(r.shortest_route));
       }
@@ -125,9 +126,9 @@ std::string results_csv(const ExperimentResult& r) {
 std::string results_table(const ExperimentResult& r) {
   std::string out;
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
-    out += format("%s animats (%u per group), mean steps per trial [%% on the shortest route, %llu "
-                  "steps]\n",
-                  agent_name(r.config.agents[a]), r.config.animats,
+    out += format("%s animats (%u per group, reward protocol %s), mean steps per trial [%% on the "
+                  "shortest route, %llu steps]\n",
+                  agent_name(r.config.agents[a]), r.config.animats, protocol_name(r.config.protocol),
                   static_cast<unsigned long long>(r.shortest_route));
     out += "trial";
     for (const Group& g : r.config.groups) out += format(" %20s", g.name.c_str());
@@ -136,13 +137,18 @@ std::string results_table(const ExperimentResult& r) {
       out += format("%5u", t + 1);
       for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
         const TrialStats& s = r.stats[a][g][t];
-        out += format(" %12.1f%s[%3.0f%%]", s.mean, r.config.groups[g].rewarded(t + 1) ? "*" : " ",
-                      100 * s.optimal);
+        const Group& group = r.config.groups[g];
+        const char* mark = group.goal_asserted(t + 1, r.config.protocol) ? "*"
+                           : group.rewarded(t + 1)                       ? "o"
+                                                                         : " ";
+        out += format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal);
       }
       out += "\n";
     }
   }
-  out += "(* rewarded trial)\n";
+  out += r.config.protocol == RewardProtocol::kFound
+             ? "(o reward found on arrival; * goal asserted at the start of the trial)\n"
+             : "(* rewarded: goal asserted at the start of the trial)\n";
   return out;
 }
 
@@ -195,7 +201,8 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
   const std::string name = r.config.name;
   const std::string title =
       name + ": " + r.config.world_file.substr(r.config.world_file.find_last_of('/') + 1) + ", " +
-      std::to_string(r.config.animats) + " animats per group";
+      std::to_string(r.config.animats) + " animats per group, reward " +
+      (r.config.protocol == RewardProtocol::kFound ? "found on arrival" : "asserted at trial start");
   std::string script;
   script += "if (!exists('png')) png = " + gnuplot_quote((dir / (name + ".png")).string()) + "\n";
   script += "if (!exists('svg')) svg = " + gnuplot_quote((dir / (name + ".svg")).string()) + "\n";

@@ -33,6 +33,16 @@ AgentKind parse_agent(const std::string& name) {
   throw std::invalid_argument("unknown agent '" + name + "' (srse, q, dyna-q or all)");
 }
 
+const char* protocol_name(RewardProtocol p) {
+  return p == RewardProtocol::kAsserted ? "asserted" : "found";
+}
+
+RewardProtocol parse_protocol(const std::string& name) {
+  if (name == "asserted") return RewardProtocol::kAsserted;
+  if (name == "found") return RewardProtocol::kFound;
+  throw std::invalid_argument("unknown reward protocol '" + name + "' (asserted or found)");
+}
+
 std::vector<Group> latent_learning_groups(std::uint32_t reward_trial) {
   return {
       Group{"group 1", "rewarded every trial", 1, false},
@@ -83,7 +93,7 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, cons
   AnimatRun run;
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
     TrialSpec spec;
-    spec.rewarded = g.rewarded(t);
+    spec.rewarded = g.goal_asserted(t, c.protocol);
     spec.max_steps = c.max_steps;
     const TrialResult r = animat.run_trial(spec);
     run.steps.push_back(r.steps);

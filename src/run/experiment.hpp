@@ -23,13 +23,30 @@ const char* agent_name(AgentKind kind);
 /// "srse", "q" or "dyna-q"; throws std::invalid_argument otherwise.
 AgentKind parse_agent(const std::string& name);
 
+/// When the SRS/E animat's goal is asserted, relative to the reward (srse-experiment(1),
+/// REWARD PROTOCOL). The reward day is the first trial with reward in the end location.
+enum class RewardProtocol {
+  kAsserted,  ///< the end location is asserted as the goal at the start of every rewarded trial
+  kFound,     ///< the reward is found on arrival; the goal is asserted from the next trial on
+};
+const char* protocol_name(RewardProtocol p);
+/// "asserted" or "found"; throws std::invalid_argument otherwise.
+RewardProtocol parse_protocol(const std::string& name);
+
 struct Group {
   std::string name;   ///< e.g. "group 2"
   std::string label;  ///< e.g. "no reward until trial 11"
   std::uint32_t first_rewarded_trial = 1;  ///< 0: never rewarded
   bool vlpb = false;  ///< the SRS/E animats of this group use valence level pre-bias
+  /// Reward is in the end location in this trial (what the Q-learning animats are paid).
   bool rewarded(std::uint32_t trial) const {
     return first_rewarded_trial != 0 && trial >= first_rewarded_trial;
+  }
+  /// The SRS/E animat's goal is asserted at the start of this trial: in a rewarded trial, or
+  /// (found) in a trial after one in which reward was found.
+  bool goal_asserted(std::uint32_t trial, RewardProtocol protocol) const {
+    return protocol == RewardProtocol::kAsserted ? rewarded(trial)
+                                                 : trial > 1 && rewarded(trial - 1);
   }
 };
 
@@ -45,6 +62,7 @@ struct ExperimentConfig {
   std::uint64_t max_steps = 10000;
   std::uint64_t seed = 1;
   unsigned jobs = 1;
+  RewardProtocol protocol = RewardProtocol::kFound;
   Params params;               ///< SRS/E parameters (vlpb is set per group)
   QParams q;                   ///< Q-learning and Dyna-Q parameters
 };
