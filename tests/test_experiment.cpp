@@ -270,6 +270,29 @@ TEST_CASE("delays 1-2: every group keeps figure 3's shape, and group 1 is no slo
   }
 }
 
+TEST_CASE("delays 1-4: group 2 still drops abruptly, group 3 stays flat, group 1 within 1.5x of t = 1") {
+  // With delays up to 4, group 1 learns so fast that its first falls can exceed half of group
+  // 2's drop, which check_figure3_shape calls not gradual (doc/reproduction.md: 3 seeds of 5).
+  // That check is not weakened here; this test states only what does hold for 1-4.
+  ExperimentConfig c = latent_config({AgentKind::kSrse});
+  c.params.creation_delays = {1, 2, 3, 4};
+  const ExperimentResult r = run_experiment(c);
+  const auto& g1 = r.stats[0][0];
+  const auto& g2 = r.stats[0][1];
+  const auto& g3 = r.stats[0][2];
+  const double g2_before = mean_over(g2, 1, 10);
+  INFO("group 2 trials 1-10 " << g2_before << ", trial 12 " << g2[11].mean);
+  for (int t = 1; t <= 11; ++t) CHECK(g2[t - 1].mean == g3[t - 1].mean);
+  CHECK(g2[11].mean < 0.2 * g2_before);
+  CHECK(g3[11].mean > 0.6 * mean_over(g3, 1, 10));
+  CHECK(mean_over(g1, 8, 10) < 0.6 * mean_over(g1, 1, 3));
+  const auto& with_t1 = latent_result().stats[0][0];
+  for (int t = 11; t <= 14; ++t) {
+    INFO("trial " << t << ": delays 1-4 " << g1[t - 1].mean << ", t = 1 " << with_t1[t - 1].mean);
+    CHECK(g1[t - 1].mean <= 1.5 * with_t1[t - 1].mean);
+  }
+}
+
 TEST_CASE("delays 1-2: alpha and beta change which routes the animats take") {
   // §3.2: α and β "primarily determine which path the animat will select through the DPM".
   // That needs predictions that can fail: with t = 1 in a deterministic maze none does, and
