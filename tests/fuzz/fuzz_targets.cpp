@@ -5,9 +5,10 @@
 //                            if that succeeds restore_animat. Most mutations die at the frame
 //                            checksums, which is itself worth checking.
 //   FUZZ_CHECKPOINT_PAYLOAD  the input is a raw checkpoint payload; it is framed with valid
-//                            checksums (a grid-maze 1.0.0 header for worlds/latent-33.maze) and
-//                            then decoded and restored, so hostile content reaches the Cereal layer,
-//                            Agent::from_state and Animat::restore.
+//                            checksums (a header for worlds/latent-33-v1.maze with the version of
+//                            the grid-maze plugin that is loaded) and then decoded and restored, so
+//                            hostile content reaches the Cereal layer, Agent::from_state and
+//                            Animat::restore.
 //   FUZZ_MAZE                the input is the text of a .maze file: srse::maze::parse_maze.
 //   FUZZ_REPLAY              the input is a replay image (.srr): srse::decode_replay.
 //   FUZZ_REPLAY_PAYLOAD      the input is a raw replay payload, framed with valid checksums like
@@ -16,8 +17,11 @@
 //                            re-executed) and seeked to its middle, as `srse replay` would.
 //
 // The documented errors of each loader are caught; anything else — another exception (including
-// std::bad_alloc), a crash, a sanitizer report, a timeout — is a finding. The checkpoint targets
-// name their world by the relative path worlds/latent-33.maze: run them from the source root.
+// std::bad_alloc), a crash, a sanitizer report, a timeout — is a finding. The checkpoint and
+// replay payload targets name their world by the relative path worlds/latent-33-v1.maze (the
+// checkpoint targets check it is there): run them from the source root. It is the layout the
+// payload seeds were recorded on, kept unchanged; worlds/latent-33.maze was redrawn, and a
+// payload whose tokens are not the world's stops before Animat::restore.
 // The same file is linked with regression_main.cpp to replay the corpora in `meson test`.
 #include <cstddef>
 #include <cstdint>
@@ -63,34 +67,34 @@ namespace {
 }
 
 #if defined(FUZZ_NEEDS_WORLD)
-constexpr const char* kWorldFile = "worlds/latent-33.maze";
+constexpr const char* kWorldFile = "worlds/latent-33-v1.maze";
 
 /// Once per process: checks that the world file is where the checkpoints say it is (the source
 /// root is the working directory; without it every restore would stop at the world hash), and
 /// pins the grid-maze plugin in memory. restore_animat loads and unloads the plugin for every
 /// input; libFuzzer keeps pointers to the coverage counters of every instrumented library it
 /// has seen, so an instrumented plugin must never be unmapped (dlclose) while it runs.
-void init_once() {
-  static const bool ok = [] {
+/// Returns the pinned plugin.
+const srse::Plugin& init_once() {
+  static const auto* pinned = [] {
     if (!std::filesystem::is_regular_file(kWorldFile)) {
       std::fprintf(stderr, "fuzz: %s not found: run from the srse source root\n", kWorldFile);
       std::exit(2);
     }
-    static const auto* pinned =
-        new std::shared_ptr<srse::Plugin>(srse::Plugin::load(srse::find_plugin("grid-maze")));
-    (void)pinned;
-    return true;
+    return new std::shared_ptr<srse::Plugin>(srse::Plugin::load(srse::find_plugin("grid-maze")));
   }();
-  (void)ok;
+  return **pinned;
 }
 
-/// The frame header of a genuine grid-maze file for worlds/latent-33.maze with `magic`.
+/// The frame header of a genuine grid-maze file for kWorldFile with `magic`. The plugin version
+/// is the loaded plugin's, so that a new grid-maze version does not stop every input at the
+/// version check of restore_animat.
 [[maybe_unused]] srse::FrameHeader genuine_header(std::string_view magic) {
   srse::FrameHeader f;
   f.magic = std::string(magic);
   f.srse_version = srse::kVersion;
   f.plugin_name = "grid-maze";
-  f.plugin_version = "1.0.0";
+  f.plugin_version = init_once().version();
   f.world_hash = srse::file_hash(kWorldFile);
   return f;
 }
