@@ -69,6 +69,15 @@ expect 2 "missing experiment" -- "$srse" experiment
 expect 2 "unknown experiment 'maze-race'" -- "$srse" experiment maze-race
 expect 2 "--agent: unknown agent 'sarsa'" -- "$srse" experiment latent-learning --agent sarsa
 expect 2 "--reward-trial: 30 must be in 1..20 (--trials)" -- "$srse" experiment latent-learning --reward-trial 30
+expect 2 "--reward-protocol: unknown reward protocol 'eventually' (asserted or found)" -- "$srse" experiment latent-learning --reward-protocol eventually
+# The reward protocol decides when group 2's goal is first asserted: the CSV's goal column says so.
+expect 0 "" -- "$srse" experiment latent-learning --animats 3 --trials 12 --world "$maze" --no-plot --out "$tmp/proto-found"
+expect 0 "" -- "$srse" experiment latent-learning --animats 3 --trials 12 --world "$maze" --no-plot --out "$tmp/proto-asserted" --reward-protocol asserted
+grep -q '^latent-learning,srse,group 2,"no reward until trial 11",11,1,0,' "$tmp/proto-found/latent-learning.csv" ||
+  { echo "FAIL: found: group 2 has its goal on the reward day"; fails=$((fails + 1)); }
+grep -q '^latent-learning,srse,group 2,"no reward until trial 11",11,1,1,' "$tmp/proto-asserted/latent-learning.csv" ||
+  { echo "FAIL: asserted: group 2 has no goal on the reward day"; fails=$((fails + 1)); }
+grep -q "reward protocol asserted" "$tmp/out" || { echo "FAIL: the table does not name the protocol"; fails=$((fails + 1)); }
 expect 2 "--animats: must not be negative" -- "$srse" experiment latent-learning --animats -3
 expect 2 "--jobs: must be in 1..256" -- "$srse" experiment latent-learning --jobs 0
 expect 2 "--q-epsilon: must be in [0, 1]" -- "$srse" experiment latent-learning --q-epsilon 2

@@ -246,37 +246,46 @@ TEST_CASE("results: tidy CSV columns, a table, and the plot files") {
 }
 
 namespace {
+// 20 trials, the experiment's default, so that the 1.5x bound covers every trial after 10.
+ExperimentResult delayed_run(std::vector<std::uint32_t> delays) {
+  ExperimentConfig c = latent_config({AgentKind::kSrse});
+  c.trials = 20;
+  c.params.creation_delays = std::move(delays);
+  return run_experiment(c);
+}
 const ExperimentResult& delayed_result() {
-  static const ExperimentResult r = [] {
-    ExperimentConfig c = latent_config({AgentKind::kSrse});
-    c.params.creation_delays = {1, 2};
-    return run_experiment(c);
-  }();
+  static const ExperimentResult r = delayed_run({1, 2});
   return r;
+}
+const ExperimentResult& t1_result_20() {
+  static const ExperimentResult r = delayed_run({1});
+  return r;
+}
+// No trial of group 1 after trial 10 is slower in mean than with t = 1 alone by more than 1.5x.
+void check_within_bound_of_t1(const ExperimentResult& r) {
+  const auto& with_t1 = t1_result_20().stats[0][0];
+  for (int t = 11; t <= 20; ++t) {
+    INFO("trial " << t << ": delays " << r.stats[0][0][t - 1].mean << ", t = 1 "
+                  << with_t1[t - 1].mean);
+    CHECK(r.stats[0][0][t - 1].mean <= 1.5 * with_t1[t - 1].mean);
+  }
 }
 }  // namespace
 
-TEST_CASE("delays 1-2: every group keeps figure 3's shape, and group 1 is no slower than t = 1") {
+TEST_CASE("delays 1-2: every group keeps figure 3's shape, and group 1 stays within 1.5x of t = 1") {
   // Eqn 1's t: hypotheses that predict two steps ahead as well as one. They add knowledge, so
   // the latent-learning contrast the paper reports must survive them.
   const ExperimentResult& r = delayed_result();
   check_figure3_shape(r);
-  // Once learnt, the delayed arcs must not make group 1 slower than with t = 1 alone.
-  const auto& with_t1 = latent_result().stats[0][0];
-  for (int t = 11; t <= 14; ++t) {
-    INFO("trial " << t << ": delays 1-2 " << r.stats[0][0][t - 1].mean << ", t = 1 "
-                  << with_t1[t - 1].mean);
-    CHECK(r.stats[0][0][t - 1].mean <= 1.5 * with_t1[t - 1].mean);
-  }
+  // Once learnt, the delayed arcs must not make group 1 much slower than with t = 1 alone.
+  check_within_bound_of_t1(r);
 }
 
 TEST_CASE("delays 1-4: group 2 still drops abruptly, group 3 stays flat, group 1 within 1.5x of t = 1") {
   // With delays up to 4, group 1 learns so fast that its first falls can exceed half of group
   // 2's drop, which check_figure3_shape calls not gradual (doc/reproduction.md: 3 seeds of 5).
   // That check is not weakened here; this test states only what does hold for 1-4.
-  ExperimentConfig c = latent_config({AgentKind::kSrse});
-  c.params.creation_delays = {1, 2, 3, 4};
-  const ExperimentResult r = run_experiment(c);
+  const ExperimentResult r = delayed_run({1, 2, 3, 4});
   const auto& g1 = r.stats[0][0];
   const auto& g2 = r.stats[0][1];
   const auto& g3 = r.stats[0][2];
@@ -286,11 +295,7 @@ TEST_CASE("delays 1-4: group 2 still drops abruptly, group 3 stays flat, group 1
   CHECK(g2[11].mean < 0.2 * g2_before);
   CHECK(g3[11].mean > 0.6 * mean_over(g3, 1, 10));
   CHECK(mean_over(g1, 8, 10) < 0.6 * mean_over(g1, 1, 3));
-  const auto& with_t1 = latent_result().stats[0][0];
-  for (int t = 11; t <= 14; ++t) {
-    INFO("trial " << t << ": delays 1-4 " << g1[t - 1].mean << ", t = 1 " << with_t1[t - 1].mean);
-    CHECK(g1[t - 1].mean <= 1.5 * with_t1[t - 1].mean);
-  }
+  check_within_bound_of_t1(r);
 }
 
 TEST_CASE("delays 1-2: alpha and beta change which routes the animats take") {
@@ -320,7 +325,9 @@ TEST_CASE("delays 1-2: alpha and beta change which routes the animats take") {
   const int by_beta = differing(steps_for(0.5, 0.2, {1, 2}), steps_for(0.5, 0.8, {1, 2}));
   INFO("animats (of 100) whose steps differ: alpha 0.1 vs 0.9 " << by_alpha << ", beta 0.2 vs 0.8 "
                                                                << by_beta);
-  // More than a stray animat: the rates steer the choice of route, not one chaotic divergence.
+  // More than a stray animat. (In a valenced trial the step count is the route's length, so a
+  // changed count is a changed route or a changed trial of exploration; the report's table shows
+  // the effect on the optimal share is small, a point or so for α, four for β.)
   CHECK(by_alpha >= 5);
   CHECK(by_beta >= 5);
 }

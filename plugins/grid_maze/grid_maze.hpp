@@ -23,20 +23,21 @@
 // the world behaves like every other plugin.
 //
 // The latent-learning maze, worlds/latent-33.maze (33 locations; 9 steps from S to G up the
-// middle, 13 by the right arm, 15 by the left arm):
+// middle, 13 by the right arm, 17 by the left arm; the three share the alley into G; its header
+// says `mask: walls`):
 //
-//   #########
-//   #...G####
-//   #.##.####
-//   #.##.####
-//   #.##...##
-//   #.##.#.##      '#' wall   '.' open location
-//   #.##.#.##      'S' start  'G' end location
-//   #.##.#.##
-//   #.##.#.##
-//   #.##.#.##
-//   #...S..##
-//   #########
+//   ##########
+//   #####G####
+//   #####.####
+//   #.....####
+//   #.###...##
+//   #.###.#.##      '#' wall   '.' open location
+//   #.###.#.##      'S' start  'G' end location
+//   #.###.#.##
+//   #.###.#.##
+//   #.###.#.##
+//   #....S..##
+//   ##########
 //
 // Saved state (save()/load(), all integers little-endian, 20 bytes):
 //   "GMZ1"  magic and layout version
