@@ -51,5 +51,6 @@ if benchmark_dep.found()
   subdir('bench')
 endif
 
-install_headers('src/srse/world.hpp', 'src/srse/types.hpp', 'src/srse/rng.hpp', version_hpp,
+install_headers('src/srse/world.hpp', 'src/srse/types.hpp', 'src/srse/rng.hpp',
+                'src/srse/world_file.hpp', version_hpp,
                 subdir : 'srse')

@@ -35,6 +35,7 @@ unit_tests = {
   'replay' : ['test_replay.cpp'],
   'fields' : ['test_fields.cpp'],
   'inspect' : ['test_inspect.cpp'],
+  'world_file' : ['test_world_file.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,

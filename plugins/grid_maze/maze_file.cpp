@@ -11,47 +11,16 @@
 #include <system_error>
 
 #include <srse/world.hpp>
+#include <srse/world_file.hpp>
 
 namespace srse::maze {
 namespace {
 
-constexpr std::array<std::string_view, 4> kAllowedKeys = {"name", "plugin", "description", "mask"};
+constexpr std::array<const char*, 4> kAllowedKeys = {"name", "plugin", "description", "mask"};
 constexpr std::string_view kPluginName = "grid-maze";
 
 [[noreturn]] void fail(const std::string& file, int line, int col, const std::string& reason) {
-  throw WorldError(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + reason);
-}
-
-// Printable characters are shown quoted; anything else as a byte value, so that a stray control
-// character or UTF-8 byte never breaks the one-line error message.
-std::string describe_char(unsigned char c) {
-  if (c >= 0x20 && c < 0x7f) return "'" + std::string(1, static_cast<char>(c)) + "'";
-  static constexpr char kHex[] = "0123456789ABCDEF";
-  return std::string("byte 0x") + kHex[c >> 4] + kHex[c & 0xf];
-}
-
-bool is_key_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '-';
-}
-
-// A header line is `key:` at the very start of the line. Grid rows can never look like this,
-// because no grid character is a key character followed by ':'. Returns the key length, or 0.
-std::size_t header_key_length(std::string_view line) {
-  std::size_t i = 0;
-  while (i < line.size() && is_key_char(line[i])) ++i;
-  return (i > 0 && i < line.size() && line[i] == ':') ? i : 0;
-}
-
-bool is_blank(std::string_view line) {
-  return line.find_first_not_of(' ') == std::string_view::npos;
-}
-
-std::string_view trim_spaces(std::string_view s) {
-  const auto first = s.find_first_not_of(' ');
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(' ');
-  return s.substr(first, last - first + 1);
+  throw WorldError(WorldFileError(file, line, col, reason).what());
 }
 
 struct GridRow {
@@ -63,29 +32,6 @@ struct Position {
   int line = 0;
   int col = 0;  // 1-based
 };
-
-// The line that starts at `pos`, without its '\n'; moves `pos` past it. CRLF files are accepted:
-// only the '\r' that ends a line is a line-ending character.
-std::string_view next_line(std::string_view text, std::size_t& pos) {
-  const std::size_t nl = text.find('\n', pos);
-  std::string_view line =
-      text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-  pos = (nl == std::string_view::npos) ? text.size() : nl + 1;
-  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  return line;
-}
-
-// A header value is free text, but not control characters (tabs were reported before this).
-void check_no_control_chars(std::string_view line, std::size_t from, const std::string& filename,
-                            int line_no) {
-  for (std::size_t i = from; i < line.size(); ++i) {
-    const auto c = static_cast<unsigned char>(line[i]);
-    if (c < 0x20 || c == 0x7f) {
-      fail(filename, line_no, static_cast<int>(i) + 1,
-           "unexpected control character " + describe_char(c) + " in a header line");
-    }
-  }
-}
 
 // Pads every row with walls to the longest row and lists the open cells, row-major.
 void fill_grid(MazeFile& maze, std::vector<GridRow>& rows) {
@@ -129,119 +75,79 @@ bool end_reachable(const MazeFile& maze) {
   return seen[index(maze.end_row, maze.end_col)];
 }
 
-// One parse: what the lines read so far have established. Each line is checked as it is read,
-// so that the first offending character in the file is the one reported; what can only be
-// known at the end (a missing S, an unreachable G) is checked by finish().
+// One parse: what the lines read so far have established. Each line is checked as it is read
+// (the header by WorldFileReader, srse/world_file.hpp), so that the first offending character in
+// the file is the one reported; what can only be known at the end (a missing S, an unreachable
+// G) is checked by finish().
 class MazeParser {
  public:
-  explicit MazeParser(const std::string& filename) : filename_(filename) {}
+  explicit MazeParser(const WorldFileReader& reader) : reader_(reader) {}
 
+  void read_header_line(const HeaderLine& h);
   void read_line(std::string_view line, int line_no);
   MazeFile finish();
 
  private:
-  void read_header_line(std::string_view line, int line_no, std::size_t key_len);
-  void check_key(const std::string& key, int line_no) const;
-  void check_value(const std::string& key, const std::string& value, int line_no,
-                   int value_col) const;
   void read_grid_row(std::string_view line, int line_no);
   void mark_start_or_end(char c, Position at);
   void check_complete() const;
+  [[noreturn]] void fail(int line, int col, const std::string& reason) const {
+    reader_.fail(line, col, reason);
+  }
 
-  const std::string& filename_;
+  const WorldFileReader& reader_;
   MazeFile maze_;
-  std::vector<int> header_lines_;  // parallel to maze_.header, for the duplicate-key message
   std::vector<GridRow> rows_;
   int pending_blank_line_ = 0;  // first blank line seen since the last grid row, 0 if none
-  bool any_content_ = false;    // any line that is not blank (comments count)
   std::optional<Position> start_, end_;
 };
 
+// Keys, duplicates and control characters were checked by the reader; the values are the maze's.
+void MazeParser::read_header_line(const HeaderLine& h) {
+  if (h.key == "name" && h.value.empty()) reader_.fail_value(h, "empty value for header key 'name'");
+  if (h.key == "plugin" && h.value != kPluginName)
+    reader_.fail_value(h, "plugin must be 'grid-maze', not '" + h.value + "'");
+  if (h.key == "mask" && !parse_mask(h.value))
+    reader_.fail_value(h, "mask must be 'walls' or 'none', not '" + h.value + "'");
+  if (h.key == "name") maze_.name = h.value;
+  if (h.key == "mask") maze_.mask = *parse_mask(h.value);
+  maze_.header.emplace_back(h.key, h.value);
+}
+
+// A line after the header (comment lines are skipped by the reader).
 void MazeParser::read_line(std::string_view line, int line_no) {
-  if (!line.empty() && line.front() == ';') {
-    any_content_ = true;
-    return;  // comments are free text, anywhere
-  }
-  if (is_blank(line)) {
+  if (world_file::is_blank(line)) {
     if (!rows_.empty() && pending_blank_line_ == 0) pending_blank_line_ = line_no;
     return;
   }
-  any_content_ = true;
   if (const auto tab = line.find('\t'); tab != std::string_view::npos) {
-    fail(filename_, line_no, static_cast<int>(tab) + 1, "tab characters are not allowed");
+    fail(line_no, static_cast<int>(tab) + 1, "tab characters are not allowed");
   }
-  if (const std::size_t key_len = header_key_length(line); key_len > 0) {
-    read_header_line(line, line_no, key_len);
-  } else {
-    read_grid_row(line, line_no);
+  if (world_file::header_key_length(line) > 0) {
+    fail(line_no, 1, "header line after the grid (header lines come first)");
   }
-}
-
-void MazeParser::read_header_line(std::string_view line, int line_no, std::size_t key_len) {
-  if (!rows_.empty()) {
-    fail(filename_, line_no, 1, "header line after the grid (header lines come first)");
-  }
-  const std::string key(line.substr(0, key_len));
-  check_key(key, line_no);
-  check_no_control_chars(line, key_len + 1, filename_, line_no);
-  const std::string_view raw_value = line.substr(key_len + 1);
-  const std::string value(trim_spaces(raw_value));
-  // Point value errors at the value itself (or just past the ':' when it is missing).
-  const int value_col =
-      static_cast<int>(key_len + 2 + (value.empty() ? 0 : raw_value.find_first_not_of(' ')));
-  check_value(key, value, line_no, value_col);
-  if (key == "name") maze_.name = value;
-  if (key == "mask") maze_.mask = *parse_mask(value);
-  maze_.header.emplace_back(key, value);
-  header_lines_.push_back(line_no);
-}
-
-void MazeParser::check_key(const std::string& key, int line_no) const {
-  if (std::find(kAllowedKeys.begin(), kAllowedKeys.end(), key) == kAllowedKeys.end()) {
-    fail(filename_, line_no, 1,
-         "unknown header key '" + key + "' (allowed: name, plugin, description, mask)");
-  }
-  for (std::size_t i = 0; i < maze_.header.size(); ++i) {
-    if (maze_.header[i].first == key) {
-      fail(filename_, line_no, 1,
-           "duplicate header key '" + key + "' (first given on line " +
-               std::to_string(header_lines_[i]) + ")");
-    }
-  }
-}
-
-void MazeParser::check_value(const std::string& key, const std::string& value, int line_no,
-                             int value_col) const {
-  if (key == "name" && value.empty()) {
-    fail(filename_, line_no, value_col, "empty value for header key 'name'");
-  }
-  if (key == "plugin" && value != kPluginName) {
-    fail(filename_, line_no, value_col, "plugin must be 'grid-maze', not '" + value + "'");
-  }
-  if (key == "mask" && !parse_mask(value)) {
-    fail(filename_, line_no, value_col, "mask must be 'walls' or 'none', not '" + value + "'");
-  }
+  read_grid_row(line, line_no);
 }
 
 void MazeParser::read_grid_row(std::string_view line, int line_no) {
   if (pending_blank_line_ != 0) {
-    fail(filename_, pending_blank_line_, 1, "blank line inside the grid");
+    fail(pending_blank_line_, 1, "blank line inside the grid");
   }
   if (static_cast<int>(rows_.size()) >= kMaxRows) {
-    fail(filename_, line_no, 1, "grid has more than " + std::to_string(kMaxRows) + " rows");
+    fail(line_no, 1, "grid has more than " + std::to_string(kMaxRows) + " rows");
   }
   for (std::size_t i = 0; i < line.size(); ++i) {
     const int col = static_cast<int>(i) + 1;
     if (col > kMaxCols) {
-      fail(filename_, line_no, col,
+      fail(line_no, col,
            "grid row is longer than " + std::to_string(kMaxCols) + " columns");
     }
     const char c = line[i];
     if (c == 'S' || c == 'G') {
       mark_start_or_end(c, Position{line_no, col});
     } else if (c != '#' && c != '.') {
-      fail(filename_, line_no, col,
-           "unexpected character " + describe_char(static_cast<unsigned char>(c)) +
+      fail(line_no, col,
+           "unexpected character " + world_file::describe_char(static_cast<unsigned char>(c)) +
                " in the grid (expected '#', '.', 'S' or 'G')");
     }
   }
@@ -253,7 +159,7 @@ void MazeParser::mark_start_or_end(char c, Position at) {
   auto& seen = (c == 'S') ? start_ : end_;
   const char* what = (c == 'S') ? "start 'S'" : "end 'G'";
   if (seen) {
-    fail(filename_, at.line, at.col,
+    fail(at.line, at.col,
          std::string("second ") + what + " (the first is at line " + std::to_string(seen->line) +
              ", column " + std::to_string(seen->col) + ")");
   }
@@ -263,12 +169,12 @@ void MazeParser::mark_start_or_end(char c, Position at) {
 }
 
 void MazeParser::check_complete() const {
-  if (!any_content_) fail(filename_, 1, 1, "empty file");
-  if (rows_.empty()) fail(filename_, 1, 1, "the file has no grid");
-  if (maze_.name.empty()) fail(filename_, 1, 1, "missing 'name' header");
+  if (!reader_.has_content()) fail(1, 1, "empty file");
+  if (rows_.empty()) fail(1, 1, "the file has no grid");
+  if (maze_.name.empty()) fail(1, 1, "missing 'name' header");
   const int first_grid_line = rows_.front().line;
-  if (!start_) fail(filename_, first_grid_line, 1, "the grid has no start 'S'");
-  if (!end_) fail(filename_, first_grid_line, 1, "the grid has no end 'G'");
+  if (!start_) fail(first_grid_line, 1, "the grid has no start 'S'");
+  if (!end_) fail(first_grid_line, 1, "the grid has no end 'G'");
 }
 
 MazeFile MazeParser::finish() {
@@ -277,7 +183,7 @@ MazeFile MazeParser::finish() {
   // A maze whose end cannot be reached can never finish a trial, which would make every run on
   // it hang rather than fail.
   if (!end_reachable(maze_)) {
-    fail(filename_, end_->line, end_->col, "end location is not reachable from the start");
+    fail(end_->line, end_->col, "end location is not reachable from the start");
   }
   return std::move(maze_);
 }
@@ -291,13 +197,16 @@ std::optional<Mask> parse_mask(std::string_view text) {
 }
 
 MazeFile parse_maze(std::string_view text, const std::string& filename) {
-  if (text.size() > kMaxFileBytes) fail(filename, 1, 1, "file is larger than 1 MiB");
-  if (text.substr(0, 3) == "\xEF\xBB\xBF")
-    fail(filename, 1, 1, "the file starts with a UTF-8 byte-order mark (save it without one)");
-  MazeParser parser(filename);
-  int line_no = 0;
-  for (std::size_t pos = 0; pos < text.size();) parser.read_line(next_line(text, pos), ++line_no);
-  return parser.finish();
+  try {
+    if (text.size() > kMaxFileBytes) fail(filename, 1, 1, "file is larger than 1 MiB");
+    WorldFileReader reader(text, filename, {kAllowedKeys.begin(), kAllowedKeys.end()});
+    MazeParser parser(reader);
+    while (const HeaderLine* h = reader.next_header()) parser.read_header_line(*h);
+    for (std::string_view line; reader.next_line(line);) parser.read_line(line, reader.line_number());
+    return parser.finish();
+  } catch (const WorldFileError& e) {
+    throw WorldError(e.what());
+  }
 }
 
 MazeFile load_maze(const std::string& path) {

@@ -17,7 +17,9 @@
 // (exactly one). Rows may differ in length; missing cells are walls. The first grid line is
 // row 0 and the first character of a line is column 0; comment lines are not grid rows.
 //
-// Rules the parser enforces, each failure reported as a WorldError whose what() is exactly one
+// The header is read with the SDK's WorldFileReader (srse/world_file.hpp, srse-plugin(7) WORLD
+// FILES), which checks its keys, tabs and control characters; the values and the grid are checked
+// here. Rules the parser enforces, each failure reported as a WorldError whose what() is exactly one
 // line `file:line:col: reason` (1-based line and column of the offending character):
 //   - only the keys name, plugin, description and mask; each at most once; `name` non-empty;
 //     `mask` is `walls` or `none`;
