@@ -104,7 +104,7 @@ void run_animat_steps(benchmark::State& state, Animat& animat, const TrialSpec& 
 }
 
 void BM_SrseStep_Exploring(benchmark::State& state) {
-  Animat animat(open_world(latent_maze(), "", kSeed), Params{}, kSeed);
+  Animat animat(WorldSource::open(latent_maze())->create(kSeed), Params{}, kSeed);
   TrialSpec spec;
   spec.max_steps = 5000;
   run_animat_steps(state, animat, spec);
@@ -114,7 +114,7 @@ BENCHMARK(BM_SrseStep_Exploring);
 void BM_SrseStep_Valenced(benchmark::State& state) {
   // The latent-learning protocol: 10 exploratory trials (not timed) teach the maze, then every
   // trial is rewarded and mostly valenced.
-  Animat animat(open_world(latent_maze(), "", kSeed), Params{}, kSeed);
+  Animat animat(WorldSource::open(latent_maze())->create(kSeed), Params{}, kSeed);
   TrialSpec spec;
   spec.max_steps = 5000;
   for (int t = 0; t < 10; ++t) animat.run_trial(spec);
@@ -128,7 +128,7 @@ BENCHMARK(BM_SrseStep_Valenced);
 /// One real step per iteration: choose, act through the plugin, observe, look the state up,
 /// learn; a trial ends at the end location (reward 1) or at the step cap, as in the SRS/E runs.
 void run_q_steps(benchmark::State& state, bool planning) {
-  const std::shared_ptr<World> world = open_world(latent_maze(), "", kSeed);
+  const std::shared_ptr<World> world = WorldSource::open(latent_maze())->create(kSeed);
   QAgent q(QParams{}, static_cast<std::uint32_t>(world->info().responses.size()), kSeed,
            planning);
   constexpr std::uint64_t kMaxSteps = 5000;  // the same cap as the SRS/E trials

@@ -22,6 +22,11 @@ foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', '
     build_by_default : true)
 endforeach
 
+# A plugin whose info().tokens declares one name twice, which the host refuses (test_world_open).
+dup_tokens_plugin = shared_module('dup_tokens', 'plugins/dup_tokens.cpp',
+  name_prefix : '', gnu_symbol_visibility : 'hidden',
+  include_directories : public_inc, dependencies : [boost_fs_dep])
+
 unit_tests = {
   'rng' : ['test_rng.cpp'],
   'model' : ['test_model.cpp'],
@@ -36,6 +41,7 @@ unit_tests = {
   'fields' : ['test_fields.cpp'],
   'inspect' : ['test_inspect.cpp'],
   'world_file' : ['test_world_file.cpp'],
+  'world_open' : ['test_world_open.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
@@ -44,7 +50,7 @@ foreach name, sources : unit_tests
     link_with : [catch_main, grid_maze_parser],
     dependencies : [run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
-  test(name, exe, depends : world_plugins + bad_plugins, timeout : 300,
+  test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, srse_exe], timeout : 300,
        workdir : meson.project_source_root())
 endforeach
 

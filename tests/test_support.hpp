@@ -31,7 +31,7 @@ struct PrivateDir {
 
 inline std::shared_ptr<World> open_latent(
     std::uint64_t seed = 1, std::vector<std::pair<std::string, std::string>> params = {}) {
-  return open_world(latent_maze(), "", seed, std::move(params));
+  return WorldSource::open(latent_maze())->create(seed, std::move(params));
 }
 
 }  // namespace srse::test

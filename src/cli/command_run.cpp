@@ -55,7 +55,7 @@ struct RunCommand final : Command {
     if (!run.checkpoint_path.empty()) check_output_file(run.checkpoint_path, "--checkpoint");
     if (!loop_.record_path.empty()) check_output_file(loop_.record_path, "--record");
     files.check();
-    auto world = open_world(run.world_file, run.plugin, run.seed, run.world_params);
+    auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
     const auto& info = world->info();
     if (!run.goal.empty()) check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)

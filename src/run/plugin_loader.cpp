@@ -393,7 +393,9 @@ std::shared_ptr<World> WorldSource::create(
   config.params = std::move(params);
   config.seed = seed;
   try {
-    return plugin_->create(config);
+    auto world = plugin_->create(config);
+    check_world_info(*world, plugin_->name());
+    return world;
   } catch (const PluginError& e) {
     if (memfd_ < 0) throw;
     // Messages name the file as the user gave it, not the private copy.
@@ -417,10 +419,26 @@ std::uint64_t world_file_hash(const fs::path& path) {
   }
 }
 
-std::shared_ptr<World> open_world(const fs::path& world_file, const std::string& plugin_name,
-                                  std::uint64_t seed,
-                                  std::vector<std::pair<std::string, std::string>> params) {
-  return WorldSource::open(world_file, plugin_name)->create(seed, std::move(params));
+void check_world_info(const World& world, const std::string& plugin_name) {
+  const auto& tokens = world.info().tokens;
+  std::vector<std::uint32_t> order(tokens.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  // Stable: of equal names, the first two declared are next to each other, in order.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return tokens[a] < tokens[b]; });
+  std::uint32_t first = 0, second = 0;
+  bool found = false;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    if (tokens[order[i]] != tokens[order[i - 1]]) continue;
+    // Of all duplicated names, report the one whose second declaration comes first.
+    if (!found || order[i] < second) first = order[i - 1], second = order[i];
+    found = true;
+    while (i + 1 < order.size() && tokens[order[i + 1]] == tokens[order[i]]) ++i;
+  }
+  if (found)
+    throw PluginError("plugin " + plugin_name + ": token name '" + tokens[first] +
+                      "' is declared twice (tokens " + std::to_string(first) + " and " +
+                      std::to_string(second) + " of info().tokens); token names must be unique");
 }
 
 }  // namespace srse

@@ -94,10 +94,13 @@ std::string plugin_for_world_text(std::string_view text, const std::filesystem::
 /// The same, reading the file.
 std::string plugin_for_world_file(const std::filesystem::path& world_file);
 
-/// A world file read once. Its bytes are hashed (checkpoints and replays carry the hash), its
-/// plugin is chosen from them, and the plugin is given the file itself — or, for a pipe or
-/// another file that cannot be read twice (`/dev/stdin`), a private in-memory copy of the bytes
-/// read. Worlds can be created from it on several threads at once.
+/// A world file read once: the one way the host opens a world from a file, a plugin, a seed and
+/// parameters (`srse run`, `view`, `experiment`, and every checkpoint and replay loaded):
+/// `WorldSource::open(file, plugin, from)->create(seed, params)`. Its bytes are hashed
+/// (checkpoints and replays carry the hash), its plugin is chosen from them, and the plugin is
+/// given the file itself — or, for a pipe or another file that cannot be read twice
+/// (`/dev/stdin`), a private in-memory copy of the bytes read. Worlds can be created from it on
+/// several threads at once (`srse experiment` makes every animat's world from one source).
 class WorldSource {
  public:
   /// How the plugin is chosen: from the world file's text, from a file's header (a bare name),
@@ -111,7 +114,8 @@ class WorldSource {
   const std::filesystem::path& world_file() const { return world_file_; }
   std::uint64_t hash() const { return hash_; }
   const Plugin& plugin() const { return *plugin_; }
-  /// A new world from this file (WorldConfig::world_file is the path the plugin can read).
+  /// A new world from this file (WorldConfig::world_file is the path the plugin can read, seed
+  /// and params as given), checked with check_world_info. Throws PluginError.
   std::shared_ptr<World> create(std::uint64_t seed,
                                 std::vector<std::pair<std::string, std::string>> params = {}) const;
 
@@ -128,9 +132,10 @@ class WorldSource {
 /// bytes the world was made from), or, for a file not opened as a world, of its bytes now.
 std::uint64_t world_file_hash(const std::filesystem::path& path);
 
-/// Loads the plugin for `world_file` (or `plugin_name` if not empty) and creates the world.
-std::shared_ptr<World> open_world(const std::filesystem::path& world_file,
-                                  const std::string& plugin_name, std::uint64_t seed,
-                                  std::vector<std::pair<std::string, std::string>> params = {});
+/// The host's rules on a new world's info() that the interface cannot express: token names are
+/// unique (the animat interns tokens by name, so two world tokens of one name would be merged).
+/// Throws PluginError "plugin NAME: token name 'x' is declared twice (tokens 3 and 7 of
+/// info().tokens); token names must be unique".
+void check_world_info(const World& world, const std::string& plugin_name);
 
 }  // namespace srse

@@ -24,7 +24,7 @@ std::unique_ptr<Animat> open_animat(const Checkpoint& c, const std::filesystem::
 
 std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& params) {
   auto s = std::unique_ptr<Session>(new Session());
-  auto world = open_world(run.world_file, run.plugin, run.seed, run.world_params);
+  auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
   s->animat_ = std::make_unique<Animat>(world, params, run.seed);
   s->data_.run = run;
   s->data_.run.plugin = world->info().name;
