@@ -19,15 +19,20 @@ namespace {
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
-nlohmann::ordered_json inspect_json(const fs::path& file) {
-  const std::string cmd = std::string(SRSE_EXE) + " inspect --json " + quoted(file.string());
+// The standard output of `srse ARGS`, which must succeed.
+std::string srse_output(const std::string& args) {
+  const std::string cmd = std::string(SRSE_EXE) + " " + args;
   std::FILE* p = ::popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
   char buf[4096];
   while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   REQUIRE(::pclose(p) == 0);
-  return nlohmann::ordered_json::parse(out);
+  return out;
+}
+
+nlohmann::ordered_json inspect_json(const fs::path& file) {
+  return nlohmann::ordered_json::parse(srse_output("inspect --json " + quoted(file.string())));
 }
 
 template <class T>
@@ -71,4 +76,25 @@ TEST_CASE("inspect --json is well-formed and shows every field of the state") {
   CHECK(keys(j["run"]) == field_names<RunConfig>());
   CHECK(j["state"]["agent"]["step"] == last.step);
   CHECK(j["state"]["agent"]["hypotheses"][0]["cm"].get<double>() == last.hypotheses[0].cm);
+}
+
+TEST_CASE("inspect shows the world parameters, as text and JSON") {
+  const test::PrivateDir dir;
+  const fs::path srck = fs::path(dir.path) / "params.srck";
+  const fs::path srr = fs::path(dir.path) / "params.srr";
+  srse_output("run " + quoted(test::latent_maze().string()) +
+              " --trials 1 -q --param mask=none --checkpoint " +
+              quoted(srck.string()) + " --record " + quoted(srr.string()));
+  for (const fs::path& file : {srck, srr}) {
+    const nlohmann::ordered_json j = inspect_json(file);
+    CHECK(j["run"]["world_params"] ==
+          nlohmann::ordered_json::array({{"mask", "none"}}));
+    CHECK(srse_output("inspect " + quoted(file.string())).find("\nworld params:    mask=none\n") !=
+          std::string::npos);
+  }
+  // A run without any.
+  const fs::path shipped = test::source_dir() / "replays" / "valenced.srr";
+  CHECK(inspect_json(shipped)["run"]["world_params"] == nlohmann::ordered_json::array());
+  CHECK(srse_output("inspect " + quoted(shipped.string())).find("\nworld params:    (none)\n") !=
+        std::string::npos);
 }

@@ -88,8 +88,12 @@ void print_text(const std::string& file, const Contents& c) {
               c.bytes);
   std::printf("format version:  %u\nsrse version:    %s\nplugin:          %s %s\n", h.format_version,
               h.srse_version.c_str(), h.plugin_name.c_str(), h.plugin_version.c_str());
-  std::printf("world:           %s (hash %s)\nseed:            %llu\n", c.run.world_file.c_str(),
-              hex(h.world_hash).c_str(), static_cast<unsigned long long>(c.run.seed));
+  std::string params;  // as they were given to --param, in that order
+  for (const auto& [key, value] : c.run.world_params)
+    params += (params.empty() ? "" : " ") + key + "=" + value;
+  std::printf("world:           %s (hash %s)\nworld params:    %s\nseed:            %llu\n",
+              c.run.world_file.c_str(), hex(h.world_hash).c_str(),
+              params.empty() ? "(none)" : params.c_str(), static_cast<unsigned long long>(c.run.seed));
   std::printf("payload:         %llu bytes, checksum %s\n",
               static_cast<unsigned long long>(h.payload_length), hex(h.payload_checksum).c_str());
   if (c.replay) std::printf("events:          %zu (%zu seeking checkpoints)\n", c.events, c.checkpoints);
