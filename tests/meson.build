@@ -41,7 +41,7 @@ foreach name, sources : unit_tests
     cpp_args : test_args,
     include_directories : [public_inc, include_directories('../plugins/grid_maze')],
     link_with : [catch_main, grid_maze_parser],
-    dependencies : [run_dep, io_dep, cereal_dep, json_dep])
+    dependencies : [check_dep, run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
   test(name, exe, depends : world_plugins + bad_plugins, timeout : 300,
        workdir : meson.project_source_root())

@@ -49,6 +49,7 @@ std::unique_ptr<Command> make_resume_command();
 std::unique_ptr<Command> make_replay_command();
 std::unique_ptr<Command> make_inspect_command();
 std::unique_ptr<Command> make_view_command();
+std::unique_ptr<Command> make_check_plugin_command();
 
 /// A command's options, -h/--help first.
 po::options_description command_options(const char* title = "Options");

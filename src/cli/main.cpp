@@ -23,6 +23,7 @@ const std::vector<Subcommand>& subcommands() {
       {"replay", "re-execute a recorded run, or --verify it", make_replay_command},
       {"inspect", "show a checkpoint's or a replay's contents", make_inspect_command},
       {"view", "step through a run in the terminal", make_view_command},
+      {"check-plugin", "check that a world plugin keeps the ABI's contracts", make_check_plugin_command},
   };
   return table;
 }

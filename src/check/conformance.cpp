@@ -1,0 +1,762 @@
+// check/conformance.cpp — the properties of the conformance suite (conformance.hpp). Each is a
+// function that throws Failed with the reason when the property does not hold; every call into
+// the plugin goes through a Probe, which turns whatever the plugin throws into a Failed naming
+// the call.
+#include "check/conformance.hpp"
+
+#include <algorithm>
+#include <barrier>
+#include <cmath>
+#include <exception>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "srse/rng.hpp"
+#include "srse/types.hpp"
+#include "srse/world.hpp"
+
+namespace srse::check {
+
+namespace {
+
+using Ids = std::vector<std::uint32_t>;
+using Bytes = std::vector<std::uint8_t>;
+
+/// The property does not hold; what() is the reason.
+struct Failed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The first line of a message, so that every reason stays one line.
+std::string one_line(std::string_view s) {
+  const auto eol = s.find_first_of("\r\n");
+  return std::string(s.substr(0, eol));
+}
+
+std::string list(const Ids& ids) {
+  std::string s = "{";
+  for (std::size_t i = 0; i < ids.size() && i < 8; ++i) s += (i ? "," : "") + std::to_string(ids[i]);
+  return s + (ids.size() > 8 ? ",...}" : "}");
+}
+
+// What observe() and legal_responses() are handed: they must replace it, not append to it.
+constexpr std::uint32_t kSentinel = 0xfffffffeu;
+
+// A world with every call guarded: anything it throws becomes Failed("call threw: what").
+class Probe {
+ public:
+  explicit Probe(std::shared_ptr<World> world) : world_(std::move(world)) {
+    info_ = guard("info()", [&] { return world_->info(); });
+  }
+  /// The info() the world had when it was made.
+  const WorldInfo& info() const { return info_; }
+  std::uint32_t responses() const { return static_cast<std::uint32_t>(info_.responses.size()); }
+  World& raw() const { return *world_; }
+
+  void reset(std::uint64_t seed) { guard("reset(" + std::to_string(seed) + ")", [&] { world_->reset(seed); }); }
+  void act(std::uint32_t r) { guard("act(" + std::to_string(r) + ")", [&] { world_->act(r); }); }
+  bool done() const { return guard("done()", [&] { return world_->done(); }); }
+  Ids observe() const {
+    Ids ids{kSentinel};
+    guard("observe()", [&] { world_->observe(ids); });
+    return ids;
+  }
+  Ids legal() const {
+    Ids ids{kSentinel};
+    guard("legal_responses()", [&] { world_->legal_responses(ids); });
+    return ids;
+  }
+  Bytes save() const { return guard("save()", [&] { return world_->save(); }); }
+  void load(const Bytes& b) { guard("load()", [&] { world_->load(b); }); }
+  std::uint64_t hash() const { return guard("state_hash()", [&] { return world_->state_hash(); }); }
+  void render(Canvas& c, const Overlay& o) const { guard("render()", [&] { world_->render(c, o); }); }
+  WorldInfo info_now() const { return guard("info()", [&] { return world_->info(); }); }
+
+  template <class F>
+  static auto guard(const std::string& call, F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const Failed&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw Failed(call + " threw: " + one_line(e.what()));
+    } catch (...) {
+      throw Failed(call + " threw an unknown exception");
+    }
+  }
+
+ private:
+  std::shared_ptr<World> world_;
+  WorldInfo info_;
+};
+
+// What a world shows after a call: compared between worlds that must be in the same state.
+struct Snapshot {
+  std::uint64_t hash = 0;
+  Ids observation, mask;
+  bool done = false;
+  bool operator==(const Snapshot&) const = default;
+};
+
+Snapshot snapshot(const Probe& w) { return {w.hash(), w.observe(), w.legal(), w.done()}; }
+
+// Why two snapshots differ, for a reason line.
+std::string difference(const Snapshot& got, const Snapshot& want) {
+  if (got.hash != want.hash) return "state_hash " + std::to_string(got.hash) + ", not " + std::to_string(want.hash);
+  if (got.observation != want.observation)
+    return "observation " + list(got.observation) + ", not " + list(want.observation);
+  if (got.mask != want.mask) return "legal_responses " + list(got.mask) + ", not " + list(want.mask);
+  return std::string("done() ") + (got.done ? "true" : "false") + ", not " + (want.done ? "true" : "false");
+}
+
+// `steps` random responses (stopping at done()), a snapshot after each.
+std::vector<Snapshot> continuation(Probe& w, Rng rng, int steps) {
+  std::vector<Snapshot> out;
+  for (int i = 0; i < steps && !w.done(); ++i) {
+    w.act(uniform_below(rng, w.responses()));
+    out.push_back(snapshot(w));
+  }
+  return out;
+}
+
+// Throws Failed("<what>: after step k, <difference>") unless the two continuations agree.
+void same_continuation(const std::vector<Snapshot>& got, const std::vector<Snapshot>& want,
+                       const std::string& what) {
+  for (std::size_t i = 0; i < std::min(got.size(), want.size()); ++i)
+    if (got[i] != want[i])
+      throw Failed(what + ": " + std::to_string(i + 1) + " random responses later, " + difference(got[i], want[i]));
+  if (got.size() != want.size())
+    throw Failed(what + ": the trial ends after " + std::to_string(got.size()) + " random responses, not " +
+                 std::to_string(want.size()));
+}
+
+void same_state(const Snapshot& got, const Snapshot& want, const std::string& what) {
+  if (got != want) throw Failed(what + ": " + difference(got, want));
+}
+
+// Sorted, unique, below `count`: what observe() and legal_responses() both promise. Returns
+// why not, or "".
+std::string id_set_problem(const Ids& ids, std::size_t count, const char* noun) {
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] == kSentinel && count <= kSentinel) return "did not replace the vector's contents (it appended to it)";
+    if (ids[i] >= count)
+      return "listed " + std::string(noun) + " " + std::to_string(ids[i]) + ", but the world declares " +
+             std::to_string(count);
+    if (i > 0 && ids[i] <= ids[i - 1])
+      return "listed " + std::string(noun) + "s " + std::to_string(ids[i - 1]) + " and " + std::to_string(ids[i]) +
+             " out of order or twice";
+  }
+  return "";
+}
+
+// Throws Failed unless `f` throws a WorldError: "<what> did not throw", or "<what> threw an
+// exception that is not a WorldError: ...".
+template <class F>
+void expect_world_error(const std::string& what, F&& f) {
+  try {
+    f();
+  } catch (const WorldError&) {
+    return;
+  } catch (const std::exception& e) {
+    throw Failed(what + " threw an exception that is not a WorldError: " + one_line(e.what()));
+  } catch (...) {
+    throw Failed(what + " threw something that is not a WorldError");
+  }
+  throw Failed(what + " did not throw");
+}
+
+// The context a property runs in: the plugin, how to make a world, the seed.
+struct Context {
+  const Plugin& plugin;
+  const Target& target;
+
+  WorldConfig config(std::vector<std::pair<std::string, std::string>> params) const {
+    WorldConfig c;
+    c.world_file = target.world_file;
+    c.params = std::move(params);
+    c.seed = target.seed;
+    return c;
+  }
+  Probe make() const {
+    return Probe(Probe::guard("the factory", [&] { return plugin.create(config(target.params)); }));
+  }
+  /// An independent seed for the property's `k`-th random stream.
+  std::uint64_t seed(std::uint64_t k) const { return mix_seed(target.seed, k); }
+};
+
+// The random walk the state-wise properties share: `episodes` trials, each after
+// reset(seed(1000 + e)), of up to `steps` uniformly random responses; visit(world, episode)
+// after the reset and after every response.
+template <class Visit>
+void walk(const Context& cx, Probe& w, int episodes, int steps, Visit visit) {
+  Rng rng(cx.seed(17), 1);
+  for (int e = 0; e < episodes; ++e) {
+    w.reset(cx.seed(1000 + e));
+    visit(w, e);
+    for (int s = 0; s < steps && !w.done(); ++s) {
+      w.act(uniform_below(rng, w.responses()));
+      visit(w, e);
+    }
+  }
+}
+
+constexpr int kEpisodes = 20, kSteps = 2000;
+
+// ---- the properties ---------------------------------------------------------------------
+
+std::string info_stable(const Context& cx) {
+  Probe w = cx.make();
+  const WorldInfo& info = w.info();
+  if (info.name != cx.plugin.name())
+    throw Failed("info().name is '" + info.name + "', the plugin file says '" + cx.plugin.name() + "'");
+  if (info.version != cx.plugin.version())
+    throw Failed("info().version is '" + info.version + "', the plugin exports '" + cx.plugin.version() + "'");
+  if (info.tokens.empty()) throw Failed("info().tokens is empty");
+  if (info.responses.empty()) throw Failed("info().responses is empty");
+  auto same = [&](const WorldInfo& now, const std::string& when) {
+    auto differs = [&](const std::string& what) { throw Failed("info()." + what + " changed " + when); };
+    if (now.name != info.name) differs("name");
+    if (now.version != info.version) differs("version");
+    if (now.world_name != info.world_name) differs("world_name");
+    if (now.tokens != info.tokens) differs("tokens");
+    if (now.end_token != info.end_token) differs("end_token");
+    if (now.responses.size() != info.responses.size()) differs("responses");
+    for (std::size_t i = 0; i < info.responses.size(); ++i)
+      if (now.responses[i].name != info.responses[i].name ||
+          std::memcmp(&now.responses[i].cost, &info.responses[i].cost, sizeof(double)) != 0)
+        differs("responses");
+  };
+  const Bytes start = w.save();
+  Rng rng(cx.seed(1), 1);
+  for (int e = 0; e < 5; ++e) {
+    w.reset(cx.seed(100 + e));
+    same(w.info_now(), "after reset()");
+    for (int s = 0; s < 100 && !w.done(); ++s) {
+      w.act(uniform_below(rng, w.responses()));
+      same(w.info_now(), "after act()");
+    }
+    Canvas c(80, 24);
+    w.render(c, {});
+    same(w.info_now(), "after render()");
+  }
+  w.load(start);
+  same(w.info_now(), "after load()");
+  same(cx.make().info(), "between two worlds made alike");
+  return "name " + info.name + ", version " + info.version + ", " + std::to_string(info.tokens.size()) +
+         " tokens, " + std::to_string(info.responses.size()) +
+         " responses; the same after reset, act, render and load, and in another world";
+}
+
+std::string token_names_unique(const Context& cx) {
+  const Probe w = cx.make();
+  std::map<std::string, std::size_t> seen;
+  const auto& tokens = w.info().tokens;
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    auto [it, fresh] = seen.emplace(tokens[i], i);
+    if (!fresh)
+      throw Failed("tokens " + std::to_string(it->second) + " and " + std::to_string(i) + " are both named '" +
+                   tokens[i] + "' (the host would take them for one)");
+  }
+  return std::to_string(tokens.size()) + " distinct names";
+}
+
+std::string end_token_in_range(const Context& cx) {
+  const Probe w = cx.make();
+  const auto& info = w.info();
+  if (info.end_token >= info.tokens.size())
+    throw Failed("end_token is " + std::to_string(info.end_token) + ", but the world declares " +
+                 std::to_string(info.tokens.size()) + " tokens");
+  return "token " + std::to_string(info.end_token) + " '" + info.tokens[info.end_token] + "'";
+}
+
+std::string costs_positive(const Context& cx) {
+  const Probe w = cx.make();
+  const auto& rs = w.info().responses;
+  double low = 0, high = 0;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    const double c = rs[i].cost;
+    if (!(std::isfinite(c) && c > 0))
+      throw Failed("response " + std::to_string(i) + " '" + rs[i].name + "' costs " + std::to_string(c) +
+                   " (each cost must be finite and > 0)");
+    low = i == 0 ? c : std::min(low, c);
+    high = i == 0 ? c : std::max(high, c);
+  }
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%zu responses, costs %g to %g", rs.size(), low, high);
+  return buf;
+}
+
+std::string parameters_passed_through(const Context& cx) {
+  const std::string key = "srse-check-no-such-parameter";
+  auto refused = [&](std::vector<std::pair<std::string, std::string>> params, const std::string& when) {
+    std::string why;
+    try {
+      (void)cx.plugin.create(cx.config(std::move(params)));
+    } catch (const std::exception& e) {
+      why = e.what();
+    } catch (...) {
+      why = "?";
+    }
+    if (why.empty()) throw Failed("a world was made with the unknown parameter '" + key + "=1'" + when);
+    if (why.find(key) == std::string::npos)
+      throw Failed("the unknown parameter '" + key + "'" + when + " was refused with '" + one_line(why) +
+                   "', which does not name it");
+  };
+  refused({{key, "1"}}, "");
+  if (!cx.target.params.empty()) {
+    auto after = cx.target.params;
+    after.emplace_back(key, "1");
+    refused(after, " after the given ones");
+    auto before = cx.target.params;
+    before.insert(before.begin(), {key, "1"});
+    refused(before, " before the given ones");
+  }
+  (void)cx.make();  // the given ones are accepted (Checker made one already, so this holds)
+  return "an unknown key is refused, naming it" +
+         std::string(cx.target.params.empty() ? "" : ", alone and among the " +
+                                                          std::to_string(cx.target.params.size()) +
+                                                          " given; the given ones are accepted");
+}
+
+std::string observe_valid(const Context& cx) {
+  Probe w = cx.make();
+  std::size_t n = 0;
+  walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int) {
+    const Ids obs = p.observe();
+    if (auto why = id_set_problem(obs, p.info().tokens.size(), "token"); !why.empty())
+      throw Failed("observe() " + why);
+    if (p.observe() != obs) throw Failed("two observe() calls in a row gave " + list(obs) + " and then another set");
+    ++n;
+  });
+  return std::to_string(n) + " observations in " + std::to_string(kEpisodes) + " random trials";
+}
+
+std::string end_observed_when_done(const Context& cx) {
+  Probe w = cx.make();
+  std::size_t dones = 0;
+  walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int) {
+    if (!p.done()) return;
+    const Ids obs = p.observe();
+    if (std::find(obs.begin(), obs.end(), p.info().end_token) == obs.end())
+      throw Failed("done() is true but the observation " + list(obs) + " lacks end_token " +
+                   std::to_string(p.info().end_token));
+    ++dones;
+  });
+  if (dones == 0)
+    return "done() never became true in " + std::to_string(kEpisodes) + " trials of up to " +
+           std::to_string(kSteps) + " random responses (nothing to check)";
+  return "done() true " + std::to_string(dones) + " times, each with the end token observed";
+}
+
+std::string mask_consistent(const Context& cx) {
+  Probe w = cx.make();
+  Probe twin = cx.make();
+  const std::size_t count = w.info().responses.size();
+  std::size_t masks = 0, unavailable = 0, compared = 0;
+  auto check = [&](const Probe& p, const std::string& when) {
+    const Ids mask = p.legal();
+    if (auto why = id_set_problem(mask, count, "response"); !why.empty())
+      throw Failed("legal_responses() " + why + when);
+    if (mask.empty() && !p.done()) throw Failed("legal_responses() listed nothing, but done() is false" + when);
+    if (p.legal() != mask) throw Failed("two legal_responses() calls in a row differ" + when);
+    ++masks;
+    return mask;
+  };
+  walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int episode) {
+    const Ids mask = check(p, "");
+    if (masks % 97 == 0) {  // the same in another world in the same state
+      twin.load(p.save());
+      if (twin.legal() != mask)
+        throw Failed("legal_responses() is " + list(mask) + " in one world and " + list(twin.legal()) +
+                     " in another loaded with its save()");
+      ++compared;
+    }
+    if (episode >= 3 || p.done()) return;
+    // Acting on what the mask leaves out is defined: no throw, a valid observation and mask.
+    const Bytes saved = p.save();
+    for (std::uint32_t r = 0; r < count; ++r) {
+      if (std::binary_search(mask.begin(), mask.end(), r)) continue;
+      const std::string when = " after act(" + std::to_string(r) + ") on an unavailable response";
+      p.act(r);
+      if (auto why = id_set_problem(p.observe(), p.info().tokens.size(), "token"); !why.empty())
+        throw Failed("observe() " + why + when);
+      check(p, when);
+      p.load(saved);
+      ++unavailable;
+    }
+  });
+  return std::to_string(masks) + " masks, " + std::to_string(unavailable) + " unavailable responses acted on, " +
+         std::to_string(compared) + " compared with a loaded twin";
+}
+
+std::string out_of_range_rejected(const Context& cx) {
+  Probe w = cx.make();
+  w.reset(cx.seed(1));
+  for (const std::uint32_t r : {w.responses(), w.responses() + 1, 0xffffffffu})
+    expect_world_error("act(" + std::to_string(r) + ") of a world with " + std::to_string(w.responses()) + " responses",
+                       [&] { w.raw().act(r); });
+  return "act(" + std::to_string(w.responses()) + "), act(" + std::to_string(w.responses() + 1) +
+         ") and act(4294967295) throw WorldError";
+}
+
+std::string reset_independence(const Context& cx) {
+  constexpr int kAfter = 300;
+  Probe fresh = cx.make(), other = cx.make(), used = cx.make();
+  int checks = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::uint64_t seed = cx.seed(200 + k);
+    // The world under test first, then a new one: each runs its whole sequence alone.
+    auto expect = [&](Probe& p, const std::string& history) {
+      const std::string what = "reset(" + std::to_string(seed) + ") " + history;
+      p.reset(seed);
+      const Snapshot got = snapshot(p);
+      const Bytes bytes = p.save();
+      const auto got_after = continuation(p, Rng(seed, 2), kAfter);
+      fresh.reset(seed);
+      same_state(got, snapshot(fresh), what);
+      if (bytes != fresh.save()) throw Failed(what + ": save() gives other bytes");
+      same_continuation(got_after, continuation(fresh, Rng(seed, 2), kAfter), what);
+      ++checks;
+    };
+    expect(other, "in another new world");
+    Rng rng(seed, 3);
+    used.reset(cx.seed(300 + k));
+    for (int s = 0; s < 50 + 40 * k && !used.done(); ++s) used.act(uniform_below(rng, used.responses()));
+    expect(used, "after a trial of random responses");
+    const Bytes mid = used.save();
+    expect(used, "twice in a row");
+    used.load(mid);
+    expect(used, "after load()");
+  }
+  return std::to_string(checks) + " resets after other histories match a new world's, and " +
+         std::to_string(kAfter) + " random responses after each";
+}
+
+std::string save_load_round_trip(const Context& cx) {
+  constexpr int kStates = 200;
+  Probe w = cx.make(), used = cx.make();
+  Rng rng(cx.seed(400), 1);
+  int episode = 0;
+  w.reset(cx.seed(500));
+  for (int i = 0; i < kStates; ++i) {
+    // Walk to a random state (a new trial when this one is over).
+    for (std::uint32_t s = uniform_below(rng, 12); s > 0; --s) {
+      if (w.done()) w.reset(cx.seed(501 + episode++));
+      w.act(uniform_below(rng, w.responses()));
+    }
+    if (w.done() && uniform_below(rng, 2) == 0) w.reset(cx.seed(501 + episode++));
+    const Bytes bytes = w.save();
+    const Snapshot at = snapshot(w);
+    const int steps = i % 50 == 0 ? 200 : 20;
+    const std::uint64_t cseed = cx.seed(600 + i);
+    const auto want = continuation(w, Rng(cseed, 1), steps);
+    // Into a world that is new, new and reset, or used for the previous states.
+    const int kind = i % 3;
+    std::optional<Probe> fresh;
+    if (kind != 2) fresh.emplace(cx.make());
+    if (kind == 1) fresh->reset(12345);
+    Probe& into = kind == 2 ? used : *fresh;
+    const std::string what = "state " + std::to_string(i + 1) + " loaded into a " +
+                             (kind == 0 ? "new world" : kind == 1 ? "new world after reset(12345)" : "used world");
+    into.load(bytes);
+    same_state(snapshot(into), at, what);
+    if (into.save() != bytes) throw Failed(what + ": save() gives other bytes than the ones loaded");
+    same_continuation(continuation(into, Rng(cseed, 1), steps), want, what);
+  }
+  return std::to_string(kStates) +
+         " random states: the same hash, bytes, observation and mask, and the same next 20 (or 200) steps";
+}
+
+std::string bad_bytes_rejected(const Context& cx) {
+  Probe w = cx.make(), source = cx.make();
+  Rng rng(cx.seed(700), 1);
+  int tries = 0;
+  for (int k = 0; k < 5; ++k) {
+    w.reset(cx.seed(710 + k));
+    for (int s = 0; s < 3 + 11 * k && !w.done(); ++s) w.act(uniform_below(rng, w.responses()));
+    source.reset(cx.seed(720 + k));
+    for (int s = 0; s < 7 * k && !source.done(); ++s) source.act(uniform_below(rng, source.responses()));
+    const Bytes good = source.save();
+    if (good.empty()) throw Failed("save() gave no bytes, so no state could be told from none");
+    std::vector<Bytes> bad{{}, Bytes(good.begin(), good.begin() + good.size() / 2),
+                           Bytes(good.begin(), good.end() - 1)};
+    const Snapshot before = snapshot(w);
+    const Bytes before_bytes = w.save();
+    for (const Bytes& b : bad) {
+      const std::string what = "load() of " + std::to_string(b.size()) + " of " + std::to_string(good.size()) +
+                               " saved bytes";
+      expect_world_error(what, [&] { w.raw().load(b); });
+      same_state(snapshot(w), before, what + " changed the state");
+      if (w.save() != before_bytes) throw Failed(what + " changed the state: save() gives other bytes");
+      ++tries;
+    }
+  }
+  return std::to_string(tries) + " truncated saves (none, half, all but one byte) throw WorldError and change nothing";
+}
+
+// One world's script for the concurrency property: a fixed number of calls, the same for every
+// way of running it, with a snapshot after each.
+struct Script {
+  explicit Script(std::uint64_t s) : seed(s), rng(s, 5) {}
+  static constexpr int kCalls = 1500;
+  std::uint64_t seed;
+  Rng rng;
+  int calls = 0, episode = 0;
+  std::vector<Snapshot> seen;
+
+  void step(Probe& w) {
+    if (calls == 0 || w.done() || calls % 400 == 0) w.reset(mix_seed(seed, episode++));
+    else w.act(uniform_below(rng, w.responses()));
+    seen.push_back(snapshot(w));
+    ++calls;
+  }
+};
+
+std::string concurrent_deterministic(const Context& cx) {
+  constexpr int kWorlds = 4;
+  auto scripts = [&] {
+    std::vector<Script> s;
+    for (int i = 0; i < kWorlds; ++i) s.emplace_back(cx.seed(800 + i));
+    return s;
+  };
+  // One after another: the reference.
+  auto serial = scripts();
+  for (auto& s : serial) {
+    Probe w = cx.make();
+    while (s.calls < Script::kCalls) s.step(w);
+  }
+  auto compare = [&](const std::vector<Script>& got, const std::string& how) {
+    for (int i = 0; i < kWorlds; ++i)
+      same_continuation(got[i].seen, serial[i].seen, "world " + std::to_string(i + 1) + " of " +
+                                                         std::to_string(kWorlds) + " " + how + " (call 0 is reset)");
+  };
+  // Interleaved on one thread: a world that shares state with another shows it here.
+  {
+    auto mixed = scripts();
+    std::vector<Probe> ws;
+    for (int i = 0; i < kWorlds; ++i) ws.push_back(cx.make());
+    for (int c = 0; c < Script::kCalls; ++c)
+      for (int i = 0; i < kWorlds; ++i) mixed[i].step(ws[i]);
+    compare(mixed, "run interleaved with the others on one thread");
+  }
+  // On kWorlds threads at once, each making its own world (srse experiment does that).
+  auto threaded = scripts();
+  std::vector<std::string> errors(kWorlds);
+  std::barrier start(kWorlds);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kWorlds; ++i)
+    threads.emplace_back([&, i] {
+      start.arrive_and_wait();
+      try {
+        Probe w = cx.make();
+        while (threaded[i].calls < Script::kCalls) threaded[i].step(w);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      } catch (...) {
+        errors[i] = "an unknown exception";
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (int i = 0; i < kWorlds; ++i)
+    if (!errors[i].empty()) throw Failed("on thread " + std::to_string(i + 1) + ": " + errors[i]);
+  compare(threaded, "run on " + std::to_string(kWorlds) + " threads at once");
+  return std::to_string(kWorlds) + " worlds of " + std::to_string(Script::kCalls) +
+         " calls each: one after another, interleaved on one thread and on " + std::to_string(kWorlds) +
+         " threads, the same hashes, observations and masks";
+}
+
+// The states the render properties look at: after reset, along a random trial, and the last.
+template <class Visit>
+int render_states(const Context& cx, Probe& w, Visit visit) {
+  int n = 0;
+  int step = 0;
+  walk(cx, w, 3, 600, [&](Probe& p, int) {
+    if (step++ % 15 == 0 || p.done()) visit(p), ++n;
+  });
+  return n;
+}
+
+constexpr std::pair<int, int> kCanvasSizes[] = {{256, 256}, {80, 24}, {3, 2}, {2, 1}, {1, 1}, {0, 0}, {256, 1}, {1, 256}};
+
+std::string render_never_throws(const Context& cx) {
+  Probe w = cx.make();
+  const auto& info = w.info();
+  const auto n = static_cast<std::uint32_t>(info.tokens.size());
+  std::vector<Overlay> overlays(4);
+  overlays[1].goal_tokens = {info.end_token, 1u << 30};
+  overlays[2].path_tokens = {n, n + 1, kNone, 0};
+  overlays[3].goal_tokens = {kNone};
+  overlays[3].path_tokens = {0, n - 1, n, 0xfffffffeu};
+  const int states = render_states(cx, w, [&](Probe& p) {
+    for (const auto& [width, height] : kCanvasSizes) {
+      for (std::size_t o = 0; o < overlays.size(); ++o) {
+        Canvas c(width, height);
+        try {
+          p.raw().render(c, overlays[o]);
+        } catch (const std::exception& e) {
+          throw Failed("render() into " + std::to_string(width) + " x " + std::to_string(height) + " with overlay " +
+                       std::to_string(o + 1) + " threw: " + one_line(e.what()));
+        } catch (...) {
+          throw Failed("render() into " + std::to_string(width) + " x " + std::to_string(height) +
+                       " threw an unknown exception");
+        }
+      }
+    }
+  });
+  return "at " + std::to_string(states) + " states, into canvases from 0 x 0 to 256 x 256, with overlays naming tokens out of range";
+}
+
+std::string render_size_independent(const Context& cx) {
+  Probe w = cx.make();
+  const int states = render_states(cx, w, [&](Probe& p) {
+    Overlay overlay;
+    overlay.goal_tokens = {p.info().end_token};
+    overlay.path_tokens = p.observe();
+    Canvas whole(256, 256);
+    p.render(whole, overlay);
+    int robots = 0;
+    for (int y = 0; y < whole.height(); ++y)
+      for (int x = 0; x < whole.width(); ++x) robots += whole.at(x, y).style == CellStyle::kRobot;
+    if (robots != 1) throw Failed(std::to_string(robots) + " robot cells in a 256 x 256 canvas, not 1");
+    for (const auto& [width, height] : kCanvasSizes) {
+      Canvas part(width, height);
+      p.render(part, overlay);
+      for (int y = 0; y < part.height(); ++y)
+        for (int x = 0; x < part.width(); ++x) {
+          const Cell &a = part.at(x, y), &b = whole.at(x, y);
+          if (a.ch != b.ch || a.style != b.style)
+            throw Failed("cell " + std::to_string(x) + "," + std::to_string(y) + " of a " + std::to_string(width) +
+                         " x " + std::to_string(height) + " canvas is '" + a.ch + "' style " +
+                         std::to_string(int(a.style)) + ", but '" + b.ch + "' style " +
+                         std::to_string(int(b.style)) + " in 256 x 256");
+        }
+      if (width == 80 && height == 24) {
+        bool drew = false;
+        for (int y = 0; y < part.height(); ++y) drew = drew || part.row_text(y).find_first_not_of(' ') != std::string::npos;
+        if (!drew) throw Failed("nothing drawn into an 80 x 24 canvas");
+      }
+    }
+  });
+  return "at " + std::to_string(states) +
+         " states: one robot cell, and every canvas from 0 x 0 to 80 x 24 holds the cells of 256 x 256";
+}
+
+struct Entry {
+  Property property;
+  std::string (*check)(const Context&);
+};
+
+const std::vector<Entry>& entries() {
+  static const std::vector<Entry> table = {
+      {{"info stable",
+        "info().name is the plugin's name (its file name, '_' read as '-'), info().version the exported "
+        "srse_world_version, there is a token and a response, and info() does not change after reset, act, "
+        "render or load, nor between two worlds made alike"},
+       info_stable},
+      {{"token names unique", "no two tokens have the same name (the host would merge them)"}, token_names_unique},
+      {{"end token in range", "info().end_token is an index into info().tokens"}, end_token_in_range},
+      {{"response costs > 0", "every response's cost is finite and greater than 0"}, costs_positive},
+      {{"parameters passed through",
+        "the world is made with the given --param pairs, and refuses an unknown key, alone and before or after "
+        "the given ones, with a message that names it"},
+       parameters_passed_through},
+      {{"observe sorted/unique/in range",
+        "in 20 random trials of up to 2000 responses, every observation is sorted, without duplicates, below "
+        "the number of tokens, replaces what the vector held, and is the same when asked twice"},
+       observe_valid},
+      {{"end token observed when done", "whenever done() is true, the observation contains info().end_token"},
+       end_observed_when_done},
+      {{"availability mask consistent",
+        "legal_responses() is sorted, without duplicates, in range, replaces what the vector held, is not "
+        "empty while done() is false, is the same when asked twice and in another world loaded with the same "
+        "state; acting on each response it leaves out does not throw and gives a valid observation and mask"},
+       mask_consistent},
+      {{"out-of-range response rejected", "act() of a response the world does not declare throws WorldError"},
+       out_of_range_rejected},
+      {{"reset independence",
+        "reset(seed) gives the same state (hash, bytes, observation, mask) and the same next 300 random steps "
+        "whatever came before: a new world, a used one, reset twice, after load()"},
+       reset_independence},
+      {{"save/load round trip",
+        "at 200 random states, save() loaded into a new, a new and reset, or a used world gives the same hash, "
+        "bytes, observation, mask and done(), and the same next random steps"},
+       save_load_round_trip},
+      {{"bad saved bytes rejected",
+        "load() of no bytes, or of a save() cut short (half, all but the last byte), throws WorldError and "
+        "leaves the state unchanged"},
+       bad_bytes_rejected},
+      {{"concurrent worlds deterministic",
+        "4 worlds with their own seeds give the same sequence of hashes, observations and masks run one after "
+        "another, interleaved on one thread, and on 4 threads at once (each made on its thread)"},
+       concurrent_deterministic},
+      {{"render never throws",
+        "render() does not throw into canvases of 256 x 256 down to 0 x 0, with overlays that name tokens the "
+        "world does not have"},
+       render_never_throws},
+      {{"render independent of canvas size",
+        "a 256 x 256 canvas has exactly one robot cell, every smaller canvas holds the same cells, and 80 x 24 "
+        "is not blank"},
+       render_size_independent},
+  };
+  return table;
+}
+
+}  // namespace
+
+const std::vector<Property>& properties() {
+  static const std::vector<Property> list = [] {
+    std::vector<Property> out;
+    for (const auto& e : entries()) out.push_back(e.property);
+    return out;
+  }();
+  return list;
+}
+
+std::string Outcome::line() const { return (held ? "ok    " : "FAIL  ") + name + ": " + detail; }
+
+Checker::Checker(Target target) : target_(std::move(target)) {
+  plugin_ = Plugin::load(target_.plugin_file);
+  WorldConfig config;
+  config.world_file = target_.world_file;
+  config.params = target_.params;
+  config.seed = target_.seed;
+  (void)plugin_->create(config);  // throws PluginError "plugin NAME: why"
+}
+
+std::vector<Outcome> Checker::run(const std::function<void(const Outcome&)>& each) const {
+  const Context cx{*plugin_, target_};
+  std::vector<Outcome> out;
+  for (const auto& e : entries()) {
+    Outcome o;
+    o.name = std::string(e.property.name);
+    try {
+      o.detail = e.check(cx);
+      o.held = true;
+    } catch (const Failed& f) {
+      o.detail = f.what();
+    } catch (const std::exception& x) {
+      o.detail = one_line(x.what());
+    } catch (...) {
+      o.detail = "an unknown exception";
+    }
+    if (each) each(o);
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+std::string verdict(const Plugin& plugin, const std::vector<Outcome>& outcomes) {
+  std::string failed;
+  std::size_t n = 0;
+  for (const auto& o : outcomes)
+    if (!o.held) failed += (n++ ? ", " : "") + o.name;
+  const std::string who = plugin.name() + " " + plugin.version() + ": ";
+  if (n == 0) return who + "all " + std::to_string(outcomes.size()) + " properties hold";
+  return who + std::to_string(n) + " of " + std::to_string(outcomes.size()) + " propert" +
+         (n == 1 ? "y fails: " : "ies fail: ") + failed;
+}
+
+}  // namespace srse::check
