@@ -22,6 +22,21 @@ foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', '
     build_by_default : true)
 endforeach
 
+# World plugins that each break one property of `srse check-plugin` (tests/test_check_plugin.sh,
+# which names the property each must fail); `control` breaks nothing.
+broken_plugins = []
+foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignores_params',
+                  'observe_unsorted', 'done_elsewhere', 'mask_unsorted', 'out_of_range_act',
+                  'reset_keeps_position', 'load_skips_rng', 'load_partial', 'shared_rng',
+                  'render_throws', 'render_by_size']
+  broken_plugins += shared_module('broken_' + broken, 'plugins/broken_plugins.cpp',
+    cpp_args : ['-DBROKEN_' + broken.to_upper(),
+                '-DBROKEN_NAME="broken-@0@"'.format(broken.replace('_', '-'))],
+    name_prefix : '', gnu_symbol_visibility : 'hidden',
+    include_directories : public_inc, dependencies : [boost_fs_dep],
+    build_by_default : true)
+endforeach
+
 unit_tests = {
   'rng' : ['test_rng.cpp'],
   'model' : ['test_model.cpp'],
@@ -57,6 +72,12 @@ test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120)
+
+# srse check-plugin on every in-tree plugin (passes) and on each broken plugin (fails its property).
+test('check-plugin', find_program('bash'),
+     args : [files('test_check_plugin.sh'), srse_exe.full_path(), meson.project_source_root(),
+             meson.project_build_root()],
+     depends : [srse_exe] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
 
 # A checkpoint or replay re-framed with one header field changed (checksums recomputed).
 rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',

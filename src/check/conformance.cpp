@@ -124,12 +124,12 @@ std::vector<Snapshot> continuation(Probe& w, Rng rng, int steps) {
 
 // Throws Failed("<what>: after step k, <difference>") unless the two continuations agree.
 void same_continuation(const std::vector<Snapshot>& got, const std::vector<Snapshot>& want,
-                       const std::string& what) {
+                       const std::string& what, const std::string& unit = "random responses") {
   for (std::size_t i = 0; i < std::min(got.size(), want.size()); ++i)
     if (got[i] != want[i])
-      throw Failed(what + ": " + std::to_string(i + 1) + " random responses later, " + difference(got[i], want[i]));
+      throw Failed(what + ": after " + std::to_string(i + 1) + " " + unit + ", " + difference(got[i], want[i]));
   if (got.size() != want.size())
-    throw Failed(what + ": the trial ends after " + std::to_string(got.size()) + " random responses, not " +
+    throw Failed(what + ": the trial ends after " + std::to_string(got.size()) + " " + unit + ", not " +
                  std::to_string(want.size()));
 }
 
@@ -278,9 +278,12 @@ std::string costs_positive(const Context& cx) {
   double low = 0, high = 0;
   for (std::size_t i = 0; i < rs.size(); ++i) {
     const double c = rs[i].cost;
-    if (!(std::isfinite(c) && c > 0))
-      throw Failed("response " + std::to_string(i) + " '" + rs[i].name + "' costs " + std::to_string(c) +
+    if (!(std::isfinite(c) && c > 0)) {
+      char cost[32];
+      std::snprintf(cost, sizeof cost, "%g", c);
+      throw Failed("response " + std::to_string(i) + " '" + rs[i].name + "' costs " + cost +
                    " (each cost must be finite and > 0)");
+    }
     low = i == 0 ? c : std::min(low, c);
     high = i == 0 ? c : std::max(high, c);
   }
@@ -404,7 +407,7 @@ std::string out_of_range_rejected(const Context& cx) {
 
 std::string reset_independence(const Context& cx) {
   constexpr int kAfter = 300;
-  Probe fresh = cx.make(), other = cx.make(), used = cx.make();
+  Probe used = cx.make();
   int checks = 0;
   for (int k = 0; k < 3; ++k) {
     const std::uint64_t seed = cx.seed(200 + k);
@@ -415,12 +418,14 @@ std::string reset_independence(const Context& cx) {
       const Snapshot got = snapshot(p);
       const Bytes bytes = p.save();
       const auto got_after = continuation(p, Rng(seed, 2), kAfter);
+      Probe fresh = cx.make();
       fresh.reset(seed);
       same_state(got, snapshot(fresh), what);
       if (bytes != fresh.save()) throw Failed(what + ": save() gives other bytes");
       same_continuation(got_after, continuation(fresh, Rng(seed, 2), kAfter), what);
       ++checks;
     };
+    Probe other = cx.make();
     expect(other, "in another new world");
     Rng rng(seed, 3);
     used.reset(cx.seed(300 + k));
@@ -531,7 +536,7 @@ std::string concurrent_deterministic(const Context& cx) {
   auto compare = [&](const std::vector<Script>& got, const std::string& how) {
     for (int i = 0; i < kWorlds; ++i)
       same_continuation(got[i].seen, serial[i].seen, "world " + std::to_string(i + 1) + " of " +
-                                                         std::to_string(kWorlds) + " " + how + " (call 0 is reset)");
+                                                         std::to_string(kWorlds) + " " + how, "calls");
   };
   // Interleaved on one thread: a world that shares state with another shows it here.
   {
@@ -755,8 +760,8 @@ std::string verdict(const Plugin& plugin, const std::vector<Outcome>& outcomes) 
     if (!o.held) failed += (n++ ? ", " : "") + o.name;
   const std::string who = plugin.name() + " " + plugin.version() + ": ";
   if (n == 0) return who + "all " + std::to_string(outcomes.size()) + " properties hold";
-  return who + std::to_string(n) + " of " + std::to_string(outcomes.size()) + " propert" +
-         (n == 1 ? "y fails: " : "ies fail: ") + failed;
+  return who + std::to_string(n) + " of " + std::to_string(outcomes.size()) + " properties " +
+         (n == 1 ? "fails: " : "fail: ") + failed;
 }
 
 }  // namespace srse::check

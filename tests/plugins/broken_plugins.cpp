@@ -1,0 +1,211 @@
+// World plugins that each break exactly one property of `srse check-plugin`
+// (tests/test_check_plugin.sh, srse-check-plugin(1)). Each is built from this file with one
+// BROKEN_* macro and BROKEN_NAME (its plugin name) defined; BROKEN_CONTROL breaks nothing, so
+// that a failure of the others is the breakage and not the world.
+//
+// The world: a slippery corridor of `length` cells (parameter length=3..64, default 6), c0 the
+// start and the last cell the end. Responses L and R move one cell (the walls stop it), W waits
+// (cost 0.5); a move slips with probability 1/4 (the robot stays and the token `slip` shows),
+// drawn from the world's own pcg32, which is part of the state. L is unavailable on c0 (acting
+// on it there: the robot stays).
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <string>
+
+#include "srse/rng.hpp"
+#include "srse/types.hpp"
+#include "srse/world.hpp"
+
+#ifndef BROKEN_NAME
+#error "define BROKEN_NAME, the plugin name"
+#endif
+
+namespace {
+
+using srse::Rng;
+
+constexpr std::array<char, 4> kMagic = {'B', 'R', 'K', '1'};
+// Saved state: "BRK1", then position, steps, slipped, the pcg32 state and increment, each a u64
+// little-endian.
+constexpr std::size_t kFields = 5;
+constexpr std::size_t kSavedSize = 4 + 8 * kFields;
+
+#if defined(BROKEN_SHARED_RNG)
+// Every world draws from this one generator: state shared between world objects.
+Rng g_shared;
+#endif
+
+class Corridor final : public srse::World {
+ public:
+  explicit Corridor(const srse::WorldConfig& config) {
+    for (const auto& [key, value] : config.params) {
+      if (key == "length") {
+        length_ = static_cast<std::uint32_t>(std::stoul(value));
+        if (length_ < 3 || length_ > 64) fail("parameter length: must be in 3..64");
+      } else {
+#if !defined(BROKEN_IGNORES_PARAMS)
+        fail("unknown parameter '" + key + "'");
+#endif
+      }
+    }
+    info_.name = BROKEN_NAME;
+    info_.version = "0.0.1";
+    info_.world_name = "corridor";
+    for (std::uint32_t i = 0; i < length_; ++i) info_.tokens.push_back("c" + std::to_string(i));
+#if defined(BROKEN_TOKEN_NAMES)
+    info_.tokens.push_back("c0");  // the slip token, named like the start
+#else
+    info_.tokens.push_back("slip");
+#endif
+    info_.responses = {{"L", 1.0}, {"R", 1.0}, {"W", 0.5}};
+#if defined(BROKEN_COST)
+    info_.responses[2].cost = 0.0;
+#endif
+    info_.end_token = length_ - 1;
+#if defined(BROKEN_END_TOKEN)
+    info_.end_token = length_ + 1;  // and the trial never ends
+#endif
+#if !defined(BROKEN_SHARED_RNG)
+    rng_ = Rng(config.seed, srse::kWorldStream);
+#endif
+  }
+
+  const srse::WorldInfo& info() const override { return info_; }
+
+  void reset(std::uint64_t seed) override {
+#if !defined(BROKEN_RESET_KEEPS_POSITION)
+    pos_ = 0;
+#endif
+    steps_ = 0;
+    slipped_ = false;
+    rng() = Rng(seed, srse::kWorldStream);
+  }
+
+  void observe(std::vector<std::uint32_t>& tokens) const override {
+    tokens = {pos_};
+    if (slipped_) tokens.push_back(slip_token());
+#if defined(BROKEN_OBSERVE_UNSORTED)
+    if (slipped_ && pos_ >= 2) tokens = {slip_token(), pos_};
+#endif
+  }
+
+  void legal_responses(std::vector<std::uint32_t>& responses) const override {
+    responses = pos_ == 0 ? std::vector<std::uint32_t>{1, 2} : std::vector<std::uint32_t>{0, 1, 2};
+#if defined(BROKEN_MASK_UNSORTED)
+    if (pos_ >= 2) responses = {2, 0, 1};
+#endif
+  }
+
+  void act(std::uint32_t r) override {
+#if defined(BROKEN_OUT_OF_RANGE_ACT)
+    if (r > 2) r = 2;  // anything else waits
+#endif
+    if (r > 2) fail("no response " + std::to_string(r));
+    ++steps_;
+#if defined(BROKEN_INFO)
+    info_.world_name = "corridor after " + std::to_string(steps_) + " steps";
+#endif
+    slipped_ = false;
+    if (r == 2) return;
+    if (srse::uniform_below(rng(), 4) == 0) {
+      slipped_ = true;
+      return;
+    }
+    if (r == 0 && pos_ > 0) --pos_;
+    if (r == 1 && pos_ + 1 < length_) ++pos_;
+  }
+
+  bool done() const override {
+#if defined(BROKEN_END_TOKEN)
+    return false;
+#elif defined(BROKEN_DONE_ELSEWHERE)
+    return pos_ + 2 == length_;  // one cell before the end token
+#else
+    return pos_ + 1 == length_;
+#endif
+  }
+
+  std::vector<std::uint8_t> save() const override {
+    std::vector<std::uint8_t> out(kMagic.begin(), kMagic.end());
+    for (const std::uint64_t v : fields())
+      for (int shift = 0; shift < 64; shift += 8) out.push_back(static_cast<std::uint8_t>(v >> shift));
+    return out;
+  }
+
+  void load(const std::vector<std::uint8_t>& b) override {
+    std::array<std::uint64_t, kFields> f{};
+    for (std::size_t i = 0; i < std::min(kFields * 8, b.size() < 4 ? 0 : b.size() - 4); ++i)
+      f[i / 8] |= std::uint64_t{b[4 + i]} << (8 * (i % 8));
+#if defined(BROKEN_LOAD_PARTIAL)
+    if (b.size() >= 12) pos_ = static_cast<std::uint32_t>(f[0] % length_);  // before the checks
+#endif
+    if (b.size() != kSavedSize || !std::equal(kMagic.begin(), kMagic.end(), b.begin()))
+      fail("saved state: not " + std::to_string(kSavedSize) + " bytes starting BRK1");
+    if (f[0] >= length_ || f[2] > 1) fail("saved state: out of range");
+    pos_ = static_cast<std::uint32_t>(f[0]);
+    steps_ = f[1];
+    slipped_ = f[2] == 1;
+#if !defined(BROKEN_LOAD_SKIPS_RNG)
+    rng().set_raw(f[3], f[4]);
+#endif
+  }
+
+  std::uint64_t state_hash() const override {
+    srse::StateHasher h;
+    for (const std::uint64_t v : fields()) h.u64(v);
+    return h.value();
+  }
+
+  // One row: a wall, the cells, a wall; 'G' the end, '*' path and 'g' goal tokens, '@' the robot.
+  void render(srse::Canvas& c, const srse::Overlay& overlay) const override {
+    int x0 = 0;
+#if defined(BROKEN_RENDER_BY_SIZE)
+    x0 = (c.width() - static_cast<int>(length_) - 2) / 2;  // centred: depends on the canvas
+    if (x0 < 0) x0 = 0;
+#endif
+    c.put(x0, 0, '#', srse::CellStyle::kWall);
+    c.put(x0 + static_cast<int>(length_) + 1, 0, '#', srse::CellStyle::kWall);
+    for (std::uint32_t i = 0; i < length_; ++i)
+      c.put(x0 + 1 + static_cast<int>(i), 0, i + 1 == length_ ? 'G' : '.',
+            i + 1 == length_ ? srse::CellStyle::kEnd : srse::CellStyle::kOpen);
+    auto mark = [&](const std::vector<std::uint32_t>& tokens, char ch, srse::CellStyle style) {
+      for (const std::uint32_t t : tokens) {
+#if defined(BROKEN_RENDER_THROWS)
+        (void)info_.tokens.at(t);  // throws for a token the world does not have
+#endif
+        if (t < length_) c.put(x0 + 1 + static_cast<int>(t), 0, ch, style);
+      }
+    };
+    mark(overlay.path_tokens, '*', srse::CellStyle::kPath);
+    mark(overlay.goal_tokens, 'g', srse::CellStyle::kGoal);
+    c.put(x0 + 1 + static_cast<int>(pos_), 0, '@', srse::CellStyle::kRobot);
+  }
+
+ private:
+  [[noreturn]] static void fail(const std::string& why) { throw srse::WorldError(std::string(BROKEN_NAME) + ": " + why); }
+  std::uint32_t slip_token() const { return length_; }
+  std::array<std::uint64_t, kFields> fields() const {
+    return {pos_, steps_, slipped_ ? 1u : 0u, rng().raw_state(), rng().raw_increment()};
+  }
+#if defined(BROKEN_SHARED_RNG)
+  Rng& rng() const { return g_shared; }
+#else
+  Rng& rng() const { return rng_; }
+  mutable Rng rng_;
+#endif
+
+  srse::WorldInfo info_;
+  std::uint32_t length_ = 6;
+  std::uint32_t pos_ = 0;
+  std::uint64_t steps_ = 0;
+  bool slipped_ = false;
+};
+
+std::unique_ptr<srse::World> create_corridor(const srse::WorldConfig& config) {
+  return std::make_unique<Corridor>(config);
+}
+
+}  // namespace
+
+SRSE_WORLD_PLUGIN(create_corridor, "0.0.1")
