@@ -11,6 +11,16 @@ add_project_arguments('-ffp-contract=off', '-fno-fast-math', language : 'cpp')
 
 plugin_install_dir = get_option('prefix') / get_option('libdir') / 'srse' / 'plugins'
 plugin_build_dir = meson.current_build_dir() / 'plugins'
+world_install_dir = get_option('prefix') / get_option('datadir') / 'srse' / 'worlds'
+
+# A world plugin exports the ABI symbols of srse/world.hpp and nothing else: hidden visibility
+# (inline functions too), then this version script for what the standard library's headers
+# declare visible. Out-of-tree plugins get the same from srse-world.pc.
+world_plugin_map = files('src/srse/world-plugin.map')
+world_plugin_link_args = [
+  '-Wl,--version-script=' + (meson.current_source_dir() / 'src/srse/world-plugin.map'),
+  '-Wl,--exclude-libs,ALL',
+]
 
 pcg_dep = declare_dependency()   # header-only, /usr/include/pcg_random.hpp
 if not cxx.has_header('pcg_random.hpp')

@@ -14,13 +14,20 @@ test_args = [
 # Deliberately broken plugins for the loader's error tests (not in the plugin search path).
 bad_plugins = []
 foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
-               'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty']
+               'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty',
+               'version_differs']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
-    name_prefix : '', gnu_symbol_visibility : 'hidden',
-    include_directories : public_inc, dependencies : [boost_fs_dep],
-    build_by_default : true)
+    name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
+    link_args : world_plugin_link_args, link_depends : world_plugin_map,
+    include_directories : public_inc, build_by_default : true)
 endforeach
+# A plugin built against the other libstdc++ string ABI: refused by its toolchain fingerprint.
+bad_plugins += shared_module('bad_cxx11_abi', 'plugins/abi_mismatch.cpp',
+  cpp_args : ['-D_GLIBCXX_USE_CXX11_ABI=0'],
+  name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
+  link_args : world_plugin_link_args, link_depends : world_plugin_map,
+  include_directories : public_inc, build_by_default : true)
 
 unit_tests = {
   'rng' : ['test_rng.cpp'],

@@ -39,7 +39,12 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
   using Catch::Matchers::Contains;
   const std::string mismatch = "ABI mismatch: plugin has " + std::to_string(kWorldAbi + 1000) +
                                ", srse needs " + std::to_string(kWorldAbi);
-  CHECK(mismatch == "ABI mismatch: plugin has 1002, srse needs 2");  // ABI 2: legal_responses()
+  CHECK(mismatch == "ABI mismatch: plugin has 1003, srse needs 3");  // ABI 3: the fingerprint
+  const std::string toolchain = "toolchain mismatch: plugin built with " +
+                                std::string(SRSE_WORLD_TOOLCHAIN).replace(
+                                    std::string(SRSE_WORLD_TOOLCHAIN).find("cxx11-abi=1"), 11,
+                                    "cxx11-abi=0") +
+                                ", srse with " SRSE_WORLD_TOOLCHAIN;
   const struct {
     fs::path file;
     std::string expected;
@@ -52,6 +57,10 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
       {bad("bad_throws"), "plugin bad-throws: refusing to create a world"},
       {bad("bad_throws_int"), "plugin bad-throws-int: threw an unknown exception"},
       {bad("bad_null_world"), "plugin bad-null-world: factory returned no world"},
+      {bad("bad_cxx11_abi"), toolchain},
+      {bad("bad_version_differs"),
+       "plugin bad-version-differs: WorldInfo::version is '0.0.2', but the plugin exports "
+       "'0.0.1' (fill it from srse_world_version)"},
   };
   for (const auto& c : cases) {
     INFO(c.file);
@@ -157,4 +166,32 @@ TEST_CASE("the library stays loaded while a world from it lives") {
   world->observe(tokens);
   CHECK(tokens.size() == 1);
   CHECK(world->info().name == "grid-maze");
+}
+
+TEST_CASE("the toolchain fingerprint: the standard library and its ABI must match, the compiler not") {
+  const std::string host = SRSE_WORLD_TOOLCHAIN;
+  CHECK_THAT(host, Catch::Matchers::StartsWith("stdlib=libstdc++ cxx11-abi=1 compiler=gcc-"));
+  CHECK(toolchain_compatible(host, host));
+  CHECK(toolchain_compatible("stdlib=libstdc++ cxx11-abi=1 compiler=clang-16",
+                             "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+  CHECK(toolchain_compatible("compiler=gcc-14 stdlib=libstdc++ cxx11-abi=1",
+                             "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+  CHECK_FALSE(toolchain_compatible("stdlib=libstdc++ cxx11-abi=0 compiler=gcc-12",
+                                   "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+  CHECK_FALSE(toolchain_compatible("stdlib=libc++ abi=1 compiler=clang-16",
+                                   "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+  CHECK_FALSE(toolchain_compatible("stdlib=libstdc++ compiler=gcc-12",
+                                   "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+  CHECK_FALSE(toolchain_compatible("", host));
+  CHECK_FALSE(toolchain_compatible("compiler=gcc-12", "compiler=gcc-12"));
+}
+
+TEST_CASE("a WorldError thrown in a plugin is caught as srse::WorldError by the host") {
+  auto plugin = Plugin::load(bad("bad_throws_in_act"));
+  WorldConfig config;
+  auto world = plugin->create(config);
+  world->reset(1);
+  world->act(1);
+  world->act(1);
+  CHECK_THROWS_AS(world->act(1), WorldError);  // the third response: "the robot fell over"
 }

@@ -48,7 +48,7 @@ GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
   }
 
   info_.name = kPluginName;
-  info_.version = kPluginVersion;
+  info_.version = srse_world_version;  // SRSE_WORLD_PLUGIN below: the version, written once
   info_.world_name = maze_.name;
   for (const char* r : kResponseNames) info_.responses.push_back(ResponseInfo{r, 1.0});
   token_of_cell_.assign(
@@ -182,6 +182,4 @@ std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
 
 }  // namespace srse
 
-// The exported version string must be a literal; keep it equal to info().version.
-static_assert(std::string_view(srse::GridMazeWorld::kPluginVersion) == "1.1.0");
 SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.1.0")

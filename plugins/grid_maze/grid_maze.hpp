@@ -60,7 +60,6 @@ namespace srse {
 class GridMazeWorld : public World {
  public:
   static constexpr const char* kPluginName = "grid-maze";
-  static constexpr const char* kPluginVersion = "1.1.0";
   /// Response indices, in the order of info().responses.
   static constexpr std::uint32_t kNorth = 0, kEast = 1, kSouth = 2, kWest = 3;
   static constexpr std::size_t kSavedSize = 20;

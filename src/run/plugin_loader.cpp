@@ -43,7 +43,38 @@ std::string name_of(const fs::path& file) {
   return name;
 }
 
+// An exported NUL-terminated string of at most kMaxExportedString bytes (a plugin's data is not
+// trusted to be terminated).
+constexpr std::size_t kMaxExportedString = 256;
+
+std::string exported_string(const boost::dll::shared_library& lib, const fs::path& file,
+                            const char* symbol) {
+  if (!lib.has(symbol))
+    throw PluginError(plugin_label(file) + ": no " + symbol +
+                      " symbol (define the ABI symbols with SRSE_WORLD_PLUGIN)");
+  const char* s = &lib.get<const char>(symbol);
+  return std::string(s, strnlen(s, kMaxExportedString));
+}
+
 }  // namespace
+
+bool toolchain_compatible(std::string_view plugin, std::string_view host) {
+  // Every key=value field but compiler= must be present on both sides with the same value.
+  auto fields = [](std::string_view s) {
+    std::map<std::string, std::string, std::less<>> out;
+    while (!s.empty()) {
+      const auto space = s.find(' ');
+      const std::string_view field = s.substr(0, space);
+      s.remove_prefix(space == std::string_view::npos ? s.size() : space + 1);
+      const auto eq = field.find('=');
+      if (eq == std::string_view::npos) out.emplace(field, "");
+      else if (field.substr(0, eq) != "compiler") out.emplace(field.substr(0, eq), field.substr(eq + 1));
+    }
+    return out;
+  };
+  const auto p = fields(plugin);
+  return !p.empty() && p == fields(host);
+}
 
 std::shared_ptr<Plugin> Plugin::load(const fs::path& file) {
   std::error_code ec;
@@ -72,17 +103,21 @@ std::shared_ptr<Plugin> Plugin::load(const fs::path& file) {
   if (abi != kWorldAbi)
     throw PluginError(plugin_label(file) + ": ABI mismatch: plugin has " + std::to_string(abi) +
                       ", srse needs " + std::to_string(kWorldAbi));
+  // Then the toolchain: std::string and exceptions must mean the same on both sides.
+  const std::string toolchain = exported_string(*lib, file, "srse_world_toolchain");
+  if (!toolchain_compatible(toolchain, SRSE_WORLD_TOOLCHAIN))
+    throw PluginError(plugin_label(file) + ": toolchain mismatch: plugin built with " + toolchain +
+                      ", srse with " + SRSE_WORLD_TOOLCHAIN);
+  auto plugin = std::shared_ptr<Plugin>(new Plugin());
+  plugin->version_ = exported_string(*lib, file, "srse_world_version");
   if (!lib->has("srse_create_world"))
     throw PluginError(plugin_label(file) + ": factory srse_create_world missing");
-
-  auto plugin = std::shared_ptr<Plugin>(new Plugin());
+  plugin->factory_ = lib->get<WorldFactory* const>("srse_create_world");
+  if (plugin->factory_ == nullptr)
+    throw PluginError(plugin_label(file) + ": factory srse_create_world is a null pointer");
   plugin->path_ = file;
   plugin->name_ = name_of(file);
-  if (lib->has("srse_world_version")) {
-    const char* v = &lib->get<const char>("srse_world_version");
-    plugin->version_.assign(v, strnlen(v, 64));
-  }
-  plugin->factory_ = &lib->get_alias<WorldFactory>("srse_create_world");
+  plugin->toolchain_ = toolchain;
   plugin->lib_ = std::move(lib);
   return plugin;
 }
@@ -106,6 +141,11 @@ std::shared_ptr<World> Plugin::create(const WorldConfig& config) const {
     throw PluginError("plugin " + name_ + ": threw an unknown exception on creation");
   }
   if (!holder->world) throw PluginError("plugin " + name_ + ": factory returned no world");
+  // One version: the exported one, which `srse worlds`, checkpoints and replays name.
+  if (holder->world->info().version != version_)
+    throw PluginError("plugin " + name_ + ": WorldInfo::version is '" +
+                      holder->world->info().version + "', but the plugin exports '" + version_ +
+                      "' (fill it from srse_world_version)");
   World* world = holder->world.get();
   return std::shared_ptr<World>(std::move(holder), world);
 }

@@ -1,8 +1,9 @@
 // run/plugin_loader.hpp — finding and loading world plugins (srse-plugin(7)).
 //
-// A plugin is a shared module exporting `srse_world_abi` and the `srse_create_world` alias. The
-// loader checks that the file is an ELF shared object, loads it with rtld_now | rtld_local,
-// checks the ABI number before touching anything else, then looks up the factory. Every World it
+// A plugin is a shared module exporting the ABI symbols of srse/world.hpp. The loader checks that
+// the file is an ELF shared object, loads it with rtld_now | rtld_local, checks the ABI number
+// before touching anything else, then the toolchain fingerprint, then reads the version and the
+// factory. Every World it
 // creates holds the library, so the code cannot be unloaded while a world object lives.
 //
 // Search order for a plugin named NAME (file NAME with '-' → '_' plus ".so"):
@@ -35,28 +36,37 @@ class PluginError : public std::runtime_error {
 
 class Plugin {
  public:
-  /// Loads the plugin at `file`. Throws PluginError: no such file, not a shared library, no srse
-  /// ABI symbol, ABI mismatch, factory missing.
+  /// Loads the plugin at `file`. Throws PluginError: no such file, not a shared library, an ABI
+  /// symbol missing, ABI mismatch, toolchain mismatch.
   static std::shared_ptr<Plugin> load(const std::filesystem::path& file);
 
   /// Creates a world; the world keeps this plugin's library loaded. A plugin that throws is
-  /// reported as PluginError "plugin NAME: <its message>".
+  /// reported as PluginError "plugin NAME: <its message>"; so is a world whose
+  /// WorldInfo::version is not the exported version.
   std::shared_ptr<World> create(const WorldConfig& config) const;
 
   const std::filesystem::path& path() const { return path_; }
   /// The file's stem with '_' → '-' (e.g. "grid-maze").
   const std::string& name() const { return name_; }
-  /// The exported srse_world_version, or "unknown" if the plugin exports none.
+  /// The exported srse_world_version.
   const std::string& version() const { return version_; }
+  /// The exported srse_world_toolchain (SRSE_WORLD_TOOLCHAIN when the plugin was built).
+  const std::string& toolchain() const { return toolchain_; }
 
  private:
   Plugin() = default;
   std::filesystem::path path_;
   std::string name_;
-  std::string version_ = "unknown";
+  std::string version_;
+  std::string toolchain_;
   std::shared_ptr<boost::dll::shared_library> lib_;
   WorldFactory* factory_ = nullptr;
 };
+
+/// Whether a plugin built with toolchain fingerprint `plugin` may be loaded by a host built with
+/// `host` (SRSE_WORLD_TOOLCHAIN): every field but compiler= must be equal (srse-plugin(7),
+/// COMPATIBILITY).
+bool toolchain_compatible(std::string_view plugin, std::string_view host);
 
 /// Checks, before dlopen, that `file` is an ELF shared object for this machine whose headers
 /// and every segment lie inside the file (the dynamic loader trusts them: a truncated library

@@ -1,12 +1,15 @@
 // srse/world.hpp — the world plugin ABI (srse-plugin(7)).
 //
-// A world plugin is a shared module that exports
-//   extern "C" const std::uint32_t srse_world_abi;        (must equal kWorldAbi)
-//   extern "C" const char srse_world_version[];          (optional: the plugin's version)
-//   a BOOST_DLL_ALIAS named srse_create_world            (a WorldFactory)
-// Use SRSE_WORLD_PLUGIN(factory, "1.0.0") once in the plugin to define all three. The host checks the ABI
-// number before it touches anything else, loads with rtld_now | rtld_local, and keeps the library
-// loaded while any World object from it lives.
+// A world plugin is a shared module that exports exactly these four symbols (the ABI symbols):
+//   extern "C" const std::uint32_t srse_world_abi;          (must equal kWorldAbi)
+//   extern "C" const char srse_world_toolchain[];          (SRSE_WORLD_TOOLCHAIN, checked next)
+//   extern "C" const char srse_world_version[];            (the plugin's version)
+//   extern "C" srse::WorldFactory* const srse_create_world;  (the factory)
+// Use SRSE_WORLD_PLUGIN(factory, "1.0.0") once in the plugin to define all four, and fill
+// WorldInfo::version from srse_world_version, so the version is written once. The host checks
+// the ABI number before it touches anything else, then the toolchain fingerprint, loads with
+// rtld_now | rtld_local, and keeps the library loaded while any World object from it lives.
+// Building with `pkg-config --cflags --libs srse-world` hides every other symbol.
 //
 // The interface is small and entirely pure virtual: a plugin author implements every function;
 // nothing defaults to "not implemented".
@@ -15,6 +18,10 @@
 // Gymnasium's or OpenSpiel's legal actions. A world with no notion of availability lists every
 // response, and then behaves exactly as an ABI-1 world did. Acting on a response that is in range
 // but not available is defined (the world does what it documents; act() does not throw).
+//
+// ABI 3 (from 2) added the toolchain fingerprint, made srse_world_version required and the
+// factory a plain exported pointer (no Boost in this header), and gave World and WorldError
+// default visibility. The World interface itself is unchanged.
 #pragma once
 
 #include <cstdint>
@@ -24,12 +31,37 @@
 #include <utility>
 #include <vector>
 
-#include <boost/dll/alias.hpp>
+/// Default visibility for what crosses the plugin boundary: the exported ABI symbols and the
+/// types thrown or called through it (World, WorldError), whatever -fvisibility says.
+#define SRSE_WORLD_EXPORT __attribute__((visibility("default")))
+
+// The toolchain fingerprint (srse-plugin(7), COMPATIBILITY): the C++ standard library, its ABI
+// flag, and the compiler family and major version, as space-separated key=value fields. The
+// host refuses a plugin whose fields other than `compiler` differ from its own.
+#define SRSE_WORLD_STR2_(x) #x
+#define SRSE_WORLD_STR_(x) SRSE_WORLD_STR2_(x)
+#if defined(_LIBCPP_VERSION)
+#define SRSE_WORLD_STDLIB_ "stdlib=libc++ abi=" SRSE_WORLD_STR_(_LIBCPP_ABI_VERSION)
+#elif defined(__GLIBCXX__)
+#define SRSE_WORLD_STDLIB_ "stdlib=libstdc++ cxx11-abi=" SRSE_WORLD_STR_(_GLIBCXX_USE_CXX11_ABI)
+#else
+#define SRSE_WORLD_STDLIB_ "stdlib=unknown"
+#endif
+#if defined(__clang__)
+#define SRSE_WORLD_COMPILER_ "compiler=clang-" SRSE_WORLD_STR_(__clang_major__)
+#elif defined(__GNUC__)
+#define SRSE_WORLD_COMPILER_ "compiler=gcc-" SRSE_WORLD_STR_(__GNUC__)
+#else
+#define SRSE_WORLD_COMPILER_ "compiler=unknown"
+#endif
+/// E.g. "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12".
+#define SRSE_WORLD_TOOLCHAIN SRSE_WORLD_STDLIB_ " " SRSE_WORLD_COMPILER_
 
 namespace srse {
 
-/// Bumped whenever anything in this header changes layout or meaning.
-inline constexpr std::uint32_t kWorldAbi = 2;
+/// Bumped whenever anything in this header changes layout or meaning, or the exported symbols
+/// change (srse-plugin(7), COMPATIBILITY).
+inline constexpr std::uint32_t kWorldAbi = 3;
 
 struct ResponseInfo {
   std::string name;   ///< e.g. "N"
@@ -93,13 +125,13 @@ struct Overlay {
 };
 
 /// Thrown by plugins for bad world files, parameters or saved state. what() is one line.
-class WorldError : public std::runtime_error {
+class SRSE_WORLD_EXPORT WorldError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 /// A world's mutable state plus its immutable description. Not copyable; one per animat.
-class World {
+class SRSE_WORLD_EXPORT World {
  public:
   virtual ~World() = default;
   virtual const WorldInfo& info() const = 0;
@@ -133,10 +165,16 @@ using WorldFactory = std::unique_ptr<World>(const WorldConfig&);
 
 }  // namespace srse
 
-/// Defines the exported symbols of a plugin. `factory` is a function with the signature
-/// srse::WorldFactory at namespace scope; `version` a string literal, the plugin's version (the
-/// same as WorldInfo::version), which `srse worlds` shows without creating a world.
-#define SRSE_WORLD_PLUGIN(factory, version)                                                \
-  extern "C" BOOST_SYMBOL_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi; \
-  extern "C" BOOST_SYMBOL_EXPORT const char srse_world_version[] = version;              \
-  BOOST_DLL_ALIAS(factory, srse_create_world)
+/// The plugin's version, defined by SRSE_WORLD_PLUGIN; a plugin fills WorldInfo::version from it
+/// (the host refuses a world whose WorldInfo::version differs). Declared here so that code
+/// above the macro can use it; the host itself never refers to it.
+extern "C" SRSE_WORLD_EXPORT const char srse_world_version[];
+
+/// Defines the ABI symbols of a plugin. `factory` is a function with the signature
+/// srse::WorldFactory at namespace scope; `version` a string literal, the plugin's version, which
+/// `srse worlds` shows without creating a world. Use it once, at global scope.
+#define SRSE_WORLD_PLUGIN(factory, version)                                                   \
+  extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi;    \
+  extern "C" SRSE_WORLD_EXPORT const char srse_world_toolchain[] = SRSE_WORLD_TOOLCHAIN;  \
+  extern "C" SRSE_WORLD_EXPORT const char srse_world_version[] = version;                 \
+  extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &(factory);

@@ -18,16 +18,21 @@ __attribute__((constructor)) static void leave_marker() {
 namespace {
 
 #if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
-    defined(BAD_MASK_EMPTY)
+    defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS)
 #define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
 // response: act() throws, observe() reports a token the world never declared, or
-// legal_responses() lists a response it does not have or none at all.
+// legal_responses() lists a response it does not have or none at all. Or its WorldInfo::version
+// is not the version it exports.
 class BadCorridor final : public srse::World {
  public:
   BadCorridor() {
     info_.name = "bad-corridor";
-    info_.version = "0.0.1";
+#if defined(BAD_VERSION_DIFFERS)
+    info_.version = "0.0.2";
+#else
+    info_.version = srse_world_version;
+#endif
     info_.world_name = "bad-corridor";
     info_.tokens = {"c0", "c1", "c2"};
     info_.responses = {{"L", 1.0}, {"R", 1.0}};
@@ -95,12 +100,14 @@ class BadCorridor final : public srse::World {
 }  // namespace
 
 #if defined(BAD_NO_ABI)
-BOOST_DLL_ALIAS(create_world, srse_create_world)
+extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
 #elif defined(BAD_ABI_MISMATCH)
-extern "C" BOOST_SYMBOL_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi + 1000;
-BOOST_DLL_ALIAS(create_world, srse_create_world)
+extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi + 1000;
+extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
 #elif defined(BAD_NO_FACTORY)
-extern "C" BOOST_SYMBOL_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi;
+extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi;
+extern "C" SRSE_WORLD_EXPORT const char srse_world_toolchain[] = SRSE_WORLD_TOOLCHAIN;
+extern "C" SRSE_WORLD_EXPORT const char srse_world_version[] = "0.0.1";
 #else
 SRSE_WORLD_PLUGIN(create_world, "0.0.1")
 #endif
