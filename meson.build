@@ -2,7 +2,9 @@ project('srse', 'cpp',
   version : '0.1.0',
   license : 'MIT',
   meson_version : '>= 1.0.0',
-  default_options : ['cpp_std=c++20', 'warning_level=3', 'buildtype=debugoptimized', 'b_ndebug=if-release'])
+  default_options : ['cpp_std=c++20', 'warning_level=3', 'buildtype=debugoptimized', 'b_ndebug=if-release',
+                     # srse-world.pc finds the headers relative to itself: a staged install works.
+                     'pkgconfig.relocatable=true'])
 
 cxx = meson.get_compiler('cpp')
 
@@ -12,6 +14,15 @@ add_project_arguments('-ffp-contract=off', '-fno-fast-math', language : 'cpp')
 plugin_install_dir = get_option('prefix') / get_option('libdir') / 'srse' / 'plugins'
 plugin_build_dir = meson.current_build_dir() / 'plugins'
 world_install_dir = get_option('prefix') / get_option('datadir') / 'srse' / 'worlds'
+# The same seen from the installed srse (bin/ → ../share/srse/worlds), so that a relocated or
+# staged install finds its own worlds; empty when bindir or datadir is absolute.
+world_dir_from_bin = ''
+if not get_option('bindir').startswith('/') and not get_option('datadir').startswith('/')
+  foreach _ : get_option('bindir').split('/')
+    world_dir_from_bin += '../'
+  endforeach
+  world_dir_from_bin += get_option('datadir') / 'srse' / 'worlds'
+endif
 
 # A world plugin exports the ABI symbols of srse/world.hpp and nothing else: hidden visibility
 # (inline functions too), then this version script for what the standard library's headers
@@ -61,5 +72,34 @@ if benchmark_dep.found()
   subdir('bench')
 endif
 
-install_headers('src/srse/world.hpp', 'src/srse/types.hpp', 'src/srse/rng.hpp', version_hpp,
-                subdir : 'srse')
+# The plugin SDK (srse-plugin(7), BUILDING A PLUGIN): the public headers, the version script,
+# srse-world.pc and the world files.
+sdk_headers = [
+  'src/srse/world.hpp',
+  'src/srse/types.hpp',
+  'src/srse/rng.hpp',
+  version_hpp,
+]
+install_headers(sdk_headers, subdir : 'srse')
+sdk_data_dir = get_option('datadir') / 'srse'
+install_data(world_plugin_map, install_dir : sdk_data_dir)
+install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze',
+             install_dir : sdk_data_dir / 'worlds')
+pkg = import('pkgconfig')
+pkg.generate(
+  name : 'srse-world',
+  filebase : 'srse-world',
+  description : 'Build srse world plugins: <srse/world.hpp>, <srse/types.hpp>, <srse/rng.hpp> ' +
+                '(C++20; rng.hpp also needs pcg_random.hpp from libpcg-cpp-dev, which has no .pc)',
+  url : 'man:srse-plugin(7)',
+  # Hidden visibility and the version script: a plugin exports the ABI symbols only. No fused
+  # multiply-add: a world's arithmetic is part of the reproducible run (srse-model(7)).
+  extra_cflags : ['-fvisibility=hidden', '-fvisibility-inlines-hidden', '-ffp-contract=off'],
+  libraries : ['-Wl,--version-script=${versionscript}', '-Wl,--exclude-libs,ALL'],
+  variables : [
+    'versionscript=${datadir}/srse/world-plugin.map',
+    'worlddir=${datadir}/srse/worlds',
+    'plugindir=${libdir}/srse/plugins',
+    'abi=3',
+  ],
+)

@@ -3,16 +3,49 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/results.hpp"
 #include "run/experiment.hpp"
+#include "run/plugin_loader.hpp"
+
+#ifndef SRSE_INSTALL_WORLD_DIR
+#define SRSE_INSTALL_WORLD_DIR ""
+#endif
+#ifndef SRSE_WORLD_DIR_FROM_BIN
+#define SRSE_WORLD_DIR_FROM_BIN ""
+#endif
 
 namespace srse::cli {
 
 namespace {
+
+namespace fs = std::filesystem;
+
+// The default world file `worlds/NAME`: relative to the current directory (the source tree), else
+// the installed copy, beside this executable's prefix (an installed srse, also relocated or
+// staged) or in the configured datadir. Throws when none exists.
+std::string default_world_file(const std::string& relative) {
+  std::error_code ec;
+  if (fs::is_regular_file(relative, ec)) return relative;
+  std::vector<fs::path> dirs;
+  if (const fs::path from_bin = SRSE_WORLD_DIR_FROM_BIN; !from_bin.empty() && !running_from_build_tree()) {
+    const fs::path exe = fs::canonical("/proc/self/exe", ec);
+    if (!ec) dirs.push_back((exe.parent_path() / from_bin).lexically_normal());
+  }
+  if (const fs::path installed = SRSE_INSTALL_WORLD_DIR; !installed.empty()) dirs.push_back(installed);
+  for (const auto& dir : dirs) {
+    const fs::path file = dir / fs::path(relative).filename();
+    if (fs::is_regular_file(file, ec)) return file.string();
+  }
+  std::string where;
+  for (const auto& dir : dirs) where += (where.empty() ? "" : " nor in ") + dir.string();
+  throw std::runtime_error("--world: " + relative + " (the default) is not in the current directory" +
+                           (where.empty() ? "" : " nor in " + where) + "; give --world FILE");
+}
 
 // A progress bar on stderr, only when stderr is a terminal.
 class ProgressBar {
@@ -46,6 +79,7 @@ struct ExperimentCommand final : Command {
     if (config_.name != "latent-learning" && config_.name != "vlpb")
       throw UsageError("unknown experiment '" + config_.name + "' (latent-learning or vlpb)");
     check_counts(args);
+    world_given_ = option_given(args, "world");
     check_model_options(config_.params);
     if (config_.params.vlpb)
       throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
@@ -63,6 +97,7 @@ struct ExperimentCommand final : Command {
   int run() override {
     // The outputs are checked before hours of work: the directory can be made and written, no
     // file there is a device or an input.
+    if (!world_given_) config_.world_file = default_world_file(config_.world_file);
     probe_output_directory(out_, "--out");
     if (!no_plot_) check_plotter();
     FileRoles roles;
@@ -103,7 +138,8 @@ struct ExperimentCommand final : Command {
        "when the goal is asserted: 'found' (reward found on arrival, goal from the next trial) "
        "or 'asserted' (goal asserted at the start of each rewarded trial)")
       ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
-      ("world", po::value(&config_.world_file)->default_value(config_.world_file), "world file")
+      ("world", po::value(&config_.world_file)->default_value(config_.world_file),
+       "world file (the default, if not in the current directory, from the installed worlds)")
       ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
       ("param", po::value(&params_)->composing(), "world parameter key=value (repeatable)")
       ("seed", po::value(&config_.seed)->default_value(config_.seed),
@@ -175,6 +211,7 @@ struct ExperimentCommand final : Command {
   std::string protocol_ = "found";
   std::string out_ = "results";
   bool no_plot_ = false;
+  bool world_given_ = false;
 };
 
 }  // namespace

@@ -3,5 +3,9 @@ srse_exe = executable('srse',
   'command_experiment.cpp', 'command_files.cpp', 'command_inspect.cpp', 'run_loop.cpp',
   'command_view.cpp',
   include_directories : [public_inc, gen_inc],
+  cpp_args : [
+    '-DSRSE_INSTALL_WORLD_DIR="@0@"'.format(world_install_dir),
+    '-DSRSE_WORLD_DIR_FROM_BIN="@0@"'.format(world_dir_from_bin),
+  ],
   dependencies : [run_dep, io_dep, viewer_dep, boost_po_dep, cereal_dep, json_dep],
   install : true)
