@@ -80,4 +80,14 @@ endforeach
 test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
                                            meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120, is_parallel : false)
+
+# The plugin SDK: only the ABI symbols exported, the toolchain fingerprint checked, and the
+# out-of-tree example (examples/corridor-world) built from a staged install with pkg-config
+# alone and run by the installed srse (tests/test_sdk.sh).
+foreach what : ['symbols', 'toolchain', 'example']
+  test('sdk-' + what, find_program('bash'),
+       args : [files('test_sdk.sh'), what, srse_exe.full_path(), meson.project_source_root(),
+               meson.project_build_root()],
+       depends : [srse_exe] + world_plugins + bad_plugins, timeout : 120)
+endforeach
 subdir('fuzz')
