@@ -170,18 +170,20 @@ TEST_CASE("the library stays loaded while a world from it lives") {
 
 TEST_CASE("the toolchain fingerprint: the standard library and its ABI must match, the compiler not") {
   const std::string host = SRSE_WORLD_TOOLCHAIN;
-  CHECK_THAT(host, Catch::Matchers::StartsWith("stdlib=libstdc++ cxx11-abi=1 compiler=gcc-"));
+  CHECK_THAT(host, Catch::Matchers::StartsWith("stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-"));
   CHECK(toolchain_compatible(host, host));
-  CHECK(toolchain_compatible("stdlib=libstdc++ cxx11-abi=1 compiler=clang-16",
-                             "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
-  CHECK(toolchain_compatible("compiler=gcc-14 stdlib=libstdc++ cxx11-abi=1",
-                             "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
-  CHECK_FALSE(toolchain_compatible("stdlib=libstdc++ cxx11-abi=0 compiler=gcc-12",
-                                   "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+  CHECK(toolchain_compatible("stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=clang-16",
+                             "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));
+  CHECK(toolchain_compatible("compiler=gcc-14 stdlib=libstdc++ debug=0 cxx11-abi=1",
+                             "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));
+  CHECK_FALSE(toolchain_compatible("stdlib=libstdc++ cxx11-abi=0 debug=0 compiler=gcc-12",
+                                   "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));
+  CHECK_FALSE(toolchain_compatible("stdlib=libstdc++ cxx11-abi=1 debug=1 compiler=gcc-12",
+                                   "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));
   CHECK_FALSE(toolchain_compatible("stdlib=libc++ abi=1 compiler=clang-16",
-                                   "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+                                   "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));
   CHECK_FALSE(toolchain_compatible("stdlib=libstdc++ compiler=gcc-12",
-                                   "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12"));
+                                   "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));
   CHECK_FALSE(toolchain_compatible("", host));
   CHECK_FALSE(toolchain_compatible("compiler=gcc-12", "compiler=gcc-12"));
 }

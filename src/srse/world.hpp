@@ -36,14 +36,21 @@
 #define SRSE_WORLD_EXPORT __attribute__((visibility("default")))
 
 // The toolchain fingerprint (srse-plugin(7), COMPATIBILITY): the C++ standard library, its ABI
-// flag, and the compiler family and major version, as space-separated key=value fields. The
-// host refuses a plugin whose fields other than `compiler` differ from its own.
+// flag (and libstdc++'s debug mode), and the compiler family and major version, as
+// space-separated key=value fields. The host refuses a plugin whose fields other than
+// `compiler` differ from its own.
 #define SRSE_WORLD_STR2_(x) #x
 #define SRSE_WORLD_STR_(x) SRSE_WORLD_STR2_(x)
 #if defined(_LIBCPP_VERSION)
 #define SRSE_WORLD_STDLIB_ "stdlib=libc++ abi=" SRSE_WORLD_STR_(_LIBCPP_ABI_VERSION)
 #elif defined(__GLIBCXX__)
-#define SRSE_WORLD_STDLIB_ "stdlib=libstdc++ cxx11-abi=" SRSE_WORLD_STR_(_GLIBCXX_USE_CXX11_ABI)
+#if defined(_GLIBCXX_DEBUG)  // debug mode: std::vector and friends are other types
+#define SRSE_WORLD_DEBUG_ " debug=1"
+#else
+#define SRSE_WORLD_DEBUG_ " debug=0"
+#endif
+#define SRSE_WORLD_STDLIB_ \
+  "stdlib=libstdc++ cxx11-abi=" SRSE_WORLD_STR_(_GLIBCXX_USE_CXX11_ABI) SRSE_WORLD_DEBUG_
 #else
 #define SRSE_WORLD_STDLIB_ "stdlib=unknown"
 #endif
@@ -54,7 +61,7 @@
 #else
 #define SRSE_WORLD_COMPILER_ "compiler=unknown"
 #endif
-/// E.g. "stdlib=libstdc++ cxx11-abi=1 compiler=gcc-12".
+/// E.g. "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12".
 #define SRSE_WORLD_TOOLCHAIN SRSE_WORLD_STDLIB_ " " SRSE_WORLD_COMPILER_
 
 namespace srse {
