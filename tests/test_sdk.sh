@@ -72,6 +72,11 @@ example() {  # install srse into a staging directory, build the example against 
   local lines
   lines=$(wc -l <"$src/examples/corridor-world/corridor.cpp")
   [ "$lines" -lt 100 ] && ok "corridor.cpp has $lines lines" || fail "corridor.cpp has $lines lines (< 100)"
+  # srse-plugin(7) shows the file itself.
+  sed -n '/^\.\\" BEGIN examples\/corridor-world\/corridor.cpp/,/^\.\\" END/p' "$src/man/srse-plugin.7" |
+    sed '1,2d;$d' | sed '$d' | sed -e 's/^\\&//' -e 's/\\(aq/\x27/g' -e 's/\\-/-/g' -e 's/\\e/\\/g' >"$tmp/man.cpp"
+  cmp -s "$tmp/man.cpp" "$src/examples/corridor-world/corridor.cpp" && ok "srse-plugin(7) shows corridor.cpp as it is" ||
+    fail "srse-plugin(7)'s EXAMPLES differ from examples/corridor-world/corridor.cpp: $(diff "$tmp/man.cpp" "$src/examples/corridor-world/corridor.cpp" | head -5)"
 
   # The installed srse runs it, found by name through SRSE_PLUGIN_PATH.
   local world=$src/examples/corridor-world/corridor-6.world
