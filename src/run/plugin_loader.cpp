@@ -43,17 +43,15 @@ std::string name_of(const fs::path& file) {
   return name;
 }
 
-// An exported NUL-terminated string of at most kMaxExportedString bytes (a plugin's data is not
-// trusted to be terminated).
-constexpr std::size_t kMaxExportedString = 256;
-
+// An exported NUL-terminated string, of which at most `max` bytes are read (a plugin's data is
+// not trusted to be terminated).
 std::string exported_string(const boost::dll::shared_library& lib, const fs::path& file,
-                            const char* symbol) {
+                            const char* symbol, std::size_t max) {
   if (!lib.has(symbol))
     throw PluginError(plugin_label(file) + ": no " + symbol +
                       " symbol (define the ABI symbols with SRSE_WORLD_PLUGIN)");
   const char* s = &lib.get<const char>(symbol);
-  return std::string(s, strnlen(s, kMaxExportedString));
+  return std::string(s, strnlen(s, max));
 }
 
 }  // namespace
@@ -104,12 +102,12 @@ std::shared_ptr<Plugin> Plugin::load(const fs::path& file) {
     throw PluginError(plugin_label(file) + ": ABI mismatch: plugin has " + std::to_string(abi) +
                       ", srse needs " + std::to_string(kWorldAbi));
   // Then the toolchain: std::string and exceptions must mean the same on both sides.
-  const std::string toolchain = exported_string(*lib, file, "srse_world_toolchain");
+  const std::string toolchain = exported_string(*lib, file, "srse_world_toolchain", 256);
   if (!toolchain_compatible(toolchain, SRSE_WORLD_TOOLCHAIN))
     throw PluginError(plugin_label(file) + ": toolchain mismatch: plugin built with " + toolchain +
                       ", srse with " + SRSE_WORLD_TOOLCHAIN);
   auto plugin = std::shared_ptr<Plugin>(new Plugin());
-  plugin->version_ = exported_string(*lib, file, "srse_world_version");
+  plugin->version_ = exported_string(*lib, file, "srse_world_version", 64);
   if (!lib->has("srse_create_world"))
     throw PluginError(plugin_label(file) + ": factory srse_create_world missing");
   plugin->factory_ = lib->get<WorldFactory* const>("srse_create_world");
