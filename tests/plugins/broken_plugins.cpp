@@ -50,7 +50,7 @@ class Corridor final : public srse::World {
       }
     }
     info_.name = BROKEN_NAME;
-    info_.version = "0.0.1";
+    info_.version = srse_world_version;
     info_.world_name = "corridor";
     for (std::uint32_t i = 0; i < length_; ++i) info_.tokens.push_back("c" + std::to_string(i));
 #if defined(BROKEN_TOKEN_NAMES)

@@ -10,7 +10,7 @@ class DupTokens final : public srse::World {
  public:
   DupTokens() {
     info_.name = "dup-tokens";
-    info_.version = "0.0.1";
+    info_.version = srse_world_version;
     info_.world_name = "dup-tokens";
     info_.tokens = {"a0", "mid", "end", "mid", "a0"};
     info_.responses = {{"R", 1.0}};
