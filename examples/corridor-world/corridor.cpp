@@ -3,12 +3,14 @@
 // starts at cell 0 and the trial ends at cell n-1. The world file says `length: N`.
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <srse/types.hpp>
 #include <srse/world.hpp>
+#include <srse/world_file.hpp>
 
 namespace {
 
@@ -17,13 +19,17 @@ class Corridor final : public srse::World {
   explicit Corridor(const srse::WorldConfig& config) {
     for (const auto& [key, value] : config.params)
       throw srse::WorldError("corridor: unknown parameter '" + key + "'");
-    std::ifstream in(config.world_file);
+    std::ifstream in(config.world_file, std::ios::binary);
     if (!in) throw srse::WorldError("corridor: " + config.world_file + ": cannot open");
-    int length = 0;
-    for (std::string line; std::getline(in, line);)
-      if (line.rfind("length:", 0) == 0) length = std::atoi(line.c_str() + 7);
-    if (length < 2 || length > 1000)
-      throw srse::WorldError("corridor: " + config.world_file + ": need 'length: N', N in 2..1000");
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    // The SDK's header reader: `key: value` lines, `;` comments, file:line:col errors.
+    srse::WorldFileReader file(text, config.world_file, {"name", "plugin", "length"});
+    while (file.next_header() != nullptr) {
+    }
+    const srse::HeaderLine* h = file.find("length");
+    if (h == nullptr) file.fail(1, 1, "missing 'length' header");
+    const int length = std::atoi(h->value.c_str());
+    if (length < 2 || length > 1000) file.fail_value(*h, "length must be a number in 2..1000");
     info_.name = "corridor";              // the plugin name: the file is corridor.so
     info_.version = srse_world_version;   // written once, in SRSE_WORLD_PLUGIN below
     info_.world_name = "corridor-" + std::to_string(length);
