@@ -118,6 +118,8 @@ expect 2 "--param: expected key=value" -- "$srse" check-plugin "$build/tests/bro
 expect 1 "plugin $tmp/none.so: no such file" -- "$srse" check-plugin "$tmp/none.so"
 expect 1 "not a shared library (no ELF header)" -- "$srse" check-plugin "$src/tests/plugins/not_a_library.so"
 [ -f "$build/tests/bad_no_abi.so" ] && expect 1 "no srse_world_abi symbol" -- "$srse" check-plugin "$build/tests/bad_no_abi.so"
+# A plugin built with another standard-library ABI is refused by its toolchain fingerprint.
+expect 1 "toolchain mismatch: plugin built with stdlib=libstdc++ cxx11-abi=0" -- "$srse" check-plugin "$build/tests/bad_cxx11_abi.so"
 expect 1 "$tmp/none.maze: no such file" -- "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" --world "$tmp/none.maze"
 expect 1 "not a regular file" -- "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" --world "$src/worlds"
 expect 1 "plugin grid-maze: unknown parameter 'size'" -- "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" \

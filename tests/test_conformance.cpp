@@ -4,6 +4,7 @@
 // srse-check-plugin(1); the suite's own failures on broken plugins are tests/test_check_plugin.sh.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <utility>
@@ -27,7 +28,7 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
   for (const auto& e : fs::directory_iterator(test::source_dir() / "worlds")) worlds.push_back(e.path());
   std::sort(worlds.begin(), worlds.end());
   for (const auto& so : built) {
-    auto plugin = Plugin::load(so);
+    (void)Plugin::load(so);  // every built plugin loads, world files or not
     auto& list = out[so];
     for (const auto& w : worlds) {
       try {

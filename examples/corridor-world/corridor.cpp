@@ -1,7 +1,7 @@
 // corridor.cpp: a complete srse world plugin built out of tree (srse-plugin(7), EXAMPLES).
 // A corridor of cells 0 .. n-1, tokens pos:0 .. pos:n-1, responses L and R of cost 1; the robot
 // starts at cell 0 and the trial ends at cell n-1. The world file says `length: N`.
-#include <cstdlib>
+#include <charconv>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -23,13 +23,15 @@ class Corridor final : public srse::World {
     if (!in) throw srse::WorldError("corridor: " + config.world_file + ": cannot open");
     const std::string text{std::istreambuf_iterator<char>(in), {}};
     // The SDK's header reader: `key: value` lines, `;` comments, file:line:col errors.
-    srse::WorldFileReader file(text, config.world_file, {"name", "plugin", "length"});
+    srse::WorldFileReader file(text, config.world_file, {"plugin", "length"});
     while (file.next_header() != nullptr) {
     }
     const srse::HeaderLine* h = file.find("length");
     if (h == nullptr) file.fail(1, 1, "missing 'length' header");
-    const int length = std::atoi(h->value.c_str());
-    if (length < 2 || length > 1000) file.fail_value(*h, "length must be a number in 2..1000");
+    int length = 0;
+    const char* end = h->value.data() + h->value.size();
+    if (std::from_chars(h->value.data(), end, length).ptr != end || length < 2 || length > 1000)
+      file.fail_value(*h, "length must be a number in 2..1000, not '" + h->value + "'");
     info_.name = "corridor";              // the plugin name: the file is corridor.so
     info_.version = srse_world_version;   // written once, in SRSE_WORLD_PLUGIN below
     info_.world_name = "corridor-" + std::to_string(length);

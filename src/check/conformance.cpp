@@ -9,7 +9,6 @@
 #include <cmath>
 #include <exception>
 #include <cstring>
-#include <map>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -250,17 +249,16 @@ std::string info_stable(const Context& cx) {
          " responses; the same after reset, act, render and load, and in another world";
 }
 
+// The host's own rule (check_world_info, which refuses such a world for a run), so that the
+// check and the host can never disagree.
 std::string token_names_unique(const Context& cx) {
   const Probe w = cx.make();
-  std::map<std::string, std::size_t> seen;
-  const auto& tokens = w.info().tokens;
-  for (std::size_t i = 0; i < tokens.size(); ++i) {
-    auto [it, fresh] = seen.emplace(tokens[i], i);
-    if (!fresh)
-      throw Failed("tokens " + std::to_string(it->second) + " and " + std::to_string(i) + " are both named '" +
-                   tokens[i] + "' (the host would take them for one)");
+  try {
+    check_world_info(w.raw(), w.info().name);
+  } catch (const PluginError& e) {
+    throw Failed(std::string(e.what()) + " (srse refuses such a world)");
   }
-  return std::to_string(tokens.size()) + " distinct names";
+  return std::to_string(w.info().tokens.size()) + " distinct names";
 }
 
 std::string end_token_in_range(const Context& cx) {
@@ -661,7 +659,7 @@ const std::vector<Entry>& entries() {
         "srse_world_version, there is a token and a response, and info() does not change after reset, act, "
         "render or load, nor between two worlds made alike"},
        info_stable},
-      {{"token names unique", "no two tokens have the same name (the host would merge them)"}, token_names_unique},
+      {{"token names unique", "no two tokens have the same name (srse refuses such a world)"}, token_names_unique},
       {{"end token in range", "info().end_token is an index into info().tokens"}, end_token_in_range},
       {{"response costs > 0", "every response's cost is finite and greater than 0"}, costs_positive},
       {{"parameters passed through",

@@ -179,8 +179,11 @@ extern "C" SRSE_WORLD_EXPORT const char srse_world_version[];
 
 /// Defines the ABI symbols of a plugin. `factory` is a function with the signature
 /// srse::WorldFactory at namespace scope; `version` a string literal, the plugin's version, which
-/// `srse worlds` shows without creating a world. Use it once, at global scope.
+/// `srse worlds` shows without creating a world, of at most 64 characters (the loader reads no
+/// more). Use it once, at global scope.
 #define SRSE_WORLD_PLUGIN(factory, version)                                                   \
+  static_assert(sizeof(version) <= 65,                                                    \
+                "SRSE_WORLD_PLUGIN: the version is at most 64 characters (srse-plugin(7))"); \
   extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi;    \
   extern "C" SRSE_WORLD_EXPORT const char srse_world_toolchain[] = SRSE_WORLD_TOOLCHAIN;  \
   extern "C" SRSE_WORLD_EXPORT const char srse_world_version[] = version;                 \

@@ -2,7 +2,7 @@
 // its std::string and std::vector<std::string> in WorldInfo have the old copy-on-write layout,
 // which srse, built with the C++11 ABI, would misread (before ABI 3 it was listed as usable and
 // failed at run time with std::bad_alloc). The loader must refuse it by its toolchain
-// fingerprint before it creates a world (tests/test_loader.cpp, tests/test_hardening.sh).
+// fingerprint before it creates a world (tests/test_loader.cpp, tests/test_sdk.sh, tests/test_check_plugin.sh).
 #include <memory>
 
 #include "srse/world.hpp"
