@@ -314,12 +314,27 @@ std::string parameters_passed_through(const Context& cx) {
     auto before = cx.target.params;
     before.insert(before.begin(), {key, "1"});
     refused(before, " before the given ones");
+    // A known key given twice is refused too, naming it: which of the two would win is a guess.
+    auto twice = cx.target.params;
+    twice.push_back(cx.target.params.front());
+    const std::string& known = cx.target.params.front().first;
+    std::string why;
+    try {
+      (void)cx.plugin.create(cx.config(twice));
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (why.empty()) throw Failed("a world was made with '" + known + "' given twice");
+    if (why.find(known) == std::string::npos)
+      throw Failed("'" + known + "' given twice was refused with '" + one_line(why) +
+                   "', which does not name it");
   }
   (void)cx.make();  // the given ones are accepted (Checker made one already, so this holds)
   return "an unknown key is refused, naming it" +
          std::string(cx.target.params.empty() ? "" : ", alone and among the " +
                                                           std::to_string(cx.target.params.size()) +
-                                                          " given; the given ones are accepted");
+                                                          " given; the given ones are accepted, "
+                                                          "a given one twice is refused");
 }
 
 std::string observe_valid(const Context& cx) {
@@ -664,7 +679,7 @@ const std::vector<Entry>& entries() {
       {{"response costs > 0", "every response's cost is finite and greater than 0"}, costs_positive},
       {{"parameters passed through",
         "the world is made with the given --param pairs, and refuses an unknown key, alone and before or after "
-        "the given ones, with a message that names it"},
+        "the given ones, and a given key twice, with a message that names it"},
        parameters_passed_through},
       {{"observe sorted/unique/in range",
         "in 20 random trials of up to 2000 responses, every observation is sorted, without duplicates, below "

@@ -39,8 +39,13 @@ Rng g_shared;
 class Corridor final : public srse::World {
  public:
   explicit Corridor(const srse::WorldConfig& config) {
+    bool length_given = false;
     for (const auto& [key, value] : config.params) {
       if (key == "length") {
+#if !defined(BROKEN_IGNORES_PARAMS)
+        if (length_given) fail("parameter 'length' given twice");
+#endif
+        length_given = true;
         length_ = static_cast<std::uint32_t>(std::stoul(value));
         if (length_ < 3 || length_ > 64) fail("parameter length: must be in 3..64");
       } else {
