@@ -11,3 +11,4 @@ plugin_kwargs = {
 }
 world_plugins = []
 subdir('grid_maze')
+subdir('tmaze')
