@@ -63,12 +63,13 @@ unit_tests = {
   'inspect' : ['test_inspect.cpp'],
   'world_file' : ['test_world_file.cpp'],
   'world_open' : ['test_world_open.cpp'],
+  'tmaze' : ['test_tmaze.cpp', '../plugins/tmaze/tmaze.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     cpp_args : test_args,
-    include_directories : [public_inc, include_directories('../plugins/grid_maze')],
-    link_with : [catch_main, grid_maze_parser],
+    include_directories : [public_inc, include_directories('../plugins/grid_maze', '../plugins/tmaze')],
+    link_with : [catch_main, grid_maze_parser, tmaze_parser],
     dependencies : [check_dep, run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
   test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, srse_exe], timeout : 300,

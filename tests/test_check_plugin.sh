@@ -46,7 +46,7 @@ check() {
 }
 
 # Every in-tree plugin, with each shipped world file that names it (or is a .maze), with no
-# parameters and, for grid-maze, with each mask.
+# parameters and, for grid-maze, with each mask, for tmaze, aliased.
 "$srse" worlds >"$tmp/worlds" || fail "srse worlds"
 checked=0
 while read -r name _ _ _ so; do
@@ -56,6 +56,7 @@ while read -r name _ _ _ so; do
     [ "$wp" = "$name" ] || continue
     params=("")
     [ "$name" = grid-maze ] && params=("" "--param mask=none" "--param mask=walls")
+    [ "$name" = tmaze ] && params=("" "--param perception=aliased")
     for p in "${params[@]}"; do
       # shellcheck disable=SC2086
       expect 0 "" -- "$srse" check-plugin "$so" --world "$world" $p && check "$tmp/out" ""

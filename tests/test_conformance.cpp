@@ -44,6 +44,8 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
 const std::map<std::string, std::vector<std::vector<std::pair<std::string, std::string>>>>
     kExtraParams = {
         {"grid-maze", {{{"mask", "walls"}}}},
+        // Each perception on each file, whatever its header says.
+        {"tmaze", {{{"perception", "aliased"}}, {{"perception", "distinct"}}}},
 };
 
 }  // namespace
