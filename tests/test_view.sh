@@ -26,7 +26,8 @@ for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
             browser:browser:replays/valenced.srr:100x30 \
             browser-80x24:browser:replays/valenced.srr:80x24 \
             operator:operator:worlds/latent-33.maze:100x30 \
-            operator-80x24:operator:worlds/latent-33.maze:80x24; do
+            operator-80x24:operator:worlds/latent-33.maze:80x24 \
+            tmaze:tmaze:worlds/tolman-honzik-14.tmaze:100x30; do
   IFS=: read -r name keys file size <<<"$case"
   if ! "$srse" view "$file" --keys "tests/view/$keys.keys" --dump-screen "$tmp/$name.txt" --size "$size" 2>"$tmp/err"; then
     fail "view $name: $(cat "$tmp/err")"; continue
@@ -86,6 +87,13 @@ for size in 80x24 100x30; do
     sed -n 2p "$tmp/big.txt" | grep -q "world: big-60 -*^-" || { fail "$size: no mark of more map above"; sed -n 2p "$tmp/big.txt"; }
   done
 done
+
+# The T-maze (65 rows) at its start, in its bottom row: the map panel shows the animal there.
+printf 'space\n' >"$tmp/t.keys"
+"$srse" view worlds/tolman-honzik-14.tmaze --keys "$tmp/t.keys" --size 100x30 >"$tmp/t.txt" 2>&1 || fail "view tmaze: $(cat "$tmp/t.txt")"
+awk 'NR > 2 && /^\+/ { exit } NR > 2 { print substr($0, 2, 28) }' "$tmp/t.txt" | grep -q '#\^#' ||
+  { fail "the T-maze's animal is not in the map panel at the start"; cat "$tmp/t.txt"; }
+sed -n 2p "$tmp/t.txt" | grep -qF -- "^-+" || { fail "tmaze: no mark of more map above"; sed -n 2p "$tmp/t.txt"; }
 
 # Live-only options with a recording or a checkpoint would be ignored: they are usage errors.
 for opt in "--seed 2" "--goal end" "--goal-from-trial 2" "--trials 3" "--max-steps 9" \
