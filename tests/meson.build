@@ -15,7 +15,7 @@ test_args = [
 bad_plugins = []
 foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
                'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty',
-               'version_differs']
+               'version_differs', 'counters_twice']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
@@ -39,7 +39,7 @@ broken_plugins = []
 foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignores_params',
                   'observe_unsorted', 'done_elsewhere', 'mask_unsorted', 'out_of_range_act',
                   'reset_keeps_position', 'load_skips_rng', 'load_partial', 'shared_rng',
-                  'render_throws', 'render_by_size']
+                  'render_throws', 'render_by_size', 'counters_unreset']
   broken_plugins += shared_module('broken_' + broken, 'plugins/broken_plugins.cpp',
     cpp_args : ['-DBROKEN_' + broken.to_upper(),
                 '-DBROKEN_NAME="broken-@0@"'.format(broken.replace('_', '-'))],

@@ -90,6 +90,7 @@ load_partial:bad saved bytes rejected
 shared_rng:concurrent worlds deterministic
 render_throws:render never throws
 render_by_size:render independent of canvas size
+counters_unreset:counters consistent
 EOF
 )
 while IFS=: read -r plugin property; do

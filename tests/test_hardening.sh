@@ -364,6 +364,11 @@ item8() {  # messages in the house form
     expect 1 "$mask_empty" -- "$srse" experiment latent-learning --world "$tmp/c.world" \
       --plugin "$build/tests/bad_mask_empty.so" --agent $agent --animats 1 --trials 1 \
       --reward-trial 1 --max-steps 10 --no-plot --out "$tmp/e"
+    # Counters (read at the end of every trial) that name one counter twice: the same one line
+    # (the step is the agent's own count at the trial's end).
+    expect 1 "counters() reported counter 'acts' twice (names must be unique)" -- \
+      "$srse" experiment latent-learning --world "$tmp/c.world" --plugin "$build/tests/bad_counters_twice.so" \
+      --agent $agent --animats 1 --trials 1 --reward-trial 1 --max-steps 10 --no-plot --out "$tmp/e"
   done
   # A failing command whose output also fails says one thing: its own error.
   "$srse" run "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" >/dev/full 2>"$tmp/err"

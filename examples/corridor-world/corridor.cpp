@@ -54,6 +54,8 @@ class Corridor final : public srse::World {
     responses = {0, 1};
   }
   bool done() const override { return pos_ == info_.end_token; }
+  // Nothing to count (a T-maze would report "errors", its entries into culs).
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override {  // 4 bytes, little-endian
     return {std::uint8_t(pos_), std::uint8_t(pos_ >> 8), std::uint8_t(pos_ >> 16),
             std::uint8_t(pos_ >> 24)};

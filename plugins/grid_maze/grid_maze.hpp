@@ -85,6 +85,10 @@ class GridMazeWorld : public World {
   /// Under mask walls, the directions whose cell is open (all four on a cell with none); under
   /// mask none, all four.
   void legal_responses(std::vector<std::uint32_t>& responses) const override;
+  /// None: a grid maze has no culs or other counted events (srse-plugin(7), counters()).
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& counters) const override {
+    counters.clear();
+  }
   std::vector<std::uint8_t> save() const override;
   /// Rejects (WorldError, state unchanged) bytes of the wrong size or magic, or a robot cell
   /// outside the grid or on a wall.

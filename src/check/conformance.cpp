@@ -23,6 +23,7 @@ namespace {
 
 using Ids = std::vector<std::uint32_t>;
 using Bytes = std::vector<std::uint8_t>;
+using Counters = std::vector<std::pair<std::string, std::uint64_t>>;
 
 /// The property does not hold; what() is the reason.
 struct Failed : std::runtime_error {
@@ -43,6 +44,9 @@ std::string list(const Ids& ids) {
 
 // What observe() and legal_responses() are handed: they must replace it, not append to it.
 constexpr std::uint32_t kSentinel = 0xfffffffeu;
+
+// What counters() is handed: it must replace it, not append to it.
+const std::pair<std::string, std::uint64_t> kCounterSentinel{"\x01sentinel", 0xfffffffeu};
 
 // A world with every call guarded: anything it throws becomes Failed("call threw: what").
 class Probe {
@@ -67,6 +71,11 @@ class Probe {
     Ids ids{kSentinel};
     guard("legal_responses()", [&] { world_->legal_responses(ids); });
     return ids;
+  }
+  Counters counters() const {
+    Counters c{kCounterSentinel};
+    guard("counters()", [&] { world_->counters(c); });
+    return c;
   }
   Bytes save() const { return guard("save()", [&] { return world_->save(); }); }
   void load(const Bytes& b) { guard("load()", [&] { world_->load(b); }); }
@@ -147,6 +156,29 @@ std::string id_set_problem(const Ids& ids, std::size_t count, const char* noun) 
     if (i > 0 && ids[i] <= ids[i - 1])
       return "listed " + std::string(noun) + "s " + std::to_string(ids[i - 1]) + " and " + std::to_string(ids[i]) +
              " out of order or twice";
+  }
+  return "";
+}
+
+// "{name=value,...}" (at most 8), for a reason line.
+std::string list(const Counters& c) {
+  std::string s = "{";
+  for (std::size_t i = 0; i < c.size() && i < 8; ++i)
+    s += (i ? "," : "") + c[i].first + "=" + std::to_string(c[i].second);
+  return s + (c.size() > 8 ? ",...}" : "}");
+}
+
+// The names of counters() are non-empty, without control characters, unique, and replace what
+// the vector held. Returns why not, or "".
+std::string counter_problem(const Counters& c) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::string& name = c[i].first;
+    if (c[i] == kCounterSentinel) return "did not replace the vector's contents (it appended to it)";
+    if (name.empty()) return "listed a counter with an empty name";
+    for (const char ch : name)
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) return "listed a counter name with a control character";
+    for (std::size_t j = 0; j < i; ++j)
+      if (c[j].first == name) return "listed counter '" + name + "' twice";
   }
   return "";
 }
@@ -367,6 +399,18 @@ std::string end_observed_when_done(const Context& cx) {
   return "done() true " + std::to_string(dones) + " times, each with the end token observed";
 }
 
+// At every 97th of a walk's states (`n` counts them), the same in another world in the same
+// state: `twin`, loaded with `p`'s save(), must give `ask(twin) == got`, else Failed("<what> X in
+// one world and Y in another loaded with its save()"). Returns whether it compared.
+template <class T, class Ask>
+bool twin_agrees(std::size_t n, const Probe& p, Probe& twin, const T& got, Ask ask, const std::string& what) {
+  if (n % 97 != 0) return false;
+  twin.load(p.save());
+  if (const T other = ask(twin); other != got)
+    throw Failed(what + " " + list(got) + " in one world and " + list(other) + " in another loaded with its save()");
+  return true;
+}
+
 std::string mask_consistent(const Context& cx) {
   Probe w = cx.make();
   Probe twin = cx.make();
@@ -383,13 +427,7 @@ std::string mask_consistent(const Context& cx) {
   };
   walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int episode) {
     const Ids mask = check(p, "");
-    if (masks % 97 == 0) {  // the same in another world in the same state
-      twin.load(p.save());
-      if (twin.legal() != mask)
-        throw Failed("legal_responses() is " + list(mask) + " in one world and " + list(twin.legal()) +
-                     " in another loaded with its save()");
-      ++compared;
-    }
+    compared += twin_agrees(masks, p, twin, mask, [](const Probe& t) { return t.legal(); }, "legal_responses() is");
     if (episode >= 3 || p.done()) return;
     // Acting on what the mask leaves out is defined: no throw, a valid observation and mask.
     const Bytes saved = p.save();
@@ -406,6 +444,42 @@ std::string mask_consistent(const Context& cx) {
   });
   return std::to_string(masks) + " masks, " + std::to_string(unavailable) + " unavailable responses acted on, " +
          std::to_string(compared) + " compared with a loaded twin";
+}
+
+std::string counters_consistent(const Context& cx) {
+  Probe w = cx.make();
+  Probe twin = cx.make();
+  std::optional<std::vector<std::string>> first;  // the names at the first reset
+  auto names = [](const Counters& c) {
+    std::vector<std::string> out;
+    for (const auto& [name, value] : c) out.push_back(name);
+    return out;
+  };
+  std::size_t states = 0, compared = 0;
+  walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int) {
+    const Counters c = p.counters();
+    if (auto why = counter_problem(c); !why.empty()) throw Failed("counters() " + why);
+    if (p.counters() != c) throw Failed("two counters() calls in a row differ");
+    if (!first) first = names(c);
+    if (names(c) != *first)
+      throw Failed("counters() lists " + list(c) + " after " + std::to_string(states) +
+                   " calls, other names than at the first reset (a world lists the same names in every state)");
+    compared += twin_agrees(states, p, twin, c, [](const Probe& t) { return t.counters(); }, "counters() are");
+    ++states;
+  });
+  for (int k = 0; k < 3; ++k) {  // reset(seed) sets them whatever came before
+    const std::uint64_t seed = cx.seed(800 + k);
+    w.reset(seed);
+    Probe fresh = cx.make();
+    fresh.reset(seed);
+    if (w.counters() != fresh.counters())
+      throw Failed("after reset(" + std::to_string(seed) + ") counters() are " + list(w.counters()) +
+                   " in a used world and " + list(fresh.counters()) + " in a new one");
+  }
+  const std::string what = first->empty() ? "no counters" : std::to_string(first->size()) + " counter(s) " +
+                                                                 list(w.counters());
+  return what + " at " + std::to_string(states) + " states, " + std::to_string(compared) +
+         " compared with a loaded twin, 3 resets like a new world's";
 }
 
 std::string out_of_range_rejected(const Context& cx) {
@@ -692,6 +766,11 @@ const std::vector<Entry>& entries() {
         "empty while done() is false, is the same when asked twice and in another world loaded with the same "
         "state; acting on each response it leaves out does not throw and gives a valid observation and mask"},
        mask_consistent},
+      {{"counters consistent",
+        "counters() names are non-empty, unique, replace what the vector held and are the same in every state "
+        "of 20 random trials; the values are the same when asked twice, in another world loaded with the same "
+        "state, and after reset(seed) in a used world as in a new one"},
+       counters_consistent},
       {{"out-of-range response rejected", "act() of a response the world does not declare throws WorldError"},
        out_of_range_rejected},
       {{"reset independence",

@@ -51,6 +51,16 @@ std::vector<Group> latent_learning_groups(std::uint32_t reward_trial) {
   };
 }
 
+std::vector<Group> tolman_honzik_groups(std::uint32_t reward_day) {
+  return {
+      Group{"group 1", "rewarded every day", 1, false},
+      Group{"group 2", "no reward until day " + std::to_string(reward_day), reward_day, false},
+      Group{"group 3", "never rewarded", 0, false},
+  };
+}
+
+bool needs_errors(const std::string& experiment) { return experiment == "tolman-honzik"; }
+
 std::vector<Group> vlpb_groups() {
   return {
       Group{"without VLPB", "rewarded every trial", 1, false},
@@ -85,8 +95,17 @@ std::uint64_t shortest_route(World& world) {
   return 0;  // unreachable or too large to search
 }
 
+// At the end of every trial, for every agent: the world's counters, through the host's checks,
+// and the errors counter in the run when the world has one (`errors`).
+void record_counters(const WorldCalls& calls, std::uint64_t step, bool errors, AnimatRun& run) {
+  if (errors)
+    run.errors.push_back(calls.required_counter(kErrorsCounter, step));
+  else
+    (void)calls.counter(kErrorsCounter, step);
+}
+
 AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, const Group& g,
-                   std::uint64_t seed) {
+                   std::uint64_t seed, bool errors) {
   Params p = c.params;
   p.vlpb = g.vlpb;
   Animat animat(std::move(world), p, seed);
@@ -98,13 +117,14 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, cons
     const TrialResult r = animat.run_trial(spec);
     run.steps.push_back(r.steps);
     run.reached.push_back(r.reached_end);
+    record_counters(WorldCalls(animat.world()), animat.agent().step(), errors, run);
     run.hashes.push_back(animat.state_hash());
   }
   return run;
 }
 
 AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::uint64_t seed,
-                bool planning) {
+                bool planning, bool errors) {
   QAgent agent(c.q, static_cast<std::uint32_t>(world.info().responses.size()), seed, planning);
   AnimatRun run;
   std::vector<std::uint32_t> obs, available;
@@ -129,6 +149,7 @@ AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::ui
     }
     run.steps.push_back(steps);
     run.reached.push_back(calls.done(step));
+    record_counters(calls, step, errors, run);
     run.hashes.push_back(0);
   }
   return run;
@@ -145,6 +166,24 @@ double percentile(const std::vector<std::uint64_t>& sorted, double q) {
 
 }  // namespace
 
+Spread spread(const std::vector<std::uint64_t>& sample) {
+  Spread s;
+  if (sample.empty()) return s;
+  const double n = double(sample.size());
+  double sum = 0;
+  for (auto x : sample) sum += double(x);
+  s.mean = sum / n;
+  double ss = 0;
+  for (auto x : sample) ss += (double(x) - s.mean) * (double(x) - s.mean);
+  const double sd = sample.size() > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+  s.ci_low = s.mean - 1.96 * sd / std::sqrt(n);
+  s.ci_high = s.mean + 1.96 * sd / std::sqrt(n);
+  std::vector<std::uint64_t> sorted = sample;
+  std::sort(sorted.begin(), sorted.end());
+  s.median = percentile(sorted, 0.5);
+  return s;
+}
+
 TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
                      const std::vector<std::uint8_t>& reached) {
   TrialStats s;
@@ -152,20 +191,13 @@ TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
   if (steps.empty()) return s;
   const double n = double(steps.size());
   std::size_t optimal = 0, arrived = 0;
-  double sum = 0;
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    sum += double(steps[i]);
     arrived += reached[i] != 0;
     optimal += reached[i] != 0 && shortest != 0 && steps[i] == shortest;
   }
-  s.mean = sum / n;
-  double ss = 0;
-  for (auto x : steps) ss += (double(x) - s.mean) * (double(x) - s.mean);
-  const double sd = steps.size() > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
-  s.ci_low = s.mean - 1.96 * sd / std::sqrt(n);
-  s.ci_high = s.mean + 1.96 * sd / std::sqrt(n);
+  const Spread sp = spread(steps);
+  s.mean = sp.mean, s.median = sp.median, s.ci_low = sp.ci_low, s.ci_high = sp.ci_high;
   std::sort(steps.begin(), steps.end());
-  s.median = percentile(steps, 0.5);
   s.p025 = percentile(steps, 0.025);
   s.p975 = percentile(steps, 0.975);
   s.optimal = double(optimal) / n;
@@ -176,14 +208,15 @@ TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
 namespace {
 
 // One animat's trials: the agent of `agent`, in group `group`, on a world of its own.
+// `errors`: record the world's errors counter at the end of every trial.
 AnimatRun run_animat(const ExperimentConfig& c, const WorldSource& source, std::size_t agent,
-                     std::size_t group, std::uint64_t seed) {
+                     std::size_t group, std::uint64_t seed, bool errors) {
   auto world = source.create(seed, c.world_params);
   const Group& g = c.groups[group];
   switch (c.agents[agent]) {
-    case AgentKind::kSrse: return run_srse(world, c, g, seed);
-    case AgentKind::kQ: return run_q(*world, c, g, seed, false);
-    case AgentKind::kDynaQ: return run_q(*world, c, g, seed, true);
+    case AgentKind::kSrse: return run_srse(world, c, g, seed, errors);
+    case AgentKind::kQ: return run_q(*world, c, g, seed, false, errors);
+    case AgentKind::kDynaQ: return run_q(*world, c, g, seed, true, errors);
   }
   return {};
 }
@@ -195,14 +228,16 @@ void summarise_runs(ExperimentResult& result) {
   for (std::size_t a = 0; a < c.agents.size(); ++a) {
     for (std::size_t g = 0; g < c.groups.size(); ++g) {
       for (std::uint32_t t = 0; t < c.trials; ++t) {
-        std::vector<std::uint64_t> steps;
+        std::vector<std::uint64_t> steps, errors;
         std::vector<std::uint8_t> reached;
         for (const AnimatRun& run : result.runs[a][g]) {
           steps.push_back(run.steps[t]);
           reached.push_back(run.reached[t]);
+          if (result.has_errors) errors.push_back(run.errors[t]);
         }
         TrialStats s = summarise(std::move(steps), result.shortest_route, reached);
         s.trial = t + 1;
+        if (result.has_errors) s.errors = spread(errors);
         result.stats[a][g].push_back(s);
       }
     }
@@ -220,7 +255,17 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
 
   ExperimentResult result;
   result.config = c;
-  result.shortest_route = shortest_route(*source->create(0, c.world_params));
+  {
+    // Whether the world counts errors: it lists the same counters in every state.
+    const auto probe = source->create(0, c.world_params);
+    WorldCalls calls(*probe);
+    calls.reset(0, 0);
+    result.has_errors = calls.counter(kErrorsCounter, 0).has_value();
+    if (!result.has_errors && needs_errors(c.name))
+      throw std::runtime_error(c.world_file + " reports no '" + kErrorsCounter + "' counter (" +
+                               c.name + " needs it)");
+    result.shortest_route = shortest_route(*probe);
+  }
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
   result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(
                                    n_groups, std::vector<AnimatRun>(c.animats)));
@@ -238,7 +283,8 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
       const std::size_t agent = job / (c.animats * n_groups);
       const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
       try {
-        result.runs[agent][group][animat] = run_animat(c, *source, agent, group, seed);
+        result.runs[agent][group][animat] =
+            run_animat(c, *source, agent, group, seed, result.has_errors);
       } catch (...) {
         std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();

@@ -1,11 +1,16 @@
-// run/experiment.hpp — the paper's experiments (§3 latent learning, §4 VLPB) as protocols over
-// many animats, for the SRS/E animat and the Q-learning and Dyna-Q baselines alike.
+// run/experiment.hpp — the paper's experiments (§3 latent learning, §3.1 Tolman and Honzik's
+// errors per day, §4 VLPB) as protocols over many animats, for the SRS/E animat and the
+// Q-learning and Dyna-Q baselines alike.
 //
 // An experiment is a set of groups; a group says which trials are rewarded and which model
 // parameters its animats use. Animat i uses the seed mix_seed(seed, i) in every group, so the
 // groups are clones of one another until their conditions differ (paper §3.2). Every (agent,
 // group, animat) run is independent; runs are spread over `jobs` threads and their results
 // written into fixed slots, so the results are bit-identical for any number of jobs.
+//
+// Besides steps, every run records the world's counter named "errors" (World::counters()) at the
+// end of each trial, read through WorldCalls for every agent; a world without one leaves the
+// errors statistics out (ExperimentResult::has_errors), and tolman-honzik refuses it.
 #pragma once
 
 #include <cstdint>
@@ -51,7 +56,7 @@ struct Group {
 };
 
 struct ExperimentConfig {
-  std::string name;            ///< "latent-learning", "vlpb"
+  std::string name;            ///< "latent-learning", "vlpb", "tolman-honzik"
   std::string world_file;
   std::string plugin;          ///< empty: from the world file
   std::vector<std::pair<std::string, std::string>> world_params;  ///< passed to every world
@@ -67,13 +72,28 @@ struct ExperimentConfig {
   QParams q;                   ///< Q-learning and Dyna-Q parameters
 };
 
-/// One animat's run: steps per trial, whether each trial reached the end, and the animat's state
-/// hash after each trial (the SRS/E animat; the baselines report 0).
+/// The counter an experiment summarises besides steps (World::counters()).
+inline constexpr const char* kErrorsCounter = "errors";
+/// True for the experiments whose world must report kErrorsCounter (tolman-honzik).
+bool needs_errors(const std::string& experiment);
+
+/// One animat's run: steps per trial, whether each trial reached the end, the world's "errors"
+/// counter at the end of each trial (empty when it has none), and the animat's state hash after
+/// each trial (the SRS/E animat; the baselines report 0).
 struct AnimatRun {
   std::vector<std::uint64_t> steps;
+  std::vector<std::uint64_t> errors;
   std::vector<std::uint8_t> reached;
   std::vector<std::uint64_t> hashes;
 };
+
+/// Mean, median and the 95% confidence interval of the mean (normal approximation) of a sample.
+struct Spread {
+  double mean = 0, median = 0;
+  double ci_low = 0, ci_high = 0;
+};
+/// The Spread of a sample of counts (steps or errors alike); all 0 for an empty one.
+Spread spread(const std::vector<std::uint64_t>& sample);
 
 /// Summary of one (agent, group, trial) over the animats.
 struct TrialStats {
@@ -84,11 +104,13 @@ struct TrialStats {
   double p025 = 0, p975 = 0;       ///< 2.5th and 97.5th percentiles of the animats' steps
   double optimal = 0;              ///< fraction whose trial took the shortest route
   double reached = 0;              ///< fraction that reached the end within max_steps
+  Spread errors;                   ///< of the "errors" counter at trial end (if has_errors)
 };
 
 struct ExperimentResult {
   ExperimentConfig config;
   std::uint64_t shortest_route = 0;  ///< fewest responses from start to end (breadth-first)
+  bool has_errors = false;           ///< the world reports an "errors" counter
   /// runs[agent][group][animat]
   std::vector<std::vector<std::vector<AnimatRun>>> runs;
   /// stats[agent][group][trial - 1]
@@ -102,6 +124,9 @@ ExperimentResult run_experiment(const ExperimentConfig& config,
 
 /// The groups of paper §3.2: 1 rewarded every trial, 2 from `reward_trial` on, 3 never.
 std::vector<Group> latent_learning_groups(std::uint32_t reward_trial);
+/// The groups of paper §3.1, fig. 1 (Tolman and Honzik): 1 rewarded every day, 2 from day
+/// `reward_day` on, 3 never.
+std::vector<Group> tolman_honzik_groups(std::uint32_t reward_day);
 /// The groups of paper §4: continuously rewarded, without and with VLPB.
 std::vector<Group> vlpb_groups();
 

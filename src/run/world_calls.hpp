@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "run/plugin_loader.hpp"
@@ -43,6 +45,36 @@ class WorldCalls {
     if (responses.empty() && !done(step))
       throw error(step, "legal_responses() listed no response, but the trial is not over (a "
                         "world lists at least one response until done())");
+  }
+  /// counters(), then the contract: every name non-empty, without control characters, and
+  /// listed once.
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& out, std::uint64_t step) const {
+    call("counters()", step, [&] { world_.counters(out); });
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const std::string& name = out[i].first;
+      if (name.empty()) throw error(step, "counters() reported a counter with an empty name");
+      for (const char c : name)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+          throw error(step, "counters() reported a counter name with a control character");
+      for (std::size_t j = 0; j < i; ++j)
+        if (out[j].first == name)
+          throw error(step, "counters() reported counter '" + name + "' twice (names must be unique)");
+    }
+  }
+  /// The value of the counter `name` now (through counters() and its checks); nullopt if the
+  /// world reports none by that name.
+  std::optional<std::uint64_t> counter(const std::string& name, std::uint64_t step) const {
+    std::vector<std::pair<std::string, std::uint64_t>> all;
+    counters(all, step);
+    for (const auto& [n, value] : all)
+      if (n == name) return value;
+    return std::nullopt;
+  }
+  /// The counter `name`, which the world has reported before: throws if it is gone now.
+  std::uint64_t required_counter(const std::string& name, std::uint64_t step) const {
+    if (const auto value = counter(name, step)) return *value;
+    throw error(step, "counters() no longer reports '" + name +
+                          "' (a world lists the same names in every state)");
   }
 
  private:

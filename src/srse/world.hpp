@@ -22,6 +22,11 @@
 // ABI 3 (from 2) added the toolchain fingerprint, made srse_world_version required and the
 // factory a plain exported pointer (no Boost in this header), and gave World and WorldError
 // default visibility. The World interface itself is unchanged.
+//
+// ABI 4 (from 3) added counters(): named counts of the current trial that the agent does not
+// perceive (Gymnasium's `info`), such as the errors (entries into culs) of Tolman and Honzik's
+// maze. It is pure virtual like every other function: a world with nothing to count clears the
+// vector, one line, and the compiler tells every plugin author that the function exists.
 #pragma once
 
 #include <cstdint>
@@ -68,7 +73,7 @@ namespace srse {
 
 /// Bumped whenever anything in this header changes layout or meaning, or the exported symbols
 /// change (srse-plugin(7), COMPATIBILITY).
-inline constexpr std::uint32_t kWorldAbi = 3;
+inline constexpr std::uint32_t kWorldAbi = 4;
 
 struct ResponseInfo {
   std::string name;   ///< e.g. "N"
@@ -158,6 +163,14 @@ class SRSE_WORLD_EXPORT World {
   virtual void legal_responses(std::vector<std::uint32_t>& responses) const = 0;
   /// True once the trial is over (the robot is at the end location).
   virtual bool done() const = 0;
+  /// Replaces the contents of `counters` with the world's named counts of the current trial:
+  /// measures of the robot's behaviour that the agent does not perceive, such as "errors"
+  /// (entries into culs; srse experiment tolman-honzik reads it at the end of every trial).
+  /// Names are non-empty, unique and without control characters, and a world always lists the
+  /// same names in the same order. Values are a function of the state alone (the same after
+  /// load() of a save()); reset(seed) sets them to the start of a trial (for a count, 0). Does
+  /// not throw. A world with nothing to count clears the vector.
+  virtual void counters(std::vector<std::pair<std::string, std::uint64_t>>& counters) const = 0;
   /// The full mutable state as bytes, and back. load() throws WorldError on bad bytes and then
   /// leaves the state unchanged.
   virtual std::vector<std::uint8_t> save() const = 0;

@@ -33,6 +33,7 @@ class OneCell final : public srse::World {
     responses.assign(1, 0);
   }
   bool done() const override { return true; }
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override { return {}; }
   void load(const std::vector<std::uint8_t>& bytes) override {
     if (!bytes.empty()) throw srse::WorldError("bad state");

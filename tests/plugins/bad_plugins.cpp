@@ -18,12 +18,12 @@ __attribute__((constructor)) static void leave_marker() {
 namespace {
 
 #if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
-    defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS)
+    defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS) || defined(BAD_COUNTERS_TWICE)
 #define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
 // response: act() throws, observe() reports a token the world never declared, or
 // legal_responses() lists a response it does not have or none at all. Or its WorldInfo::version
-// is not the version it exports.
+// is not the version it exports, or counters() names a counter twice.
 class BadCorridor final : public srse::World {
  public:
   BadCorridor() {
@@ -68,6 +68,12 @@ class BadCorridor final : public srse::World {
     at_ = r == 0 ? 0 : 1;
   }
   bool done() const override { return at_ == 2; }
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
+    c = {{"acts", acts_}};
+#if defined(BAD_COUNTERS_TWICE)
+    if (acts_ >= 3) c.emplace_back("acts", 0);
+#endif
+  }
   std::vector<std::uint8_t> save() const override {
     return {static_cast<std::uint8_t>(at_), static_cast<std::uint8_t>(acts_)};
   }

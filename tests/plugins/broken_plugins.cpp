@@ -7,7 +7,7 @@
 // start and the last cell the end. Responses L and R move one cell (the walls stop it), W waits
 // (cost 0.5); a move slips with probability 1/4 (the robot stays and the token `slip` shows),
 // drawn from the world's own pcg32, which is part of the state. L is unavailable on c0 (acting
-// on it there: the robot stays).
+// on it there: the robot stays). Its one counter, `steps`, counts the responses of the trial.
 #include <algorithm>
 #include <array>
 #include <memory>
@@ -108,6 +108,7 @@ class Corridor final : public srse::World {
 #endif
     if (r > 2) fail("no response " + std::to_string(r));
     ++steps_;
+    ++lifetime_steps_;
 #if defined(BROKEN_INFO)
     info_.world_name = "corridor after " + std::to_string(steps_) + " steps";
 #endif
@@ -128,6 +129,14 @@ class Corridor final : public srse::World {
     return pos_ + 2 == length_;  // one cell before the end token
 #else
     return pos_ + 1 == length_;
+#endif
+  }
+
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& out) const override {
+#if defined(BROKEN_COUNTERS_UNRESET)
+    out = {{"steps", lifetime_steps_}};  // every response of the object's life: not the state
+#else
+    out = {{"steps", steps_}};
 #endif
   }
 
@@ -204,6 +213,7 @@ class Corridor final : public srse::World {
   std::uint32_t length_ = 6;
   std::uint32_t pos_ = 0;
   std::uint64_t steps_ = 0;
+  std::uint64_t lifetime_steps_ = 0;  // BROKEN_COUNTERS_UNRESET's counter, in no other variant
   bool slipped_ = false;
 };
 

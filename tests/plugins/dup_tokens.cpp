@@ -25,6 +25,7 @@ class DupTokens final : public srse::World {
     if (at_ < 2) ++at_;
   }
   bool done() const override { return at_ == 2; }
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override { return {static_cast<std::uint8_t>(at_)}; }
   void load(const std::vector<std::uint8_t>& b) override {
     if (b.size() != 1 || b[0] > 2) throw srse::WorldError("bad state");
