@@ -33,6 +33,12 @@ bad_plugins += shared_module('bad_cxx11_abi', 'plugins/abi_mismatch.cpp',
 dup_tokens_plugin = shared_module('dup_tokens', 'plugins/dup_tokens.cpp',
   name_prefix : '', gnu_symbol_visibility : 'hidden',
   include_directories : public_inc, dependencies : [boost_fs_dep])
+# A corridor with culs whose world counts errors (counters(), ABI 4), for the experiments'
+# errors statistic (test_experiment, test_cli, test_check_plugin); world file tests/counting-6.world.
+counting_plugin = shared_module('counting', 'plugins/counting_plugin.cpp',
+  name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
+  link_args : world_plugin_link_args, link_depends : world_plugin_map,
+  include_directories : public_inc, build_by_default : true)
 # World plugins that each break one property of `srse check-plugin` (tests/test_check_plugin.sh,
 # which names the property each must fail); `control` breaks nothing.
 broken_plugins = []
@@ -71,7 +77,7 @@ foreach name, sources : unit_tests
     link_with : [catch_main, grid_maze_parser],
     dependencies : [check_dep, run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
-  test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, srse_exe], timeout : 300,
+  test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, counting_plugin, srse_exe], timeout : 300,
        workdir : meson.project_source_root())
 endforeach
 
@@ -83,14 +89,14 @@ test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
      workdir : meson.project_source_root())
 
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
-                                          meson.project_source_root()],
-     depends : [srse_exe] + world_plugins, timeout : 120)
+                                          meson.project_source_root(), meson.current_build_dir()],
+     depends : [srse_exe, counting_plugin] + world_plugins, timeout : 120)
 
 # srse check-plugin on every in-tree plugin (passes) and on each broken plugin (fails its property).
 test('check-plugin', find_program('bash'),
      args : [files('test_check_plugin.sh'), srse_exe.full_path(), meson.project_source_root(),
              meson.project_build_root()],
-     depends : [srse_exe] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
+     depends : [srse_exe, counting_plugin] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
 
 # A checkpoint or replay re-framed with one header field changed (checksums recomputed).
 rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',

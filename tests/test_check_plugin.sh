@@ -64,6 +64,10 @@ while read -r name _ _ _ so; do
   done
 done <"$tmp/worlds"
 [ "$checked" -ge 6 ] || fail "only $checked in-tree plugin and world pairs were checked"
+# The test plugin that counts errors (counters(), ABI 4) passes too, its counters checked.
+expect 0 "" -- "$srse" check-plugin "$build/tests/counting.so" --world "$src/tests/counting-6.world" && check "$tmp/out" ""
+grep -qF "counters consistent: 2 counter(s) {errors=0,steps=0}" "$tmp/out" ||
+  fail "check-plugin: the counting plugin's counters were not read: $(cat "$tmp/out")"
 
 # The same output for the same seed; another seed draws other states.
 "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" --world "$src/worlds/latent-33.maze" >"$tmp/a"

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # CLI behaviour: exit codes (0 ok, 1 runtime error, 2 usage error), one-line errors on stderr,
 # --help on every command, reproducible output for a seed.
+# Usage: test_cli.sh SRSE SOURCE-DIR TESTS-BUILD-DIR
 set -u
 srse=$1
 src=$2
+build_tests=$3  # the test plugins (counting.so)
 maze=$src/worlds/latent-33.maze
 . "$(dirname "$0")/cli_lib.sh"
 
@@ -89,12 +91,41 @@ expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --worl
 for f in latent-learning.csv latent-learning.png latent-learning.svg latent-learning.gp latent-learning.dat; do
   [ -s "$tmp/exp1/$f" ] || { echo "FAIL: experiment did not write $f"; fails=$((fails + 1)); }
 done
-head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
+head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,errors_mean,errors_median,errors_ci95_low,errors_ci95_high$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
+# grid-maze counts no errors: the four error columns are there, empty, after the old ones.
+[ "$(tail -n +2 "$tmp/exp1/latent-learning.csv" | grep -cv ',9,,,,$')" -eq 0 ] ||
+  { echo "FAIL: latent-learning rows do not end with shortest_route 9 and four empty error columns"; fails=$((fails + 1)); }
 [ "$(wc -l <"$tmp/exp1/latent-learning.csv")" -eq $((1 + 3 * 3 * 12)) ] || { echo "FAIL: CSV rows"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --world "$maze" --agent all --out "$tmp/exp2" --jobs 2
 cmp -s "$tmp/exp1/latent-learning.csv" "$tmp/exp2/latent-learning.csv" || { echo "FAIL: --jobs 2 changed the results"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" experiment vlpb --animats 3 --trials 3 --world "$maze" --out "$tmp/exp3" --no-plot
 [ -s "$tmp/exp3/vlpb.csv" ] && [ ! -e "$tmp/exp3/vlpb.png" ] || { echo "FAIL: --no-plot"; fails=$((fails + 1)); }
+
+# tolman-honzik (the test plugin that counts errors stands in for the T-maze): 17 days by
+# default, reward for group 2 from day 11, errors per day in the table and the CSV, errors and
+# steps plots, the same results for any --jobs, and a world without an errors counter refused.
+counting=("--world" "$src/tests/counting-6.world" "--plugin" "$build_tests/counting.so")
+expect 2 "--reward-trial: 11 (its default) must be in 1..5 (--trials)" -- "$srse" experiment tolman-honzik --trials 5 "${counting[@]}"
+expect 1 "srse: experiment: $maze reports no 'errors' counter (tolman-honzik needs it)" -- \
+  "$srse" experiment tolman-honzik --world "$maze" --animats 2 --no-plot --out "$tmp/th0"
+[ -e "$tmp/th0" ] && [ -n "$(ls -A "$tmp/th0")" ] && { echo "FAIL: a refused tolman-honzik wrote results"; fails=$((fails + 1)); }
+expect 1 "srse: experiment: $src/tests/counting-6.world reports no 'errors' counter (tolman-honzik needs it)" -- \
+  "$srse" experiment tolman-honzik "${counting[@]}" --param errors-name=mistakes --animats 2 --no-plot --out "$tmp/th0"
+expect 0 "" -- "$srse" experiment tolman-honzik "${counting[@]}" --animats 4 --agent all --out "$tmp/th1" --jobs 1
+grep -q "^srse animats (4 per group, reward protocol found), mean errors per day \[mean steps\]$" "$tmp/out" ||
+  { echo "FAIL: tolman-honzik's table is not errors per day: $(head -2 "$tmp/out")"; fails=$((fails + 1)); }
+[ "$(grep -c '^ *17 ' "$tmp/out")" -eq 3 ] && ! grep -q '^ *18 ' "$tmp/out" ||
+  { echo "FAIL: tolman-honzik does not run 17 days by default"; fails=$((fails + 1)); }
+for f in tolman-honzik.csv tolman-honzik.dat tolman-honzik.gp tolman-honzik.png tolman-honzik.svg tolman-honzik-steps.png tolman-honzik-steps.svg; do
+  [ -s "$tmp/th1/$f" ] || { echo "FAIL: tolman-honzik did not write $f"; fails=$((fails + 1)); }
+  grep -qxF "wrote $tmp/th1/$f" "$tmp/out" || { echo "FAIL: tolman-honzik did not report writing $f"; fails=$((fails + 1)); }
+done
+[ "$(ls "$tmp/th1" | wc -l)" -eq 7 ] || { echo "FAIL: tolman-honzik wrote other files: $(ls "$tmp/th1")"; fails=$((fails + 1)); }
+[ "$(wc -l <"$tmp/th1/tolman-honzik.csv")" -eq $((1 + 3 * 3 * 17)) ] || { echo "FAIL: tolman-honzik CSV rows"; fails=$((fails + 1)); }
+grep -q '^tolman-honzik,q,group 2,"no reward until day 11",11,1,0,4,.*,[0-9.]*,[0-9.]*,-\?[0-9.]*,[0-9.]*$' "$tmp/th1/tolman-honzik.csv" ||
+  { echo "FAIL: tolman-honzik CSV rows lack the errors statistics"; fails=$((fails + 1)); }
+expect 0 "" -- "$srse" experiment tolman-honzik "${counting[@]}" --animats 4 --agent all --out "$tmp/th2" --jobs 2 --no-plot
+cmp -s "$tmp/th1/tolman-honzik.csv" "$tmp/th2/tolman-honzik.csv" || { echo "FAIL: tolman-honzik: --jobs 2 changed the results"; fails=$((fails + 1)); }
 
 # Checkpoints: stop at agent step k, resume in a fresh process: the same end as the whole run.
 full=$("$srse" run "$maze" --trials 3 --goal end --goal-from-trial 3 --seed 4 | tail -1)

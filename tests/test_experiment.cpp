@@ -6,16 +6,22 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <tuple>
 
 #include "io/results.hpp"
 #include "run/experiment.hpp"
 #include "run/q_agent.hpp"
+#include "run/world_calls.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -399,4 +405,184 @@ TEST_CASE("experiments pass the world's mask to every agent") {
     CHECK(mean_walls < 0.8 * mean_none);
     CHECK(a.shortest_route == b.shortest_route);
   }
+}
+
+// ---- the errors counter (World::counters(), ABI 4) and tolman-honzik --------------------------
+// tests/plugins/counting_plugin.cpp stands in for the T-maze: a corridor c0 .. c5 with culs
+// beside c1 and c3, F/B/S responses, every entry into a cul an error.
+
+namespace {
+
+std::string counting_world() { return (test::source_dir() / "tests" / "counting-6.world").string(); }
+std::string counting_plugin() { return std::string(SRSE_TEST_PLUGIN_DIR) + "/counting.so"; }
+
+// 6 animats, the experiment's 17 days, on the counting world.
+ExperimentConfig tolman_honzik_config(std::vector<AgentKind> agents, unsigned jobs = 1) {
+  ExperimentConfig c = latent_config(std::move(agents), jobs);
+  c.name = "tolman-honzik";
+  std::tie(c.world_file, c.plugin) = std::pair(counting_world(), counting_plugin());
+  c.groups = tolman_honzik_groups(11);
+  std::tie(c.animats, c.trials) = std::pair(6u, 17u);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("counters: the counting world's errors, through WorldCalls, survive save and load") {
+  const auto source = WorldSource::open(counting_world(), counting_plugin());
+  const auto world = source->create(1, {});
+  WorldCalls calls(*world);
+  calls.reset(5, 0);
+  CHECK(calls.counter("errors", 0) == std::optional<std::uint64_t>(0));
+  // F to c1, S into its cul (1), S out, F F to c3, S into its cul (2), S out, S into it again (3).
+  const std::uint32_t F = 0, S = 2;
+  std::uint64_t step = 0;
+  for (const std::uint32_t r : {F, S, S, F, F, S, S, S}) calls.act(r, ++step);
+  std::vector<std::pair<std::string, std::uint64_t>> counters;
+  calls.counters(counters, step);
+  CHECK(counters == std::vector<std::pair<std::string, std::uint64_t>>{{"errors", 3}, {"steps", 8}});
+  const auto twin = source->create(2, {});
+  twin->load(world->save());
+  std::vector<std::pair<std::string, std::uint64_t>> loaded;
+  WorldCalls(*twin).counters(loaded, 0);
+  CHECK(loaded == counters);
+  calls.reset(5, step);
+  CHECK(calls.required_counter("errors", step) == 0);
+  CHECK_FALSE(calls.counter("mistakes", step).has_value());
+  CHECK_THROWS_WITH(calls.required_counter("mistakes", step),
+                    "plugin counting: agent step 8: counters() no longer reports 'mistakes' (a world "
+                    "lists the same names in every state)");
+}
+
+TEST_CASE("errors statistics: mean, median and interval by hand, and of a tiny run") {
+  const Spread s = spread({0, 1, 1, 4});
+  CHECK(s.mean == Approx(1.5));
+  CHECK(s.median == Approx(1.0));
+  // squared deviations from 1.5 sum to 9; sd = sqrt(9 / 3) = 1.7321; 1.96 sd / sqrt 4 = 1.6974
+  CHECK(s.ci_high - s.mean == Approx(1.6974).epsilon(1e-4));
+  CHECK(s.mean - s.ci_low == Approx(1.6974).epsilon(1e-4));
+  CHECK(spread({7}).ci_low == 7.0);  // one animat: no interval
+  // Steps use the same formulas.
+  const TrialStats steps = summarise({0, 1, 1, 4}, 0, {1, 1, 1, 1});
+  CHECK((steps.mean == s.mean && steps.median == s.median && steps.ci_low == s.ci_low));
+
+  ExperimentConfig c = tolman_honzik_config({AgentKind::kSrse, AgentKind::kQ});
+  c.animats = 3;
+  c.trials = 4;
+  c.groups = tolman_honzik_groups(3);
+  const ExperimentResult r = run_experiment(c);
+  REQUIRE(r.has_errors);
+  CHECK(r.shortest_route == 5);
+  bool some_errors = false;
+  for (std::size_t a = 0; a < 2; ++a)
+    for (std::size_t g = 0; g < 3; ++g)
+      for (std::uint32_t t = 0; t < c.trials; ++t) {
+        std::vector<double> e;
+        for (const AnimatRun& run : r.runs[a][g]) {
+          REQUIRE(run.errors.size() == c.trials);
+          // An entry into a cul is a response, and a trial that reaches the end needs 5 more.
+          CHECK(run.errors[t] <= (run.reached[t] ? run.steps[t] - 5 : run.steps[t]));
+          e.push_back(double(run.errors[t]));
+          some_errors |= run.errors[t] > 0;
+        }
+        std::sort(e.begin(), e.end());
+        const double mean = (e[0] + e[1] + e[2]) / 3;
+        const double sd = std::sqrt(((e[0] - mean) * (e[0] - mean) + (e[1] - mean) * (e[1] - mean) +
+                                     (e[2] - mean) * (e[2] - mean)) / 2);
+        const Spread& got = r.stats[a][g][t].errors;
+        INFO("agent " << a << " group " << g << " trial " << t + 1);
+        CHECK(got.mean == Approx(mean));
+        CHECK(got.median == e[1]);
+        CHECK(got.ci_low == Approx(mean - 1.96 * sd / std::sqrt(3.0)).margin(1e-9));
+        CHECK(got.ci_high == Approx(mean + 1.96 * sd / std::sqrt(3.0)).margin(1e-9));
+      }
+  CHECK(some_errors);  // random exploration enters the culs
+}
+
+TEST_CASE("tolman-honzik: the same errors for any number of jobs, and the groups of fig. 1") {
+  ExperimentConfig c = tolman_honzik_config({AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ});
+  const ExperimentResult one = run_experiment(c);
+  c.jobs = 2;
+  const ExperimentResult two = run_experiment(c);
+  for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t g = 0; g < 3; ++g)
+      for (std::size_t i = 0; i < c.animats; ++i)
+        REQUIRE(one.runs[a][g][i].errors == two.runs[a][g][i].errors);
+  CHECK(results_csv(one) == results_csv(two));
+  // Groups 2 and 3 are clones until group 2's reward: the same errors on days 1 to 11.
+  for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t i = 0; i < c.animats; ++i)
+      for (int t = 0; t < 11; ++t) CHECK(one.runs[a][1][i].errors[t] == one.runs[a][2][i].errors[t]);
+  CHECK(one.config.groups[1].label == "no reward until day 11");
+  CHECK_FALSE(one.config.groups[2].rewarded(17));
+}
+
+TEST_CASE("tolman-honzik refuses a world without an errors counter; the others leave it empty") {
+  ExperimentConfig c = tolman_honzik_config({AgentKind::kQ});
+  c.animats = 1;
+  c.world_params = {{"errors-name", "mistakes"}};
+  CHECK_THROWS_WITH(run_experiment(c), "experiment: " + counting_world() +
+                                           " reports no 'errors' counter (tolman-honzik needs it)");
+  c.world_file = test::latent_maze().string();
+  c.plugin.clear();
+  c.world_params.clear();
+  CHECK_THROWS_WITH(run_experiment(c), "experiment: " + test::latent_maze().string() +
+                                           " reports no 'errors' counter (tolman-honzik needs it)");
+
+  // latent-learning on grid-maze: its old 17 columns in place, then four empty ones.
+  ExperimentConfig l = latent_config({AgentKind::kSrse}, 1);
+  l.animats = 2;
+  l.trials = 2;
+  l.groups = latent_learning_groups(2);
+  const ExperimentResult r = run_experiment(l);
+  CHECK_FALSE(r.has_errors);
+  const std::string csv = results_csv(r);
+  CHECK(csv.rfind("experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,"
+                  "ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,"
+                  "errors_mean,errors_median,errors_ci95_low,errors_ci95_high\n",
+                  0) == 0);
+  std::size_t rows = 0;
+  for (std::size_t at = csv.find('\n') + 1; at < csv.size(); at = csv.find('\n', at) + 1, ++rows) {
+    const std::string row = csv.substr(at, csv.find('\n', at) - at);
+    CHECK(std::count(row.begin(), row.end(), ',') == 20);  // 21 columns (one quoted label, no commas)
+    CHECK(row.size() > 5);
+    CHECK(row.substr(row.size() - 6) == ",9,,,,");  // shortest_route 9, then the empty errors
+  }
+  CHECK(rows == 3 * 2);
+
+  // latent-learning on a world that counts errors fills the columns.
+  ExperimentConfig e = tolman_honzik_config({AgentKind::kQ});
+  e.name = "latent-learning";
+  e.groups = latent_learning_groups(2);
+  e.animats = 2;
+  e.trials = 2;
+  const ExperimentResult counted = run_experiment(e);
+  CHECK(counted.has_errors);
+  CHECK(results_csv(counted).find(",5,,") == std::string::npos);
+}
+
+TEST_CASE("tolman-honzik results: errors per day in NAME.png, steps in NAME-steps.png") {
+  ExperimentConfig c = tolman_honzik_config({AgentKind::kQ});
+  c.animats = 3;
+  const ExperimentResult r = run_experiment(c);
+  const test::PrivateDir tmp;  // write_results makes the directory inside it
+  const auto files = write_results(r, fs::path(tmp.path) / "results");
+  const fs::path dir = files.front().parent_path();
+  CHECK(files == results_files("tolman-honzik", dir, true));
+  const std::string table = results_table(r);
+  CHECK((table.find("mean errors per day [mean steps]") != std::string::npos &&
+         table.find("\n   17 ") != std::string::npos));
+  std::set<fs::path> written;
+  for (const auto& e : fs::directory_iterator(dir)) written.insert(e.path());
+  CHECK(written == std::set<fs::path>(files.begin(), files.end()));
+  std::set<std::string> names;
+  for (const auto& f : files) names.insert(f.filename().string());
+  CHECK(names == std::set<std::string>{"tolman-honzik.csv", "tolman-honzik.dat", "tolman-honzik.gp",
+                                       "tolman-honzik.png", "tolman-honzik.svg",
+                                       "tolman-honzik-steps.png", "tolman-honzik-steps.svg"});
+  std::ifstream gp(dir / "tolman-honzik.gp");
+  const std::string script{std::istreambuf_iterator<char>(gp), {}};
+  CHECK(script.find("set ylabel 'mean errors/day'") < script.find("set logscale y"));
+  CHECK(script.find("using 1:6") != std::string::npos);  // errors_mean, the .dat's 6th column
+  CHECK(results_files("latent-learning", dir, true).size() == 5);
 }

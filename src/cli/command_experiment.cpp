@@ -73,13 +73,21 @@ struct ExperimentCommand final : Command {
     hidden.add_options()("experiment", po::value(&config_.name));
     po::positional_options_description pos;
     pos.add("experiment", 1);
-    if (!parse_options("experiment", "latent-learning|vlpb [options]", o, pos, hidden, args))
+    if (!parse_options("experiment", "latent-learning|vlpb|tolman-honzik [options]", o, pos,
+                       hidden, args))
       return false;
-    if (config_.name.empty()) throw UsageError("missing experiment (latent-learning or vlpb)");
-    if (config_.name != "latent-learning" && config_.name != "vlpb")
-      throw UsageError("unknown experiment '" + config_.name + "' (latent-learning or vlpb)");
-    check_counts(args);
+    if (config_.name.empty())
+      throw UsageError("missing experiment (latent-learning, vlpb or tolman-honzik)");
+    const bool tolman_honzik = config_.name == "tolman-honzik";
+    if (config_.name != "latent-learning" && config_.name != "vlpb" && !tolman_honzik)
+      throw UsageError("unknown experiment '" + config_.name +
+                       "' (latent-learning, vlpb or tolman-honzik)");
+    // The defaults that depend on the experiment: tolman-honzik's 17 days in its T-maze.
+    if (!option_given(args, "trials")) config_.trials = tolman_honzik ? 17 : 20;
     world_given_ = option_given(args, "world");
+    if (!world_given_)
+      config_.world_file = tolman_honzik ? "worlds/tolman-honzik-14.tmaze" : "worlds/latent-33.maze";
+    check_counts(args);
     check_model_options(config_.params);
     if (config_.params.vlpb)
       throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
@@ -90,7 +98,9 @@ struct ExperimentCommand final : Command {
       throw UsageError(std::string("--reward-protocol: ") + e.what());
     }
     config_.world_params = world_params(params_);
-    config_.groups = config_.name == "vlpb" ? vlpb_groups() : latent_learning_groups(reward_trial_);
+    config_.groups = config_.name == "vlpb" ? vlpb_groups()
+                     : tolman_honzik   ? tolman_honzik_groups(reward_trial_)
+                                       : latent_learning_groups(reward_trial_);
     return true;
   }
 
@@ -131,15 +141,17 @@ struct ExperimentCommand final : Command {
     o.add_options()
       ("animats", po::value(&config_.animats)->default_value(config_.animats),
        "animats per group")
-      ("trials", po::value(&config_.trials)->default_value(config_.trials), "trials per animat")
+      ("trials", po::value(&config_.trials),
+       "trials per animat (default 20; tolman-honzik: 17, one a day)")
       ("reward-trial", po::value(&reward_trial_)->default_value(reward_trial_),
-       "latent-learning: first rewarded trial of group 2")
+       "latent-learning, tolman-honzik: first rewarded trial (day) of group 2")
       ("reward-protocol", po::value(&protocol_)->default_value(protocol_),
        "when the goal is asserted: 'found' (reward found on arrival, goal from the next trial) "
        "or 'asserted' (goal asserted at the start of each rewarded trial)")
       ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
-      ("world", po::value(&config_.world_file)->default_value(config_.world_file),
-       "world file (the default, if not in the current directory, from the installed worlds)")
+      ("world", po::value(&config_.world_file),
+       "world file (default worlds/latent-33.maze; tolman-honzik: worlds/tolman-honzik-14.tmaze; "
+       "the default, if not in the current directory, from the installed worlds)")
       ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
       ("param", po::value(&params_)->composing(), "world parameter key=value (repeatable)")
       ("seed", po::value(&config_.seed)->default_value(config_.seed),
@@ -174,7 +186,7 @@ struct ExperimentCommand final : Command {
     if (out_.empty()) throw UsageError("--out: must not be empty");
     require_nonempty(args, "world", config_.world_file);
     require_nonempty(args, "plugin", config_.plugin);
-    if (config_.name == "latent-learning" && (reward_trial_ < 1 || reward_trial_ > config_.trials)) {
+    if (config_.name != "vlpb" && (reward_trial_ < 1 || reward_trial_ > config_.trials)) {
       const bool given = option_given(args, "reward-trial");
       throw UsageError("--reward-trial: " + std::to_string(reward_trial_) +
                        (given ? "" : " (its default)") + " must be in 1.." +
@@ -201,11 +213,7 @@ struct ExperimentCommand final : Command {
   }
 
   std::vector<std::string> params_;
-  ExperimentConfig config_ = [] {
-    ExperimentConfig c;
-    c.world_file = "worlds/latent-33.maze";
-    return c;
-  }();
+  ExperimentConfig config_;  // --trials and --world default per experiment, in setup()
   std::uint32_t reward_trial_ = 11;
   std::string agent_ = "srse";
   std::string protocol_ = "found";

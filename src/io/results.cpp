@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 
 const char* const kResultsCsvHeader =
     "experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,"
-    "p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route";
+    "p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,errors_mean,errors_median,"
+    "errors_ci95_low,errors_ci95_high";
 
 namespace {
 
@@ -111,12 +112,16 @@ std::string results_csv(const ExperimentResult& r) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
       const Group& group = r.config.groups[g];
       for (const TrialStats& s : r.stats[a][g]) {
-        out += format("%s,%s,%s,\"%s\",%u,%d,%d,%u,%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%llu\n",
+        out += format("%s,%s,%s,\"%s\",%u,%d,%d,%u,%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%llu,",
                       r.config.name.c_str(), agent_name(r.config.agents[a]), group.name.c_str(),
                       group.label.c_str(), s.trial, group.rewarded(s.trial) ? 1 : 0,
                       group.goal_asserted(s.trial, r.config.protocol) ? 1 : 0, s.animats,
                       s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
                       s.reached, static_cast<unsigned long long>(r.shortest_route));
+        // The world's errors counter, or nothing when it has none (the columns stay in place).
+        out += r.has_errors ? format("%.4f,%.1f,%.4f,%.4f\n", s.errors.mean, s.errors.median,
+                                     s.errors.ci_low, s.errors.ci_high)
+                            : std::string(",,,\n");
       }
     }
   }
@@ -125,12 +130,22 @@ std::string results_csv(const ExperimentResult& r) {
 
 std::string results_table(const ExperimentResult& r) {
   std::string out;
+  const bool errors = needs_errors(r.config.name);  // tolman-honzik: errors per day, like fig. 1
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
-    out += format("%s animats (%u per group, reward protocol %s), mean steps per trial [%% on the "
-                  "shortest route, %llu steps]\n",
-                  agent_name(r.config.agents[a]), r.config.animats, protocol_name(r.config.protocol),
-                  static_cast<unsigned long long>(r.shortest_route));
-    out += "trial";
+    if (errors) {
+      out += format("%s animats (%u per group, reward protocol %s), mean errors per day [mean "
+                    "steps]\n",
+                    agent_name(r.config.agents[a]), r.config.animats,
+                    protocol_name(r.config.protocol));
+      out += "  day";
+    } else {
+      out += format("%s animats (%u per group, reward protocol %s), mean steps per trial [%% on "
+                    "the shortest route, %llu steps]\n",
+                    agent_name(r.config.agents[a]), r.config.animats,
+                    protocol_name(r.config.protocol),
+                    static_cast<unsigned long long>(r.shortest_route));
+      out += "trial";
+    }
     for (const Group& g : r.config.groups) out += format(" %20s", g.name.c_str());
     out += "\n";
     for (std::uint32_t t = 0; t < r.config.trials; ++t) {
@@ -141,7 +156,8 @@ std::string results_table(const ExperimentResult& r) {
         const char* mark = group.goal_asserted(t + 1, r.config.protocol) ? "*"
                            : group.rewarded(t + 1)                       ? "o"
                                                                          : " ";
-        out += format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal);
+        out += errors ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
+                      : format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal);
       }
       out += "\n";
     }
@@ -170,47 +186,82 @@ std::vector<fs::path> results_files(const std::string& name, const fs::path& dir
   std::vector<fs::path> files = {dir / (name + ".csv")};
   if (plot)
     for (const char* ext : {".dat", ".gp", ".png", ".svg"}) files.push_back(dir / (name + ext));
+  if (plot && needs_errors(name))  // errors per day in NAME.png/.svg, steps in NAME-steps.*
+    for (const char* ext : {"-steps.png", "-steps.svg"}) files.push_back(dir / (name + ext));
   return files;
 }
 
-std::string plot_data(const ExperimentResult& r, std::string& plots) {
-  // gnuplot data: one block per series (agent, group), blocks separated by two blank lines.
+// gnuplot data: one block per series (agent, group), blocks separated by two blank lines, with
+// the errors columns for an experiment that plots them. `steps` and `errors` get the plot
+// commands of the two plots.
+std::string plot_data(const ExperimentResult& r, std::string& steps, std::string& errors) {
+  const bool with_errors = needs_errors(r.config.name);
   std::string dat;
   int index = 0;
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g, ++index) {
-      dat += "# " + series_name(r, a, g) + "\n# trial mean median ci95_low ci95_high\n";
-      for (const TrialStats& s : r.stats[a][g])
-        dat += format("%u %.4f %.1f %.4f %.4f\n", s.trial, s.mean, s.median,
+      dat += "# " + series_name(r, a, g) + "\n# trial mean median ci95_low ci95_high" +
+             (with_errors ? " errors_mean errors_median errors_ci95_low errors_ci95_high" : "") +
+             "\n";
+      for (const TrialStats& s : r.stats[a][g]) {
+        dat += format("%u %.4f %.1f %.4f %.4f", s.trial, s.mean, s.median,
                       std::max(s.ci_low, 1.0), s.ci_high);
+        if (with_errors)
+          dat += format(" %.4f %.1f %.4f %.4f", s.errors.mean, s.errors.median, s.errors.ci_low,
+                        s.errors.ci_high);
+        dat += "\n";
+      }
       dat += "\n\n";
-      if (!plots.empty()) plots += ", \\\n     ";
       // One colour per agent, one dash pattern and point shape per group.
-      plots += format("data index %d using 1:2 with linespoints lw 2 lc %zu dt %zu pt %zu "
-                      "title '%s: %s'",
-                      index, a + 1, g + 1, g + 5, series_name(r, a, g).c_str(),
-                      r.config.groups[g].label.c_str());
+      auto add = [&](std::string& plots, int column) {
+        if (!plots.empty()) plots += ", \\\n     ";
+        plots += format("data index %d using 1:%d with linespoints lw 2 lc %zu dt %zu pt %zu "
+                        "title '%s: %s'",
+                        index, column, a + 1, g + 1, g + 5, series_name(r, a, g).c_str(),
+                        r.config.groups[g].label.c_str());
+      };
+      add(steps, 2);
+      if (with_errors) add(errors, 6);
     }
   }
   return dat;
 }
 
-// One script draws both images. The file names are variables whose defaults are the final
-// names, so the saved NAME.gp redraws the plot by itself; srse runs it on temporaries.
-std::string plot_script(const ExperimentResult& r, const fs::path& dir, const std::string& plots) {
+// One script draws every image. The file names are variables whose defaults are the final
+// names, so the saved NAME.gp redraws the plots by itself; srse runs it on temporaries. Steps
+// per trial are on a log axis like the paper's figure 3; tolman-honzik's errors per day on a
+// linear one like its figure 1, in NAME.png/.svg, and its steps in NAME-steps.png/.svg.
+std::string plot_script(const ExperimentResult& r, const fs::path& dir, const std::string& steps,
+                        const std::string& errors) {
   const std::string name = r.config.name;
+  const bool with_errors = needs_errors(name);
   const std::string title =
       name + ": " + r.config.world_file.substr(r.config.world_file.find_last_of('/') + 1) + ", " +
       std::to_string(r.config.animats) + " animats per group, reward " +
       (r.config.protocol == RewardProtocol::kFound ? "found on arrival" : "asserted at trial start");
+  const std::string steps_png = with_errors ? "steps_png" : "png";
+  const std::string steps_svg = with_errors ? "steps_svg" : "svg";
+  const std::string unit = with_errors ? "day" : "trial";
   std::string script;
   script += "if (!exists('png')) png = " + gnuplot_quote((dir / (name + ".png")).string()) + "\n";
   script += "if (!exists('svg')) svg = " + gnuplot_quote((dir / (name + ".svg")).string()) + "\n";
+  if (with_errors) {
+    script += "if (!exists('steps_png')) steps_png = " +
+              gnuplot_quote((dir / (name + "-steps.png")).string()) + "\n";
+    script += "if (!exists('steps_svg')) steps_svg = " +
+              gnuplot_quote((dir / (name + "-steps.svg")).string()) + "\n";
+  }
   script += "if (!exists('data')) data = " + gnuplot_quote((dir / (name + ".dat")).string()) + "\n";
-  script += "set title " + gnuplot_quote(title) +
-            "\nset xlabel 'trial'\nset ylabel 'steps/trial (log scale)'\n";
-  script += "set logscale y\nset grid\nset key outside right top vertical\nset xrange [0.5:" +
-            std::to_string(r.config.trials) + ".5]\n";
+  script += "set title " + gnuplot_quote(title) + "\nset grid\nset key outside right top vertical\n";
+  script += "set xrange [0.5:" + std::to_string(r.config.trials) + ".5]\nset xlabel '" + unit + "'\n";
+  if (with_errors) {
+    script += "set ylabel 'mean errors/day'\nset yrange [0:*]\n";
+    script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output png\n";
+    script += "plot " + errors + "\n";
+    script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\n";
+    script += "unset output\n";
+  }
+  script += "set ylabel 'steps/" + unit + " (log scale)'\nset logscale y\nset yrange [*:*]\n";
   if (r.shortest_route > 0)
     script += format("set yrange [%g:*]\nset arrow from graph 0, first %llu to graph 1, first "
                      "%llu nohead dt 3 lc 'gray40'\nset label 'shortest route (%llu steps)' at "
@@ -220,9 +271,10 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
                      static_cast<unsigned long long>(r.shortest_route),
                      static_cast<unsigned long long>(r.shortest_route),
                      0.9 * double(r.shortest_route));
-  script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output png\n";
-  script += "plot " + plots + "\n";
-  script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\n";
+  script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output " + steps_png + "\n";
+  script += "plot " + steps + "\n";
+  script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output " + steps_svg +
+            "\nreplot\n";
   script += "unset output\n";
   return script;
 }
@@ -237,17 +289,17 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
   for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
   pending[0]->write(results_csv(r));
   if (plot) {
-    std::string plots;
-    pending[1]->write(plot_data(r, plots));
-    pending[2]->write(plot_script(r, dir, plots));
+    std::string steps, errors;
+    pending[1]->write(plot_data(r, steps, errors));
+    pending[2]->write(plot_script(r, dir, steps, errors));
+    // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg.
+    const char* const image_vars[] = {"png", "svg", "steps_png", "steps_svg"};
+    std::string vars = "data=" + gnuplot_quote(pending[1]->temporary());
+    for (std::size_t i = 3; i < files.size(); ++i)
+      vars += std::string("; ") + image_vars[i - 3] + "=" + gnuplot_quote(pending[i]->temporary());
     try {
-      run_program({"gnuplot", "-e",
-                   "data=" + gnuplot_quote(pending[1]->temporary()) + "; png=" +
-                       gnuplot_quote(pending[3]->temporary()) + "; svg=" +
-                       gnuplot_quote(pending[4]->temporary()),
-                   pending[2]->temporary()},
-                  files[2].string());
-      for (std::size_t i : {3, 4}) {
+      run_program({"gnuplot", "-e", vars, pending[2]->temporary()}, files[2].string());
+      for (std::size_t i = 3; i < files.size(); ++i) {
         std::error_code ec;
         if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
           throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) +
@@ -257,7 +309,7 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
       // The numbers are worth keeping: the CSV, the data and the script are written (rerun the
       // script to draw), and images of an older run are removed rather than left beside them.
       commit_all({pending[0].get(), pending[1].get(), pending[2].get()});
-      for (std::size_t i : {3, 4}) {
+      for (std::size_t i = 3; i < files.size(); ++i) {
         std::error_code ec;
         fs::remove(files[i], ec);
       }

@@ -262,8 +262,8 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
     calls.reset(0, 0);
     result.has_errors = calls.counter(kErrorsCounter, 0).has_value();
     if (!result.has_errors && needs_errors(c.name))
-      throw std::runtime_error(c.world_file + " reports no '" + kErrorsCounter + "' counter (" +
-                               c.name + " needs it)");
+      throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
+                               "' counter (" + c.name + " needs it)");
     result.shortest_route = shortest_route(*probe);
   }
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
