@@ -61,6 +61,11 @@ class TMazeWorld : public World {
   void observe(std::vector<std::uint32_t>& tokens) const override;
   void act(std::uint32_t response) override;
   bool done() const override { return place_ == layout().end; }
+  /// errors: entries into culs in this trial (srse-tmaze(5), ERRORS), what `srse experiment
+  /// tolman-honzik` reports; steps: responses since the last reset.
+  void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
+    c = {{"errors", cul_entries_}, {"steps", steps_}};
+  }
   void legal_responses(std::vector<std::uint32_t>& responses) const override;
   std::vector<std::uint8_t> save() const override;
   void load(const std::vector<std::uint8_t>& bytes) override;
