@@ -39,7 +39,7 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
   using Catch::Matchers::Contains;
   const std::string mismatch = "ABI mismatch: plugin has " + std::to_string(kWorldAbi + 1000) +
                                ", srse needs " + std::to_string(kWorldAbi);
-  CHECK(mismatch == "ABI mismatch: plugin has 1004, srse needs 4");  // ABI 4: counters()
+  CHECK(mismatch == "ABI mismatch: plugin has 1005, srse needs 5");  // ABI 5: geometry(), poses()
   const std::string toolchain = "toolchain mismatch: plugin built with " +
                                 std::string(SRSE_WORLD_TOOLCHAIN).replace(
                                     std::string(SRSE_WORLD_TOOLCHAIN).find("cxx11-abi=1"), 11,

@@ -84,7 +84,9 @@ example() {  # install srse into a staging directory, build the example against 
   grep -q '^# srse run corridor-6 (corridor 1.0.0)' "$tmp/out" || fail "srse run: unexpected header: $(head -1 "$tmp/out")"
   grep -q '^mean steps per trial' "$tmp/out" || fail "srse run: no summary: $(cat "$tmp/out")"
   SRSE_PLUGIN_PATH=$ex expect 0 "" -- "$bin" worlds
-  grep -q '^corridor  *1.0.0  *abi 4 ' "$tmp/out" || fail "srse worlds does not list corridor 1.0.0: $(cat "$tmp/out")"
+  local abi
+  abi=$(sed -n 's/^inline constexpr std::uint32_t kWorldAbi = \([0-9]*\);$/\1/p' "$src/src/srse/world.hpp")
+  grep -q "^corridor  *1.0.0  *abi $abi " "$tmp/out" || fail "srse worlds does not list corridor 1.0.0: $(cat "$tmp/out")"
   # The installed srse check-plugin passes it: every property holds.
   expect 0 "" -- "$bin" check-plugin "$ex/corridor.so" --world "$world"
   grep -q '^corridor 1.0.0: all [0-9]* properties hold$' "$tmp/out" ||

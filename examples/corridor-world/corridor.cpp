@@ -55,6 +55,8 @@ class Corridor final : public srse::World {
   }
   bool done() const override { return pos_ == info_.end_token; }
   // Nothing to count (a T-maze would report "errors", its entries into culs).
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override {  // 4 bytes, little-endian
     return {std::uint8_t(pos_), std::uint8_t(pos_ >> 8), std::uint8_t(pos_ >> 16),

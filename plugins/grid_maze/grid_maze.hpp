@@ -86,6 +86,8 @@ class GridMazeWorld : public World {
   /// mask none, all four.
   void legal_responses(std::vector<std::uint32_t>& responses) const override;
   /// None: a grid maze has no culs or other counted events (srse-plugin(7), counters()).
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& counters) const override {
     counters.clear();
   }

@@ -63,6 +63,8 @@ class TMazeWorld : public World {
   bool done() const override { return place_ == layout().end; }
   /// errors: entries into culs in this trial (srse-tmaze(5), ERRORS), what `srse experiment
   /// tolman-honzik` reports; steps: responses since the last reset.
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{"errors", cul_entries_}, {"steps", steps_}};
   }

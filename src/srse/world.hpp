@@ -27,6 +27,11 @@
 // perceive (Gymnasium's `info`), such as the errors (entries into culs) of Tolman and Honzik's
 // maze. It is pure virtual like every other function: a world with nothing to count clears the
 // vector, one line, and the compiler tells every plugin author that the function exists.
+//
+// ABI 5 (from 4) added geometry() and poses(): a world whose robot moves in the plane (the
+// ir-robot world) describes its map in metres and reports where the robot was at every
+// integration tick, for `srse run --trajectory` and its plot. A world with no such geometry
+// (grid-maze, tmaze) leaves Geometry empty and clears the poses: two lines.
 #pragma once
 
 #include <cstdint>
@@ -73,7 +78,7 @@ namespace srse {
 
 /// Bumped whenever anything in this header changes layout or meaning, or the exported symbols
 /// change (srse-plugin(7), COMPATIBILITY).
-inline constexpr std::uint32_t kWorldAbi = 4;
+inline constexpr std::uint32_t kWorldAbi = 5;
 
 struct ResponseInfo {
   std::string name;   ///< e.g. "N"
@@ -136,6 +141,27 @@ struct Overlay {
   std::vector<std::uint32_t> path_tokens;  ///< tokens along the valenced path, robot first
 };
 
+/// Where a robot that moves in the plane is (ABI 5). Metres in the world frame: x east, y north,
+/// from the south-west corner of the map; heading in radians, 0 east, counter-clockwise.
+struct Pose {
+  double t = 0;        ///< simulated seconds since the trial's reset()
+  double x = 0, y = 0;
+  double heading = 0;
+};
+
+/// An obstacle: an axis-aligned rectangle, metres, x0 < x1 and y0 < y1.
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+/// A world's map in metres (ABI 5). Immutable for the life of the world object. A world without
+/// metric geometry leaves it as constructed: extent 0, radius 0, no walls.
+struct Geometry {
+  double width = 0, height = 0;  ///< the map's extent: every wall and pose lies in [0,w]x[0,h]
+  double robot_radius = 0;       ///< the robot is a disc of this radius
+  std::vector<Box> walls;
+};
+
 /// Thrown by plugins for bad world files, parameters or saved state. what() is one line.
 class SRSE_WORLD_EXPORT WorldError : public std::runtime_error {
  public:
@@ -179,6 +205,15 @@ class SRSE_WORLD_EXPORT World {
   virtual std::uint64_t state_hash() const = 0;
   /// Draws the world, the robot and the overlay into the canvas (the viewer's map panel).
   virtual void render(Canvas& canvas, const Overlay& overlay) const = 0;
+  /// Replaces `geometry` with the world's map in metres (ABI 5); a world without metric geometry
+  /// assigns Geometry{}. The same on every call. Does not throw.
+  virtual void geometry(Geometry& geometry) const = 0;
+  /// Replaces the contents of `poses` with where the robot was since the last reset(), act() or
+  /// load() (ABI 5): after reset() or load(), the one pose it is at; after act(), one pose per
+  /// integration tick of that response, oldest first, the last where it stopped. t never
+  /// decreases within a trial, and every pose lies in the geometry's extent. A world without
+  /// metric geometry clears the vector. Does not throw.
+  virtual void poses(std::vector<Pose>& poses) const = 0;
 };
 
 using WorldFactory = std::unique_ptr<World>(const WorldConfig&);

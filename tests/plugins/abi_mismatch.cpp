@@ -33,6 +33,8 @@ class OneCell final : public srse::World {
     responses.assign(1, 0);
   }
   bool done() const override { return true; }
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override { return {}; }
   void load(const std::vector<std::uint8_t>& bytes) override {

@@ -68,6 +68,8 @@ class BadCorridor final : public srse::World {
     at_ = r == 0 ? 0 : 1;
   }
   bool done() const override { return at_ == 2; }
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{"acts", acts_}};
 #if defined(BAD_COUNTERS_TWICE)

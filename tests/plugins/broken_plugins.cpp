@@ -132,6 +132,8 @@ class Corridor final : public srse::World {
 #endif
   }
 
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& out) const override {
 #if defined(BROKEN_COUNTERS_UNRESET)
     out = {{"steps", lifetime_steps_}};  // every response of the object's life: not the state

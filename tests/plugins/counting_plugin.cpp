@@ -95,6 +95,8 @@ class Counting final : public srse::World {
     responses = {kForward, kBack, kSide};
   }
   bool done() const override { return pos_ + 1 == length_ && in_cul_ == 0; }
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{errors_name_, errors_}, {"steps", steps_}};
   }

@@ -25,6 +25,8 @@ class DupTokens final : public srse::World {
     if (at_ < 2) ++at_;
   }
   bool done() const override { return at_ == 2; }
+  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
+  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override { return {static_cast<std::uint8_t>(at_)}; }
   void load(const std::vector<std::uint8_t>& b) override {
