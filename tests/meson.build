@@ -15,7 +15,8 @@ test_args = [
 bad_plugins = []
 foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
                'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty',
-               'version_differs', 'counters_twice']
+               'version_differs', 'counters_twice', 'pose_outside', 'time_backwards',
+               'wall_inverted']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
@@ -39,13 +40,20 @@ counting_plugin = shared_module('counting', 'plugins/counting_plugin.cpp',
   name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
   link_args : world_plugin_link_args, link_depends : world_plugin_map,
   include_directories : public_inc, build_by_default : true)
+# A disc robot in a corridor with walls in metres (geometry() and poses(), ABI 5) and a
+# time_ms counter, for trajectories and simulated seconds (test_trajectory, test_experiment,
+# test_check_plugin); world file tests/metric-4.world.
+metric_plugin = shared_module('metric', 'plugins/metric_plugin.cpp',
+  name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
+  link_args : world_plugin_link_args, link_depends : world_plugin_map,
+  include_directories : public_inc, build_by_default : true)
 # World plugins that each break one property of `srse check-plugin` (tests/test_check_plugin.sh,
 # which names the property each must fail); `control` breaks nothing.
 broken_plugins = []
 foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignores_params',
                   'observe_unsorted', 'done_elsewhere', 'mask_unsorted', 'out_of_range_act',
                   'reset_keeps_position', 'load_skips_rng', 'load_partial', 'shared_rng',
-                  'render_throws', 'render_by_size', 'counters_unreset']
+                  'render_throws', 'render_by_size', 'counters_unreset', 'stale_poses']
   broken_plugins += shared_module('broken_' + broken, 'plugins/broken_plugins.cpp',
     cpp_args : ['-DBROKEN_' + broken.to_upper(),
                 '-DBROKEN_NAME="broken-@0@"'.format(broken.replace('_', '-'))],
@@ -78,7 +86,7 @@ foreach name, sources : unit_tests
     link_with : [catch_main, grid_maze_parser, tmaze_parser],
     dependencies : [check_dep, run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
-  test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, counting_plugin, srse_exe], timeout : 300,
+  test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, counting_plugin, metric_plugin, srse_exe], timeout : 300,
        workdir : meson.project_source_root())
 endforeach
 
@@ -91,13 +99,13 @@ test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
 
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root(), meson.current_build_dir()],
-     depends : [srse_exe, counting_plugin] + world_plugins, timeout : 120)
+     depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins, timeout : 120)
 
 # srse check-plugin on every in-tree plugin (passes) and on each broken plugin (fails its property).
 test('check-plugin', find_program('bash'),
      args : [files('test_check_plugin.sh'), srse_exe.full_path(), meson.project_source_root(),
              meson.project_build_root()],
-     depends : [srse_exe, counting_plugin] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
+     depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
 
 # A checkpoint or replay re-framed with one header field changed (checksums recomputed).
 rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',

@@ -69,6 +69,10 @@ done <"$tmp/worlds"
 expect 0 "" -- "$srse" check-plugin "$build/tests/counting.so" --world "$src/tests/counting-6.world" && check "$tmp/out" ""
 grep -qF "counters consistent: 2 counter(s) {errors=0,steps=0}" "$tmp/out" ||
   fail "check-plugin: the counting plugin's counters were not read: $(cat "$tmp/out")"
+# The metric test plugin (geometry() and poses(), ABI 5) passes, its geometry and poses checked.
+expect 0 "" -- "$srse" check-plugin "$build/tests/metric.so" --world "$src/tests/metric-4.world" && check "$tmp/out" ""
+grep -qE "geometry consistent: 4.2 x 1.2 m, 4 walls, robot radius 0.2; [1-9][0-9]* poses at [0-9]+ states, [1-9][0-9]* loads" "$tmp/out" ||
+  fail "check-plugin: the metric plugin's geometry and poses were not checked: $(cat "$tmp/out")"
 
 # The same output for the same seed; another seed draws other states.
 "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" --world "$src/worlds/latent-33.maze" >"$tmp/a"
@@ -96,6 +100,7 @@ shared_rng:concurrent worlds deterministic
 render_throws:render never throws
 render_by_size:render independent of canvas size
 counters_unreset:counters consistent
+stale_poses:geometry consistent
 EOF
 )
 while IFS=: read -r plugin property; do

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 #include "srse/types.hpp"
 #include "srse/world.hpp"
@@ -48,6 +49,9 @@ constexpr std::uint32_t kSentinel = 0xfffffffeu;
 // What counters() is handed: it must replace it, not append to it.
 const std::pair<std::string, std::uint64_t> kCounterSentinel{"\x01sentinel", 0xfffffffeu};
 
+// What poses() is handed: it must replace it, not append to it.
+constexpr Pose kPoseSentinel{-1, -1, -1, -1};
+
 // A world with every call guarded: anything it throws becomes Failed("call threw: what").
 class Probe {
  public:
@@ -81,6 +85,16 @@ class Probe {
   void load(const Bytes& b) { guard("load()", [&] { world_->load(b); }); }
   std::uint64_t hash() const { return guard("state_hash()", [&] { return world_->state_hash(); }); }
   void render(Canvas& c, const Overlay& o) const { guard("render()", [&] { world_->render(c, o); }); }
+  /// geometry() into `g` as handed in (which it must replace).
+  Geometry geometry(Geometry g = {}) const {
+    guard("geometry()", [&] { world_->geometry(g); });
+    return g;
+  }
+  std::vector<Pose> poses() const {
+    std::vector<Pose> p{kPoseSentinel};
+    guard("poses()", [&] { world_->poses(p); });
+    return p;
+  }
   WorldInfo info_now() const { return guard("info()", [&] { return world_->info(); }); }
 
   template <class F>
@@ -482,6 +496,82 @@ std::string counters_consistent(const Context& cx) {
          " compared with a loaded twin, 3 resets like a new world's";
 }
 
+// Exact equality (every number is finite once checked): what "the same" means for ABI 5's types.
+bool same(const Pose& a, const Pose& b) { return a.t == b.t && a.x == b.x && a.y == b.y && a.heading == b.heading; }
+bool same(const std::vector<Pose>& a, const std::vector<Pose>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Pose& p, const Pose& q) { return same(p, q); });
+}
+bool same(const Geometry& a, const Geometry& b) {
+  return a.width == b.width && a.height == b.height && a.robot_radius == b.robot_radius &&
+         std::equal(a.walls.begin(), a.walls.end(), b.walls.begin(), b.walls.end(), [](const Box& p, const Box& q) {
+           return p.x0 == q.x0 && p.y0 == q.y0 && p.x1 == q.x1 && p.y1 == q.y1;
+         });
+}
+
+std::string geometry_consistent(const Context& cx) {
+  Probe w = cx.make();
+  Probe twin = cx.make();
+  const Geometry g = w.geometry();
+  if (auto why = geometry_problem(g); !why.empty()) throw Failed("geometry(): " + why);
+  Geometry filled;  // what a world that appends instead of assigning would keep
+  filled.width = filled.height = 7;
+  filled.walls = {{1, 1, 2, 2}};
+  if (!same(w.geometry(filled), g)) throw Failed("geometry() did not replace what it was handed (it kept some of it)");
+  const bool metric = is_metric(g);
+  const auto same_geometry = [&](const Probe& p, const std::string& when) {
+    if (!same(p.geometry(), g)) throw Failed("geometry() changed " + when + " (it is the same on every call)");
+  };
+  std::size_t states = 0, poses = 0, compared = 0;
+  int episode_seen = -1;
+  std::optional<double> last_t;
+  walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int episode) {
+    const bool after_reset = episode != episode_seen;
+    episode_seen = episode;
+    const std::string when = after_reset ? " after reset()" : " after act()";
+    if (after_reset) last_t.reset();
+    if (states % 97 == 0) same_geometry(p, when);
+    const std::vector<Pose> now = p.poses();
+    if (!now.empty() && same(now.front(), kPoseSentinel)) throw Failed("poses() did not replace the vector's contents (it appended to it)");
+    if (!same(p.poses(), now)) throw Failed("two poses() calls in a row differ" + when);
+    if (!metric) {
+      if (!now.empty())
+        throw Failed("poses() listed " + std::to_string(now.size()) + " pose(s)" + when +
+                     ", but geometry() has no extent (a world without metric geometry clears them)");
+    } else {
+      if (now.empty()) throw Failed("poses() listed no pose" + when);
+      if (after_reset && now.size() != 1)
+        throw Failed("poses() listed " + std::to_string(now.size()) + " poses after reset(), not the one it is at");
+      for (const Pose& pose : now) {
+        if (auto why = pose_problem(pose, g, last_t); !why.empty())
+          throw Failed("poses()" + when + ": " + why);
+        last_t = pose.t;
+      }
+      // Loaded into another world, this state's poses are the one pose the robot is at now.
+      if (states % 13 == 0) {
+        twin.load(p.save());
+        const std::vector<Pose> loaded = twin.poses();
+        if (loaded.size() != 1 || !same(loaded.front(), now.back()))
+          throw Failed("poses() after load() of a save() lists " + std::to_string(loaded.size()) +
+                       " pose(s)" + (loaded.empty() ? "" : ", the last " + pose_text(loaded.back())) +
+                       ", not the one pose " + pose_text(now.back()) + " the saved world was at");
+        same_geometry(twin, "after load()");
+        ++compared;
+      }
+      poses += now.size();
+    }
+    ++states;
+  });
+  Canvas c(80, 24);
+  w.render(c, {});
+  same_geometry(w, "after render()");
+  same_geometry(cx.make(), "between two worlds made alike");
+  if (!metric)
+    return "no metric geometry, and no poses at " + std::to_string(states) + " states";
+  return number_text(g.width) + " x " + number_text(g.height) + " m, " + std::to_string(g.walls.size()) +
+         " walls, robot radius " + number_text(g.robot_radius) + "; " + std::to_string(poses) + " poses at " +
+         std::to_string(states) + " states, " + std::to_string(compared) + " loads giving the one current pose";
+}
+
 std::string out_of_range_rejected(const Context& cx) {
   Probe w = cx.make();
   w.reset(cx.seed(1));
@@ -771,6 +861,14 @@ const std::vector<Entry>& entries() {
         "of 20 random trials; the values are the same when asked twice, in another world loaded with the same "
         "state, and after reset(seed) in a used world as in a new one"},
        counters_consistent},
+      {{"geometry consistent",
+        "geometry() is valid (finite, extent and radius >= 0, walls non-empty boxes inside the extent), "
+        "replaces what it was handed and is the same on every call and in another world; in 20 random "
+        "trials poses() replaces the vector, is the same when asked twice, lists nothing without metric "
+        "geometry and otherwise one pose after reset(), at least one after act(), each finite, inside the "
+        "extent and no earlier than the one before in the trial; after load() of a save() it lists the one "
+        "pose the saved world was at"},
+       geometry_consistent},
       {{"out-of-range response rejected", "act() of a response the world does not declare throws WorldError"},
        out_of_range_rejected},
       {{"reset independence",

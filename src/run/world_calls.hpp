@@ -4,10 +4,14 @@
 // contract (a token or response out of range, unsorted or repeated; no response available while
 // the trial is not over), reach the user as one PluginError naming the plugin, the
 // agent's step and the call: "plugin NAME: agent step N: act(): why". Both the SRS/E animat and
-// the Q-learning baselines go through here, so every agent sees the same checks.
+// the Q-learning baselines go through here, so every agent sees the same checks. The contract
+// of geometry() and poses() (ABI 5) is stated once, in geometry_problem() and pose_problem(),
+// which `srse check-plugin` uses too.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,6 +21,67 @@
 #include "srse/world.hpp"
 
 namespace srse {
+
+/// True for a world with metric geometry (ABI 5): a map of positive extent.
+inline bool is_metric(const Geometry& g) { return g.width > 0; }
+
+/// "%g" of a number, for a reason line.
+inline std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// Why `g` breaks the contract of World::geometry(), or "": every number finite; width, height
+/// and robot_radius >= 0; a width > 0 with a height > 0 (a map has both or neither), and
+/// without a map nothing else (Geometry{}); every wall x0 < x1 and y0 < y1 within [0,width] x
+/// [0,height].
+inline std::string geometry_problem(const Geometry& g) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(g.width) || !finite(g.height) || !finite(g.robot_radius))
+    return "a width, height or robot_radius is not finite";
+  if (g.width < 0 || g.height < 0 || g.robot_radius < 0)
+    return "width " + number_text(g.width) + ", height " + number_text(g.height) + ", robot_radius " +
+           number_text(g.robot_radius) + " (none may be negative)";
+  if ((g.width > 0) != (g.height > 0))
+    return "width " + number_text(g.width) + " but height " + number_text(g.height) +
+           " (a map has both or neither)";
+  if (!is_metric(g) && (g.robot_radius != 0 || !g.walls.empty()))
+    return "no extent but a robot_radius or walls (a world without metric geometry assigns "
+           "Geometry{})";
+  for (std::size_t i = 0; i < g.walls.size(); ++i) {
+    const Box& b = g.walls[i];
+    const std::string wall = "wall " + std::to_string(i) + " (" + number_text(b.x0) + "," +
+                             number_text(b.y0) + ")-(" + number_text(b.x1) + "," + number_text(b.y1) + ")";
+    if (!finite(b.x0) || !finite(b.y0) || !finite(b.x1) || !finite(b.y1)) return wall + " is not finite";
+    if (!(b.x0 < b.x1 && b.y0 < b.y1)) return wall + " is empty or inverted (x0 < x1 and y0 < y1)";
+    if (b.x0 < 0 || b.y0 < 0 || b.x1 > g.width || b.y1 > g.height)
+      return wall + " lies outside the extent " + number_text(g.width) + " x " + number_text(g.height);
+  }
+  return "";
+}
+
+/// "t=T (X,Y) heading H", for a reason line.
+inline std::string pose_text(const Pose& p) {
+  return "t=" + number_text(p.t) + " (" + number_text(p.x) + "," + number_text(p.y) + ") heading " +
+         number_text(p.heading);
+}
+
+/// Why `p` breaks the contract of World::poses() in a world of geometry `g`, or "": t, x, y and
+/// heading finite, t >= 0 and, when `after` is given (the t of the trial's previous pose), no
+/// earlier than it; (x, y) within [0,width] x [0,height].
+inline std::string pose_problem(const Pose& p, const Geometry& g, std::optional<double> after) {
+  const std::string pose = "pose " + pose_text(p);
+  if (!std::isfinite(p.t) || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.heading))
+    return pose + " is not finite";
+  if (p.t < 0) return pose + " has a negative time";
+  if (after && p.t < *after)
+    return pose + " is earlier than the pose before it, t=" + number_text(*after) +
+           " (t never decreases within a trial)";
+  if (p.x < 0 || p.y < 0 || p.x > g.width || p.y > g.height)
+    return pose + " lies outside the extent " + number_text(g.width) + " x " + number_text(g.height);
+  return "";
+}
 
 class WorldCalls {
  public:
@@ -59,6 +124,36 @@ class WorldCalls {
       for (std::size_t j = 0; j < i; ++j)
         if (out[j].first == name)
           throw error(step, "counters() reported counter '" + name + "' twice (names must be unique)");
+    }
+  }
+  /// geometry(), then its contract (geometry_problem()).
+  Geometry geometry(std::uint64_t step) const {
+    Geometry g;
+    call("geometry()", step, [&] { world_.geometry(g); });
+    if (const std::string why = geometry_problem(g); !why.empty())
+      throw error(step, "geometry(): " + why);
+    return g;
+  }
+  /// poses() after a reset() or act(), then the contract: each pose valid in `geometry` (the
+  /// world's, from geometry()) by pose_problem(), none before `last_t`, the t of the trial's
+  /// last pose so far (nullopt after reset(): a new trial), which is updated; not empty for a
+  /// world with metric geometry, empty for one without.
+  void poses(std::vector<Pose>& out, const Geometry& geometry, std::optional<double>& last_t,
+             std::uint64_t step) const {
+    call("poses()", step, [&] { world_.poses(out); });
+    if (!is_metric(geometry)) {
+      if (!out.empty())
+        throw error(step, "poses() reported " + std::to_string(out.size()) +
+                              " pose(s), but the world has no metric geometry (it clears them)");
+      return;
+    }
+    if (out.empty())
+      throw error(step, "poses() reported no pose after reset() or act() (a world with metric "
+                        "geometry reports at least where the robot is)");
+    for (const Pose& p : out) {
+      if (const std::string why = pose_problem(p, geometry, last_t); !why.empty())
+        throw error(step, "poses(): " + why);
+      last_t = p.t;
     }
   }
   /// The value of the counter `name` now (through counters() and its checks); nullopt if the

@@ -18,12 +18,16 @@ __attribute__((constructor)) static void leave_marker() {
 namespace {
 
 #if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
-    defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS) || defined(BAD_COUNTERS_TWICE)
+    defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS) || defined(BAD_COUNTERS_TWICE) || \
+    defined(BAD_POSE_OUTSIDE) || defined(BAD_TIME_BACKWARDS) || defined(BAD_WALL_INVERTED)
 #define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
 // response: act() throws, observe() reports a token the world never declared, or
 // legal_responses() lists a response it does not have or none at all. Or its WorldInfo::version
-// is not the version it exports, or counters() names a counter twice.
+// is not the version it exports, or counters() names a counter twice. The BAD_POSE_* and
+// BAD_TIME_* ones have metric geometry (a 3 m by 1 m map, a pose per response at t = acts
+// seconds) and on the third response report a pose outside the map or earlier than the one
+// before; BAD_WALL_INVERTED's map has a wall with x0 > x1.
 class BadCorridor final : public srse::World {
  public:
   BadCorridor() {
@@ -68,8 +72,26 @@ class BadCorridor final : public srse::World {
     at_ = r == 0 ? 0 : 1;
   }
   bool done() const override { return at_ == 2; }
+#if defined(BAD_POSE_OUTSIDE) || defined(BAD_TIME_BACKWARDS) || defined(BAD_WALL_INVERTED)
+  void geometry(srse::Geometry& g) const override {
+    g = srse::Geometry{};
+    g.width = 3, g.height = 1, g.robot_radius = 0.25;
+#if defined(BAD_WALL_INVERTED)
+    g.walls = {{0, 0, 3, 0.1}, {2.5, 0.1, 2.4, 1}};
+#endif
+  }
+  void poses(std::vector<srse::Pose>& p) const override {
+    p = {srse::Pose{double(acts_), at_ + 0.5, 0.5, 0}};
+#if defined(BAD_POSE_OUTSIDE)
+    if (acts_ >= 3) p.back().x = 5;
+#elif defined(BAD_TIME_BACKWARDS)
+    if (acts_ >= 3) p.back().t = 0.5;
+#endif
+  }
+#else
   void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
   void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
+#endif
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{"acts", acts_}};
 #if defined(BAD_COUNTERS_TWICE)

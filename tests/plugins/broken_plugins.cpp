@@ -8,10 +8,12 @@
 // (cost 0.5); a move slips with probability 1/4 (the robot stays and the token `slip` shows),
 // drawn from the world's own pcg32, which is part of the state. L is unavailable on c0 (acting
 // on it there: the robot stays). Its one counter, `steps`, counts the responses of the trial.
+// It has no metric geometry, except BROKEN_STALE_POSES's corridor of 1 m cells.
 #include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "srse/rng.hpp"
 #include "srse/types.hpp"
@@ -85,6 +87,7 @@ class Corridor final : public srse::World {
     steps_ = 0;
     slipped_ = false;
     rng() = Rng(seed, srse::kWorldStream);
+    track();
   }
 
   void observe(std::vector<std::uint32_t>& tokens) const override {
@@ -113,13 +116,8 @@ class Corridor final : public srse::World {
     info_.world_name = "corridor after " + std::to_string(steps_) + " steps";
 #endif
     slipped_ = false;
-    if (r == 2) return;
-    if (srse::uniform_below(rng(), 4) == 0) {
-      slipped_ = true;
-      return;
-    }
-    if (r == 0 && pos_ > 0) --pos_;
-    if (r == 1 && pos_ + 1 < length_) ++pos_;
+    move(r);
+    track();
   }
 
   bool done() const override {
@@ -132,8 +130,20 @@ class Corridor final : public srse::World {
 #endif
   }
 
+#if defined(BROKEN_STALE_POSES)
+  // A corridor of 1 m cells, a pose per response at t = steps seconds; but load() leaves the
+  // poses of the world's last reset() or act() in place of the one it was loaded at.
+  void geometry(srse::Geometry& g) const override {
+    g = srse::Geometry{};
+    g.width = length_, g.height = 1, g.robot_radius = 0.25;
+  }
+  void poses(std::vector<srse::Pose>& p) const override { p = poses_; }
+  void track() { poses_ = {srse::Pose{double(steps_), pos_ + 0.5, 0.5, 0}}; }
+#else
   void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
   void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
+  void track() {}
+#endif
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& out) const override {
 #if defined(BROKEN_COUNTERS_UNRESET)
     out = {{"steps", lifetime_steps_}};  // every response of the object's life: not the state
@@ -199,6 +209,15 @@ class Corridor final : public srse::World {
   }
 
  private:
+  void move(std::uint32_t r) {
+    if (r == 2) return;
+    if (srse::uniform_below(rng(), 4) == 0) {
+      slipped_ = true;
+      return;
+    }
+    if (r == 0 && pos_ > 0) --pos_;
+    if (r == 1 && pos_ + 1 < length_) ++pos_;
+  }
   [[noreturn]] static void fail(const std::string& why) { throw srse::WorldError(std::string(BROKEN_NAME) + ": " + why); }
   std::uint32_t slip_token() const { return length_; }
   std::array<std::uint64_t, kFields> fields() const {
@@ -217,6 +236,7 @@ class Corridor final : public srse::World {
   std::uint64_t steps_ = 0;
   std::uint64_t lifetime_steps_ = 0;  // BROKEN_COUNTERS_UNRESET's counter, in no other variant
   bool slipped_ = false;
+  std::vector<srse::Pose> poses_;  // BROKEN_STALE_POSES: since the last reset() or act()
 };
 
 std::unique_ptr<srse::World> create_corridor(const srse::WorldConfig& config) {

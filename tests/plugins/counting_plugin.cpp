@@ -12,8 +12,6 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
-#include <cinttypes>
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -23,6 +21,7 @@
 #include "srse/types.hpp"
 #include "srse/world.hpp"
 #include "srse/world_file.hpp"
+#include "saved_text.hpp"
 
 namespace {
 
@@ -100,17 +99,11 @@ class Counting final : public srse::World {
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{errors_name_, errors_}, {"steps", steps_}};
   }
-  // Saved as text, "counting POS IN-CUL ERRORS STEPS.": only the canonical form loads, and the
-  // final "." makes every cut-short save invalid.
-  std::vector<std::uint8_t> save() const override {
-    const std::string text = saved_text(fields());
-    return {text.begin(), text.end()};
-  }
+  // Saved as text (saved_text.hpp), "counting POS IN-CUL ERRORS STEPS.".
+  std::vector<std::uint8_t> save() const override { return srse_test::saved_text("counting", fields()); }
   void load(const std::vector<std::uint8_t>& b) override {
-    const std::string text(b.begin(), b.end());
     std::array<std::uint64_t, 4> f{};
-    if (std::sscanf(text.c_str(), "counting %" SCNu64 " %" SCNu64 " %" SCNu64 " %" SCNu64, &f[0],
-                    &f[1], &f[2], &f[3]) != 4 || saved_text(f) != text)
+    if (!srse_test::load_saved_text("counting", b, f))
       throw srse::WorldError("counting: saved state: not 'counting POS IN-CUL ERRORS STEPS.'");
     if (f[0] >= length_ || f[1] > 1 || (f[1] == 1 && cul_of_[f[0]] == 0))
       throw srse::WorldError("counting: saved state: out of range");
@@ -141,11 +134,6 @@ class Counting final : public srse::World {
     return n;
   }
   std::array<std::uint64_t, 4> fields() const { return {pos_, in_cul_, errors_, steps_}; }
-  static std::string saved_text(const std::array<std::uint64_t, 4>& f) {
-    std::string text = "counting";
-    for (const std::uint64_t v : f) text += " " + std::to_string(v);
-    return text + ".";
-  }
 
   srse::WorldInfo info_;
   std::string errors_name_ = "errors";
