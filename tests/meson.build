@@ -107,6 +107,11 @@ test('check-plugin', find_program('bash'),
              meson.project_build_root()],
      depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
 
+# srse run --trajectory: the CSV of poses, its plot, and its refusals (tests/test_trajectory.sh).
+test('trajectory', find_program('bash'), args : [files('test_trajectory.sh'), srse_exe.full_path(),
+                                                 meson.project_source_root(), meson.current_build_dir()],
+     depends : [srse_exe, metric_plugin] + world_plugins, timeout : 120)
+
 # A checkpoint or replay re-framed with one header field changed (checksums recomputed).
 rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',
   include_directories : [public_inc, gen_inc], dependencies : [io_dep, cereal_dep])

@@ -5,6 +5,7 @@
 #include "cli/command.hpp"
 #include "cli/run_loop.hpp"
 #include "io/atomic_file.hpp"
+#include "io/results.hpp"
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
 
@@ -26,13 +27,21 @@ struct RunCommand final : Command {
       ("checkpoint-every", po::value(&run.checkpoint_every)->default_value(0),
        "also write the checkpoint every N agent steps (it is always written at the end)")
       ("stop-at", po::value(&loop_.stop_at)->default_value(0),
-       "stop once the agent's step counter reaches N, writing the checkpoint (0: never)");
+       "stop once the agent's step counter reaches N, writing the checkpoint (0: never)")
+      ("trajectory", po::value(&loop_.trajectory_path),
+       "write the robot's pose at every tick to FILE.csv, and its path over the map's walls to "
+       "FILE.png (and FILE.gp); the world must have metric geometry")
+      ("no-plot", po::bool_switch(&no_plot_), "with --trajectory, write the CSV only (no gnuplot)");
     o.add(model_options(params_));
     if (!parse_with_file("run", "WORLD-FILE", o, run.world_file, args)) return false;
     if (run.world_file.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
     check_run_options(run, world_params_, args);
     require_nonempty(args, "checkpoint", run.checkpoint_path);
     require_nonempty(args, "record", loop_.record_path);
+    require_nonempty(args, "trajectory", loop_.trajectory_path);
+    if (no_plot_ && loop_.trajectory_path.empty())
+      throw UsageError("--no-plot: needs --trajectory FILE.csv (nothing else is plotted)");
+    loop_.plot = !no_plot_;
     check_model_options(params_);
     if (run.checkpoint_every != 0 && run.checkpoint_path.empty())
       throw UsageError("--checkpoint-every: needs --checkpoint FILE");
@@ -52,10 +61,17 @@ struct RunCommand final : Command {
     if (run.plugin.find('/') != std::string::npos) files.input("--plugin", run.plugin);
     files.output("--checkpoint", run.checkpoint_path);
     files.output("--record", loop_.record_path);
+    if (!loop_.trajectory_path.empty())
+      for (const auto& f : trajectory_files(loop_.trajectory_path, loop_.plot)) files.output("--trajectory", f);
     if (!run.checkpoint_path.empty()) check_output_file(run.checkpoint_path, "--checkpoint");
     if (!loop_.record_path.empty()) check_output_file(loop_.record_path, "--record");
+    if (!loop_.trajectory_path.empty()) {
+      for (const auto& f : trajectory_files(loop_.trajectory_path, loop_.plot)) check_output_file(f, "--trajectory");
+      if (loop_.plot) check_plotter();
+    }
     files.check();
     auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
+    if (!loop_.trajectory_path.empty()) check_trajectory(*world, run.world_file);
     const auto& info = world->info();
     if (!run.goal.empty()) check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)
@@ -85,6 +101,7 @@ struct RunCommand final : Command {
   std::vector<std::string> world_params_;
   Params params_;
   RunLoopOptions loop_;
+  bool no_plot_ = false;
 };
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <optional>
 
 #include "io/replay.hpp"
+#include "io/results.hpp"
+#include "run/world_calls.hpp"
 
 namespace srse::cli {
 
@@ -89,7 +91,42 @@ class EventSink {
   std::optional<ReplayRecorder> recorder_;
 };
 
+// The poses of every reset() and act() of the run, read through WorldCalls and its checks.
+class TrajectoryRecorder {
+ public:
+  TrajectoryRecorder(Animat& animat, const RunLoopOptions& o)
+      : calls_(animat.world()), geometry_(calls_.geometry(animat.agent().step())),
+        trajectory_(geometry_, "srse run " + animat.world().info().world_name + ", seed " +
+                                   std::to_string(o.run.seed) + ": the robot's path") {}
+  /// After a trial's reset() (`step` 0) or its step-th act().
+  void add(const Animat& animat) {
+    const TrialResult& trial = animat.trial_result();
+    if (trial.steps == 0) last_t_.reset();  // a new trial: t starts again
+    // The agent step of the reset() or act() whose poses these are, as its own error says it:
+    // the perception that followed it has counted one more.
+    calls_.poses(poses_, geometry_, last_t_, animat.agent().step() - 1);
+    for (std::size_t i = 0; i < poses_.size(); ++i) trajectory_.add(trial.trial, trial.steps, i, poses_[i]);
+  }
+  void write(const RunLoopOptions& o) const {
+    const auto files = write_trajectory(trajectory_, o.trajectory_path, o.plot);
+    std::printf("wrote %zu poses to %s%s%s\n", trajectory_.size(), files[0].c_str(),
+                files.size() > 2 ? " and its plot " : "", files.size() > 2 ? files[2].c_str() : "");
+  }
+
+ private:
+  WorldCalls calls_;
+  Geometry geometry_;
+  Trajectory trajectory_;
+  std::optional<double> last_t_;
+  std::vector<Pose> poses_;
+};
+
 }  // namespace
+
+void check_trajectory(World& world, const std::string& world_file) {
+  if (!is_metric(WorldCalls(world).geometry(0)))
+    throw std::runtime_error("--trajectory: " + world_file + ": the world has no metric geometry");
+}
 
 int run_loop(Animat& animat, const RunLoopOptions& o) {
   const RunConfig& run = o.run;
@@ -98,12 +135,15 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
     if (!run.checkpoint_path.empty())
       write_checkpoint(run.checkpoint_path, encode_checkpoint(run, animat));
   };
+  std::optional<TrajectoryRecorder> trajectory;
+  if (!o.trajectory_path.empty()) trajectory.emplace(animat, o);
   TrialStatistics stats;
   bool stopped = false;
   while (!stopped) {
     if (!animat.in_trial()) {
       if (animat.trials_done() >= run.trials) break;
       events.begin_trial(animat.trials_done() + 1);
+      if (trajectory) trajectory->add(animat);
     } else if (animat.trial_over()) {
       const bool rewarded = animat.trial_spec().rewarded;
       ReplayEvent e;
@@ -113,6 +153,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
       if (!o.quiet) print_trial_line(animat.trial_result());
     } else {
       events.apply(ReplayEvent{});
+      if (trajectory) trajectory->add(animat);
       const Step step = animat.agent().step();
       if (run.checkpoint_every != 0 && step % run.checkpoint_every == 0) checkpoint();
       stopped = o.stop_at != 0 && step >= o.stop_at;
@@ -127,6 +168,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
                 run.checkpoint_path.empty() ? "" : "; resume with: srse resume ",
                 run.checkpoint_path.c_str());
   events.finish(stopped);
+  if (trajectory) trajectory->write(o);
   std::printf("hypotheses: %zu, signs: %zu, final state hash: %016llx\n",
               animat.agent().hypotheses().size(), animat.agent().signs().size(),
               static_cast<unsigned long long>(animat.state_hash()));

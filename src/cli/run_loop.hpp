@@ -17,6 +17,8 @@ struct RunLoopOptions {
   std::uint64_t record_checkpoint_every = 100;
   std::uint64_t stop_at = 0;          ///< 0: run to the end; else stop once agent step >= this
   bool quiet = false;
+  std::string trajectory_path;        ///< empty: no trajectory (srse-run(1), TRAJECTORY)
+  bool plot = true;                   ///< with a trajectory, its plot too (gnuplot)
 };
 
 /// Prints the column header of the per-trial lines.
@@ -24,7 +26,12 @@ void print_trial_header();
 /// Prints one per-trial line.
 void print_trial_line(const TrialResult& r);
 
-/// Runs `animat` until `options.run.trials` trials are done (or the stop step). Returns 0.
+/// Runs `animat` until `options.run.trials` trials are done (or the stop step), and writes the
+/// trajectory if asked (its world must have metric geometry: check_trajectory()). Returns 0.
+/// Throws std::runtime_error "--trajectory: WORLD-FILE: the world has no metric geometry" for a
+/// world whose geometry() has no extent (checked through WorldCalls before a run starts).
+void check_trajectory(World& world, const std::string& world_file);
+
 int run_loop(Animat& animat, const RunLoopOptions& options);
 
 }  // namespace srse::cli

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 
@@ -102,6 +103,41 @@ std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
+}
+
+
+// Runs gnuplot on the script pending[script] with `data` set to pending[data]'s temporary and
+// each image variable to its pending image's temporary, and checks that every image was
+// written. When it fails, the files before the first image (the numbers, worth keeping; the
+// script redraws them) are committed, the images of an older run removed rather than left
+// beside them, and it throws "plot: why; wrote A, B and C, no images".
+void draw_images(const std::vector<fs::path>& files,
+                 const std::vector<std::unique_ptr<PendingFile>>& pending, std::size_t data,
+                 std::size_t script, const std::vector<std::pair<const char*, std::size_t>>& images) {
+  std::string vars = "data=" + gnuplot_quote(pending[data]->temporary());
+  for (const auto& [var, i] : images) vars += std::string("; ") + var + "=" + gnuplot_quote(pending[i]->temporary());
+  try {
+    run_program({"gnuplot", "-e", vars, pending[script]->temporary()}, files[script].string());
+    for (const auto& [var, i] : images) {
+      std::error_code ec;
+      if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
+        throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) + " image");
+    }
+  } catch (const std::exception& e) {
+    const std::size_t kept = images.front().second;
+    std::vector<PendingFile*> numbers;
+    std::string wrote = files[0].string();
+    for (std::size_t i = 0; i < kept; ++i) {
+      numbers.push_back(pending[i].get());
+      if (i > 0) wrote += (i + 1 == kept ? " and " : ", ") + files[i].filename().string();
+    }
+    commit_all(numbers);
+    for (const auto& [var, i] : images) {
+      std::error_code ec;
+      fs::remove(files[i], ec);
+    }
+    throw std::runtime_error(std::string("plot: ") + e.what() + "; wrote " + wrote + ", no images");
+  }
 }
 
 }  // namespace
@@ -294,29 +330,91 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
     pending[2]->write(plot_script(r, dir, steps, errors));
     // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg.
     const char* const image_vars[] = {"png", "svg", "steps_png", "steps_svg"};
-    std::string vars = "data=" + gnuplot_quote(pending[1]->temporary());
-    for (std::size_t i = 3; i < files.size(); ++i)
-      vars += std::string("; ") + image_vars[i - 3] + "=" + gnuplot_quote(pending[i]->temporary());
-    try {
-      run_program({"gnuplot", "-e", vars, pending[2]->temporary()}, files[2].string());
-      for (std::size_t i = 3; i < files.size(); ++i) {
-        std::error_code ec;
-        if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
-          throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) +
-                                   " image");
-      }
-    } catch (const std::exception& e) {
-      // The numbers are worth keeping: the CSV, the data and the script are written (rerun the
-      // script to draw), and images of an older run are removed rather than left beside them.
-      commit_all({pending[0].get(), pending[1].get(), pending[2].get()});
-      for (std::size_t i = 3; i < files.size(); ++i) {
-        std::error_code ec;
-        fs::remove(files[i], ec);
-      }
-      throw std::runtime_error(std::string("plot: ") + e.what() + "; wrote " + files[0].string() +
-                               ", " + files[1].filename().string() + " and " +
-                               files[2].filename().string() + ", no images");
-    }
+    std::vector<std::pair<const char*, std::size_t>> images;
+    for (std::size_t i = 3; i < files.size(); ++i) images.emplace_back(image_vars[i - 3], i);
+    draw_images(files, pending, 1, 2, images);
+  }
+  std::vector<PendingFile*> all;
+  for (auto& p : pending) all.push_back(p.get());
+  commit_all(all);
+  return files;
+}
+
+const char* const kTrajectoryCsvHeader = "trial,step,tick,t,x,y,heading";
+
+Trajectory::Trajectory(Geometry geometry, std::string title)
+    : geometry_(std::move(geometry)), title_(std::move(title)) {}
+
+void Trajectory::add(std::uint64_t trial, std::uint64_t step, std::size_t tick, const Pose& pose) {
+  // %.9g: nine significant digits, enough for a millimetre on a map of 100 km.
+  rows_ += format("%llu,%llu,%zu,%.9g,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(trial),
+                  static_cast<unsigned long long>(step), tick, pose.t, pose.x, pose.y, pose.heading);
+  if (size_++ == 0) first_ = pose;
+  last_ = pose;
+  trials_ = std::max(trials_, trial);
+}
+
+std::string Trajectory::csv() const { return std::string(kTrajectoryCsvHeader) + "\n" + rows_; }
+
+std::string Trajectory::plot_script(const fs::path& csv, const fs::path& png) const {
+  const Geometry& g = geometry_;
+  std::string script;
+  script += "if (!exists('png')) png = " + gnuplot_quote(png.string()) + "\n";
+  script += "if (!exists('data')) data = " + gnuplot_quote(csv.string()) + "\n";
+  // About 800 pixels along the longer side, the other in proportion (plus the margins).
+  const double scale = 800 / std::max(g.width, g.height);
+  script += format("set terminal pngcairo size %d,%d font 'sans,10'\nset output png\n",
+                   int(g.width * scale) + 260, int(g.height * scale) + 160);
+  script += "set title " + gnuplot_quote(title_) + " noenhanced\n";
+  script += "set datafile separator ','\nset size ratio -1\n";  // equal scales on both axes
+  script += format("set xrange [0:%.9g]\nset yrange [0:%.9g]\n", g.width, g.height);
+  script += "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset key off\n";
+  for (std::size_t i = 0; i < g.walls.size(); ++i) {
+    const Box& b = g.walls[i];
+    script += format("set object %zu rect from %.9g,%.9g to %.9g,%.9g fc rgb 'gray35' "
+                     "fs solid 1.0 noborder behind\n",
+                     i + 1, b.x0, b.y0, b.x1, b.y1);
+  }
+  script += format("set label 'start' at %.9g,%.9g point pt 7 ps 2 lc rgb 'forest-green' "
+                   "offset 1,1 front\n",
+                   first_.x, first_.y);
+  script += format("set label 'end' at %.9g,%.9g point pt 5 ps 2 lc rgb 'red' offset 1,-1 front\n",
+                   last_.x, last_.y);
+  script += format("set cblabel 'trial'\nset cbrange [1:%llu]\nset palette rgb 33,13,10\n",
+                   static_cast<unsigned long long>(std::max<std::uint64_t>(trials_, 2)));
+  // One line per trial (a row of another trial is NaN, which breaks the line), coloured by it.
+  script += format("plot for [i=1:%llu] data skip 1 using 5:(column(1) == i ? column(6) : NaN):1 "
+                   "with lines lw 2 lc palette\n",
+                   static_cast<unsigned long long>(std::max<std::uint64_t>(trials_, 1)));
+  script += "unset output\n";
+  return script;
+}
+
+namespace {
+
+// FILE.csv -> FILE<suffix>; a name without ".csv" gets the suffix appended.
+fs::path beside(const fs::path& csv, const std::string& suffix) {
+  fs::path p = csv;
+  if (p.extension() == ".csv") p.replace_extension();
+  return p.string() + suffix;
+}
+
+}  // namespace
+
+std::vector<fs::path> trajectory_files(const fs::path& csv, bool plot) {
+  std::vector<fs::path> files = {csv};
+  if (plot) files.insert(files.end(), {beside(csv, ".gp"), beside(csv, ".png")});
+  return files;
+}
+
+std::vector<fs::path> write_trajectory(const Trajectory& t, const fs::path& csv, bool plot) {
+  const std::vector<fs::path> files = trajectory_files(csv, plot);
+  std::vector<std::unique_ptr<PendingFile>> pending;
+  for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
+  pending[0]->write(t.csv());
+  if (plot) {
+    pending[1]->write(t.plot_script(files[0], files[2]));
+    draw_images(files, pending, 0, 1, {{"png", 2}});
   }
   std::vector<PendingFile*> all;
   for (auto& p : pending) all.push_back(p.get());

@@ -2,13 +2,17 @@
 // group and trial), a compact table for the terminal, and a gnuplot plot (PNG and SVG) of
 // steps per trial on a log axis, one curve per agent and group, like the paper's figure 3; for
 // tolman-honzik, errors per day on a linear axis like its fig. 1, and steps in NAME-steps.*.
+// Also a run's trajectory (srse run --trajectory): the robot's poses as CSV and their plot over
+// the map's walls.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "run/experiment.hpp"
+#include "srse/world.hpp"
 
 namespace srse {
 
@@ -34,5 +38,44 @@ std::vector<std::filesystem::path> results_files(const std::string& name,
 std::vector<std::filesystem::path> write_results(const ExperimentResult& result,
                                                  const std::filesystem::path& dir,
                                                  bool plot = true);
+
+/// The header line of a trajectory CSV (srse-run(1), TRAJECTORY), without newline.
+extern const char* const kTrajectoryCsvHeader;
+
+/// A run's poses (World::poses(), ABI 5), one CSV row each, as `srse run --trajectory` collects
+/// them after every reset() and act().
+class Trajectory {
+ public:
+  /// `geometry` is the world's (metric); `title` the plot's.
+  Trajectory(Geometry geometry, std::string title);
+  /// One pose: of trial `trial`, its `step`-th response (0: the reset), the `tick`-th pose (from
+  /// 0) that call reported.
+  void add(std::uint64_t trial, std::uint64_t step, std::size_t tick, const Pose& pose);
+  std::size_t size() const { return size_; }
+  /// The CSV: the header line and a row per pose.
+  std::string csv() const;
+  /// A gnuplot script that draws the walls as filled boxes and each trial's path as a line,
+  /// coloured by trial, over equal axis scales, the first pose marked "start" and the last
+  /// "end". It reads the variables `data` (the CSV) and `png` (the image), whose defaults are
+  /// `csv` and `png`.
+  std::string plot_script(const std::filesystem::path& csv, const std::filesystem::path& png) const;
+
+ private:
+  Geometry geometry_;
+  std::string title_, rows_;
+  std::size_t size_ = 0;
+  std::uint64_t trials_ = 0;
+  Pose first_, last_;
+};
+
+/// The files write_trajectory writes for `csv`: `csv` itself, and with `plot` its .gp script
+/// and .png image, named like `csv` with ".csv" replaced (or, without it, appended to).
+std::vector<std::filesystem::path> trajectory_files(const std::filesystem::path& csv, bool plot);
+/// Writes trajectory_files() under temporary names and renames them together at the end, the
+/// image drawn by gnuplot. Throws std::runtime_error when a file cannot be written; when
+/// gnuplot fails, the CSV and the script are still written (an older image is removed) and
+/// then it throws "plot: ...".
+std::vector<std::filesystem::path> write_trajectory(const Trajectory& trajectory,
+                                                    const std::filesystem::path& csv, bool plot);
 
 }  // namespace srse
