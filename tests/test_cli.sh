@@ -91,10 +91,19 @@ expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --worl
 for f in latent-learning.csv latent-learning.png latent-learning.svg latent-learning.gp latent-learning.dat; do
   [ -s "$tmp/exp1/$f" ] || { echo "FAIL: experiment did not write $f"; fails=$((fails + 1)); }
 done
-head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,errors_mean,errors_median,errors_ci95_low,errors_ci95_high$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
-# grid-maze counts no errors: the four error columns are there, empty, after the old ones.
-[ "$(tail -n +2 "$tmp/exp1/latent-learning.csv" | grep -cv ',9,,,,$')" -eq 0 ] ||
-  { echo "FAIL: latent-learning rows do not end with shortest_route 9 and four empty error columns"; fails=$((fails + 1)); }
+head -1 "$tmp/exp1/latent-learning.csv" | grep -q '^experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,errors_mean,errors_median,errors_ci95_low,errors_ci95_high,seconds_mean,seconds_median,seconds_ci95_low,seconds_ci95_high$' || { echo "FAIL: CSV header"; fails=$((fails + 1)); }
+# grid-maze counts no errors and no time: the four error and four seconds columns are there,
+# empty, after the old ones.
+[ "$(tail -n +2 "$tmp/exp1/latent-learning.csv" | grep -cv ',9,,,,,,,,$')" -eq 0 ] ||
+  { echo "FAIL: latent-learning rows do not end with shortest_route 9 and eight empty columns"; fails=$((fails + 1)); }
+grep -q "simulated seconds" "$tmp/out" && fail "grid-maze: the table shows simulated seconds"
+# A world that reports time_ms (the metric test plugin): the seconds columns filled, positive,
+# mean within the interval, and the table shows them.
+metric=("--world" "$src/tests/metric-4.world" "--plugin" "$build_tests/metric.so")
+expect 0 "" -- "$srse" experiment latent-learning "${metric[@]}" --animats 3 --trials 3 --reward-trial 2 --no-plot --out "$tmp/sec"
+grep -qF "(s: mean simulated seconds per trial, the world's time_ms)" "$tmp/out" || fail "metric: the table lacks the seconds: $(cat "$tmp/out")"
+awk -F, 'NR > 1 { if ($18 != "" || $22 == "" || $22 + 0 <= 0 || $24 > $22 + 0 || $25 < $22 + 0 || NF != 25) bad++ } END { exit bad > 0 || NR != 10 }' \
+  "$tmp/sec/latent-learning.csv" || fail "metric: the seconds columns: $(head -3 "$tmp/sec/latent-learning.csv")"
 [ "$(wc -l <"$tmp/exp1/latent-learning.csv")" -eq $((1 + 3 * 3 * 12)) ] || { echo "FAIL: CSV rows"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --world "$maze" --agent all --out "$tmp/exp2" --jobs 2
 cmp -s "$tmp/exp1/latent-learning.csv" "$tmp/exp2/latent-learning.csv" || { echo "FAIL: --jobs 2 changed the results"; fails=$((fails + 1)); }

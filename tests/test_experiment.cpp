@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -529,7 +531,7 @@ TEST_CASE("tolman-honzik refuses a world without an errors counter; the others l
   CHECK_THROWS_WITH(run_experiment(c), "experiment: " + test::latent_maze().string() +
                                            " reports no 'errors' counter (tolman-honzik needs it)");
 
-  // latent-learning on grid-maze: its old 17 columns in place, then four empty ones.
+  // latent-learning on grid-maze: its old 17 columns in place, then eight empty ones.
   ExperimentConfig l = latent_config({AgentKind::kSrse}, 1);
   l.animats = 2;
   l.trials = 2;
@@ -539,14 +541,15 @@ TEST_CASE("tolman-honzik refuses a world without an errors counter; the others l
   const std::string csv = results_csv(r);
   CHECK(csv.rfind("experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,"
                   "ci95_high,p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,"
-                  "errors_mean,errors_median,errors_ci95_low,errors_ci95_high\n",
+                  "errors_mean,errors_median,errors_ci95_low,errors_ci95_high,"
+                  "seconds_mean,seconds_median,seconds_ci95_low,seconds_ci95_high\n",
                   0) == 0);
   std::size_t rows = 0;
   for (std::size_t at = csv.find('\n') + 1; at < csv.size(); at = csv.find('\n', at) + 1, ++rows) {
     const std::string row = csv.substr(at, csv.find('\n', at) - at);
-    CHECK(std::count(row.begin(), row.end(), ',') == 20);  // 21 columns (one quoted label, no commas)
-    CHECK(row.size() > 5);
-    CHECK(row.substr(row.size() - 6) == ",9,,,,");  // shortest_route 9, then the empty errors
+    CHECK(std::count(row.begin(), row.end(), ',') == 24);  // 25 columns (one quoted label, no commas)
+    CHECK(row.size() > 9);
+    CHECK(row.substr(row.size() - 10) == ",9,,,,,,,,");  // shortest_route 9, empty errors and seconds
   }
   CHECK(rows == 3 * 2);
 
@@ -559,6 +562,75 @@ TEST_CASE("tolman-honzik refuses a world without an errors counter; the others l
   const ExperimentResult counted = run_experiment(e);
   CHECK(counted.has_errors);
   CHECK(results_csv(counted).find(",5,,") == std::string::npos);
+}
+
+// ---- simulated seconds (the time_ms counter) --------------------------------------------------
+// tests/plugins/metric_plugin.cpp stands in for a robot world: a corridor c0 .. c3 of 1 m cells,
+// responses E and W of 100 ms (a bump), 500 ms (a drive) or 600 ms (a turn and a drive).
+
+namespace {
+
+ExperimentConfig metric_config(unsigned jobs) {
+  ExperimentConfig c = latent_config({AgentKind::kSrse, AgentKind::kQ}, jobs);
+  c.world_file = (test::source_dir() / "tests" / "metric-4.world").string();
+  c.plugin = std::string(SRSE_TEST_PLUGIN_DIR) + "/metric.so";
+  c.groups = latent_learning_groups(2);
+  std::tie(c.animats, c.trials) = std::pair(5u, 4u);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("seconds: a world's time_ms per trial, in seconds, like errors; the same for any jobs") {
+  const ExperimentResult r = run_experiment(metric_config(1));
+  REQUIRE(r.has_seconds);
+  CHECK_FALSE(r.has_errors);
+  CHECK(r.shortest_route == 3);
+  for (std::size_t a = 0; a < 2; ++a)
+    for (std::size_t g = 0; g < 3; ++g)
+      for (std::uint32_t t = 0; t < 4; ++t) {
+        std::vector<std::uint64_t> ms;
+        for (const AnimatRun& run : r.runs[a][g]) {
+          REQUIRE(run.time_ms.size() == 4);
+          CHECK(run.errors.empty());
+          // Every response takes 100 to 600 ms; reaching the end takes 3 drives of 500.
+          CHECK(run.time_ms[t] >= 100 * run.steps[t]);
+          CHECK(run.time_ms[t] <= 600 * run.steps[t]);
+          if (run.reached[t]) CHECK(run.time_ms[t] >= 1500);
+          ms.push_back(run.time_ms[t]);
+        }
+        const Spread want = spread(ms);
+        const Spread& got = r.stats[a][g][t].seconds;
+        INFO("agent " << a << " group " << g << " trial " << t + 1);
+        CHECK(got.mean == Approx(want.mean / 1000));
+        CHECK(got.median == Approx(want.median / 1000));
+        CHECK(got.ci_low == Approx(want.ci_low / 1000));
+        CHECK(got.ci_high == Approx(want.ci_high / 1000));
+      }
+  // The CSV: the errors columns empty, then the four seconds columns of the row's trial.
+  const std::string csv = results_csv(r);
+  const std::size_t first = csv.find('\n') + 1;
+  const std::string row = csv.substr(first, csv.find('\n', first) - first);
+  const Spread& s = r.stats[0][0][0].seconds;
+  char tail[160];
+  std::snprintf(tail, sizeof tail, ",3,,,,,%.4f,%.4f,%.4f,%.4f", s.mean, s.median, s.ci_low, s.ci_high);
+  CHECK(row.substr(row.size() - std::strlen(tail)) == tail);
+  CHECK(s.mean > 0);
+  // The table: each entry's mean seconds, and the line that says what they are.
+  const std::string table = results_table(r);
+  char entry[32];
+  std::snprintf(entry, sizeof entry, " %9.2fs", s.mean);
+  CHECK(table.find(entry) != std::string::npos);
+  CHECK(table.find("(s: mean simulated seconds per trial, the world's time_ms)") != std::string::npos);
+  CHECK(results_table(run_experiment(tolman_honzik_config({AgentKind::kQ}))).find("simulated seconds") ==
+        std::string::npos);
+  // Bit-exact for any number of jobs.
+  const ExperimentResult two = run_experiment(metric_config(2));
+  for (std::size_t a = 0; a < 2; ++a)
+    for (std::size_t g = 0; g < 3; ++g)
+      for (std::size_t i = 0; i < 5; ++i) REQUIRE(r.runs[a][g][i].time_ms == two.runs[a][g][i].time_ms);
+  CHECK(results_csv(r) == results_csv(two));
+  CHECK(results_table(r) == results_table(two));
 }
 
 TEST_CASE("tolman-honzik results: errors per day in NAME.png, steps in NAME-steps.png") {

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 const char* const kResultsCsvHeader =
     "experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,"
     "p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,errors_mean,errors_median,"
-    "errors_ci95_low,errors_ci95_high";
+    "errors_ci95_low,errors_ci95_high,seconds_mean,seconds_median,seconds_ci95_low,seconds_ci95_high";
 
 namespace {
 
@@ -98,6 +98,12 @@ void run_program(const std::vector<std::string>& argv, const std::string& what) 
   }
 }
 
+// "mean,median,ci95_low,ci95_high" of a Spread, the median with `median_digits` decimals (a
+// median of counts is a whole or a half number; of milliseconds in seconds, 4 decimals).
+std::string spread_columns(const Spread& s, int median_digits) {
+  return format("%.4f,%.*f,%.4f,%.4f", s.mean, median_digits, s.median, s.ci_low, s.ci_high);
+}
+
 // A gnuplot single-quoted string: a quote inside is written twice.
 std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
@@ -155,9 +161,9 @@ std::string results_csv(const ExperimentResult& r) {
                       s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
                       s.reached, static_cast<unsigned long long>(r.shortest_route));
         // The world's errors counter, or nothing when it has none (the columns stay in place).
-        out += r.has_errors ? format("%.4f,%.1f,%.4f,%.4f\n", s.errors.mean, s.errors.median,
-                                     s.errors.ci_low, s.errors.ci_high)
-                            : std::string(",,,\n");
+        out += r.has_errors ? spread_columns(s.errors, 1) : std::string(",,,");
+        // The world's time_ms in simulated seconds, or nothing when it has none.
+        out += "," + (r.has_seconds ? spread_columns(s.seconds, 4) : std::string(",,,")) + "\n";
       }
     }
   }
@@ -182,7 +188,8 @@ std::string results_table(const ExperimentResult& r) {
                     static_cast<unsigned long long>(r.shortest_route));
       out += "trial";
     }
-    for (const Group& g : r.config.groups) out += format(" %20s", g.name.c_str());
+    for (const Group& g : r.config.groups)
+      out += format(r.has_seconds ? " %31s" : " %20s", g.name.c_str());
     out += "\n";
     for (std::uint32_t t = 0; t < r.config.trials; ++t) {
       out += format("%5u", t + 1);
@@ -194,10 +201,12 @@ std::string results_table(const ExperimentResult& r) {
                                                                          : " ";
         out += errors ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
                       : format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal);
+        if (r.has_seconds) out += format(" %9.2fs", s.seconds.mean);
       }
       out += "\n";
     }
   }
+  if (r.has_seconds) out += "(s: mean simulated seconds per trial, the world's time_ms)\n";
   out += r.config.protocol == RewardProtocol::kFound
              ? "(o reward found on arrival; * goal asserted at the start of the trial)\n"
              : "(* rewarded: goal asserted at the start of the trial)\n";

@@ -95,17 +95,21 @@ std::uint64_t shortest_route(World& world) {
   return 0;  // unreachable or too large to search
 }
 
+// Which counters the world reports, of those an experiment summarises.
+struct Counted {
+  bool errors = false, seconds = false;
+};
+
 // At the end of every trial, for every agent: the world's counters, through the host's checks,
-// and the errors counter in the run when the world has one (`errors`).
-void record_counters(const WorldCalls& calls, std::uint64_t step, bool errors, AnimatRun& run) {
-  if (errors)
-    run.errors.push_back(calls.required_counter(kErrorsCounter, step));
-  else
-    (void)calls.counter(kErrorsCounter, step);
+// and the errors and time counters in the run when the world has them.
+void record_counters(const WorldCalls& calls, std::uint64_t step, Counted counted, AnimatRun& run) {
+  if (counted.errors) run.errors.push_back(calls.required_counter(kErrorsCounter, step));
+  if (counted.seconds) run.time_ms.push_back(calls.required_counter(kTimeCounter, step));
+  if (!counted.errors && !counted.seconds) (void)calls.counter(kErrorsCounter, step);
 }
 
 AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, const Group& g,
-                   std::uint64_t seed, bool errors) {
+                   std::uint64_t seed, Counted counted) {
   Params p = c.params;
   p.vlpb = g.vlpb;
   Animat animat(std::move(world), p, seed);
@@ -117,14 +121,14 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, cons
     const TrialResult r = animat.run_trial(spec);
     run.steps.push_back(r.steps);
     run.reached.push_back(r.reached_end);
-    record_counters(WorldCalls(animat.world()), animat.agent().step(), errors, run);
+    record_counters(WorldCalls(animat.world()), animat.agent().step(), counted, run);
     run.hashes.push_back(animat.state_hash());
   }
   return run;
 }
 
 AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::uint64_t seed,
-                bool planning, bool errors) {
+                bool planning, Counted counted) {
   QAgent agent(c.q, static_cast<std::uint32_t>(world.info().responses.size()), seed, planning);
   AnimatRun run;
   std::vector<std::uint32_t> obs, available;
@@ -149,7 +153,7 @@ AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::ui
     }
     run.steps.push_back(steps);
     run.reached.push_back(calls.done(step));
-    record_counters(calls, step, errors, run);
+    record_counters(calls, step, counted, run);
     run.hashes.push_back(0);
   }
   return run;
@@ -208,15 +212,15 @@ TrialStats summarise(std::vector<std::uint64_t> steps, std::uint64_t shortest,
 namespace {
 
 // One animat's trials: the agent of `agent`, in group `group`, on a world of its own.
-// `errors`: record the world's errors counter at the end of every trial.
+// `counted`: the world's counters to record at the end of every trial.
 AnimatRun run_animat(const ExperimentConfig& c, const WorldSource& source, std::size_t agent,
-                     std::size_t group, std::uint64_t seed, bool errors) {
+                     std::size_t group, std::uint64_t seed, Counted counted) {
   auto world = source.create(seed, c.world_params);
   const Group& g = c.groups[group];
   switch (c.agents[agent]) {
-    case AgentKind::kSrse: return run_srse(world, c, g, seed, errors);
-    case AgentKind::kQ: return run_q(*world, c, g, seed, false, errors);
-    case AgentKind::kDynaQ: return run_q(*world, c, g, seed, true, errors);
+    case AgentKind::kSrse: return run_srse(world, c, g, seed, counted);
+    case AgentKind::kQ: return run_q(*world, c, g, seed, false, counted);
+    case AgentKind::kDynaQ: return run_q(*world, c, g, seed, true, counted);
   }
   return {};
 }
@@ -228,16 +232,21 @@ void summarise_runs(ExperimentResult& result) {
   for (std::size_t a = 0; a < c.agents.size(); ++a) {
     for (std::size_t g = 0; g < c.groups.size(); ++g) {
       for (std::uint32_t t = 0; t < c.trials; ++t) {
-        std::vector<std::uint64_t> steps, errors;
+        std::vector<std::uint64_t> steps, errors, time_ms;
         std::vector<std::uint8_t> reached;
         for (const AnimatRun& run : result.runs[a][g]) {
           steps.push_back(run.steps[t]);
           reached.push_back(run.reached[t]);
           if (result.has_errors) errors.push_back(run.errors[t]);
+          if (result.has_seconds) time_ms.push_back(run.time_ms[t]);
         }
         TrialStats s = summarise(std::move(steps), result.shortest_route, reached);
         s.trial = t + 1;
         if (result.has_errors) s.errors = spread(errors);
+        if (result.has_seconds) {  // milliseconds to seconds
+          const Spread ms = spread(time_ms);
+          s.seconds = {ms.mean / 1000, ms.median / 1000, ms.ci_low / 1000, ms.ci_high / 1000};
+        }
         result.stats[a][g].push_back(s);
       }
     }
@@ -261,6 +270,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
     WorldCalls calls(*probe);
     calls.reset(0, 0);
     result.has_errors = calls.counter(kErrorsCounter, 0).has_value();
+    result.has_seconds = calls.counter(kTimeCounter, 0).has_value();
     if (!result.has_errors && needs_errors(c.name))
       throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
                                "' counter (" + c.name + " needs it)");
@@ -284,7 +294,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
       const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
       try {
         result.runs[agent][group][animat] =
-            run_animat(c, *source, agent, group, seed, result.has_errors);
+            run_animat(c, *source, agent, group, seed, Counted{result.has_errors, result.has_seconds});
       } catch (...) {
         std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();

@@ -10,7 +10,9 @@
 //
 // Besides steps, every run records the world's counter named "errors" (World::counters()) at the
 // end of each trial, read through WorldCalls for every agent; a world without one leaves the
-// errors statistics out (ExperimentResult::has_errors), and tolman-honzik refuses it.
+// errors statistics out (ExperimentResult::has_errors), and tolman-honzik refuses it. Likewise
+// the counter "time_ms" (simulated milliseconds since the trial's reset, which a robot world
+// such as ir-robot reports), summarised in simulated seconds (ExperimentResult::has_seconds).
 #pragma once
 
 #include <cstdint>
@@ -74,15 +76,19 @@ struct ExperimentConfig {
 
 /// The counter an experiment summarises besides steps (World::counters()).
 inline constexpr const char* kErrorsCounter = "errors";
+/// The counter of simulated milliseconds since the trial's reset (World::counters()), summarised
+/// in seconds besides steps when the world reports it.
+inline constexpr const char* kTimeCounter = "time_ms";
 /// True for the experiments whose world must report kErrorsCounter (tolman-honzik).
 bool needs_errors(const std::string& experiment);
 
 /// One animat's run: steps per trial, whether each trial reached the end, the world's "errors"
-/// counter at the end of each trial (empty when it has none), and the animat's state hash after
-/// each trial (the SRS/E animat; the baselines report 0).
+/// and "time_ms" counters at the end of each trial (each empty when the world has none), and
+/// the animat's state hash after each trial (the SRS/E animat; the baselines report 0).
 struct AnimatRun {
   std::vector<std::uint64_t> steps;
   std::vector<std::uint64_t> errors;
+  std::vector<std::uint64_t> time_ms;
   std::vector<std::uint8_t> reached;
   std::vector<std::uint64_t> hashes;
 };
@@ -105,12 +111,14 @@ struct TrialStats {
   double optimal = 0;              ///< fraction whose trial took the shortest route
   double reached = 0;              ///< fraction that reached the end within max_steps
   Spread errors;                   ///< of the "errors" counter at trial end (if has_errors)
+  Spread seconds;                  ///< of "time_ms" at trial end, in seconds (if has_seconds)
 };
 
 struct ExperimentResult {
   ExperimentConfig config;
   std::uint64_t shortest_route = 0;  ///< fewest responses from start to end (breadth-first)
   bool has_errors = false;           ///< the world reports an "errors" counter
+  bool has_seconds = false;          ///< the world reports a "time_ms" counter
   /// runs[agent][group][animat]
   std::vector<std::vector<std::vector<AnimatRun>>> runs;
   /// stats[agent][group][trial - 1]
