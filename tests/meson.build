@@ -77,6 +77,7 @@ unit_tests = {
   'inspect' : ['test_inspect.cpp'],
   'world_file' : ['test_world_file.cpp'],
   'world_open' : ['test_world_open.cpp'],
+  'world_calls' : ['test_world_calls.cpp'],
   'tmaze' : ['test_tmaze.cpp', '../plugins/tmaze/tmaze.cpp'],
 }
 foreach name, sources : unit_tests
