@@ -633,6 +633,41 @@ TEST_CASE("seconds: a world's time_ms per trial, in seconds, like errors; the sa
   CHECK(results_table(r) == results_table(two));
 }
 
+TEST_CASE("seconds results: NAME-seconds.png for a world with time_ms, removed for one without") {
+  ExperimentConfig c = metric_config(2);
+  c.agents = {AgentKind::kQ};
+  const ExperimentResult r = run_experiment(c);
+  const test::PrivateDir tmp;
+  const fs::path dir = fs::path(tmp.path) / "results";
+  const auto files = write_results(r, dir);
+  CHECK(files == results_files("latent-learning", dir, true, true));
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  CHECK(names == std::set<std::string>{"latent-learning.csv", "latent-learning.dat", "latent-learning.gp",
+                                       "latent-learning.png", "latent-learning.svg",
+                                       "latent-learning-seconds.png", "latent-learning-seconds.svg"});
+  for (const auto& f : files) CHECK(fs::file_size(f) > 0);
+  std::ifstream gp(dir / "latent-learning.gp");
+  const std::string script{std::istreambuf_iterator<char>(gp), {}};
+  // Seconds on a linear axis (before the steps' log axis), from the .dat's 6th column.
+  CHECK(script.find("set ylabel 'mean simulated seconds/trial'") < script.find("set logscale y"));
+  CHECK(script.find("using 1:6") != std::string::npos);
+  std::ifstream dat(dir / "latent-learning.dat");
+  std::string header;
+  std::getline(dat, header);
+  std::getline(dat, header);
+  CHECK(header == "# trial mean median ci95_low ci95_high seconds_mean seconds_median seconds_ci95_low "
+                  "seconds_ci95_high");
+  // The same directory, a world without time_ms: the seconds plot of the older run is gone.
+  ExperimentConfig g = latent_config({AgentKind::kQ}, 1);
+  std::tie(g.animats, g.trials, g.groups) = std::tuple(2u, 2u, latent_learning_groups(2));
+  const auto plain = write_results(run_experiment(g), dir);
+  CHECK(plain == results_files("latent-learning", dir, true));
+  CHECK_FALSE(fs::exists(dir / "latent-learning-seconds.png"));
+  CHECK_FALSE(fs::exists(dir / "latent-learning-seconds.svg"));
+  CHECK(fs::exists(dir / "latent-learning.png"));
+}
+
 TEST_CASE("tolman-honzik results: errors per day in NAME.png, steps in NAME-steps.png") {
   ExperimentConfig c = tolman_honzik_config({AgentKind::kQ});
   c.animats = 3;

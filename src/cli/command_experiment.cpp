@@ -112,7 +112,9 @@ struct ExperimentCommand final : Command {
     if (!no_plot_) check_plotter();
     FileRoles roles;
     roles.input("--world", config_.world_file);
-    for (const auto& f : results_files(config_.name, out_, !no_plot_)) {
+    // Whether the world reports time_ms (and so gets a seconds plot) is known once it runs:
+    // the files of either case are checked.
+    for (const auto& f : results_files(config_.name, out_, !no_plot_, /*seconds=*/true)) {
       try {
         (void)output_target(f);  // an existing result file must be a regular file
       } catch (const std::runtime_error& e) {

@@ -227,26 +227,44 @@ void check_plotter() {
   throw std::runtime_error("plot: gnuplot: not found in PATH (install gnuplot-nox, or give --no-plot)");
 }
 
-std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot) {
+namespace {
+
+// The gnuplot variables that name the images of results_files(), in its order (files 3..).
+std::vector<const char*> image_variables(const std::string& name, bool seconds) {
+  std::vector<const char*> vars = {"png", "svg"};
+  if (needs_errors(name)) vars.insert(vars.end(), {"steps_png", "steps_svg"});
+  if (seconds) vars.insert(vars.end(), {"seconds_png", "seconds_svg"});
+  return vars;
+}
+
+}  // namespace
+
+std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot,
+                                    bool seconds) {
   std::vector<fs::path> files = {dir / (name + ".csv")};
   if (plot)
     for (const char* ext : {".dat", ".gp", ".png", ".svg"}) files.push_back(dir / (name + ext));
   if (plot && needs_errors(name))  // errors per day in NAME.png/.svg, steps in NAME-steps.*
     for (const char* ext : {"-steps.png", "-steps.svg"}) files.push_back(dir / (name + ext));
+  if (plot && seconds)  // the world's simulated seconds per trial
+    for (const char* ext : {"-seconds.png", "-seconds.svg"}) files.push_back(dir / (name + ext));
   return files;
 }
 
 // gnuplot data: one block per series (agent, group), blocks separated by two blank lines, with
-// the errors columns for an experiment that plots them. `steps` and `errors` get the plot
-// commands of the two plots.
-std::string plot_data(const ExperimentResult& r, std::string& steps, std::string& errors) {
+// the errors columns for an experiment that plots them and the seconds columns for a world that
+// reports them. `steps`, `errors` and `seconds` get the plot commands of the three plots.
+std::string plot_data(const ExperimentResult& r, std::string& steps, std::string& errors,
+                      std::string& seconds) {
   const bool with_errors = needs_errors(r.config.name);
+  const bool with_seconds = r.has_seconds;
   std::string dat;
   int index = 0;
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g, ++index) {
       dat += "# " + series_name(r, a, g) + "\n# trial mean median ci95_low ci95_high" +
              (with_errors ? " errors_mean errors_median errors_ci95_low errors_ci95_high" : "") +
+             (with_seconds ? " seconds_mean seconds_median seconds_ci95_low seconds_ci95_high" : "") +
              "\n";
       for (const TrialStats& s : r.stats[a][g]) {
         dat += format("%u %.4f %.1f %.4f %.4f", s.trial, s.mean, s.median,
@@ -254,6 +272,9 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
         if (with_errors)
           dat += format(" %.4f %.1f %.4f %.4f", s.errors.mean, s.errors.median, s.errors.ci_low,
                         s.errors.ci_high);
+        if (with_seconds)
+          dat += format(" %.4f %.4f %.4f %.4f", s.seconds.mean, s.seconds.median, s.seconds.ci_low,
+                        s.seconds.ci_high);
         dat += "\n";
       }
       dat += "\n\n";
@@ -267,6 +288,7 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
       };
       add(steps, 2);
       if (with_errors) add(errors, 6);
+      if (with_seconds) add(seconds, with_errors ? 10 : 6);
     }
   }
   return dat;
@@ -275,9 +297,10 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
 // One script draws every image. The file names are variables whose defaults are the final
 // names, so the saved NAME.gp redraws the plots by itself; srse runs it on temporaries. Steps
 // per trial are on a log axis like the paper's figure 3; tolman-honzik's errors per day on a
-// linear one like its figure 1, in NAME.png/.svg, and its steps in NAME-steps.png/.svg.
+// linear one like its figure 1, in NAME.png/.svg, and its steps in NAME-steps.png/.svg; a
+// world's simulated seconds per trial on a linear axis in NAME-seconds.png/.svg.
 std::string plot_script(const ExperimentResult& r, const fs::path& dir, const std::string& steps,
-                        const std::string& errors) {
+                        const std::string& errors, const std::string& seconds) {
   const std::string name = r.config.name;
   const bool with_errors = needs_errors(name);
   const std::string title =
@@ -296,6 +319,12 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
     script += "if (!exists('steps_svg')) steps_svg = " +
               gnuplot_quote((dir / (name + "-steps.svg")).string()) + "\n";
   }
+  if (r.has_seconds) {
+    script += "if (!exists('seconds_png')) seconds_png = " +
+              gnuplot_quote((dir / (name + "-seconds.png")).string()) + "\n";
+    script += "if (!exists('seconds_svg')) seconds_svg = " +
+              gnuplot_quote((dir / (name + "-seconds.svg")).string()) + "\n";
+  }
   script += "if (!exists('data')) data = " + gnuplot_quote((dir / (name + ".dat")).string()) + "\n";
   script += "set title " + gnuplot_quote(title) + "\nset grid\nset key outside right top vertical\n";
   script += "set xrange [0.5:" + std::to_string(r.config.trials) + ".5]\nset xlabel '" + unit + "'\n";
@@ -304,6 +333,13 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
     script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output png\n";
     script += "plot " + errors + "\n";
     script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\n";
+    script += "unset output\n";
+  }
+  if (r.has_seconds) {
+    script += "set ylabel 'mean simulated seconds/" + unit + "'\nset yrange [0:*]\n";
+    script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output seconds_png\n";
+    script += "plot " + seconds + "\n";
+    script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output seconds_svg\nreplot\n";
     script += "unset output\n";
   }
   script += "set ylabel 'steps/" + unit + " (log scale)'\nset logscale y\nset yrange [*:*]\n";
@@ -327,25 +363,31 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
 std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& dir, bool plot) {
   check_output_directory(dir, "--out");
   const std::string name = r.config.name;
-  const std::vector<fs::path> files = results_files(name, dir, plot);
+  const std::vector<fs::path> files = results_files(name, dir, plot, r.has_seconds);
   // Every file is made under a temporary name first and all are renamed together at the end:
   // a failure or an interruption leaves DIR as it was, never a new CSV beside an old plot.
   std::vector<std::unique_ptr<PendingFile>> pending;
   for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
   pending[0]->write(results_csv(r));
   if (plot) {
-    std::string steps, errors;
-    pending[1]->write(plot_data(r, steps, errors));
-    pending[2]->write(plot_script(r, dir, steps, errors));
-    // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg.
-    const char* const image_vars[] = {"png", "svg", "steps_png", "steps_svg"};
+    std::string steps, errors, seconds;
+    pending[1]->write(plot_data(r, steps, errors, seconds));
+    pending[2]->write(plot_script(r, dir, steps, errors, seconds));
+    // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg, then
+    // (time_ms) seconds_png, seconds_svg.
+    const std::vector<const char*> vars = image_variables(name, r.has_seconds);
     std::vector<std::pair<const char*, std::size_t>> images;
-    for (std::size_t i = 3; i < files.size(); ++i) images.emplace_back(image_vars[i - 3], i);
+    for (std::size_t i = 3; i < files.size(); ++i) images.emplace_back(vars[i - 3], i);
     draw_images(files, pending, 1, 2, images);
   }
   std::vector<PendingFile*> all;
   for (auto& p : pending) all.push_back(p.get());
   commit_all(all);
+  if (plot && !r.has_seconds)  // a seconds plot of an older run is not of these results
+    for (const char* ext : {"-seconds.png", "-seconds.svg"}) {
+      std::error_code ec;
+      fs::remove(dir / (name + ext), ec);
+    }
   return files;
 }
 

@@ -25,16 +25,20 @@ std::string results_table(const ExperimentResult& result);
 /// Throws std::runtime_error "plot: gnuplot: not found in PATH ..." unless an executable gnuplot
 /// is on the PATH: checked before an experiment runs, not after.
 void check_plotter();
-/// The files write_results writes for experiment `name` in `dir` (the CSV first).
+/// The files write_results writes for experiment `name` in `dir` (the CSV first); `seconds`:
+/// for a world that reports time_ms (ExperimentResult::has_seconds).
 std::vector<std::filesystem::path> results_files(const std::string& name,
-                                                 const std::filesystem::path& dir, bool plot);
+                                                 const std::filesystem::path& dir, bool plot,
+                                                 bool seconds = false);
 /// Writes DIR/NAME.csv, DIR/NAME.dat (gnuplot data), DIR/NAME.gp (a script that redraws the
 /// plots on its own), and runs gnuplot for DIR/NAME.png and DIR/NAME.svg (and, tolman-honzik,
-/// DIR/NAME-steps.png and DIR/NAME-steps.svg): exactly results_files(). All are written under
-/// temporary names and renamed together at the end, so DIR holds either the old set or the
-/// complete new one. Returns the paths written. Throws std::runtime_error when the directory
-/// cannot be created or written, or a file there is not a regular file; when gnuplot fails,
-/// the CSV, data and script are still written (older images are removed) and then it throws.
+/// DIR/NAME-steps.png and DIR/NAME-steps.svg; for a world with time_ms, DIR/NAME-seconds.png
+/// and DIR/NAME-seconds.svg, which are otherwise removed): exactly results_files(). All are
+/// written under temporary names and renamed together at the end, so DIR holds either the old
+/// set or the complete new one. Returns the paths written. Throws std::runtime_error when the
+/// directory cannot be created or written, or a file there is not a regular file; when gnuplot
+/// fails, the CSV, data and script are still written (older images are removed) and then it
+/// throws.
 std::vector<std::filesystem::path> write_results(const ExperimentResult& result,
                                                  const std::filesystem::path& dir,
                                                  bool plot = true);
