@@ -433,10 +433,13 @@ std::string Trajectory::plot_script(const fs::path& csv, const fs::path& png) co
                    last_.x, last_.y);
   script += format("set cblabel 'trial'\nset cbrange [1:%llu]\nset palette rgb 33,13,10\n",
                    static_cast<unsigned long long>(std::max<std::uint64_t>(trials_, 2)));
-  // One line per trial (a row of another trial is NaN, which breaks the line), coloured by it.
-  script += format("plot for [i=1:%llu] data skip 1 using 5:(column(1) == i ? column(6) : NaN):1 "
-                   "with lines lw 2 lc palette\n",
-                   static_cast<unsigned long long>(std::max<std::uint64_t>(trials_, 1)));
+  // A segment from each pose to the next within a trial, coloured by the trial: one pass over
+  // the CSV. `px`, `py` carry the pose before; a trial's first row (step 0) starts no segment.
+  // (A curve per trial, `plot for`, would hold every row once per trial: minutes and gigabytes
+  // for a thousand trials.)
+  script += "px = NaN; py = NaN\n";
+  script += "plot data skip 1 using (x0 = px, px = column(5), x0):(y0 = py, py = column(6), y0):"
+            "(column(2) == 0 ? NaN : px - x0):(py - y0):1 with vectors nohead lw 2 lc palette\n";
   script += "unset output\n";
   return script;
 }
