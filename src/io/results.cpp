@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 const char* const kResultsCsvHeader =
     "experiment,agent,group,label,trial,rewarded,goal,animats,mean,median,ci95_low,ci95_high,"
     "p2_5,p97_5,optimal_fraction,reached_fraction,shortest_route,errors_mean,errors_median,"
-    "errors_ci95_low,errors_ci95_high";
+    "errors_ci95_low,errors_ci95_high,seconds_mean,seconds_median,seconds_ci95_low,seconds_ci95_high";
 
 namespace {
 
@@ -97,11 +98,52 @@ void run_program(const std::vector<std::string>& argv, const std::string& what) 
   }
 }
 
+// "mean,median,ci95_low,ci95_high" of a Spread, the median with `median_digits` decimals (a
+// median of counts is a whole or a half number; of milliseconds in seconds, 4 decimals).
+std::string spread_columns(const Spread& s, int median_digits) {
+  return format("%.4f,%.*f,%.4f,%.4f", s.mean, median_digits, s.median, s.ci_low, s.ci_high);
+}
+
 // A gnuplot single-quoted string: a quote inside is written twice.
 std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
+}
+
+
+// Runs gnuplot on the script pending[script] with `data` set to pending[data]'s temporary and
+// each image variable to its pending image's temporary, and checks that every image was
+// written. When it fails, the files before the first image (the numbers, worth keeping; the
+// script redraws them) are committed, the images of an older run removed rather than left
+// beside them, and it throws "plot: why; wrote A, B and C, no images".
+void draw_images(const std::vector<fs::path>& files,
+                 const std::vector<std::unique_ptr<PendingFile>>& pending, std::size_t data,
+                 std::size_t script, const std::vector<std::pair<const char*, std::size_t>>& images) {
+  std::string vars = "data=" + gnuplot_quote(pending[data]->temporary());
+  for (const auto& [var, i] : images) vars += std::string("; ") + var + "=" + gnuplot_quote(pending[i]->temporary());
+  try {
+    run_program({"gnuplot", "-e", vars, pending[script]->temporary()}, files[script].string());
+    for (const auto& [var, i] : images) {
+      std::error_code ec;
+      if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
+        throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) + " image");
+    }
+  } catch (const std::exception& e) {
+    const std::size_t kept = images.front().second;
+    std::vector<PendingFile*> numbers;
+    std::string wrote = files[0].string();
+    for (std::size_t i = 0; i < kept; ++i) {
+      numbers.push_back(pending[i].get());
+      if (i > 0) wrote += (i + 1 == kept ? " and " : ", ") + files[i].filename().string();
+    }
+    commit_all(numbers);
+    for (const auto& [var, i] : images) {
+      std::error_code ec;
+      fs::remove(files[i], ec);
+    }
+    throw std::runtime_error(std::string("plot: ") + e.what() + "; wrote " + wrote + ", no images");
+  }
 }
 
 }  // namespace
@@ -119,9 +161,9 @@ std::string results_csv(const ExperimentResult& r) {
                       s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
                       s.reached, static_cast<unsigned long long>(r.shortest_route));
         // The world's errors counter, or nothing when it has none (the columns stay in place).
-        out += r.has_errors ? format("%.4f,%.1f,%.4f,%.4f\n", s.errors.mean, s.errors.median,
-                                     s.errors.ci_low, s.errors.ci_high)
-                            : std::string(",,,\n");
+        out += r.has_errors ? spread_columns(s.errors, 1) : std::string(",,,");
+        // The world's time_ms in simulated seconds, or nothing when it has none.
+        out += "," + (r.has_seconds ? spread_columns(s.seconds, 4) : std::string(",,,")) + "\n";
       }
     }
   }
@@ -146,7 +188,8 @@ std::string results_table(const ExperimentResult& r) {
                     static_cast<unsigned long long>(r.shortest_route));
       out += "trial";
     }
-    for (const Group& g : r.config.groups) out += format(" %20s", g.name.c_str());
+    for (const Group& g : r.config.groups)
+      out += format(r.has_seconds ? " %31s" : " %20s", g.name.c_str());
     out += "\n";
     for (std::uint32_t t = 0; t < r.config.trials; ++t) {
       out += format("%5u", t + 1);
@@ -158,10 +201,12 @@ std::string results_table(const ExperimentResult& r) {
                                                                          : " ";
         out += errors ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
                       : format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal);
+        if (r.has_seconds) out += format(" %9.2fs", s.seconds.mean);
       }
       out += "\n";
     }
   }
+  if (r.has_seconds) out += "(s: mean simulated seconds per trial, the world's time_ms)\n";
   out += r.config.protocol == RewardProtocol::kFound
              ? "(o reward found on arrival; * goal asserted at the start of the trial)\n"
              : "(* rewarded: goal asserted at the start of the trial)\n";
@@ -182,26 +227,44 @@ void check_plotter() {
   throw std::runtime_error("plot: gnuplot: not found in PATH (install gnuplot-nox, or give --no-plot)");
 }
 
-std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot) {
+namespace {
+
+// The gnuplot variables that name the images of results_files(), in its order (files 3..).
+std::vector<const char*> image_variables(const std::string& name, bool seconds) {
+  std::vector<const char*> vars = {"png", "svg"};
+  if (needs_errors(name)) vars.insert(vars.end(), {"steps_png", "steps_svg"});
+  if (seconds) vars.insert(vars.end(), {"seconds_png", "seconds_svg"});
+  return vars;
+}
+
+}  // namespace
+
+std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot,
+                                    bool seconds) {
   std::vector<fs::path> files = {dir / (name + ".csv")};
   if (plot)
     for (const char* ext : {".dat", ".gp", ".png", ".svg"}) files.push_back(dir / (name + ext));
   if (plot && needs_errors(name))  // errors per day in NAME.png/.svg, steps in NAME-steps.*
     for (const char* ext : {"-steps.png", "-steps.svg"}) files.push_back(dir / (name + ext));
+  if (plot && seconds)  // the world's simulated seconds per trial
+    for (const char* ext : {"-seconds.png", "-seconds.svg"}) files.push_back(dir / (name + ext));
   return files;
 }
 
 // gnuplot data: one block per series (agent, group), blocks separated by two blank lines, with
-// the errors columns for an experiment that plots them. `steps` and `errors` get the plot
-// commands of the two plots.
-std::string plot_data(const ExperimentResult& r, std::string& steps, std::string& errors) {
+// the errors columns for an experiment that plots them and the seconds columns for a world that
+// reports them. `steps`, `errors` and `seconds` get the plot commands of the three plots.
+std::string plot_data(const ExperimentResult& r, std::string& steps, std::string& errors,
+                      std::string& seconds) {
   const bool with_errors = needs_errors(r.config.name);
+  const bool with_seconds = r.has_seconds;
   std::string dat;
   int index = 0;
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g, ++index) {
       dat += "# " + series_name(r, a, g) + "\n# trial mean median ci95_low ci95_high" +
              (with_errors ? " errors_mean errors_median errors_ci95_low errors_ci95_high" : "") +
+             (with_seconds ? " seconds_mean seconds_median seconds_ci95_low seconds_ci95_high" : "") +
              "\n";
       for (const TrialStats& s : r.stats[a][g]) {
         dat += format("%u %.4f %.1f %.4f %.4f", s.trial, s.mean, s.median,
@@ -209,6 +272,9 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
         if (with_errors)
           dat += format(" %.4f %.1f %.4f %.4f", s.errors.mean, s.errors.median, s.errors.ci_low,
                         s.errors.ci_high);
+        if (with_seconds)
+          dat += format(" %.4f %.4f %.4f %.4f", s.seconds.mean, s.seconds.median, s.seconds.ci_low,
+                        s.seconds.ci_high);
         dat += "\n";
       }
       dat += "\n\n";
@@ -222,6 +288,7 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
       };
       add(steps, 2);
       if (with_errors) add(errors, 6);
+      if (with_seconds) add(seconds, with_errors ? 10 : 6);
     }
   }
   return dat;
@@ -230,9 +297,10 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
 // One script draws every image. The file names are variables whose defaults are the final
 // names, so the saved NAME.gp redraws the plots by itself; srse runs it on temporaries. Steps
 // per trial are on a log axis like the paper's figure 3; tolman-honzik's errors per day on a
-// linear one like its figure 1, in NAME.png/.svg, and its steps in NAME-steps.png/.svg.
+// linear one like its figure 1, in NAME.png/.svg, and its steps in NAME-steps.png/.svg; a
+// world's simulated seconds per trial on a linear axis in NAME-seconds.png/.svg.
 std::string plot_script(const ExperimentResult& r, const fs::path& dir, const std::string& steps,
-                        const std::string& errors) {
+                        const std::string& errors, const std::string& seconds) {
   const std::string name = r.config.name;
   const bool with_errors = needs_errors(name);
   const std::string title =
@@ -251,6 +319,12 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
     script += "if (!exists('steps_svg')) steps_svg = " +
               gnuplot_quote((dir / (name + "-steps.svg")).string()) + "\n";
   }
+  if (r.has_seconds) {
+    script += "if (!exists('seconds_png')) seconds_png = " +
+              gnuplot_quote((dir / (name + "-seconds.png")).string()) + "\n";
+    script += "if (!exists('seconds_svg')) seconds_svg = " +
+              gnuplot_quote((dir / (name + "-seconds.svg")).string()) + "\n";
+  }
   script += "if (!exists('data')) data = " + gnuplot_quote((dir / (name + ".dat")).string()) + "\n";
   script += "set title " + gnuplot_quote(title) + "\nset grid\nset key outside right top vertical\n";
   script += "set xrange [0.5:" + std::to_string(r.config.trials) + ".5]\nset xlabel '" + unit + "'\n";
@@ -259,6 +333,13 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
     script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output png\n";
     script += "plot " + errors + "\n";
     script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\n";
+    script += "unset output\n";
+  }
+  if (r.has_seconds) {
+    script += "set ylabel 'mean simulated seconds/" + unit + "'\nset yrange [0:*]\n";
+    script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output seconds_png\n";
+    script += "plot " + seconds + "\n";
+    script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output seconds_svg\nreplot\n";
     script += "unset output\n";
   }
   script += "set ylabel 'steps/" + unit + " (log scale)'\nset logscale y\nset yrange [*:*]\n";
@@ -282,41 +363,112 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
 std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& dir, bool plot) {
   check_output_directory(dir, "--out");
   const std::string name = r.config.name;
-  const std::vector<fs::path> files = results_files(name, dir, plot);
+  const std::vector<fs::path> files = results_files(name, dir, plot, r.has_seconds);
   // Every file is made under a temporary name first and all are renamed together at the end:
   // a failure or an interruption leaves DIR as it was, never a new CSV beside an old plot.
   std::vector<std::unique_ptr<PendingFile>> pending;
   for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
   pending[0]->write(results_csv(r));
   if (plot) {
-    std::string steps, errors;
-    pending[1]->write(plot_data(r, steps, errors));
-    pending[2]->write(plot_script(r, dir, steps, errors));
-    // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg.
-    const char* const image_vars[] = {"png", "svg", "steps_png", "steps_svg"};
-    std::string vars = "data=" + gnuplot_quote(pending[1]->temporary());
-    for (std::size_t i = 3; i < files.size(); ++i)
-      vars += std::string("; ") + image_vars[i - 3] + "=" + gnuplot_quote(pending[i]->temporary());
-    try {
-      run_program({"gnuplot", "-e", vars, pending[2]->temporary()}, files[2].string());
-      for (std::size_t i = 3; i < files.size(); ++i) {
-        std::error_code ec;
-        if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
-          throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) +
-                                   " image");
-      }
-    } catch (const std::exception& e) {
-      // The numbers are worth keeping: the CSV, the data and the script are written (rerun the
-      // script to draw), and images of an older run are removed rather than left beside them.
-      commit_all({pending[0].get(), pending[1].get(), pending[2].get()});
-      for (std::size_t i = 3; i < files.size(); ++i) {
-        std::error_code ec;
-        fs::remove(files[i], ec);
-      }
-      throw std::runtime_error(std::string("plot: ") + e.what() + "; wrote " + files[0].string() +
-                               ", " + files[1].filename().string() + " and " +
-                               files[2].filename().string() + ", no images");
+    std::string steps, errors, seconds;
+    pending[1]->write(plot_data(r, steps, errors, seconds));
+    pending[2]->write(plot_script(r, dir, steps, errors, seconds));
+    // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg, then
+    // (time_ms) seconds_png, seconds_svg.
+    const std::vector<const char*> vars = image_variables(name, r.has_seconds);
+    std::vector<std::pair<const char*, std::size_t>> images;
+    for (std::size_t i = 3; i < files.size(); ++i) images.emplace_back(vars[i - 3], i);
+    draw_images(files, pending, 1, 2, images);
+  }
+  std::vector<PendingFile*> all;
+  for (auto& p : pending) all.push_back(p.get());
+  commit_all(all);
+  if (plot && !r.has_seconds)  // a seconds plot of an older run is not of these results
+    for (const char* ext : {"-seconds.png", "-seconds.svg"}) {
+      std::error_code ec;
+      fs::remove(dir / (name + ext), ec);
     }
+  return files;
+}
+
+const char* const kTrajectoryCsvHeader = "trial,step,tick,t,x,y,heading";
+
+Trajectory::Trajectory(Geometry geometry, std::string title)
+    : geometry_(std::move(geometry)), title_(std::move(title)) {}
+
+void Trajectory::add(std::uint64_t trial, std::uint64_t step, std::size_t tick, const Pose& pose) {
+  // %.9g: nine significant digits, enough for a millimetre on a map of 100 km.
+  rows_ += format("%llu,%llu,%zu,%.9g,%.9g,%.9g,%.9g\n", static_cast<unsigned long long>(trial),
+                  static_cast<unsigned long long>(step), tick, pose.t, pose.x, pose.y, pose.heading);
+  if (size_++ == 0) first_ = pose;
+  last_ = pose;
+  trials_ = std::max(trials_, trial);
+}
+
+std::string Trajectory::csv() const { return std::string(kTrajectoryCsvHeader) + "\n" + rows_; }
+
+std::string Trajectory::plot_script(const fs::path& csv, const fs::path& png) const {
+  const Geometry& g = geometry_;
+  std::string script;
+  script += "if (!exists('png')) png = " + gnuplot_quote(png.string()) + "\n";
+  script += "if (!exists('data')) data = " + gnuplot_quote(csv.string()) + "\n";
+  // About 800 pixels along the longer side, the other in proportion (plus the margins).
+  const double scale = 800 / std::max(g.width, g.height);
+  script += format("set terminal pngcairo size %d,%d font 'sans,10'\nset output png\n",
+                   int(g.width * scale) + 260, int(g.height * scale) + 160);
+  script += "set title " + gnuplot_quote(title_) + " noenhanced\n";
+  script += "set datafile separator ','\nset size ratio -1\n";  // equal scales on both axes
+  script += format("set xrange [0:%.9g]\nset yrange [0:%.9g]\n", g.width, g.height);
+  script += "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset key off\n";
+  for (std::size_t i = 0; i < g.walls.size(); ++i) {
+    const Box& b = g.walls[i];
+    script += format("set object %zu rect from %.9g,%.9g to %.9g,%.9g fc rgb 'gray35' "
+                     "fs solid 1.0 noborder behind\n",
+                     i + 1, b.x0, b.y0, b.x1, b.y1);
+  }
+  script += format("set label 'start' at %.9g,%.9g point pt 7 ps 2 lc rgb 'forest-green' "
+                   "offset 1,1 front\n",
+                   first_.x, first_.y);
+  script += format("set label 'end' at %.9g,%.9g point pt 5 ps 2 lc rgb 'red' offset 1,-1 front\n",
+                   last_.x, last_.y);
+  script += format("set cblabel 'trial'\nset cbrange [1:%llu]\nset palette rgb 33,13,10\n",
+                   static_cast<unsigned long long>(std::max<std::uint64_t>(trials_, 2)));
+  // A segment from each pose to the next within a trial, coloured by the trial: one pass over
+  // the CSV. `px`, `py` carry the pose before; a trial's first row (step 0) starts no segment.
+  // (A curve per trial, `plot for`, would hold every row once per trial: minutes and gigabytes
+  // for a thousand trials.)
+  script += "px = NaN; py = NaN\n";
+  script += "plot data skip 1 using (x0 = px, px = column(5), x0):(y0 = py, py = column(6), y0):"
+            "(column(2) == 0 ? NaN : px - x0):(py - y0):1 with vectors nohead lw 2 lc palette\n";
+  script += "unset output\n";
+  return script;
+}
+
+namespace {
+
+// FILE.csv -> FILE<suffix>; a name without ".csv" gets the suffix appended.
+fs::path beside(const fs::path& csv, const std::string& suffix) {
+  fs::path p = csv;
+  if (p.extension() == ".csv") p.replace_extension();
+  return p.string() + suffix;
+}
+
+}  // namespace
+
+std::vector<fs::path> trajectory_files(const fs::path& csv, bool plot) {
+  std::vector<fs::path> files = {csv};
+  if (plot) files.insert(files.end(), {beside(csv, ".gp"), beside(csv, ".png")});
+  return files;
+}
+
+std::vector<fs::path> write_trajectory(const Trajectory& t, const fs::path& csv, bool plot) {
+  const std::vector<fs::path> files = trajectory_files(csv, plot);
+  std::vector<std::unique_ptr<PendingFile>> pending;
+  for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
+  pending[0]->write(t.csv());
+  if (plot) {
+    pending[1]->write(t.plot_script(files[0], files[2]));
+    draw_images(files, pending, 0, 1, {{"png", 2}});
   }
   std::vector<PendingFile*> all;
   for (auto& p : pending) all.push_back(p.get());
