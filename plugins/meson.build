@@ -12,3 +12,4 @@ plugin_kwargs = {
 world_plugins = []
 subdir('grid_maze')
 subdir('tmaze')
+subdir('ir_robot')

@@ -70,11 +70,12 @@ unit_tests = {
   'world_file' : ['test_world_file.cpp'],
   'world_open' : ['test_world_open.cpp'],
   'tmaze' : ['test_tmaze.cpp', '../plugins/tmaze/tmaze.cpp'],
+  'ir_robot' : ['test_ir_robot.cpp', '../plugins/ir_robot/ir_robot.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,
     cpp_args : test_args,
-    include_directories : [public_inc, include_directories('../plugins/grid_maze', '../plugins/tmaze')],
+    include_directories : [public_inc, include_directories('../plugins/grid_maze', '../plugins/tmaze', '../plugins/ir_robot')],
     link_with : [catch_main, grid_maze_parser, tmaze_parser],
     dependencies : [check_dep, run_dep, io_dep, cereal_dep, json_dep])
   # Shipped replays name their world file relative to the source root.
