@@ -71,6 +71,7 @@ unit_tests = {
   'world_open' : ['test_world_open.cpp'],
   'tmaze' : ['test_tmaze.cpp', '../plugins/tmaze/tmaze.cpp'],
   'ir_robot' : ['test_ir_robot.cpp', '../plugins/ir_robot/ir_robot.cpp'],
+  'ir_robot_latent' : ['test_ir_robot_latent.cpp'],
 }
 foreach name, sources : unit_tests
   exe = executable('test_' + name, sources,

@@ -114,7 +114,7 @@ TEST_CASE("ir-robot: speed and turn limits hold and no wall is entered at every 
 }
 
 TEST_CASE("ir-robot: a response into a wall stops kStandoff short of it and perceives it") {
-  IrRobotWorld w = latent_robot();
+  IrRobotWorld w = latent_robot(1, {{"ir", "on"}});
   const int r0 = w.row(), c0 = w.col();
   std::vector<std::uint32_t> legal;
   w.legal_responses(legal);
@@ -135,10 +135,8 @@ TEST_CASE("ir-robot: a response into a wall stops kStandoff short of it and perc
   CHECK(counters[1] == std::pair<std::string, std::uint64_t>{"bumps", 0});
 }
 
-TEST_CASE("ir-robot: with mask walls=on bumping is what mask none allows; a bump is perceived") {
-  // Driving into the wall again from where the robot stopped: no room, so no motion and no bump;
-  // pushed by noise into the wall it would bump. What must hold: the bump token appears exactly
-  // when the bumper made contact or the behaviour was stuck in that response.
+TEST_CASE("ir-robot: the bump token is perceived exactly when the bumper touched or the behaviour was stuck") {
+  // Under mask none, with 5 cm of IR noise, some responses into walls end on the bumper.
   IrRobotWorld w = latent_robot(5, {{"mask", "none"}, {"noise", "0.05"}});
   Rng rng(3, 3);
   std::vector<std::uint32_t> obs;
@@ -156,6 +154,7 @@ TEST_CASE("ir-robot: with mask walls=on bumping is what mask none allows; a bump
   std::vector<std::pair<std::string, std::uint64_t>> counters;
   w.counters(counters);
   CHECK(counters[1].second == contacts);
+  CHECK(contacts > 0);  // the noise of 5 cm does push the robot into walls
 }
 
 TEST_CASE("ir-robot: a straight corridor keeps the robot centred within 1 cm (noise 1 cm)") {
@@ -236,21 +235,34 @@ TEST_CASE("ir-robot: the IR mask at every cell centre is grid-maze's wall mask")
 }
 
 TEST_CASE("ir-robot: tokens, place on and off, and the end token") {
-  IrRobotWorld on = latent_robot();
   // The grid-maze plugin's own token table, loaded as the host loads it.
   const auto grid = test::open_latent();
-  const auto& t = on.info().tokens;
+  const std::size_t cells = grid->info().tokens.size();
+  IrRobotWorld on = latent_robot();  // place on, ir off: the locations and bump
+  REQUIRE(on.info().tokens.size() == cells + 1);
+  CHECK(on.info().tokens.back() == "bump");
+  IrRobotWorld both = latent_robot(1, {{"ir", "on"}});
+  const auto& t = both.info().tokens;
   REQUIRE(std::set<std::string>(t.begin(), t.end()).size() == t.size());
-  REQUIRE(t.size() == grid->info().tokens.size() + 12 + 1);
-  for (std::size_t i = 0; i < grid->info().tokens.size(); ++i) REQUIRE(t[i] == grid->info().tokens[i]);
-  CHECK(t[on.info().end_token] == "loc:1,5");
+  REQUIRE(t.size() == cells + 12 + 1);
+  for (std::size_t i = 0; i < cells; ++i) {
+    REQUIRE(t[i] == grid->info().tokens[i]);
+    REQUIRE(on.info().tokens[i] == grid->info().tokens[i]);
+  }
+  CHECK(t[both.info().end_token] == "loc:1,5");
+  CHECK(on.info().end_token == both.info().end_token);
+  std::vector<std::uint32_t> obs;
+  on.observe(obs);
+  REQUIRE(obs.size() == 1);
+  CHECK(on.info().tokens[obs[0]] == "loc:10,5");  // the start, as grid-maze reports it
+  both.observe(obs);
+  CHECK(obs.size() == 5);
   IrRobotWorld off = latent_robot(1, {{"place", "off"}});
   const auto& u = off.info().tokens;
   CHECK(u.size() == 12 + 2);
   CHECK(u[off.info().end_token] == "end");
   for (const auto& name : u) CHECK(name.rfind("loc:", 0) == std::string::npos);
   // The end token is perceived on the end cell and nowhere else.
-  std::vector<std::uint32_t> obs;
   for (const auto& [r, c] : off.maze().open_cells) {
     off.place(off.centre_x(c), off.centre_y(r), 90.0);
     off.observe(obs);
@@ -279,6 +291,8 @@ TEST_CASE("ir-robot: bad parameters are refused with one line naming them") {
   refused({{"mask", "ir"}}, "ir-robot: parameter mask: 'ir' is not walls or none");
   refused({{"dt", "0.1"}, {"dt", "0.1"}}, "ir-robot: parameter 'dt' given twice");
   refused({{"speed", "1"}}, "ir-robot: unknown parameter 'speed'");
+  refused({{"place", "off"}, {"ir", "off"}},
+          "ir-robot: parameters place=off and ir=off leave the robot nothing to perceive of where it is");
 }
 
 TEST_CASE("ir-robot: geometry, poses per tick and the time counter") {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -156,8 +157,9 @@ IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maz
   for (const auto& [key, value] : maze_.header) mask_in_file = mask_in_file || key == "mask";
   mask_ = !mask_in_file || maze_.mask == maze::Mask::kWalls;
   std::vector<std::string> seen;
+  std::optional<bool> ir_given;
   for (const auto& [key, value] : config.params) {
-    if (key != "cell_size" && key != "dt" && key != "noise" && key != "place" && key != "mask")
+    if (key != "cell_size" && key != "dt" && key != "noise" && key != "place" && key != "ir" && key != "mask")
       fail("unknown parameter '" + key + "'");
     if (std::find(seen.begin(), seen.end(), key) != seen.end())
       fail("parameter '" + key + "' given twice");
@@ -174,6 +176,8 @@ IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maz
       noise_ = parse_number(key, value, 0.0, 0.05, "[0, 0.05] m");
     } else if (key == "place") {
       place_ = parse_on_off(key, value);
+    } else if (key == "ir") {
+      ir_given = parse_on_off(key, value);
     } else {
       const auto m = maze::parse_mask(value);
       if (!m) fail("parameter mask: '" + value + "' is not walls or none");
@@ -181,6 +185,10 @@ IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maz
     }
   }
   dt_ = dt_ms_ / 1000.0;
+  // The IR tokens are perceived by default only without place recognition (srse-robot(7),
+  // TOKENS: with both, location-independent IR signs enter the policy map).
+  ir_ = ir_given.value_or(!place_);
+  if (!place_ && !ir_) fail("parameters place=off and ir=off leave the robot nothing to perceive of where it is");
 
   info_.name = kPluginName;
   info_.version = srse_world_version;
@@ -196,8 +204,9 @@ IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maz
     }
   }
   ir_token0_ = static_cast<std::uint32_t>(info_.tokens.size());
-  for (const char* d : kSectorNames)
-    for (const char* l : kLevelNames) info_.tokens.push_back(std::string("ir:") + d + ":" + l);
+  if (ir_)
+    for (const char* d : kSectorNames)
+      for (const char* l : kLevelNames) info_.tokens.push_back(std::string("ir:") + d + ":" + l);
   bump_token_ = static_cast<std::uint32_t>(info_.tokens.size());
   info_.tokens.push_back("bump");
   if (place_) {
@@ -419,7 +428,8 @@ void IrRobotWorld::observe(std::vector<std::uint32_t>& tokens) const {
   tokens.clear();
   if (place_) tokens.push_back(token_of_cell_[static_cast<std::size_t>(row()) * static_cast<std::size_t>(maze_.cols) +
                                               static_cast<std::size_t>(col())]);
-  for (std::uint32_t d = 0; d < 4; ++d) tokens.push_back(ir_token0_ + 3 * d + sector_level(d));
+  if (ir_)
+    for (std::uint32_t d = 0; d < 4; ++d) tokens.push_back(ir_token0_ + 3 * d + sector_level(d));
   if (bumped_) tokens.push_back(bump_token_);
   if (!place_ && done()) tokens.push_back(end_token_);
 }

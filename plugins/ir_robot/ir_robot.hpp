@@ -125,6 +125,7 @@ class IrRobotWorld : public World {
   double dt_ = 0.1;
   double noise_ = 0.0;
   bool place_ = true;
+  bool ir_ = false;
   bool mask_ = true;
   // Mutable state (saved and hashed).
   Rng rng_;
