@@ -5,3 +5,10 @@ bench_exe = executable('srse-bench', 'bench_srse.cpp',
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
 benchmark('srse', bench_exe, depends : world_plugins, timeout : 1800)
+# The ir-robot world (srse-robot(7)): ticks and agent steps per second, and the wall time of the
+# full robot latent-learning experiment.
+bench_robot_exe = executable('srse-bench-robot', 'bench_robot.cpp',
+  dependencies : [run_dep, benchmark_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+benchmark('robot', bench_robot_exe, depends : world_plugins, timeout : 1800)

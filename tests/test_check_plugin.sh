@@ -53,10 +53,15 @@ while read -r name _ _ _ so; do
   for world in "$src"/worlds/*; do
     wp=$(sed -n 's/^plugin: *\([a-z0-9_-]*\).*/\1/p' "$world" | head -1)
     [ -z "$wp" ] && [ "${world##*.}" = maze ] && wp=grid-maze
+    # ir-robot reads the grid maze's files (srse-robot(7)).
+    [ "$name" = ir-robot ] && [ "${world##*.}" = maze ] && wp=ir-robot
     [ "$wp" = "$name" ] || continue
     params=("")
     [ "$name" = grid-maze ] && params=("" "--param mask=none" "--param mask=walls")
     [ "$name" = tmaze ] && params=("" "--param perception=aliased")
+    [ "$name" = ir-robot ] && params=("" "--param place=off" "--param ir=on --param noise=0.02"
+                                      "--param mask=none --param noise=0.05"
+                                      "--param cell_size=0.6 --param dt=0.05 --param place=off")
     for p in "${params[@]}"; do
       # shellcheck disable=SC2086
       expect 0 "" -- "$srse" check-plugin "$so" --world "$world" $p && check "$tmp/out" ""
@@ -64,7 +69,7 @@ while read -r name _ _ _ so; do
     done
   done
 done <"$tmp/worlds"
-[ "$checked" -ge 6 ] || fail "only $checked in-tree plugin and world pairs were checked"
+[ "$checked" -ge 16 ] || fail "only $checked in-tree plugin and world pairs were checked"
 # The test plugin that counts errors (counters(), ABI 4) passes too, its counters checked.
 expect 0 "" -- "$srse" check-plugin "$build/tests/counting.so" --world "$src/tests/counting-6.world" && check "$tmp/out" ""
 grep -qF "counters consistent: 2 counter(s) {errors=0,steps=0}" "$tmp/out" ||

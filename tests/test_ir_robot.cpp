@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <vector>
@@ -386,4 +388,26 @@ TEST_CASE("ir-robot: a fixed seed and response sequence gives a pinned state has
   INFO("hash " << w.state_hash() << " time_ms " << counters[0].second << " bumps " << counters[1].second);
   CHECK(counters[0].second == 117200);
   CHECK(w.state_hash() == 9954449429929032911ull);
+}
+
+TEST_CASE("ir-robot: srse-robot(7) documents every parameter, token family and counter") {
+  std::ifstream in(test::source_dir() / "man" / "srse-robot.7");
+  REQUIRE(in);
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : IrRobotWorld::kParameters) {
+    INFO("parameter " << key);
+    const std::string k = key;
+    CHECK((page.find("\n.BI " + k + "=") != std::string::npos || page.find("\n.BR " + k + "=") != std::string::npos));
+  }
+  IrRobotWorld w = latent_robot(1, {{"ir", "on"}});
+  std::vector<std::pair<std::string, std::uint64_t>> counters;
+  w.counters(counters);
+  for (const auto& [name, value] : counters) {
+    INFO("counter " << name);
+    CHECK(page.find("\n.B " + name + "\n") != std::string::npos);
+  }
+  for (const char* token : {"\n.BI loc: row", "\n.BI ir: D", "\n.B bump\n", "\n.B end\n"}) {
+    INFO("token " << token);
+    CHECK(page.find(token) != std::string::npos);
+  }
 }

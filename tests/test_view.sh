@@ -34,6 +34,13 @@ for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
   fi
   diff -u "tests/view/$name.golden" "$tmp/$name.txt" >"$tmp/diff" || { fail "screen $name differs:"; cat "$tmp/diff"; }
 done
+# The ir-robot world (srse-robot(7)) on the same maze: drawn at 4 x 2 characters a cell, with
+# the robot's heading, its IR ray endpoints, the valenced path and the sensor panel.
+if "$srse" view worlds/latent-33.maze --plugin ir-robot --keys tests/view/robot.keys --dump-screen "$tmp/robot.txt" --size 100x30 2>"$tmp/err"; then
+  diff -u tests/view/robot.golden "$tmp/robot.txt" >"$tmp/diff" || { fail "screen robot differs:"; cat "$tmp/diff"; }
+else
+  fail "view robot: $(cat "$tmp/err")"
+fi
 # At the documented minimum size no number or word is cut: the path's Pv and the goal's reward.
 for size in 80x24 100x30; do
   "$srse" view replays/valenced.srr --keys tests/view/replay-steps.keys --size $size >"$tmp/fit.txt"
@@ -85,6 +92,18 @@ for size in 80x24 100x30; do
       "$tmp/big.txt" | grep -q "@" || { fail "$size, '$keys': the robot is not in the map panel"; cat "$tmp/big.txt"; }
     head -1 "$tmp/big.txt" | grep -q "big-60" || fail "big.maze: no title"
     sed -n 2p "$tmp/big.txt" | grep -q "world: big-60 -*^-" || { fail "$size: no mark of more map above"; sed -n 2p "$tmp/big.txt"; }
+  done
+done
+
+# ... and the robot's map, four times as wide, follows it too: at the start and 40 steps on.
+for size in 80x24 100x30; do
+  for keys in "space" "g type:40 enter tick:5"; do
+    printf '%s\n' "$keys" >"$tmp/big.keys"
+    "$srse" view "$tmp/big.maze" --plugin ir-robot --keys "$tmp/big.keys" --size $size >"$tmp/big.txt" 2>&1 ||
+      fail "view big.maze on ir-robot: $(cat "$tmp/big.txt")"
+    awk -v w="${size%x*}" 'NR > 2 && /^\+/ { exit } NR > 2 { print substr($0, 2, int(w * 3 / 10) - 2) }' \
+      "$tmp/big.txt" | grep -q "[<>^v]" || { fail "$size, '$keys': the robot is not in the ir-robot map panel"; cat "$tmp/big.txt"; }
+    sed -n 2p "$tmp/big.txt" | grep -q "world: big-60 -*^-" || { fail "$size: ir-robot: no mark of more map above"; sed -n 2p "$tmp/big.txt"; }
   done
 done
 

@@ -159,7 +159,7 @@ IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maz
   std::vector<std::string> seen;
   std::optional<bool> ir_given;
   for (const auto& [key, value] : config.params) {
-    if (key != "cell_size" && key != "dt" && key != "noise" && key != "place" && key != "ir" && key != "mask")
+    if (std::find(kParameters.begin(), kParameters.end(), key) == kParameters.end())
       fail("unknown parameter '" + key + "'");
     if (std::find(seen.begin(), seen.end(), key) != seen.end())
       fail("parameter '" + key + "' given twice");
@@ -543,7 +543,7 @@ void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
           if (wall(r, c)) canvas.put(c * kCellW + i, r * kCellH + j, '#', CellStyle::kWall);
         }
   const auto centre_mark = [&](int r, int c, char ch, CellStyle style) {
-    canvas.put(c * kCellW + kCellW / 2 - 1, r * kCellH + kCellH / 2 - 1, ch, style);
+    canvas.put(to_cx(centre_x(c)), to_cy(centre_y(r)), ch, style);  // where the robot stops
   };
   for (const auto& [r, c] : maze_.open_cells) centre_mark(r, c, '.', CellStyle::kOpen);
   centre_mark(maze_.end_row, maze_.end_col, 'G', CellStyle::kEnd);
@@ -576,11 +576,11 @@ void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
   const int rx = to_cx(x_), ry = to_cy(y_);
   canvas.put(rx, ry, arrows[octant], CellStyle::kRobot);
 
-  // The sensor panel: 22 columns, under the map.
+  // The sensor panel: 22 columns, right under the map.
   constexpr int kPanelW = 22;
   const int map_w = maze_.cols * kCellW;
   const int px = std::clamp(rx - kPanelW / 2, 0, std::max(0, map_w - kPanelW));
-  int py = maze_.rows * kCellH + 1;
+  int py = maze_.rows * kCellH;
   const auto text = [&](const std::string& s) {
     for (std::size_t i = 0; i < s.size(); ++i) canvas.put(px + static_cast<int>(i), py, s[i], CellStyle::kText);
     ++py;
@@ -590,12 +590,13 @@ void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
     std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
     return std::string(buf);
   };
-  text("IR cm, ccw from front");
-  const char* rows[4] = {"front ", "left  ", "back  ", "right "};
+  text("hdg " + fixed(heading_, 0) + " t " + fixed(ticks_ * dt_ms_ / 1000.0, 1) + "s" + (bumped_ ? " BUMP" : ""));
+  text("IR cm: 0 front, ccw");
   for (int g = 0; g < 4; ++g) {
-    std::string line = rows[g];
-    for (int k = 4 * g - 2; k < 4 * g + 2; ++k) {
-      const double r = readings_[static_cast<std::size_t>((k + kSensors) % kSensors)];
+    std::string line = std::to_string(4 * g) + "-" + std::to_string(4 * g + 3);
+    line.resize(6, ' ');
+    for (int k = 4 * g; k < 4 * g + 4; ++k) {
+      const double r = readings_[static_cast<std::size_t>(k)];
       char buf[8];
       if (r < kRange) std::snprintf(buf, sizeof buf, " %3d", static_cast<int>(r * 100.0));
       else std::snprintf(buf, sizeof buf, "   -");
@@ -603,7 +604,6 @@ void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
     }
     text(line);
   }
-  text("hdg " + fixed(heading_, 0) + " t " + fixed(ticks_ * dt_ms_ / 1000.0, 1) + "s" + (bumped_ ? " BUMP" : ""));
 }
 
 std::unique_ptr<World> create_ir_robot(const WorldConfig& config) {

@@ -46,6 +46,8 @@ class IrRobotWorld : public World {
   static constexpr const char* kPluginName = "ir-robot";
   static constexpr std::uint32_t kNorth = 0, kEast = 1, kSouth = 2, kWest = 3;
   static constexpr int kSensors = 16;
+  /// Every parameter key (WorldConfig::params), as srse-robot(7) lists them.
+  static constexpr std::array<const char*, 6> kParameters = {"cell_size", "dt", "noise", "place", "ir", "mask"};
   // The Nomad 200-like base (srse-robot(7), MODEL).
   static constexpr double kRadius = 0.225;         ///< m
   static constexpr double kMaxSpeed = 0.61;        ///< m/s
