@@ -65,11 +65,11 @@ double wrap180(double a) {
   while (a <= -180.0) a += 360.0;
   return a;
 }
-// ... and into [0, 360).
+// ... and into [0, 360) (a tiny negative angle plus 360 rounds to 360, which is 0).
 double wrap360(double a) {
   while (a >= 360.0) a -= 360.0;
   while (a < 0.0) a += 360.0;
-  return a;
+  return a >= 360.0 ? 0.0 : a;
 }
 
 // cos and sin of k * 22.5 degrees, k = 0..15, built with sqrt alone: cos 22.5 = sqrt(2 + sqrt 2)
