@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Plugins that read another plugin's world files: ir-robot reads the grid maze's (srse-robot(7)).
+const std::map<std::string, std::string> kReadsWorldsOf = {{"ir-robot", "grid-maze"}};
+
 // Every plugin built into the build tree, with the shipped world files that it reads.
 std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
   std::map<fs::path, std::vector<fs::path>> out;
@@ -28,11 +31,13 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
   for (const auto& e : fs::directory_iterator(test::source_dir() / "worlds")) worlds.push_back(e.path());
   std::sort(worlds.begin(), worlds.end());
   for (const auto& so : built) {
-    (void)Plugin::load(so);  // every built plugin loads, world files or not
+    const auto reads = kReadsWorldsOf.find(Plugin::load(so)->name());  // every built plugin loads
     auto& list = out[so];
     for (const auto& w : worlds) {
       try {
-        if (find_plugin(plugin_for_world_file(w)) == so) list.push_back(w);
+        const fs::path owner = find_plugin(plugin_for_world_file(w));
+        if (owner == so || (reads != kReadsWorldsOf.end() && Plugin::load(owner)->name() == reads->second))
+          list.push_back(w);
       } catch (const PluginError&) {
       }
     }
@@ -47,6 +52,8 @@ const std::map<std::string, std::vector<std::vector<std::pair<std::string, std::
         {"grid-maze", {{{"mask", "walls"}}}},
         // Each perception on each file, whatever its header says.
         {"tmaze", {{{"perception", "aliased"}}, {{"perception", "distinct"}}}},
+        // Without place recognition; places with IR and noise; no mask (walls bumped into).
+        {"ir-robot", {{{"place", "off"}}, {{"ir", "on"}, {"noise", "0.02"}}, {{"mask", "none"}}}},
 };
 
 }  // namespace
