@@ -5,6 +5,7 @@
 // 0 success, 1 runtime error, 2 usage error; errors are one line "srse: <what>: <why>".
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include <boost/program_options.hpp>
 
 #include "core/params.hpp"
+#include "io/atomic_file.hpp"
 #include "run/run_config.hpp"
 
 namespace srse::cli {
@@ -50,6 +52,21 @@ std::unique_ptr<Command> make_replay_command();
 std::unique_ptr<Command> make_inspect_command();
 std::unique_ptr<Command> make_view_command();
 std::unique_ptr<Command> make_check_plugin_command();
+std::unique_ptr<Command> make_sweep_command();
+std::unique_ptr<Command> make_merge_command();
+
+/// The files a sweep's results are: DIR/sweep.csv, and with `plot` sweep.dat, sweep.gp,
+/// sweep.png and sweep.svg (srse-sweep(1), OUTPUT).
+std::vector<std::filesystem::path> sweep_files(const std::filesystem::path& dir, bool plot);
+/// Checks a sweep's outputs before any work, as `srse experiment` does: the directory takes
+/// files, none of them is a device or one of the inputs already in `roles`, gnuplot is there
+/// when `plot`.
+void check_sweep_outputs(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& outputs,
+                         bool plot, FileRoles& roles);
+/// Writes a sweep's CSV (and plots) to DIR: what both `srse sweep` and `srse merge` write, all
+/// renamed together at the end. Returns sweep_files(dir, plot).
+std::vector<std::filesystem::path> write_sweep(const std::string& csv, const std::filesystem::path& dir,
+                                               bool plot);
 
 /// A command's options, -h/--help first.
 po::options_description command_options(const char* title = "Options");

@@ -24,6 +24,8 @@ const std::vector<Subcommand>& subcommands() {
       {"inspect", "show a checkpoint's or a replay's contents", make_inspect_command},
       {"view", "step through a run in the terminal", make_view_command},
       {"check-plugin", "check that a world plugin keeps the ABI's contracts", make_check_plugin_command},
+      {"sweep", "run a grid of experiments, whole or one shard of it", make_sweep_command},
+      {"merge", "join the shards of a sweep into its CSV and plots", make_merge_command},
   };
   return table;
 }
