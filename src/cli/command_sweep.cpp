@@ -171,15 +171,18 @@ struct SweepCommand final : Command {
     for (const auto& a : spec.axes) axes.push_back(a.name);
     shard.header = sweep_header(axes, kResultsCsvHeader);
     check_output_directory(dir, "--out");
-    ScratchDirectory scratch{dir / (".sweep-points." + std::to_string(::getpid()))};
+    // Named by host and pid: the shards of one sweep may share DIR over a network file system.
+    char host[256] = "";
+    (void)::gethostname(host, sizeof host - 1);
+    ScratchDirectory scratch{dir / (".sweep-points." + std::string(host) + "." + std::to_string(::getpid()))};
     fs::create_directory(scratch.path);
     std::size_t done = 0;
     for (const std::uint64_t i : shard.indices) {
       const auto start = std::chrono::steady_clock::now();  // reported only
       shard.rows.push_back(sweep_rows(i, spec.values(i), run_point(spec, i, scratch.path)));
-      std::printf("point %llu (%zu of %zu%s): %s: %.2f s\n", static_cast<unsigned long long>(i), ++done,
-                  shard.indices.size(), sharded_ ? (" in shard " + shard_).c_str() : "",
-                  spec.describe(i).c_str(),
+      const std::string what = spec.axes.empty() ? "" : " " + spec.describe(i) + ":";
+      std::printf("point %llu (%zu of %zu%s):%s %.2f s\n", static_cast<unsigned long long>(i), ++done,
+                  shard.indices.size(), sharded_ ? (" in shard " + shard_).c_str() : "", what.c_str(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       std::fflush(stdout);
     }
@@ -210,8 +213,8 @@ struct SweepCommand final : Command {
       QuietStdout quiet;
       if (cmd->run() != 0) throw std::runtime_error("the experiment failed");
     } catch (const std::exception& e) {
-      throw std::runtime_error(spec.where(e.what()) + "point " + std::to_string(i) + " (" + spec.describe(i) +
-                               "): " + e.what());
+      const std::string point = spec.axes.empty() ? "" : " (" + spec.describe(i) + ")";
+      throw std::runtime_error(spec.where(e.what()) + "point " + std::to_string(i) + point + ": " + e.what());
     }
     std::string text = read_text(csv, "a point's results");
     fs::remove(csv);

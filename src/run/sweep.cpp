@@ -176,7 +176,7 @@ std::string SweepSpec::describe(std::uint64_t i) const {
   const auto v = values(i);
   for (std::size_t a = 0; a < axes.size(); ++a)
     out += (a ? " --" : "--") + axes[a].name + "=" + v[a];
-  return out.empty() ? "(no axes)" : out;
+  return out;
 }
 
 std::string SweepSpec::canonical() const {
@@ -206,6 +206,9 @@ std::string SweepSpec::where(const std::string& message) const {
   };
   for (const auto& o : options) consider(o.name, o.line);
   for (const auto& a : axes) consider(a.name, a.line);
+  // No option named: a fixed option whose value the message quotes (a file that is not there).
+  for (const auto& o : options)
+    if (best == 0 && o.value.size() >= 3 && message.find(o.value) != std::string::npos) line = o.line;
   return file + ":" + std::to_string(line) + ": ";
 }
 

@@ -50,13 +50,14 @@ struct SweepSpec {
   /// The words of `srse experiment` for point i: the experiment, then the fixed options, then
   /// the axes' values, each as one word --name=value (a flag as --name).
   std::vector<std::string> arguments(std::uint64_t i) const;
-  /// The same words, the axes' only, joined by spaces (for messages).
+  /// The same words, the axes' only, joined by spaces (for messages; empty without axes).
   std::string describe(std::uint64_t i) const;
   /// The grid as text that changes whenever any point's arguments change (and only then): the
   /// spec's identity, hashed into every shard.
   std::string canonical() const;
   /// "FILE:LINE: " for the spec line that an experiment's error message is about: the line of
-  /// the longest option name it mentions as "--name", else the experiment's line.
+  /// the longest option name it mentions as "--name", else of the first fixed option whose value
+  /// (of 3 characters or more) it quotes, else the experiment's line.
   std::string where(const std::string& message) const;
 };
 
