@@ -125,3 +125,19 @@ foreach what : ['symbols', 'toolchain', 'example']
        depends : [srse_exe] + world_plugins + bad_plugins, timeout : 120)
 endforeach
 subdir('fuzz')
+
+# srse sweep and srse merge: grid order, sharded + merged = unsharded bytes, merge's refusals,
+# bad specs (tests/test_sweep.sh).
+test('sweep', find_program('bash'),
+     args : [files('test_sweep.sh'), srse_exe.full_path(), meson.project_source_root()],
+     depends : [srse_exe] + world_plugins, timeout : 180)
+# A sweep on a real single-node Slurm cluster, merged and compared with the local run
+# (tests/test_slurm.sh; installs Debian's Slurm and munge if missing, and fails without them).
+test('slurm-sweep', find_program('bash'),
+     args : [files('test_slurm.sh'), srse_exe.full_path(), meson.project_source_root()],
+     depends : [srse_exe] + world_plugins, timeout : 600)
+# run/sweep: grid order, the shards' partition, shard files' refusals, merge for every N.
+sweep_grid_exe = executable('test_sweep_grid', 'test_sweep.cpp', '../src/run/sweep.cpp',
+  cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
+  dependencies : [io_dep])
+test('sweep-grid', sweep_grid_exe, timeout : 120)
