@@ -26,6 +26,7 @@ const char* const kSpec =
 // A shard of `spec` with made-up rows: point i has i % 3 + 1 rows.
 Shard make_shard(const SweepSpec& spec, ShardId id) {
   Shard s;
+  s.version = "0.1.0";
   s.spec_hash = fnv1a(spec.canonical());
   s.id = id;
   s.points = spec.points();
@@ -145,4 +146,8 @@ TEST_CASE("a shard file cut short or altered anywhere is refused") {
   const SweepSpec spec2 = parse_sweep_spec(other, "o.ini");
   std::vector<Shard> mixed = {make_shard(spec, {0, 2}), make_shard(spec2, {1, 2})};
   CHECK_THROWS_WITH(merge_shards(mixed, {"a", "b"}), Catch::StartsWith("b: a shard of another spec"));
+  // Another srse: the same spec, the same N, results that need not be the same.
+  std::vector<Shard> versions = {make_shard(spec, {0, 2}), make_shard(spec, {1, 2})};
+  versions[1].version = "0.2.0";
+  CHECK_THROWS_WITH(merge_shards(versions, {"a", "b"}), Catch::StartsWith("b: written by srse 0.2.0, but a by srse 0.1.0"));
 }

@@ -19,6 +19,7 @@
 #include "io/frame.hpp"
 #include "io/results.hpp"
 #include "run/sweep.hpp"
+#include "version.hpp"
 
 namespace srse::cli {
 
@@ -163,6 +164,7 @@ struct SweepCommand final : Command {
     check_sweep_outputs(dir, outputs, !sharded_ && !no_plot_, roles);
 
     Shard shard;
+    shard.version = kVersion;
     shard.spec_hash = fnv1a(spec.canonical());
     shard.id = id;
     shard.points = spec.points();

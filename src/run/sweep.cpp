@@ -272,6 +272,7 @@ std::string format_shard(const Shard& s, std::uint64_t (*checksum)(std::string_v
     count += static_cast<std::size_t>(std::count(r.begin(), r.end(), '\n'));
   }
   std::string out = "# srse sweep shard " + std::to_string(s.id.k) + "/" + std::to_string(s.id.n) + "\n";
+  out += "# srse " + s.version + "\n";
   out += "# spec " + hex(s.spec_hash) + "\n";
   out += "# points " + std::to_string(s.points) + "\n";
   out += "# indices";
@@ -301,13 +302,15 @@ Shard parse_shard_file(const std::string& text, std::uint64_t (*checksum)(std::s
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(std::string("damaged shard line: ") + e.what());
   }
-  const std::string hash = field(1, "# spec ");
+  s.version = field(1, "# srse ");
+  if (s.version.empty()) throw std::runtime_error("damaged: no srse version");
+  const std::string hash = field(2, "# spec ");
   if (hash.size() != 16 || hash.find_first_not_of("0123456789abcdef") != std::string::npos)
     throw std::runtime_error("damaged: spec hash '" + hash + "'");
   s.spec_hash = std::stoull(hash, nullptr, 16);
-  s.points = number(field(2, "# points "));
+  s.points = number(field(3, "# points "));
   if (s.points < 1 || s.points > kMaxSweepPoints) throw std::runtime_error("damaged: points " + std::to_string(s.points));
-  const std::string indices = field(3, "# indices");
+  const std::string indices = field(4, "# indices");
   for (std::size_t start = 0; start < indices.size();) {
     if (indices[start] != ' ') throw std::runtime_error("damaged: indices '" + indices + "'");
     auto end = indices.find(' ', start + 1);
@@ -318,13 +321,13 @@ Shard parse_shard_file(const std::string& text, std::uint64_t (*checksum)(std::s
   if (s.indices != shard_points(s.id, s.points))
     throw std::runtime_error("its point indices are not those of shard " + std::to_string(s.id.k) + "/" +
                              std::to_string(s.id.n) + " of " + std::to_string(s.points) + " points");
-  if (lines.size() < 6 || text.back() != '\n' || lines.back().compare(0, 6, "# end ") != 0)
+  if (lines.size() < 7 || text.back() != '\n' || lines.back().compare(0, 6, "# end ") != 0)
     throw std::runtime_error("truncated: no '# end' line");
-  s.header = lines[4];
+  s.header = lines[5];
   std::string rows;
   s.rows.assign(s.indices.size(), std::string());
   std::size_t at = 0;  // the position in indices of the point being read
-  for (std::size_t i = 5; i + 1 < lines.size(); ++i) {
+  for (std::size_t i = 6; i + 1 < lines.size(); ++i) {
     const std::string& line = lines[i];
     rows += line + "\n";
     const auto comma = line.find(',');
@@ -337,7 +340,7 @@ Shard parse_shard_file(const std::string& text, std::uint64_t (*checksum)(std::s
   }
   for (std::size_t j = 0; j < s.indices.size(); ++j)
     if (s.rows[j].empty()) throw std::runtime_error("no rows for point " + std::to_string(s.indices[j]));
-  const std::string end = "# end " + std::to_string(lines.size() - 6) + " rows, checksum " + hex(checksum(rows));
+  const std::string end = "# end " + std::to_string(lines.size() - 7) + " rows, checksum " + hex(checksum(rows));
   if (lines.back() != end) throw std::runtime_error("damaged: the rows do not match '" + lines.back() + "'");
   return s;
 }
@@ -355,6 +358,9 @@ std::string merge_shards(const std::vector<Shard>& shards, const std::vector<std
       throw std::runtime_error(names[i] + ": a shard of another spec (spec " + hex(s.spec_hash) + ", " +
                                std::to_string(s.points) + " points; " + first_name + ": spec " +
                                hex(first.spec_hash) + ", " + std::to_string(first.points) + " points)");
+    if (s.version != first.version)
+      throw std::runtime_error(names[i] + ": written by srse " + s.version + ", but " + first_name +
+                               " by srse " + first.version + " (run every shard with one srse)");
     if (s.id.n != first.id.n)
       throw std::runtime_error(names[i] + ": shard " + id(s) + ", but " + first_name + " is shard " +
                                id(first) + " (the shards of one merge are of the same N)");

@@ -84,6 +84,7 @@ std::string sweep_rows(std::uint64_t point, const std::vector<std::string>& valu
 /// A shard's output file: metadata, the header, the rows of its points in order, and a footer
 /// with the row count and checksum of the rows.
 struct Shard {
+  std::string version;  ///< of the srse that ran it: results of two versions are not merged
   std::uint64_t spec_hash = 0;
   ShardId id;
   std::uint64_t points = 0;            ///< in the whole grid
