@@ -209,6 +209,7 @@ struct SweepCommand final : Command {
     args.push_back("--out=" + scratch.string());
     args.push_back("--no-plot");
     const fs::path csv = results_files(spec.experiment, scratch, false).at(0);
+    const CleanupGuard remove_if_interrupted(CleanupGuard::TemporaryFile{}, csv.string());
     try {
       auto cmd = make_experiment_command();
       (void)cmd->setup(args);
