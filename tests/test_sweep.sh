@@ -90,6 +90,7 @@ expect 1 "$tmp/version.csv: written by srse 9.9.9, but $s3/sweep-shard-0-of-3.cs
   "$srse" merge "$s3"/sweep-shard-{0,1}-of-3.csv "$tmp/version.csv" --out "$tmp/m"
 expect 1 "$tmp/full/sweep.csv: not a shard of srse sweep" -- "$srse" merge "$tmp/full/sweep.csv" --out "$tmp/m"
 expect 1 "$tmp/none.csv: no such file" -- "$srse" merge "$tmp/none.csv" --out "$tmp/m"
+expect 1 "$s3: not a regular file" -- "$srse" merge "$s3" --out "$tmp/m"
 expect 2 "srse: merge: missing SHARD files" -- "$srse" merge --out "$tmp/m"
 [ -e "$tmp/m" ] && fail "a refused merge wrote $tmp/m"
 
@@ -116,6 +117,9 @@ bad 4 "axis seed given twice (also line 3)" "experiment = vlpb\n[axes]\nseed = 1
 bad 3 "point 0: $tmp/none.maze: no such file" "experiment = vlpb\n[options]\nworld = $tmp/none.maze\nanimats = 1\n"
 [ -e "$tmp/b/sweep.csv" ] && fail "a bad spec wrote results"
 expect 1 "$tmp/none.ini: no such file" -- "$srse" sweep "$tmp/none.ini"
+head -c 1048577 /dev/zero >"$tmp/huge.ini"
+expect 1 "$tmp/huge.ini: 1048577 bytes, more than a sweep spec has (at most 1048576)" -- "$srse" sweep "$tmp/huge.ini"
+expect 1 "/dev/null: not a regular file" -- "$srse" sweep /dev/null
 expect 2 "srse: sweep: --shard: K must be in 0..2 (shards count from 0), got '3/3'" -- "$srse" sweep "$tmp/spec.ini" --shard 3/3
 expect 2 "srse: sweep: --shard: expected K/N" -- "$srse" sweep "$tmp/spec.ini" --shard 1
 expect 2 "srse: sweep: --emit: unknown 'pbs' (slurm)" -- "$srse" sweep "$tmp/spec.ini" --emit pbs

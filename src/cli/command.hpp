@@ -63,6 +63,10 @@ std::vector<std::filesystem::path> sweep_files(const std::filesystem::path& dir,
 /// when `plot`.
 void check_sweep_outputs(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& outputs,
                          bool plot, FileRoles& roles);
+/// The whole of a regular file of at most `max_bytes` bytes (checked before reading); throws
+/// std::runtime_error "<path>: <why>" (no such file, not a regular file, too big, unreadable).
+std::string read_sweep_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                            const std::string& what);
 /// Writes a sweep's CSV (and plots) to DIR: what both `srse sweep` and `srse merge` write, all
 /// renamed together at the end. Returns sweep_files(dir, plot).
 std::vector<std::filesystem::path> write_sweep(const std::string& csv, const std::filesystem::path& dir,

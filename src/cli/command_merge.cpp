@@ -2,8 +2,6 @@
 // `srse sweep` writes, byte for byte (srse-merge(1)).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cli/command.hpp"
 #include "io/atomic_file.hpp"
@@ -21,20 +19,9 @@ namespace fs = std::filesystem;
 constexpr std::uintmax_t kMaxShardBytes = std::uintmax_t(1) << 32;
 
 Shard load_shard(const std::string& file) {
-  std::error_code ec;
-  const auto status = fs::status(file, ec);
-  if (!fs::exists(status)) throw std::runtime_error(file + ": no such file");
-  if (!fs::is_regular_file(status)) throw std::runtime_error(file + ": not a regular file");
-  const auto size = fs::file_size(file, ec);
-  if (ec) throw std::runtime_error(file + ": cannot read: " + ec.message());
-  if (size > kMaxShardBytes)
-    throw std::runtime_error(file + ": " + std::to_string(size) + " bytes, more than a shard of srse sweep has");
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in || text.str().size() != size) throw std::runtime_error(file + ": cannot read");
+  const std::string text = read_sweep_file(file, kMaxShardBytes, "a shard of srse sweep");
   try {
-    return parse_shard_file(text.str(), fnv1a);
+    return parse_shard_file(text, fnv1a);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(file + ": " + e.what());
   }

@@ -27,6 +27,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// A sweep spec is a few lines: a bigger file is not one.
+constexpr std::uintmax_t kMaxSpecBytes = std::uintmax_t(1) << 20;
+
 // Runs gnuplot on `script` with the variables `vars` (-e) and waits; registered with
 // io/cleanup.hpp from before it exists, so an interrupted srse never leaves it running.
 void run_gnuplot(const std::string& vars, const std::string& script) {
@@ -67,15 +70,6 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-std::string read_text(const fs::path& path, const std::string& what) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path.string() + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file"));
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw std::runtime_error(path.string() + ": cannot read " + what);
-  return text.str();
-}
 
 // While it lives, standard output goes to /dev/null: what a point's `srse experiment` prints.
 class QuietStdout {
@@ -141,7 +135,7 @@ struct SweepCommand final : Command {
   }
 
   int run() override {
-    const SweepSpec spec = parse_sweep_spec(read_text(spec_file_, "the spec"), spec_file_);
+    const SweepSpec spec = parse_sweep_spec(read_sweep_file(spec_file_, kMaxSpecBytes, "a sweep spec"), spec_file_);
     // Every point's options are checked before any runs, and every shard checks all of them:
     // a bad value fails each shard at once, not one shard after hours.
     for (std::uint64_t i = 0; i < spec.points(); ++i) {
@@ -219,7 +213,7 @@ struct SweepCommand final : Command {
       const std::string point = spec.axes.empty() ? "" : " (" + spec.describe(i) + ")";
       throw std::runtime_error(spec.where(e.what()) + "point " + std::to_string(i) + point + ": " + e.what());
     }
-    std::string text = read_text(csv, "a point's results");
+    std::string text = read_sweep_file(csv, std::uintmax_t(1) << 32, "a point's results");
     fs::remove(csv);
     const std::string header = std::string(kResultsCsvHeader) + "\n";
     if (text.compare(0, header.size(), header) != 0)
@@ -258,6 +252,23 @@ struct SweepCommand final : Command {
 };
 
 }  // namespace
+
+std::string read_sweep_file(const fs::path& path, std::uintmax_t max_bytes, const std::string& what) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (!fs::exists(status)) throw std::runtime_error(path.string() + ": no such file");
+  if (!fs::is_regular_file(status)) throw std::runtime_error(path.string() + ": not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw std::runtime_error(path.string() + ": cannot read: " + ec.message());
+  if (size > max_bytes)
+    throw std::runtime_error(path.string() + ": " + std::to_string(size) + " bytes, more than " + what +
+                             " has (at most " + std::to_string(max_bytes) + ")");
+  std::ifstream in(path, std::ios::binary);
+  std::string text(size, '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(size)) || in.peek() != std::ifstream::traits_type::eof())
+    throw std::runtime_error(path.string() + ": cannot read (it changed while being read?)");
+  return text;
+}
 
 std::vector<fs::path> sweep_files(const fs::path& dir, bool plot) {
   std::vector<fs::path> files = {dir / "sweep.csv"};
