@@ -61,7 +61,7 @@ base=$((20000 + ($$ % 10000) * 2))
 host=$(hostname -s)
 cat >"$tmp/slurm.conf" <<EOF
 ClusterName=srse-test
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmctldPort=$base
 SlurmdPort=$((base + 1))
@@ -81,7 +81,7 @@ ReturnToService=2
 MpiDefault=none
 JobCompType=jobcomp/none
 AccountingStorageType=accounting_storage/none
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF=$tmp/slurm.conf
@@ -115,6 +115,10 @@ grep -qx '#SBATCH --array=0-3' "$tmp/job.sh" || fail "the job script has no '#SB
   die "sbatch --wait failed: $(cat "$tmp/sbatch.log"); $(cat "$tmp"/slurm-*.out 2>/dev/null | tail -5)"
 ok "sbatch --wait: $(head -1 "$tmp/sbatch.log")"
 [ "$(ls "$tmp/shards"/sweep-shard-*-of-4.csv | wc -l)" -eq 4 ] || fail "the array wrote $(ls "$tmp/shards")"
+# Each shard ran as its own array task: Slurm's output file of tasks 0..3 reports its shard.
+for k in 0 1 2 3; do
+  grep -q "in shard $k/4" "$tmp"/slurm-*_"$k".out 2>/dev/null || fail "no Slurm output of array task $k running shard $k/4"
+done
 expect 0 "" -- "$srse" merge "$tmp/shards"/sweep-shard-*-of-4.csv --out "$tmp/merged"
 for f in sweep.csv sweep.dat sweep.gp sweep.png sweep.svg; do
   cmp "$tmp/local/$f" "$tmp/merged/$f" && ok "merged $f = local $f" || fail "merged $f differs from the local run's"
