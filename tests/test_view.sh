@@ -107,6 +107,27 @@ for size in 80x24 100x30; do
   done
 done
 
+# A robot map wider than the viewer's first canvas (100 cells at 4 characters: 400 > 256)
+# is drawn whole: the robot, at the bottom right, is still in the panel.
+{
+  echo "name: big-100"
+  for r in $(seq 0 99); do
+    line=""
+    for c in $(seq 0 99); do
+      if [ "$r" -eq 0 ] || [ "$r" -eq 99 ] || [ "$c" -eq 0 ] || [ "$c" -eq 99 ]; then line+="#"
+      elif [ "$r" -eq 97 ] && [ "$c" -eq 97 ]; then line+="S"
+      elif [ "$r" -eq 1 ] && [ "$c" -eq 1 ]; then line+="G"
+      else line+="."; fi
+    done
+    echo "$line"
+  done
+} >"$tmp/big100.maze"
+printf 'space\n' >"$tmp/big.keys"
+"$srse" view "$tmp/big100.maze" --plugin ir-robot --keys "$tmp/big.keys" --size 100x30 >"$tmp/big.txt" 2>&1 ||
+  fail "view big100.maze on ir-robot: $(cat "$tmp/big.txt")"
+awk 'NR > 2 && /^\+/ { exit } NR > 2 { print substr($0, 2, 28) }' "$tmp/big.txt" | grep -q "[<>^v]" ||
+  { fail "big-100: the robot is not in the ir-robot map panel"; cat "$tmp/big.txt"; }
+
 # The T-maze (65 rows) at its start, in its bottom row: the map panel shows the animal there.
 printf 'space\n' >"$tmp/t.keys"
 "$srse" view worlds/tolman-honzik-14.tmaze --keys "$tmp/t.keys" --size 100x30 >"$tmp/t.txt" 2>&1 || fail "view tmaze: $(cat "$tmp/t.txt")"

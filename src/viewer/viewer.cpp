@@ -428,8 +428,10 @@ std::string fields(std::vector<Column> columns, int width, const std::string& se
   return t.header();
 }
 
-// A world draws itself whole into a canvas larger than any panel; the panel shows a part.
-constexpr int kProbeSize = 256;
+// A world draws itself whole into a canvas larger than any panel; the panel shows a part. The
+// canvas starts at kProbeSize square and doubles while the drawing reaches its edge (a robot
+// world draws several characters a cell), up to kMaxProbeSize.
+constexpr int kProbeSize = 256, kMaxProbeSize = 2048;
 
 // The extent of a world's drawing: the cells it wrote.
 std::pair<int, int> drawn_extent(const Canvas& c) {
@@ -440,8 +442,19 @@ std::pair<int, int> drawn_extent(const Canvas& c) {
   return {w, h};
 }
 
-std::pair<int, int> map_extent(const World& world) {
-  Canvas probe(kProbeSize, kProbeSize);
+// The side of the square canvas a world's whole drawing fits in (the drawing of the state at
+// hand: a map does not change its size as the robot moves).
+int canvas_size(const World& world) {
+  for (int size = kProbeSize;; size *= 2) {
+    Canvas probe(size, size);
+    world.render(probe, {});
+    const auto [w, h] = drawn_extent(probe);
+    if ((w < size && h < size) || size >= kMaxProbeSize) return size;
+  }
+}
+
+std::pair<int, int> map_extent(const World& world, int size) {
+  Canvas probe(size, size);
   world.render(probe, {});
   return drawn_extent(probe);
 }
@@ -461,7 +474,7 @@ Layout Viewer::layout(int width, int height) const {
   Layout l;
   const int top = 1, bottom = height - 2;  // the last line is the status, one for messages
   const int avail = bottom - top;
-  const auto [map_w, map_h] = map_extent(session_.animat().world());
+  const auto [map_w, map_h] = map_extent(session_.animat().world(), world_canvas_size());
   // The left column is as narrow as the goals allow, for the tables beside it (at 80x24 the
   // valenced path's five columns just fit), and a wide map gets a viewport.
   const int left_w = std::clamp(map_w + 2, 23, std::max(23, width * 3 / 10));
@@ -495,12 +508,17 @@ Layout Viewer::layout(int width, int height) const {
   return l;
 }
 
+int Viewer::world_canvas_size() const {
+  if (canvas_size_ == 0) canvas_size_ = canvas_size(session_.animat().world());
+  return canvas_size_;
+}
+
 int Viewer::browser_page() const { return std::max(layout(width_, height_).browser.h - 3, 1); }
 
 void Viewer::draw_map(Canvas& s, Rect r) const {
   const Animat& a = session_.animat();
   box(s, r, "world: " + a.world().info().world_name);
-  Canvas full(kProbeSize, kProbeSize);
+  Canvas full(world_canvas_size(), world_canvas_size());
   srse::Overlay ov;
   const Agent& agent = a.agent();
   if (const Goal* g = agent.goals().top())

@@ -84,6 +84,7 @@ class Viewer {
 
   Layout layout(int width, int height) const;
   int browser_page() const;  // hypotheses shown at the current size
+  int world_canvas_size() const;  // the side of the canvas the world's map is drawn into, found once
   HelpView help_view(int width, int height) const;
   void draw_title(Canvas& s) const;
   void draw_map(Canvas& s, Rect r) const;
@@ -108,6 +109,7 @@ class Viewer {
   std::string filter_;
   int scroll_ = 0;
   int help_scroll_ = 0;  // first help line shown
+  mutable int canvas_size_ = 0;  // world_canvas_size(), 0 until first asked
   Layer overlay_ = Layer::kNone;
   PromptFor prompt_for_ = PromptFor::kJump;
   std::string prompt_;
