@@ -70,19 +70,23 @@ printf 'space space space c type:%s enter q\n' "$tmp/v.srck" >"$tmp/ck.keys"
 "$srse" inspect "$tmp/v.srck" | grep -q "agent step 3" || fail "the viewer's checkpoint is not at step 3"
 
 # A map larger than its panel follows the robot: a 60x60 maze starting near its bottom right.
-{
-  echo "name: big-60"
-  for r in $(seq 0 59); do
+# An open square maze of N cells a side, walled round, start near its bottom right, end at the
+# top left: square_maze NAME N.
+square_maze() {
+  local last=$(($2 - 1)) start=$(($2 - 3)) r c line
+  echo "name: $1"
+  for r in $(seq 0 $last); do
     line=""
-    for c in $(seq 0 59); do
-      if [ "$r" -eq 0 ] || [ "$r" -eq 59 ] || [ "$c" -eq 0 ] || [ "$c" -eq 59 ]; then line+="#"
-      elif [ "$r" -eq 57 ] && [ "$c" -eq 57 ]; then line+="S"
+    for c in $(seq 0 $last); do
+      if [ "$r" -eq 0 ] || [ "$r" -eq $last ] || [ "$c" -eq 0 ] || [ "$c" -eq $last ]; then line+="#"
+      elif [ "$r" -eq $start ] && [ "$c" -eq $start ]; then line+="S"
       elif [ "$r" -eq 1 ] && [ "$c" -eq 1 ]; then line+="G"
       else line+="."; fi
     done
     echo "$line"
   done
-} >"$tmp/big.maze"
+}
+square_maze big-60 60 >"$tmp/big.maze"
 for size in 80x24 100x30; do
   for keys in "space space space space" "g type:300 enter"; do
     printf '%s\n' "$keys" >"$tmp/big.keys"
@@ -109,19 +113,7 @@ done
 
 # A robot map wider than the viewer's first canvas (100 cells at 4 characters: 400 > 256)
 # is drawn whole: the robot, at the bottom right, is still in the panel.
-{
-  echo "name: big-100"
-  for r in $(seq 0 99); do
-    line=""
-    for c in $(seq 0 99); do
-      if [ "$r" -eq 0 ] || [ "$r" -eq 99 ] || [ "$c" -eq 0 ] || [ "$c" -eq 99 ]; then line+="#"
-      elif [ "$r" -eq 97 ] && [ "$c" -eq 97 ]; then line+="S"
-      elif [ "$r" -eq 1 ] && [ "$c" -eq 1 ]; then line+="G"
-      else line+="."; fi
-    done
-    echo "$line"
-  done
-} >"$tmp/big100.maze"
+square_maze big-100 100 >"$tmp/big100.maze"
 printf 'space\n' >"$tmp/big.keys"
 "$srse" view "$tmp/big100.maze" --plugin ir-robot --keys "$tmp/big.keys" --size 100x30 >"$tmp/big.txt" 2>&1 ||
   fail "view big100.maze on ir-robot: $(cat "$tmp/big.txt")"
