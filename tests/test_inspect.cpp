@@ -65,7 +65,7 @@ TEST_CASE("inspect --json is well-formed and shows every field of the state") {
   CHECK(j["header"]["plugin"] == h.plugin_name);
   CHECK(j["header"]["format_version"] == h.format_version);
   CHECK(j["counts"]["events"] == d.events.size());
-  const AgentState& last = d.checkpoints.empty() ? d.initial.agent : d.checkpoints.back().second.agent;
+  const AgentState& last = d.checkpoints.empty() ? d.initial.agent : d.checkpoints.back().state.agent;
   CHECK(j["counts"]["hypotheses"] == last.hypotheses.size());
   CHECK(j["hypotheses"].size() == last.hypotheses.size());
   // The whole state, in field-list order, at every level.

@@ -1,9 +1,13 @@
-// Replays (srse-files(5)): recordings re-execute exactly, divergence is found at the event it
-// happens and named (RNG, agent, world), seeking lands on the same state as stepping, and the
+// Replays (srse-files(5)): recordings re-execute exactly, a divergence is found at its event
+// (the RNG, the response) or at the seek point after it (agent, world, protocol) and named,
+// seek points keep to their byte budget, seeking lands on the same state as stepping, and the
 // shipped replays verify with their pinned final hashes.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "io/replay.hpp"
+#include "srse/rng.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -12,7 +16,7 @@ namespace {
 
 // Records `trials` trials of seed `seed` (goal from trial `goal_from`), in memory.
 std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_from,
-                   std::uint64_t every = 50) {
+                   std::uint64_t seek_budget = kSeekBytesPerEvent) {
   RunConfig run;
   run.world_file = test::latent_maze().string();
   run.plugin = "grid-maze";
@@ -21,7 +25,7 @@ std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_
   run.goal = "end";
   run.goal_from_trial = goal_from;
   Animat animat(test::open_latent(seed), Params{}, seed);
-  ReplayRecorder rec(run, animat, every);
+  ReplayRecorder rec(run, animat, seek_budget);
   for (std::uint64_t t = 1; t <= trials; ++t) {
     ReplayEvent begin;
     begin.kind = EventKind::kBeginTrial;
@@ -55,30 +59,66 @@ std::optional<Divergence> verify_image(const std::string& image) {
 
 }  // namespace
 
-TEST_CASE("a recorded run re-executes with every hash matching") {
-  const std::string image = record(4, 3, 3);
-  CHECK_FALSE(verify_image(image).has_value());
+// The events after which a seek point is due, following the one after `at` events whose state
+// encodes to `bytes` bytes (the rule of replay.hpp).
+std::uint64_t next_seek(std::uint64_t at, std::uint64_t bytes, std::uint64_t budget) {
+  return at + std::max(kMinSeekInterval, (bytes + budget - 1) / budget);
 }
 
-TEST_CASE("a divergence is reported at its event, naming what differs") {
-  const std::string image = record(4, 2, 2);
+TEST_CASE("a recorded run re-executes with every mark and stored state matching") {
+  const std::string image = record(4, 3, 3);
+  CHECK_FALSE(verify_image(image).has_value());
+  // It ends with a seek point: verifying checks the final state.
+  const ReplayData d = decode_replay(image);
+  REQUIRE_FALSE(d.checkpoints.empty());
+  CHECK(d.checkpoints.back().at == d.events.size());
+}
+
+TEST_CASE("a divergence is reported at its event or seek point, naming what differs") {
+  const std::string image = record(4, 2, 2, 256);  // dense seek points: several to tamper with
   FrameHeader h;
   const ReplayData clean = decode_replay(image, &h);
   REQUIRE(clean.events.size() > 100);
+  REQUIRE(clean.checkpoints.size() >= 3);
+  // The marks of every event: the generator's state, and the response a step took.
+  for (std::size_t at : {std::size_t(0), std::size_t(37), clean.events.size() - 1}) {
+    ReplayData d = clean;
+    d.events[at].rng_state ^= 1;
+    ReplayPlayer player(std::move(d), h);
+    const auto div = player.verify();
+    REQUIRE(div.has_value());
+    CHECK(div->event == at);
+    CHECK(div->what == "the RNG");
+  }
+  std::size_t step_at = 40;
+  while (clean.events[step_at].kind != EventKind::kStep) ++step_at;
+  {
+    ReplayData d = clean;
+    d.events[step_at].response = (d.events[step_at].response + 1) % 4;
+    ReplayPlayer player(std::move(d), h);
+    const auto div = player.verify();
+    REQUIRE(div.has_value());
+    CHECK(div->event == step_at);
+    CHECK(div->what == "the response");
+  }
+  // The stored states: a seek point that differs from the re-executed run is found at its
+  // event, naming the part, whether it is the first, a middle or the final one.
   const struct {
-    int field;
+    int part;
     const char* what;
-  } cases[] = {{0, "the RNG"}, {1, "the agent"}, {2, "the world"}, {3, "the trial protocol"}};
+  } cases[] = {{0, "the agent"}, {1, "the world"}, {2, "the trial protocol"}};
   for (const auto& c : cases) {
-    for (std::size_t at : {std::size_t(0), std::size_t(37), clean.events.size() - 1}) {
+    for (std::size_t k : {std::size_t(0), clean.checkpoints.size() / 2, clean.checkpoints.size() - 1}) {
       ReplayData d = clean;
-      ReplayEvent& e = d.events[at];
-      (c.field == 0 ? e.rng_state : c.field == 1 ? e.agent_hash : c.field == 2 ? e.world_hash
-                                                                              : e.animat_hash) ^= 1;
+      AnimatState& s = d.checkpoints[k].state;
+      if (c.part == 0) s.agent.hypotheses.at(0).cm += 1e-9;
+      else if (c.part == 1) s.world.at(0) ^= 1;
+      else s.current.steps += 1;
       ReplayPlayer player(std::move(d), h);
       const auto div = player.verify();
+      INFO(c.what << " at seek point " << k);
       REQUIRE(div.has_value());
-      CHECK(div->event == at);
+      CHECK(div->event == clean.checkpoints[k].at - 1);
       CHECK(div->what == c.what);
     }
   }
@@ -86,32 +126,70 @@ TEST_CASE("a divergence is reported at its event, naming what differs") {
   ReplayData d = clean;
   std::size_t at = 0;
   while (d.events[at].kind != EventKind::kStep || d.events[at].operator_command != kNone) ++at;
-  d.events[at].operator_command = (d.events[at].operator_command + 1) % 4;
+  d.events[at].operator_command = (d.events[at].response + 1) % 4;
   ReplayPlayer player(std::move(d), h);
   const auto div = player.verify();
   REQUIRE(div.has_value());
   CHECK(div->event == at);
 }
 
-TEST_CASE("seeking to any event gives the state stepping there gives") {
-  const std::string image = record(6, 4, 4, 40);
+TEST_CASE("seek points keep to their byte budget: the file grows linearly in the events") {
+  for (const std::uint64_t budget : {kSeekBytesPerEvent, std::uint64_t(64), std::uint64_t(1024)}) {
+    INFO("budget " << budget);
+    const ReplayData d = decode_replay(record(6, 4, 4, budget));
+    REQUIRE(d.seek_budget == budget);
+    REQUIRE(d.checkpoints.size() >= 2);
+    // Each seek point comes exactly where the one before it (or the initial state) put the
+    // next, but the final one, which closes the recording at its end.
+    std::uint64_t at = 0, bytes = d.initial_bytes.size(), stored = 0;
+    for (std::size_t i = 0; i + 1 < d.checkpoints.size(); ++i) {
+      const SeekPoint& c = d.checkpoints[i];
+      CHECK(c.at == next_seek(at, bytes, budget));
+      stored += bytes;  // the state before this gap
+      at = c.at;
+      bytes = c.bytes.size();
+    }
+    CHECK(d.checkpoints.back().at == d.events.size());
+    CHECK(d.checkpoints.back().at <= next_seek(at, bytes, budget));
+    // So each stored state takes at most `budget` bytes per event of the gap after it (the
+    // minimum interval only makes gaps longer); only the last gap, cut short by the end, and
+    // the final state are outside the budget.
+    CHECK(stored <= budget * at);
+  }
+}
+
+TEST_CASE("seeking to any event gives the state stepping there gives, within the seek bound") {
+  const std::string image = record(6, 4, 4, 256);
   FrameHeader h;
   const ReplayData d = decode_replay(image, &h);
   const std::size_t n = d.events.size();
-  REQUIRE(n > 200);  // several seek points (every 40 events) to choose from
+  REQUIRE(d.checkpoints.size() >= 4);  // several seek points to choose from
   ReplayPlayer stepper(d, h);
   std::vector<std::uint64_t> hashes{stepper.animat().state_hash()};
   while (stepper.position() < stepper.size()) {
     REQUIRE_FALSE(stepper.step_forward().has_value());
     hashes.push_back(stepper.animat().state_hash());
   }
+  // Targets: both sides of every seek point, the ends, and random ones in a random order.
+  std::vector<std::size_t> targets{0, 1, n - 1, n};
+  for (const SeekPoint& c : d.checkpoints)
+    for (std::size_t k : {c.at - 1, c.at, c.at + 1})
+      if (k <= n) targets.push_back(k);
+  Rng rng(2026, 1);
+  for (int i = 0; i < 60; ++i) targets.push_back(uniform_below(rng, std::uint32_t(n + 1)));
   ReplayPlayer seeker(d, h);
-  for (std::size_t k : {std::size_t(5), std::size_t(200), std::size_t(0), std::size_t(41),
-                        std::size_t(40), n, std::size_t(120), std::size_t(119), n - 1}) {
+  for (std::size_t k : targets) {
     seeker.seek(k);
     INFO("seek to " << k);
     CHECK(seeker.position() == k);
     CHECK(seeker.animat().state_hash() == hashes[k]);
+    // The bound: the stored state it starts from is fewer events back than the interval that
+    // state's size gave (the minimum interval, or bytes / budget).
+    const auto [state, from] = nearest_state(d, k);
+    const std::uint64_t bytes = from == 0 ? d.initial_bytes.size()
+        : std::find_if(d.checkpoints.begin(), d.checkpoints.end(),
+                       [&](const SeekPoint& c) { return c.at == from; })->bytes.size();
+    CHECK(k - from < next_seek(from, bytes, d.seek_budget) - from);
   }
 }
 
@@ -120,6 +198,8 @@ TEST_CASE("the replay image is stable: decode, encode gives the same bytes") {
   std::string_view payload;
   const FrameHeader h = decode_frame(image, kReplayMagic, payload);
   CHECK(encode_frame(h, payload) == image);
+  // Decoding and encoding again packs the same events and stores the same states.
+  CHECK(encode_replay(decode_replay(image), h) == image);
   CHECK_THROWS_WITH(decode_replay(image.substr(0, image.size() - 1)),
                     Catch::Matchers::StartsWith("size:"));
   std::string flipped = image;
@@ -127,14 +207,17 @@ TEST_CASE("the replay image is stable: decode, encode gives the same bytes") {
   CHECK_THROWS_WITH(decode_replay(flipped), Catch::Matchers::StartsWith("checksum:"));
 }
 
-TEST_CASE("a format 1 replay is refused by name: its hashes cover fewer fields") {
+TEST_CASE("a replay of an older format is refused by name: re-record it") {
   std::string_view payload;
   const std::string image = read_file(test::source_dir() / "replays" / "valenced.srr");
   FrameHeader h = decode_frame(image, kReplayMagic, payload);
-  h.format_version = 1;
-  CHECK_THROWS_WITH(decode_replay(encode_frame(h, payload)),
-                    Catch::Matchers::StartsWith("version: format version 1 replay: its recorded "
-                                                "state hashes cover fewer fields"));
+  for (std::uint32_t old : {1u, 2u}) {
+    h.format_version = old;
+    CHECK_THROWS_WITH(decode_replay(encode_frame(h, payload)),
+                      "version: replay format version " + std::to_string(old) +
+                          ", this srse reads 3: re-record it with srse run ... --record (the run "
+                          "itself is unchanged)");
+  }
 }
 
 TEST_CASE("the shipped replays verify and end on their pinned hashes") {

@@ -244,3 +244,39 @@ TEST_CASE("valenced path: two active signs of equal Pv, and one sign with two eq
   CHECK(a.valenced_path().front().arc == b_to_g);
   CHECK(a.decide().via_arc == b_to_g);
 }
+
+TEST_CASE("the live timeline seeks by the recorder's budget: back lands where stepping was") {
+  // A live session stores states as a recording does (io/replay.hpp): seeking back to any
+  // event restores the nearest one and re-executes from it, giving the state stepping gave;
+  // acting in the past cuts the timeline there, and what it writes verifies.
+  auto session = viewer::Session::live(latent_run(3), Params{});
+  std::vector<std::uint64_t> hashes{session->animat().state_hash()};
+  while (hashes.size() < 1800 && session->forward()) hashes.push_back(session->animat().state_hash());
+  REQUIRE(hashes.size() == 1800);
+  Rng rng(77, 1);
+  for (int i = 0; i < 40; ++i) {
+    const std::size_t k = uniform_below(rng, std::uint32_t(hashes.size()));
+    session->seek(k);
+    INFO("seek to " << k);
+    REQUIRE(session->position() == k);
+    CHECK(session->animat().state_hash() == hashes[k]);
+  }
+  // Seek points before the cut stay; the timeline grows again from it.
+  session->seek(1000);  // past the first seek point
+  while (session->animat().trial_over() || !session->animat().in_trial()) session->forward();
+  const std::size_t cut = session->position();
+  REQUIRE(session->operator_step(0));
+  CHECK(session->size() == cut + 1);
+  for (int i = 0; i < 500; ++i) session->forward();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("srse-test-viewer-timeline-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  session->write_replay(dir / "live.srr");
+  auto player = ReplayPlayer::open(dir / "live.srr");
+  CHECK(player->size() == session->size());
+  CHECK_FALSE(player->verify().has_value());
+  CHECK(player->animat().state_hash() == session->animat().state_hash());
+  REQUIRE(player->data().checkpoints.size() >= 2);  // a stored state besides the final one
+  CHECK(player->data().checkpoints.back().at == session->size());
+  std::filesystem::remove_all(dir);
+}

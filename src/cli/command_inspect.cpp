@@ -64,7 +64,7 @@ Contents read_contents(const std::string& file) {
       ReplayData d = decode_replay(image, &c.header);
       c.events = d.events.size();
       c.checkpoints = d.checkpoints.size();
-      c.state = d.checkpoints.empty() ? d.initial : d.checkpoints.back().second;
+      c.state = d.checkpoints.empty() ? d.initial : d.checkpoints.back().state;
       c.run = d.run;
     } else {
       Checkpoint k = decode_checkpoint(image);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "io/checkpoint.hpp"
+#include "io/replay.hpp"
 #include "run/animat.hpp"
 
 namespace srse::cli {
@@ -14,7 +15,7 @@ struct RunLoopOptions {
   RunConfig run;
   std::string record_path;            ///< empty: no replay
   std::uint64_t record_from_trial = 1;
-  std::uint64_t record_checkpoint_every = 100;
+  std::uint64_t record_seek_budget = kSeekBytesPerEvent;  ///< bytes of seek points per event
   std::uint64_t stop_at = 0;          ///< 0: run to the end; else stop once agent step >= this
   bool quiet = false;
 };

@@ -113,12 +113,13 @@ FrameHeader decode_frame(std::string_view image, std::string_view magic, std::st
     throw FormatError("version: format version " + std::to_string(h.format_version) +
                       " is newer than this srse (reads " + std::to_string(kFormatVersion) + ")");
   if (h.format_version == 0) throw FormatError("version: format version 0 is not valid");
-  // Format 2 changed what a replay's recorded hashes cover (every field of the saved state), so
-  // a format-1 replay cannot be verified; a format-1 checkpoint holds the same payload and is read.
+  // Format 3 changed a replay's payload (marks per event, budgeted seek points) and format 2
+  // what its hashes cover, so an older replay cannot be read; an older checkpoint holds the
+  // same payload and is read.
   if (h.format_version < kFormatVersion && magic == kReplayMagic)
-    throw FormatError("version: format version " + std::to_string(h.format_version) +
-                      " replay: its recorded state hashes cover fewer fields than this srse "
-                      "hashes; record it again (the run itself is unchanged)");
+    throw FormatError("version: replay format version " + std::to_string(h.format_version) +
+                      ", this srse reads " + std::to_string(kFormatVersion) +
+                      ": re-record it with srse run ... --record (the run itself is unchanged)");
   h.header_length = static_cast<std::uint32_t>(r.get(4, "header length"));
   if (h.header_length < kMinHeader || h.header_length > kMaxHeader)
     throw FormatError("header: header length " + std::to_string(h.header_length) + " is impossible");

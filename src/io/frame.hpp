@@ -29,9 +29,11 @@
 
 namespace srse {
 
-/// 2: the state hashes recorded in replays cover every field of the saved state (format 1
-/// replays are refused; format 1 checkpoints, whose payload is the same, are read).
-inline constexpr std::uint32_t kFormatVersion = 2;
+/// 2: the state hashes recorded in replays cover every field of the saved state.
+/// 3: replays store cheap marks per event and seek points placed by a byte budget instead of
+/// four state hashes per event and a state every 100 events (replay.hpp).
+/// Older replays are refused; checkpoints of formats 1 and 2, whose payload is the same, are read.
+inline constexpr std::uint32_t kFormatVersion = 3;
 inline constexpr std::string_view kCheckpointMagic = "SRSECKPT";
 inline constexpr std::string_view kReplayMagic = "SRSEREPL";
 

@@ -1,5 +1,9 @@
 #include "io/replay.hpp"
 
+#include <algorithm>
+#include <bit>
+#include <iterator>
+
 #include "io/atomic_file.hpp"
 #include "io/payload_codec.hpp"
 
@@ -16,63 +20,213 @@ const char* event_name(EventKind k) {
   return "?";
 }
 
-template <class A>
-void save(A& ar, const ReplayEvent& e, std::uint32_t) {
-  ar(static_cast<std::uint8_t>(e.kind), e.spec, e.operator_command);
-  state_archive::save_bytes(ar, e.sign);
-  ar(e.priority, e.agent_hash, e.rng_state, e.world_hash, e.animat_hash);
+namespace {
+
+// The events are one byte string, packed by hand (srse-files(5)): a step is 17 bytes, and
+// packing it costs a few nanoseconds, where an archive value by value cost ten times more.
+void put(std::string& out, std::uint64_t v, int n) {
+  char b[8];
+  for (int i = 0; i < n; ++i) b[i] = static_cast<char>(v >> (8 * i));
+  out.append(b, std::size_t(n));
 }
-template <class A>
-void load(A& ar, ReplayEvent& e, std::uint32_t version) {
-  state_archive::check_version<A>(version, "replay event");
-  std::uint8_t kind = 0;
-  ar(kind, e.spec, e.operator_command);
-  if (kind > static_cast<std::uint8_t>(EventKind::kRemoveGoal))
-    throw FormatError("payload: unknown replay event kind " + std::to_string(kind));
-  e.kind = static_cast<EventKind>(kind);
-  state_archive::load_bytes(ar, e.sign);
-  ar(e.priority, e.agent_hash, e.rng_state, e.world_hash, e.animat_hash);
+void put_text(std::string& out, const std::string& s) {
+  put(out, s.size(), 4);
+  out += s;
 }
-template <class A>
-void save(A& ar, const ReplayData& d, std::uint32_t) {
-  ar(d.run, d.initial, d.checkpoint_every);
-  state_archive::save_vector(ar, d.events);
-  ar(std::uint64_t(d.checkpoints.size()));
-  for (const auto& [at, state] : d.checkpoints) ar(at, state);
+
+}  // namespace
+
+void pack_event(std::string& out, const ReplayEvent& e) {
+  put(out, static_cast<std::uint8_t>(e.kind), 1);
+  switch (e.kind) {
+    case EventKind::kBeginTrial:
+      put(out, e.spec.rewarded ? 1 : 0, 1);
+      put_text(out, e.spec.goal);
+      put(out, e.spec.max_steps, 8);
+      break;
+    case EventKind::kStep: put(out, e.operator_command, 4), put(out, e.response, 4); break;
+    case EventKind::kEndTrial: break;
+    case EventKind::kAssertGoal:
+      put_text(out, e.sign);
+      put(out, std::bit_cast<std::uint64_t>(e.priority), 8);
+      break;
+    case EventKind::kRemoveGoal: put_text(out, e.sign); break;
+  }
+  put(out, e.rng_state, 8);
 }
+
+namespace {
+
+struct EventReader {
+  std::string_view bytes;
+  std::size_t pos = 0;
+  std::uint64_t get(int n) {
+    if (bytes.size() - pos < std::size_t(n)) throw FormatError("payload: replay events are truncated");
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= std::uint64_t(static_cast<unsigned char>(bytes[pos + i])) << (8 * i);
+    pos += n;
+    return v;
+  }
+  std::string text() {
+    const std::uint64_t n = get(4);
+    if (bytes.size() - pos < n) throw FormatError("payload: replay events are truncated");
+    std::string s(bytes.substr(pos, n));
+    pos += n;
+    return s;
+  }
+};
+
+std::vector<ReplayEvent> unpack_events(std::string_view bytes, std::uint64_t count) {
+  if (count > bytes.size() / 9)
+    throw FormatError("payload: " + std::to_string(count) + " replay events cannot fit in " +
+                      std::to_string(bytes.size()) + " bytes");
+  std::vector<ReplayEvent> events(count);
+  EventReader r{bytes};
+  for (ReplayEvent& e : events) {
+    const std::uint64_t kind = r.get(1);
+    if (kind > static_cast<std::uint8_t>(EventKind::kRemoveGoal))
+      throw FormatError("payload: unknown replay event kind " + std::to_string(kind));
+    e.kind = static_cast<EventKind>(kind);
+    switch (e.kind) {
+      case EventKind::kBeginTrial: {
+        const std::uint64_t rewarded = r.get(1);
+        if (rewarded > 1) throw FormatError("payload: a flag byte is " + std::to_string(rewarded) + ", not 0 or 1");
+        e.spec.rewarded = rewarded == 1;
+        e.spec.goal = r.text();
+        e.spec.max_steps = r.get(8);
+        break;
+      }
+      case EventKind::kStep:
+        e.operator_command = static_cast<std::uint32_t>(r.get(4));
+        e.response = static_cast<std::uint32_t>(r.get(4));
+        break;
+      case EventKind::kEndTrial: break;
+      case EventKind::kAssertGoal:
+        e.sign = r.text();
+        e.priority = std::bit_cast<double>(r.get(8));
+        break;
+      case EventKind::kRemoveGoal: e.sign = r.text(); break;
+    }
+    e.rng_state = r.get(8);
+  }
+  if (r.pos != bytes.size())
+    throw FormatError("payload: " + std::to_string(bytes.size() - r.pos) + " bytes after the replay events");
+  return events;
+}
+
+AnimatState decode_state(const std::string& bytes) {
+  return payload::decode<AnimatState>(bytes, "replay stored");
+}
+
+}  // namespace
+
 template <class A>
 void load(A& ar, ReplayData& d, std::uint32_t version) {
   state_archive::check_version<A>(version, "replay");
-  ar(d.run, d.initial, d.checkpoint_every);
-  state_archive::load_vector(ar, d.events, 60);
-  const std::uint64_t n = state_archive::load_count(ar, 64);
+  ar(d.run);
+  state_archive::load_bytes(ar, d.initial_bytes);
+  d.initial = decode_state(d.initial_bytes);
+  std::uint64_t count = 0;
+  ar(d.seek_budget, count);
+  std::string packed;
+  state_archive::load_bytes(ar, packed);
+  d.events = unpack_events(packed, count);
+  const std::uint64_t n = state_archive::load_count(ar, 16);
   d.checkpoints.clear();
   for (std::uint64_t i = 0; i < n; ++i) {
-    std::pair<std::uint64_t, AnimatState> c;
-    ar(c.first, c.second);
-    if (c.first > d.events.size() || (!d.checkpoints.empty() && c.first <= d.checkpoints.back().first))
-      throw FormatError("payload: replay checkpoints out of order");
+    SeekPoint c;
+    ar(c.at);
+    if (c.at == 0 || c.at > d.events.size() || (!d.checkpoints.empty() && c.at <= d.checkpoints.back().at))
+      throw FormatError("payload: replay seek points out of order");
+    state_archive::load_bytes(ar, c.bytes);
+    c.state = decode_state(c.bytes);
     d.checkpoints.push_back(std::move(c));
   }
 }
 
 }  // namespace srse
 
-CEREAL_CLASS_VERSION(srse::ReplayEvent, 1)
 CEREAL_CLASS_VERSION(srse::ReplayData, 1)
 
 namespace srse {
 
-void stamp_event(ReplayEvent& e, const Animat& a) {
-  e.agent_hash = a.agent().state_hash();
+void stamp_event(ReplayEvent& e, const Animat& a, const Decision& d) {
   e.rng_state = a.agent().rng().raw_state();
-  e.world_hash = a.world().state_hash();
-  e.animat_hash = a.state_hash();
+  e.response = e.kind == EventKind::kStep ? d.response : kNone;
+}
+
+SeekPoint::SeekPoint(std::uint64_t at_, AnimatState state_)
+    : at(at_), state(std::move(state_)), bytes(payload::encode(state)) {}
+
+SeekSchedule::SeekSchedule(const ReplayData& data)
+    : budget_(data.seek_budget == 0 ? kSeekBytesPerEvent : data.seek_budget) {
+  if (!data.checkpoints.empty()) schedule(data.checkpoints.back().at, data.checkpoints.back().bytes.size());
+  else schedule(0, data.initial_bytes.empty() ? payload::encode(data.initial).size() : data.initial_bytes.size());
+}
+
+void SeekSchedule::schedule(std::uint64_t at, std::uint64_t bytes) {
+  // A seek point adds its encoded bytes to the file; the interval keeps that within the budget.
+  next_ = at + std::max(kMinSeekInterval, (bytes + budget_ - 1) / budget_);
+}
+
+void SeekSchedule::after_event(ReplayData& data, std::uint64_t at, const Animat& animat) {
+  if (at < next_) return;
+  data.checkpoints.emplace_back(at, animat.snapshot());
+  schedule(at, data.checkpoints.back().bytes.size());
+}
+
+void begin_recording(ReplayData& data, const Animat& animat) {
+  data.initial = animat.snapshot();
+  data.initial_bytes = payload::encode(data.initial);
+}
+
+void close_recording(ReplayData& data, std::uint64_t at, const Animat& animat) {
+  if (at == 0 || (!data.checkpoints.empty() && data.checkpoints.back().at == at)) return;
+  data.checkpoints.emplace_back(at, animat.snapshot());
+}
+
+std::string check_event(const ReplayData& data, std::size_t index, const Animat& animat,
+                        const Decision& decision) {
+  const ReplayEvent& e = data.events.at(index);
+  if (animat.agent().rng().raw_state() != e.rng_state) return "the RNG";
+  if (e.kind == EventKind::kStep && decision.response != e.response) return "the response";
+  const std::uint64_t at = index + 1;
+  const auto it = std::lower_bound(data.checkpoints.begin(), data.checkpoints.end(), at,
+                                   [](const SeekPoint& c, std::uint64_t k) { return c.at < k; });
+  if (it == data.checkpoints.end() || it->at != at) return "";
+  const AnimatState& recorded = it->state;
+  const AnimatState now = animat.snapshot();
+  if (hash_fields(now.agent) != hash_fields(recorded.agent)) return "the agent";
+  if (now.world != recorded.world) return "the world";
+  if (hash_fields(now) != hash_fields(recorded)) return "the trial protocol";
+  return "";
+}
+
+std::string encode_replay(const ReplayData& data, FrameHeader header, std::string_view packed_events,
+                          std::uint64_t event_count) {
+  std::ostringstream out(std::ios::binary);
+  {
+    // What load(ReplayData) reads: its class version, then its fields.
+    cereal::PortableBinaryOutputArchive ar(out, cereal::PortableBinaryOutputArchive::Options::LittleEndian());
+    ar(std::uint32_t(state_archive::kVersion), data.run);
+    state_archive::save_bytes(ar, data.initial_bytes.empty() ? payload::encode(data.initial) : data.initial_bytes);
+    ar(data.seek_budget, event_count, std::uint64_t(packed_events.size()));
+    ar(cereal::binary_data(packed_events.data(), packed_events.size()));
+    ar(std::uint64_t(data.checkpoints.size()));
+    for (const SeekPoint& c : data.checkpoints) {
+      ar(c.at);
+      state_archive::save_bytes(ar, c.bytes);
+    }
+  }
+  header.magic = std::string(kReplayMagic);
+  return encode_frame(header, std::move(out).str());
 }
 
 std::string encode_replay(const ReplayData& data, FrameHeader header) {
-  header.magic = std::string(kReplayMagic);
-  return encode_frame(header, payload::encode(data));
+  std::string packed;
+  packed.reserve(data.events.size() * 17);
+  for (const ReplayEvent& e : data.events) pack_event(packed, e);
+  return encode_replay(data, std::move(header), packed, data.events.size());
 }
 
 Decision apply_event(Animat& animat, const ReplayEvent& e) {
@@ -98,26 +252,27 @@ ReplayData decode_replay(std::string_view image, FrameHeader* header) {
   return d;
 }
 
-ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_t checkpoint_every) {
+ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_t seek_budget) {
   data_.run = std::move(run);
-  data_.initial = animat.snapshot();
-  data_.checkpoint_every = checkpoint_every == 0 ? 100 : checkpoint_every;
+  begin_recording(data_, animat);
+  data_.seek_budget = seek_budget == 0 ? kSeekBytesPerEvent : seek_budget;
+  seeks_ = SeekSchedule(data_);
 }
 
 Decision ReplayRecorder::apply(Animat& animat, ReplayEvent event) {
   const Decision d = apply_event(animat, event);
-  stamp_event(event, animat);
-  data_.events.push_back(std::move(event));
-  if (data_.events.size() % data_.checkpoint_every == 0)
-    data_.checkpoints.emplace_back(data_.events.size(), animat.snapshot());
+  stamp_event(event, animat, d);
+  pack_event(packed_, event);
+  seeks_.after_event(data_, ++count_, animat);
   return d;
 }
 
-std::string ReplayRecorder::image(const Animat& animat) const {
-  return encode_replay(data_, header_for(data_.run, animat));
+std::string ReplayRecorder::image(const Animat& animat) {
+  close_recording(data_, count_, animat);
+  return encode_replay(data_, header_for(data_.run, animat), packed_, count_);
 }
 
-void ReplayRecorder::write(const std::filesystem::path& path, const Animat& animat) const {
+void ReplayRecorder::write(const std::filesystem::path& path, const Animat& animat) {
   write_file_atomically(path, image(animat));
 }
 
@@ -152,32 +307,25 @@ void ReplayPlayer::restore(const AnimatState& state, std::size_t position) {
 std::optional<Divergence> ReplayPlayer::step_forward() {
   if (position_ >= data_.events.size()) return std::nullopt;
   const ReplayEvent& e = data_.events[position_];
+  Decision decision;
   try {
-    apply_event(*animat_, e);
+    decision = apply_event(*animat_, e);
   } catch (const std::exception& ex) {
     ++position_;
     return Divergence{position_ - 1, animat_->agent().step(),
                       std::string("the re-executed run failed (") + ex.what() + "), so the run"};
   }
   ++position_;
-  Divergence d{position_ - 1, animat_->agent().step(), {}};
-  if (animat_->agent().rng().raw_state() != e.rng_state) d.what = "the RNG";
-  else if (animat_->agent().state_hash() != e.agent_hash) d.what = "the agent";
-  else if (animat_->world().state_hash() != e.world_hash) d.what = "the world";
-  else if (animat_->state_hash() != e.animat_hash) d.what = "the trial protocol";
+  Divergence d{position_ - 1, animat_->agent().step(), check_event(data_, position_ - 1, *animat_, decision)};
   if (d.what.empty()) return std::nullopt;
   return d;
 }
 
 std::pair<const AnimatState*, std::size_t> nearest_state(const ReplayData& data, std::size_t position) {
-  const AnimatState* from = &data.initial;
-  std::size_t at = 0;
-  for (const auto& [k, state] : data.checkpoints) {
-    if (k > position) break;
-    from = &state;
-    at = k;
-  }
-  return {from, at};
+  const auto it = std::upper_bound(data.checkpoints.begin(), data.checkpoints.end(), position,
+                                   [](std::size_t k, const SeekPoint& c) { return k < c.at; });
+  if (it == data.checkpoints.begin()) return {&data.initial, 0};
+  return {&std::prev(it)->state, std::prev(it)->at};
 }
 
 void ReplayPlayer::seek(std::size_t position) {

@@ -2,10 +2,19 @@
 //
 // A replay is a recording (Box2D's split): the animat's state when recording began, then every
 // input that is not a function of the state — trial boundaries with their protocol settings,
-// operator commands, goal assertions and removals — each followed by the hashes the run had
-// after it (agent, RNG, world, whole animat), plus a full checkpoint every K events for
-// seeking. Re-executing the inputs from the initial state must reproduce every hash; the first
-// event whose hashes differ is where the runs diverged (Doom demos, Factorio's checksums).
+// operator commands, goal assertions and removals — each with two cheap marks of the run after
+// it (the generator's state and the response taken), plus the animat's whole state at seek
+// points. Re-executing the inputs from the initial state must reproduce every mark and every
+// stored state; the first event whose mark differs, or the first seek point whose state
+// differs, is where the runs were found to diverge (Doom demos, Factorio's checksums).
+//
+// Recording costs about what running does: hashing or copying the whole state after every event
+// would cost O(state) per step. Seek points are placed by a byte budget instead: after a seek
+// point whose encoded state has B bytes, the next one comes max(kMinSeekInterval,
+// ceil(B / budget)) events later (budget: kSeekBytesPerEvent bytes of stored state per event).
+// So the stored states add at most `budget` bytes per event to the file (it grows linearly in
+// the events), storing them costs O(budget) per event, and a seek re-executes fewer events
+// than that interval from the nearest seek point at or before its target.
 #pragma once
 
 #include <filesystem>
@@ -21,33 +30,93 @@ namespace srse {
 enum class EventKind : std::uint8_t { kBeginTrial = 0, kStep = 1, kEndTrial = 2, kAssertGoal = 3, kRemoveGoal = 4 };
 const char* event_name(EventKind k);
 
+/// Bytes of stored state per event that seek points may take (the budget above). Storing a
+/// state costs tens of nanoseconds per encoded byte (copy, encode, checksum, write) against a
+/// step of 0.5-5 us, so a few bytes per event keep recording within 1.5x of running
+/// (scripts/bench-record measures it).
+inline constexpr std::uint64_t kSeekBytesPerEvent = 8;
+/// The fewest events between two seek points.
+inline constexpr std::uint64_t kMinSeekInterval = 16;
+
 struct ReplayEvent {
   EventKind kind = EventKind::kStep;
   TrialSpec spec;                           ///< kBeginTrial
   std::uint32_t operator_command = kNone;   ///< kStep: kNone means the model chose
   std::string sign;                         ///< goal events: the sign's text ("end" or "a&b")
   double priority = 1.0;                    ///< kAssertGoal
-  // The run's identity after the event.
-  std::uint64_t agent_hash = 0, rng_state = 0, world_hash = 0, animat_hash = 0;
+  // The run's marks after the event (cheap to take at every event).
+  std::uint32_t response = kNone;           ///< kStep: the response taken
+  std::uint64_t rng_state = 0;              ///< the agent's generator (raw pcg32 state)
+};
+
+/// A stored state: the animat after `at` events, and its encoding (a Cereal archive of its
+/// own), which is what the file holds; it is made once, when the state is stored.
+struct SeekPoint {
+  std::uint64_t at = 0;
+  AnimatState state;
+  std::string bytes;
+  SeekPoint() = default;
+  SeekPoint(std::uint64_t at, AnimatState state);  ///< encodes `state`
 };
 
 struct ReplayData {
   RunConfig run;
   AnimatState initial;
-  std::uint64_t checkpoint_every = 100;  ///< events between the seeking checkpoints
+  std::string initial_bytes;  ///< its encoding; empty: made when the replay is encoded
+  std::uint64_t seek_budget = kSeekBytesPerEvent;  ///< bytes of stored state per event
   std::vector<ReplayEvent> events;
-  /// (number of events applied, the state then), ascending.
-  std::vector<std::pair<std::uint64_t, AnimatState>> checkpoints;
+  /// Seek points after 1 or more events, ascending. A completed recording ends with one after
+  /// its last event.
+  std::vector<SeekPoint> checkpoints;
 };
 
 /// The stored state nearest at or before `position` (events applied): the initial state or a
-/// seeking checkpoint, with the number of events it stands after.
+/// seek point, with the number of events it stands after.
 std::pair<const AnimatState*, std::size_t> nearest_state(const ReplayData& data, std::size_t position);
+
+/// Places the seek points of a growing recording by the byte budget (see the top).
+class SeekSchedule {
+ public:
+  SeekSchedule() = default;
+  /// For `data` as it is (its last seek point, or its initial state, sets the next one).
+  explicit SeekSchedule(const ReplayData& data);
+  /// Call after applying the `events`th event of `data`'s recording to `animat`: stores a seek
+  /// point when one is due.
+  void after_event(ReplayData& data, std::uint64_t events, const Animat& animat);
+  /// After `data`'s events beyond its position were cut (the viewer acting in the past): the
+  /// seek points beyond were dropped, and the next event gets one.
+  void restart(std::size_t position) { next_ = position + 1; }
+  /// The number of events after which the next seek point is due.
+  std::uint64_t next() const { return next_; }
+
+ private:
+  void schedule(std::uint64_t at, std::uint64_t bytes);
+  std::uint64_t budget_ = kSeekBytesPerEvent;
+  std::uint64_t next_ = 0;
+};
+
+/// Starts a recording at `animat`'s state: its initial state (and that state's encoding).
+void begin_recording(ReplayData& data, const Animat& animat);
+/// Completes a recording whose animat stands after its last event: adds the final seek point
+/// (so that verifying it checks the final state) unless one is there already.
+void close_recording(ReplayData& data, std::uint64_t events, const Animat& animat);
 
 /// The framed image of `data` (header fields as given; length and checksums are computed).
 std::string encode_replay(const ReplayData& data, FrameHeader header);
-/// Fills the four hashes of `e` from the animat's state after it.
-void stamp_event(ReplayEvent& e, const Animat& animat);
+/// The same with the events given packed (pack_event), as a recorder keeps them: `data.events`
+/// is not used.
+std::string encode_replay(const ReplayData& data, FrameHeader header, std::string_view packed_events,
+                          std::uint64_t event_count);
+/// Appends `e` as the file stores it (srse-files(5)).
+void pack_event(std::string& out, const ReplayEvent& e);
+/// Fills the marks of `e` from the animat after it and the decision it made.
+void stamp_event(ReplayEvent& e, const Animat& animat, const Decision& decision);
+
+/// What differs between the recording and `animat` after re-executing event `index` (which
+/// made `decision`): "" if nothing, else "the RNG" or "the response" (the event's marks), or
+/// at a seek point "the agent", "the world" or "the trial protocol" (its stored state).
+std::string check_event(const ReplayData& data, std::size_t index, const Animat& animat,
+                        const Decision& decision);
 
 /// Decodes a replay image; throws FormatError naming what failed. `header` receives the frame.
 ReplayData decode_replay(std::string_view image, FrameHeader* header = nullptr);
@@ -56,16 +125,22 @@ ReplayData decode_replay(std::string_view image, FrameHeader* header = nullptr);
 /// apply() for every input instead of calling the animat directly, then write().
 class ReplayRecorder {
  public:
-  ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_t checkpoint_every = 100);
-  /// Applies `event` to `animat` (as a replay would) and records it with the hashes after it.
+  /// `seek_budget`: bytes of stored state per event (the tests give more for denser seek points).
+  ReplayRecorder(RunConfig run, const Animat& animat,
+                 std::uint64_t seek_budget = kSeekBytesPerEvent);
+  /// Applies `event` to `animat` (as a replay would) and records it with its marks.
   Decision apply(Animat& animat, ReplayEvent event);
-  std::size_t size() const { return data_.events.size(); }
-  /// The framed file image, and the same written atomically.
-  std::string image(const Animat& animat) const;
-  void write(const std::filesystem::path& path, const Animat& animat) const;
+  std::size_t size() const { return count_; }
+  /// The framed file image (closing the recording at `animat`, which must stand after the last
+  /// event), and the same written atomically.
+  std::string image(const Animat& animat);
+  void write(const std::filesystem::path& path, const Animat& animat);
 
  private:
-  ReplayData data_;
+  ReplayData data_;  // all but the events, which are kept packed: a step is 17 bytes
+  std::string packed_;
+  std::uint64_t count_ = 0;
+  SeekSchedule seeks_;
 };
 
 /// Applies one replay input to an animat (the one place that knows what each input means).
@@ -75,7 +150,7 @@ Decision apply_event(Animat& animat, const ReplayEvent& event);
 struct Divergence {
   std::size_t event = 0;      ///< 0-based index of the event
   std::uint64_t step = 0;     ///< the agent's step number after it
-  std::string what;           ///< "the RNG", "the agent", "the world", "the trial protocol"
+  std::string what;           ///< as check_event() names it, or the re-executed run failing
 };
 
 /// Opens a replay, steps through it, seeks, and reads the state at any event.
@@ -94,7 +169,7 @@ class ReplayPlayer {
   const ReplayEvent& event(std::size_t i) const { return data_.events.at(i); }
   /// Applies the next event; returns what differs from the recording, if anything.
   std::optional<Divergence> step_forward();
-  /// Moves to `position` (events applied): from the nearest checkpoint at or before it.
+  /// Moves to `position` (events applied): from the nearest seek point at or before it.
   void seek(std::size_t position);
   /// Re-executes from the start; the first divergence, or none.
   std::optional<Divergence> verify();

@@ -8,7 +8,6 @@
 namespace srse::viewer {
 
 namespace {
-constexpr std::uint64_t kSeekEvery = 100;  // events between stored states for seeking
 
 // The animat of the session file `file` in `world` (or the world file it names); errors name
 // the file (restore_animat says when a missing world file can be given with --world).
@@ -59,8 +58,8 @@ std::unique_ptr<Session> Session::from_checkpoint(const std::filesystem::path& s
 }
 
 void Session::start_live() {
-  data_.initial = animat_->snapshot();
-  data_.checkpoint_every = kSeekEvery;
+  begin_recording(data_, *animat_);
+  seeks_ = SeekSchedule(data_);  // the recorder's budget: recording costs what running does
   live_ = true;
 }
 
@@ -133,14 +132,15 @@ bool Session::apply_new(ReplayEvent e) {
   }
   if (position_ < data_.events.size()) {  // acting in the past discards the recorded future
     data_.events.resize(position_);
-    while (!data_.checkpoints.empty() && data_.checkpoints.back().first > position_)
+    while (!data_.checkpoints.empty() && data_.checkpoints.back().at > position_)
       data_.checkpoints.pop_back();
+    seeks_.restart(position_);
   }
   if (!apply_or_stop(e)) return false;
-  stamp_event(e, *animat_);
+  stamp_event(e, *animat_, last_);
   data_.events.push_back(std::move(e));
   position_ = data_.events.size();
-  if (position_ % data_.checkpoint_every == 0) data_.checkpoints.emplace_back(position_, animat_->snapshot());
+  seeks_.after_event(data_, data_.events.size(), *animat_);
   return true;
 }
 
@@ -162,10 +162,9 @@ bool Session::forward() {
   message_ = blocked();
   if (!message_.empty()) return false;
   if (position_ < data_.events.size()) {
-    const ReplayEvent& e = data_.events[position_];
-    if (!apply_or_stop(e)) return false;
+    if (!apply_or_stop(data_.events[position_])) return false;
     ++position_;
-    if (!live_ && animat_->state_hash() != e.animat_hash)
+    if (!live_ && !check_event(data_, position_ - 1, *animat_, last_).empty())
       message_ = "this step differs from the recording";
     return true;
   }
@@ -188,8 +187,8 @@ void Session::next_trial() {
 bool Session::seek_step(Step step, std::size_t max_events) {
   if (animat_->agent().step() > step) {  // back: to the last stored state before the step
     std::size_t at = 0;
-    for (const auto& [k, state] : data_.checkpoints)
-      if (state.agent.step < step) at = k;
+    for (const SeekPoint& c : data_.checkpoints)
+      if (c.state.agent.step < step) at = c.at;
     seek(at);
   }
   for (std::size_t i = 0; i < max_events && animat_->agent().step() < step; ++i)
@@ -234,8 +233,11 @@ void Session::check_output(const std::filesystem::path& path) const {
   roles.check();
 }
 
-void Session::write_replay(const std::filesystem::path& path) const {
+void Session::write_replay(const std::filesystem::path& path) {
   check_output(path);
+  // At the newest event the recording ends with a seek point, so that verifying it checks the
+  // final state; written from the past, it is checked up to its last seek point.
+  if (position_ == data_.events.size()) close_recording(data_, data_.events.size(), *animat_);
   write_file_atomically(path, encode_replay(data_, header_for(data_.run, *animat_)));
 }
 

@@ -73,7 +73,7 @@ class Session {
   bool remove_goal(const std::string& sign);
 
   /// Writes the session so far as a replay (.srr), or the current state as a checkpoint.
-  void write_replay(const std::filesystem::path& path) const;
+  void write_replay(const std::filesystem::path& path);
   void write_checkpoint(const std::filesystem::path& path) const;
   const RunConfig& run() const { return data_.run; }
   /// A file the viewer's w and c must never write over (besides the viewed file and its world):
@@ -98,6 +98,7 @@ class Session {
   bool live_ = false;
   std::filesystem::path viewed_;  // the .srr or .srck opened, empty for a live world
   ReplayData data_;
+  SeekSchedule seeks_;  // live: where the timeline's next stored state goes
   FrameHeader header_;
   std::unique_ptr<Animat> animat_;
   std::size_t position_ = 0;
