@@ -136,7 +136,10 @@ TEST_CASE("a divergence is reported at its event or seek point, naming what diff
 TEST_CASE("seek points keep to their byte budget: the file grows linearly in the events") {
   for (const std::uint64_t budget : {kSeekBytesPerEvent, std::uint64_t(64), std::uint64_t(1024)}) {
     INFO("budget " << budget);
-    const ReplayData d = decode_replay(record(6, 4, 4, budget));
+    // Long enough for seek points besides the final one at the smallest budget (about 3000
+    // events apart on latent-33).
+    const std::uint64_t trials = budget == kSeekBytesPerEvent ? 40 : 4;
+    const ReplayData d = decode_replay(record(6, trials, trials, budget));
     REQUIRE(d.seek_budget == budget);
     REQUIRE(d.checkpoints.size() >= 2);
     // Each seek point comes exactly where the one before it (or the initial state) put the

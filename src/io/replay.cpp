@@ -22,12 +22,21 @@ const char* event_name(EventKind k) {
 
 namespace {
 
-// The events are one byte string, packed by hand (srse-files(5)): a step is 17 bytes, and
+// The events are one byte string, packed by hand (srse-files(5)): a step is 11 bytes, and
 // packing it costs a few nanoseconds, where an archive value by value cost ten times more.
+// Operator command and response are LEB128 varints of the value plus one (kNone is 0).
 void put(std::string& out, std::uint64_t v, int n) {
   char b[8];
   for (int i = 0; i < n; ++i) b[i] = static_cast<char>(v >> (8 * i));
   out.append(b, std::size_t(n));
+}
+void put_small(std::string& out, std::uint32_t v) {
+  std::uint32_t x = v + 1;  // kNone (0xffffffff) becomes 0: one byte
+  while (x >= 0x80) {
+    out += static_cast<char>((x & 0x7f) | 0x80);
+    x >>= 7;
+  }
+  out += static_cast<char>(x);
 }
 void put_text(std::string& out, const std::string& s) {
   put(out, s.size(), 4);
@@ -44,7 +53,7 @@ void pack_event(std::string& out, const ReplayEvent& e) {
       put_text(out, e.spec.goal);
       put(out, e.spec.max_steps, 8);
       break;
-    case EventKind::kStep: put(out, e.operator_command, 4), put(out, e.response, 4); break;
+    case EventKind::kStep: put_small(out, e.operator_command), put_small(out, e.response); break;
     case EventKind::kEndTrial: break;
     case EventKind::kAssertGoal:
       put_text(out, e.sign);
@@ -66,6 +75,16 @@ struct EventReader {
     for (int i = 0; i < n; ++i) v |= std::uint64_t(static_cast<unsigned char>(bytes[pos + i])) << (8 * i);
     pos += n;
     return v;
+  }
+  std::uint32_t small() {
+    std::uint64_t x = 0;
+    for (int shift = 0;; shift += 7) {
+      const std::uint64_t b = get(1);
+      if (shift == 28 && b > 0x0f) throw FormatError("payload: a replay event's number is too large");
+      x |= (b & 0x7f) << shift;
+      if ((b & 0x80) == 0) break;
+    }
+    return static_cast<std::uint32_t>(x - 1);
   }
   std::string text() {
     const std::uint64_t n = get(4);
@@ -97,8 +116,8 @@ std::vector<ReplayEvent> unpack_events(std::string_view bytes, std::uint64_t cou
         break;
       }
       case EventKind::kStep:
-        e.operator_command = static_cast<std::uint32_t>(r.get(4));
-        e.response = static_cast<std::uint32_t>(r.get(4));
+        e.operator_command = r.small();
+        e.response = r.small();
         break;
       case EventKind::kEndTrial: break;
       case EventKind::kAssertGoal:
@@ -224,7 +243,7 @@ std::string encode_replay(const ReplayData& data, FrameHeader header, std::strin
 
 std::string encode_replay(const ReplayData& data, FrameHeader header) {
   std::string packed;
-  packed.reserve(data.events.size() * 17);
+  packed.reserve(data.events.size() * 11);
   for (const ReplayEvent& e : data.events) pack_event(packed, e);
   return encode_replay(data, std::move(header), packed, data.events.size());
 }

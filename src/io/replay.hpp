@@ -31,10 +31,9 @@ enum class EventKind : std::uint8_t { kBeginTrial = 0, kStep = 1, kEndTrial = 2,
 const char* event_name(EventKind k);
 
 /// Bytes of stored state per event that seek points may take (the budget above). Storing a
-/// state costs tens of nanoseconds per encoded byte (copy, encode, checksum, write) against a
-/// step of 0.5-5 us, so a few bytes per event keep recording within 1.5x of running
-/// (scripts/bench-record measures it).
-inline constexpr std::uint64_t kSeekBytesPerEvent = 8;
+/// state costs about 10 ns per encoded byte (copy, encode, checksum, write) against a step of
+/// 0.2-5 us, so 2 bytes per event keep it to a tenth of a step or less (scripts/bench-record).
+inline constexpr std::uint64_t kSeekBytesPerEvent = 2;
 /// The fewest events between two seek points.
 inline constexpr std::uint64_t kMinSeekInterval = 16;
 
@@ -137,7 +136,7 @@ class ReplayRecorder {
   void write(const std::filesystem::path& path, const Animat& animat);
 
  private:
-  ReplayData data_;  // all but the events, which are kept packed: a step is 17 bytes
+  ReplayData data_;  // all but the events, which are kept packed: a step is 11 bytes
   std::string packed_;
   std::uint64_t count_ = 0;
   SeekSchedule seeks_;
