@@ -30,14 +30,6 @@ void put(std::string& out, std::uint64_t v, int n) {
   for (int i = 0; i < n; ++i) b[i] = static_cast<char>(v >> (8 * i));
   out.append(b, std::size_t(n));
 }
-void put_small(std::string& out, std::uint32_t v) {
-  std::uint32_t x = v + 1;  // kNone (0xffffffff) becomes 0: one byte
-  while (x >= 0x80) {
-    out += static_cast<char>((x & 0x7f) | 0x80);
-    x >>= 7;
-  }
-  out += static_cast<char>(x);
-}
 void put_text(std::string& out, const std::string& s) {
   put(out, s.size(), 4);
   out += s;
@@ -46,6 +38,19 @@ void put_text(std::string& out, const std::string& s) {
 }  // namespace
 
 void pack_event(std::string& out, const ReplayEvent& e) {
+  if (e.kind == EventKind::kStep) {  // the common case, in one append: 11 bytes at most 19
+    char b[19];
+    std::size_t n = 0;
+    b[n++] = static_cast<char>(EventKind::kStep);
+    for (std::uint32_t v : {e.operator_command, e.response}) {
+      std::uint32_t x = v + 1;
+      while (x >= 0x80) b[n++] = static_cast<char>((x & 0x7f) | 0x80), x >>= 7;
+      b[n++] = static_cast<char>(x);
+    }
+    for (int i = 0; i < 8; ++i) b[n++] = static_cast<char>(e.rng_state >> (8 * i));
+    out.append(b, n);
+    return;
+  }
   put(out, static_cast<std::uint8_t>(e.kind), 1);
   switch (e.kind) {
     case EventKind::kBeginTrial:
@@ -53,7 +58,7 @@ void pack_event(std::string& out, const ReplayEvent& e) {
       put_text(out, e.spec.goal);
       put(out, e.spec.max_steps, 8);
       break;
-    case EventKind::kStep: put_small(out, e.operator_command), put_small(out, e.response); break;
+    case EventKind::kStep: break;  // above
     case EventKind::kEndTrial: break;
     case EventKind::kAssertGoal:
       put_text(out, e.sign);
