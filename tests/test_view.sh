@@ -234,7 +234,9 @@ done <"$tmp/keys.roff"
 
 # One real terminal: tmux at 100x30, keys sent, the screen captured.
 if command -v tmux >/dev/null; then
-  tmux new-session -d -s v -x 100 -y 30 "$srse view worlds/latent-33.maze --seed 2; echo VIEWER-EXITED; sleep 30"
+  # Enough trials that the long seek below cannot reach the end of the run in the two seconds
+  # it is watched (a live run records at about the speed it runs: 1000 trials take a second).
+  tmux new-session -d -s v -x 100 -y 30 "$srse view worlds/latent-33.maze --seed 2 --trials 1000000; echo VIEWER-EXITED; sleep 30"
   sleep 1
   tmux capture-pane -t v -p >"$tmp/before.txt"
   for _ in 1 2 3 4 5 6 7 8; do tmux send-keys -t v Space; done
