@@ -196,6 +196,36 @@ TEST_CASE("seeking to any event gives the state stepping there gives, within the
   }
 }
 
+TEST_CASE("a stored state is kept as a delta against the initial state where that pays") {
+  Rng rng(15, 1);
+  auto random_bytes = [&](std::size_t n) {
+    std::string b(n, '\0');
+    for (char& c : b) c = static_cast<char>(uniform_below(rng, 256));
+    return b;
+  };
+  for (int i = 0; i < 200; ++i) {
+    const std::string base = random_bytes(uniform_below(rng, 3000));
+    std::string state = base;
+    // Edits in place, a cut or a tail, as states after the initial one differ from it.
+    for (int k = uniform_below(rng, 6); k > 0 && !state.empty(); --k)
+      state[uniform_below(rng, std::uint32_t(state.size()))] ^= 1 + uniform_below(rng, 255);
+    if (uniform_below(rng, 3) == 0) state.resize(uniform_below(rng, std::uint32_t(state.size() + 1)));
+    if (uniform_below(rng, 3) == 0) state += random_bytes(uniform_below(rng, 500));
+    const std::string delta = state_delta(base, state);
+    REQUIRE(apply_state_delta(base, delta) == state);
+    // Few edits: most 64-byte blocks are copied, so the delta is much shorter.
+    if (state.size() == base.size() && state.size() >= 2048) CHECK(delta.size() < state.size() / 2);
+    CHECK(apply_state_delta(base, state_delta(base, random_bytes(100))).size() == 100);
+  }
+  // A hostile delta: copying past the base, or giving more bytes than it holds.
+  CHECK_THROWS_WITH(apply_state_delta("abc", std::string("\x04\x00", 2)),
+                    "payload: a seek point's delta reads past the initial state");
+  CHECK_THROWS_WITH(apply_state_delta("abc", std::string("\x01\x05xy", 4)),
+                    "payload: a seek point's delta is truncated");
+  // In a recording the seek points come back whole (the verify, seek and stable-image tests
+  // read them through their deltas); scripts/bench-record shows what the deltas save.
+}
+
 TEST_CASE("the replay image is stable: decode, encode gives the same bytes") {
   const std::string image = record(2, 1, 1);
   std::string_view payload;

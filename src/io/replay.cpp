@@ -138,6 +138,70 @@ std::vector<ReplayEvent> unpack_events(std::string_view bytes, std::uint64_t cou
   return events;
 }
 
+// A stored state is kept whole or as a delta against the initial state's encoding, whichever
+// is shorter (srse-files(5)): runs of (bytes copied from the same offset of the initial state,
+// bytes given), each length a LEB128 varint. States share most of their bytes with the
+// initial one at the same offsets when the fields before them keep their sizes: on a large
+// maze the token names, which are most of the state, and are never written again.
+constexpr std::size_t kDeltaBlock = 64;
+
+void put_varint(std::string& out, std::uint64_t x) {
+  while (x >= 0x80) out += static_cast<char>((x & 0x7f) | 0x80), x >>= 7;
+  out += static_cast<char>(x);
+}
+
+}  // namespace
+
+std::string state_delta(std::string_view base, std::string_view state) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < state.size()) {
+    std::size_t copy = 0;  // whole blocks equal at the same offset
+    while (at + copy + kDeltaBlock <= std::min(state.size(), base.size()) &&
+           state.compare(at + copy, kDeltaBlock, base, at + copy, kDeltaBlock) == 0)
+      copy += kDeltaBlock;
+    std::size_t given = 0;  // then blocks that differ, up to the next equal one
+    while (at + copy + given < state.size()) {
+      const std::size_t o = at + copy + given;
+      if (o + kDeltaBlock <= std::min(state.size(), base.size()) &&
+          state.compare(o, kDeltaBlock, base, o, kDeltaBlock) == 0)
+        break;
+      given = std::min(given + kDeltaBlock, state.size() - at - copy);
+    }
+    put_varint(out, copy);
+    put_varint(out, given);
+    out.append(state.substr(at + copy, given));
+    at += copy + given;
+  }
+  return out;
+}
+
+std::string apply_state_delta(std::string_view base, std::string_view delta) {
+  EventReader r{delta};
+  auto varint = [&] {
+    std::uint64_t x = 0;
+    for (int shift = 0;; shift += 7) {
+      const std::uint64_t b = r.get(1);
+      if (shift == 63 && b > 1) throw FormatError("payload: a seek point's delta is malformed");
+      x |= (b & 0x7f) << shift;
+      if ((b & 0x80) == 0) return x;
+    }
+  };
+  std::string out;
+  while (r.pos < delta.size()) {
+    const std::uint64_t copy = varint(), given = varint();
+    if (copy > 0 && (out.size() > base.size() || copy > base.size() - out.size()))
+      throw FormatError("payload: a seek point's delta reads past the initial state");
+    out.append(base.substr(out.size(), copy));
+    if (given > delta.size() - r.pos) throw FormatError("payload: a seek point's delta is truncated");
+    out.append(delta.substr(r.pos, given));
+    r.pos += given;
+  }
+  return out;
+}
+
+namespace {
+
 AnimatState decode_state(const std::string& bytes) {
   return payload::decode<AnimatState>(bytes, "replay stored");
 }
@@ -155,14 +219,18 @@ void load(A& ar, ReplayData& d, std::uint32_t version) {
   std::string packed;
   state_archive::load_bytes(ar, packed);
   d.events = unpack_events(packed, count);
-  const std::uint64_t n = state_archive::load_count(ar, 16);
+  const std::uint64_t n = state_archive::load_count(ar, 17);
   d.checkpoints.clear();
   for (std::uint64_t i = 0; i < n; ++i) {
     SeekPoint c;
     ar(c.at);
     if (c.at == 0 || c.at > d.events.size() || (!d.checkpoints.empty() && c.at <= d.checkpoints.back().at))
       throw FormatError("payload: replay seek points out of order");
+    std::uint8_t kind = 0;
+    ar(kind);
+    if (kind > 1) throw FormatError("payload: a seek point's kind is " + std::to_string(kind) + ", not 0 or 1");
     state_archive::load_bytes(ar, c.bytes);
+    if (kind == 1) c.bytes = apply_state_delta(d.initial_bytes, c.bytes);
     c.state = decode_state(c.bytes);
     d.checkpoints.push_back(std::move(c));
   }
@@ -233,13 +301,16 @@ std::string encode_replay(const ReplayData& data, FrameHeader header, std::strin
     // What load(ReplayData) reads: its class version, then its fields.
     cereal::PortableBinaryOutputArchive ar(out, cereal::PortableBinaryOutputArchive::Options::LittleEndian());
     ar(std::uint32_t(state_archive::kVersion), data.run);
-    state_archive::save_bytes(ar, data.initial_bytes.empty() ? payload::encode(data.initial) : data.initial_bytes);
+    const std::string initial = data.initial_bytes.empty() ? payload::encode(data.initial) : data.initial_bytes;
+    state_archive::save_bytes(ar, initial);
     ar(data.seek_budget, event_count, std::uint64_t(packed_events.size()));
     ar(cereal::binary_data(packed_events.data(), packed_events.size()));
     ar(std::uint64_t(data.checkpoints.size()));
     for (const SeekPoint& c : data.checkpoints) {
-      ar(c.at);
-      state_archive::save_bytes(ar, c.bytes);
+      std::string delta = state_delta(initial, c.bytes);
+      const bool shorter = delta.size() < c.bytes.size();
+      ar(c.at, std::uint8_t(shorter ? 1 : 0));
+      state_archive::save_bytes(ar, shorter ? delta : c.bytes);
     }
   }
   header.magic = std::string(kReplayMagic);

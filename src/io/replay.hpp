@@ -108,6 +108,11 @@ std::string encode_replay(const ReplayData& data, FrameHeader header, std::strin
                           std::uint64_t event_count);
 /// Appends `e` as the file stores it (srse-files(5)).
 void pack_event(std::string& out, const ReplayEvent& e);
+/// A stored state's encoding as a delta against `base` (the initial state's): runs of bytes
+/// copied from the same offset of `base` and bytes given; a file keeps whichever is shorter.
+std::string state_delta(std::string_view base, std::string_view state);
+/// The state's encoding back; throws FormatError for a delta that reads past `base` or is cut.
+std::string apply_state_delta(std::string_view base, std::string_view delta);
 /// Fills the marks of `e` from the animat after it and the decision it made.
 void stamp_event(ReplayEvent& e, const Animat& animat, const Decision& decision);
 
