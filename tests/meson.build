@@ -66,6 +66,7 @@ unit_tests = {
   'checkpoint' : ['test_checkpoint.cpp'],
   'replay' : ['test_replay.cpp'],
   'fields' : ['test_fields.cpp'],
+  'hypothesis_store' : ['test_hypothesis_store.cpp'],
   'inspect' : ['test_inspect.cpp'],
   'world_file' : ['test_world_file.cpp'],
   'world_open' : ['test_world_open.cpp'],

@@ -72,6 +72,9 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
   signs_.activate(tokens_, active_);
   for (SignId s : active_) active_at_[s] = n + 1;
+  // decide() will read the hypotheses of the signs active now: start fetching them while
+  // validation and creation work on what is already in cache.
+  for (SignId s : active_) store_.prefetch(s);
 
   validate_predictions(n);
   goals_.satisfy(active_);
@@ -98,18 +101,21 @@ void Agent::validate_predictions(Step n) {
   corroborations_.clear();
   due_now_.clear();
   auto& bucket = due_bucket(n);
-  for (HypothesisId h : bucket) {
-    const Hypothesis& hyp = store_[h];
+  for (const Due& due : bucket) {
+    const HypothesisId h = due.id;
+    const HypothesisStore::Location at = store_.relocate(h, due.where);
+    const OutArc& hyp = store_.at(at);
     predicted_at_[hyp.s2] = n + 1;
     due_now_.emplace_back(hyp.s2, hyp.delay);
-    const bool success = active_at_[hyp.s2] == n + 1;
+    // s2 is active now: active_at_[s2] == n + 1, asked of the few active signs rather than
+    // of a per-sign array that a large agent's cache does not hold.
+    const bool success = std::binary_search(active_.begin(), active_.end(), hyp.s2);
     const double before = hyp.cm;
     double cm = before;
     if (success) {
       const bool boosted = params_.reward_boost && goals_.rewarded(hyp.s2);
       const double a = boosted ? params_.reward_alpha : params_.alpha;
       cm = cm + a * (1.0 - cm);  // eqn 2a
-      store_.count_success(h);
     } else {
       cm = cm - params_.beta * cm;  // eqn 2b
       // Below the smallest normal double Cm is zero in all but arithmetic cost: flush it, so
@@ -117,7 +123,7 @@ void Agent::validate_predictions(Step n) {
       // of near-infinite cost in the DPM.
       if (cm < std::numeric_limits<double>::min()) cm = 0.0;
     }
-    store_.set_cm(h, cm);
+    store_.corroborate(at, cm, success);
     corroborations_.push_back(Corroboration{h, success, before, cm});
     note_cost_change(h);
   }
@@ -209,11 +215,20 @@ Decision Agent::decide(std::optional<ResponseId> operator_command,
 
   // Every hypothesis whose s1 is active and whose r1 is being performed predicts its s2.
   predicted_now_.clear();
+  // The ring index of step n; n + t is `now + t`, wrapped once (t <= trace_length < ring size),
+  // so the loop below needs no division per prediction.
+  const std::size_t now = n % due_.size();
   for (SignId s1 : active_) {
-    for (const OutArc& arc : store_.activated_by(s1, d.response)) {
-      due_bucket(n + arc.delay).push_back(arc.id);
-      store_.count_activation(arc.id);
+    const std::span<const OutArc> run = store_.activated_by(s1, d.response);
+    // The run's position in from(s1), carried with each prediction to its validation.
+    HypothesisStore::Location at{s1, static_cast<std::uint32_t>(run.data() - store_.from(s1).data())};
+    for (const OutArc& arc : run) {
+      std::size_t k = now + arc.delay;
+      if (k >= due_.size()) k -= due_.size();
+      due_[k].push_back(Due{arc.id, at});
+      store_.count_activation(at);
       predicted_now_.push_back(arc.id);
+      ++at.pos;
     }
   }
   trace_.newest().response = d.response;

@@ -188,7 +188,15 @@ class Agent {
   ValencedArc least_cost(const DynamicPolicyMap& map) const;
   ResponseId course_response(const Hypothesis& course, std::uint32_t d) const;
   void note_cost_change(HypothesisId h);
-  std::vector<HypothesisId>& due_bucket(Step n) { return due_[n % due_.size()]; }
+  /// A pending prediction: the hypothesis, and where its OutArc was when it was made, so that
+  /// validation reads the block prediction read (relocated only if an add() has moved it
+  /// since). It reads as its hypothesis id wherever only the id matters (least_cost, pending).
+  struct Due {
+    HypothesisId id;
+    HypothesisStore::Location where;
+    operator HypothesisId() const { return id; }
+  };
+  std::vector<Due>& due_bucket(Step n) { return due_[n % due_.size()]; }
 
   Params params_;
   std::vector<double> response_cost_;
@@ -201,7 +209,7 @@ class Agent {
   DynamicPolicyMap dpm_;
   bool dpm_dirty_ = true;
   SignId dpm_goal_ = kNone;            // the top goal the DPM was built for
-  std::vector<std::vector<HypothesisId>> due_;  // pending predictions, ring by due step
+  std::vector<std::vector<Due>> due_;  // pending predictions, ring by due step
   std::vector<std::uint8_t> token_seen_;        // per token
   std::vector<std::uint32_t> best_level_;       // per sign (VLPB)
   // per sign: last step it was predicted for + 1 (a record for inspection; whether s2 was

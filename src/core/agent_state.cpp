@@ -127,7 +127,7 @@ Agent Agent::from_state(const AgentState& s) {
     if (due < last_due || due >= s.step + a.due_.size()) bad("pending prediction due out of range");
     if (h >= n_hyps) bad("pending prediction hypothesis out of range");
     last_due = due;
-    a.due_bucket(due).push_back(h);
+    a.due_bucket(due).push_back(Due{h, a.store_.location(h)});
   }
 
   if (s.best_level.size() > n_signs || s.predicted_at.size() != s.best_level.size() ||
@@ -135,6 +135,10 @@ Agent Agent::from_state(const AgentState& s) {
     bad("per-sign arrays do not match the signs");
   a.best_level_ = s.best_level;
   a.predicted_at_ = s.predicted_at;
+  // Validation asks active_ whether a sign is active now (core/agent.cpp); that equals asking
+  // active_at_ only if no sign was active at a step not yet perceived.
+  for (Step at : s.active_at)
+    if (at > s.step) bad("a sign's last activity is after the current step");
   a.active_at_ = s.active_at;
   a.step_ = s.step;
   if (s.in_step && (s.trace.empty() || s.trace.back().step + 1 != s.step))

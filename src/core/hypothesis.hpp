@@ -1,15 +1,25 @@
 // core/hypothesis.hpp — μ-hypotheses `s1 + r1 ->t s2` (eqn 1) and their indices.
 //
-// The store keeps hypotheses in one dense array (ids are creation order) and two indices the
-// step loop and the DPM need:
-//   by (s1, r1): per sign s1, entries sorted by (r1, s2, t) — activation looks up the
-//                hypotheses an active sign and the response taken make active, and the same
-//                order answers "does (s1, r1, s2, t) exist?" by binary search;
-//   by s2:       per sign s2, entries by ascending id — DPM construction spreads backwards.
-// Neither index is ever scanned whole in the step loop. Index entries carry the immutable
-// fields their users need (r1, s2, t; or s1, r1) next to the id, so that searching an index
-// reads one contiguous run of memory instead of one scattered Hypothesis record per probe:
-// with 10^6 hypotheses the records no longer fit in cache, and every probe would be a miss.
+// The store is laid out for the step loop, whose cost must not grow with the number of
+// hypotheses H. Each step reads the hypotheses of the active signs and the response taken
+// (prediction, in decide()) and, t steps later, the same ones again (validation: Cm, s2, t and
+// the counters). So the record a step reads and writes *is* the entry of the by-(s1, r1) index:
+//   by (s1, r1): per sign s1, OutArc entries sorted by (r1, s2, t), each holding the whole
+//                mutable state of its hypothesis (Cm, activations, successes) next to its key.
+//                Activation is one contiguous run; the same order answers "does (s1, r1, s2,
+//                t) exist?" by binary search; validation finds each record where prediction
+//                left it (a position the caller keeps), in lines prediction has just read.
+//   by s2:       per sign s2, InArc entries by ascending id — DPM construction spreads backwards.
+//   by id:       where each hypothesis's OutArc is (s1 and position, kept up to date when an
+//                insertion shifts a sign's entries), its creation step (32 bits, the rare
+//                larger step aside), and its parent (sparse: only differentiated hypotheses
+//                have one).
+// A scattered Hypothesis array would cost one cache miss per prediction once H is large (10^6
+// records do not fit in cache); here a step touches the one or two short blocks of its active
+// signs. Each Cm is stored once, so there is no copy to keep in step; reading a hypothesis by
+// id (operator[], the DPM) goes through its location.
+// Every vector grows by an eighth (at least 4 entries), not by doubling, so that memory stays
+// close to 56 bytes per hypothesis with all indices (32 + 12 + 8 + 4).
 #pragma once
 
 #include <span>
@@ -21,6 +31,8 @@
 
 namespace srse {
 
+/// One μ-hypothesis with everything known about it (the saved form; the store holds the same
+/// fields in its indices).
 struct Hypothesis {
   SignId s1 = kNone;
   ResponseId r1 = kNone;
@@ -39,12 +51,16 @@ SRSE_FIELDS(Hypothesis, "hypothesis") {
   v("parent", s.parent);
 }
 
-/// An entry of the by-(s1, r1) index.
+/// An entry of the by-(s1, r1) index: the key (r1, s2, t), the id, and the hypothesis's
+/// mutable state, which lives here and nowhere else (32 bytes, no padding).
 struct OutArc {
   ResponseId r1;
   SignId s2;
   std::uint32_t delay;
   HypothesisId id;
+  std::uint32_t activations;    ///< predictions made
+  std::uint32_t successes;      ///< predictions corroborated
+  double cm;                    ///< Cm
 };
 
 /// An entry of the by-s2 index (an arc of the DPM into s2).
@@ -56,41 +72,74 @@ struct InArc {
 
 class HypothesisStore {
  public:
+  /// Where a hypothesis's OutArc sits: from(s1)[pos]. Positions move when add() inserts before
+  /// them in the same sign; s1 never changes.
+  struct Location {
+    SignId s1;
+    std::uint32_t pos;
+  };
+
   /// Adds s1 + r1 ->t s2 unless that exact hypothesis exists (then returns kNone).
   HypothesisId add(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
                    Step created, HypothesisId parent = kNone);
   bool contains(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay) const;
-  /// The hypotheses made active when s1 is active and r1 is taken.
+  /// The hypotheses made active when s1 is active and r1 is taken (a run of from(s1)).
   std::span<const OutArc> activated_by(SignId s1, ResponseId r1) const;
   /// The hypotheses predicting s2 (the DPM's arcs into s2), ids ascending.
   std::span<const InArc> predicting(SignId s2) const;
   /// All hypotheses with context s1, sorted by (r1, s2, t).
-  std::span<const OutArc> from(SignId s1) const;
-
-  /// Read-only: s1, r1, s2 and t are copied into the indices and must never change.
-  const Hypothesis& operator[](HypothesisId h) const { return hyps_[h]; }
-  /// What corroboration changes (eqns 2a/2b), and nothing else.
-  void set_cm(HypothesisId h, double cm) { hyps_[h].cm = cm; }
-  void count_activation(HypothesisId h) { ++hyps_[h].activations; }
-  void count_success(HypothesisId h) { ++hyps_[h].successes; }
-  /// For a restored state: the counters a saved hypothesis had.
-  void restore_counts(HypothesisId h, std::uint32_t activations, std::uint32_t successes) {
-    hyps_[h].activations = activations;
-    hyps_[h].successes = successes;
+  std::span<const OutArc> from(SignId s1) const {
+    return s1 < by_s1_.size() ? std::span<const OutArc>(by_s1_[s1]) : std::span<const OutArc>();
   }
-  std::size_t size() const { return hyps_.size(); }
-  const std::vector<Hypothesis>& all() const { return hyps_; }
+
+  /// Everything about hypothesis h, assembled from the indices.
+  Hypothesis operator[](HypothesisId h) const;
+  Location location(HypothesisId h) const { return loc_[h]; }
+  /// The location of h, given where it was (`hint`, e.g. when it was activated): the hint if h
+  /// is still there, else its current location. s1 must be h's.
+  Location relocate(HypothesisId h, Location hint) const {
+    const auto& out = by_s1_[hint.s1];
+    return hint.pos < out.size() && out[hint.pos].id == h ? hint : loc_[h];
+  }
+  const OutArc& at(Location l) const { return by_s1_[l.s1][l.pos]; }
+
+  /// What corroboration changes (eqns 2a/2b), and nothing else.
+  void set_cm(HypothesisId h, double cm) { set_cm(loc_[h], cm); }
+  void set_cm(Location l, double cm) { by_s1_[l.s1][l.pos].cm = cm; }
+  void count_activation(HypothesisId h) { count_activation(loc_[h]); }
+  void count_activation(Location l) { ++by_s1_[l.s1][l.pos].activations; }
+  void count_success(HypothesisId h) { count_success(loc_[h]); }
+  void count_success(Location l) { ++by_s1_[l.s1][l.pos].successes; }
+  /// A validated prediction: the new Cm, and one success more if it was corroborated.
+  void corroborate(Location l, double cm, bool success) {
+    OutArc& a = by_s1_[l.s1][l.pos];
+    a.cm = cm;
+    a.successes += success ? 1 : 0;
+  }
+  /// For a restored state: the counters a saved hypothesis had.
+  void restore_counts(HypothesisId h, std::uint32_t activations, std::uint32_t successes);
+  std::size_t size() const { return loc_.size(); }
+  /// Every hypothesis in id order (assembled: a copy).
+  std::vector<Hypothesis> all() const;
   /// Bytes held by the store and its indices (for the benchmark's bytes per hypothesis).
   std::size_t memory_bytes() const;
+  /// Asks the cache for the OutArc block of s1 (up to 2 KiB), which the step is about to read:
+  /// a hint to the hardware, with no effect on any result.
+  void prefetch(SignId s1) const;
 
  private:
   void ensure_sign(SignId s);
   /// Where (r1, s2, t) sits in by_s1_[s1], and whether it is already there.
   std::pair<std::size_t, bool> slot(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay) const;
 
-  std::vector<Hypothesis> hyps_;
   std::vector<std::vector<OutArc>> by_s1_;
   std::vector<std::vector<InArc>> by_s2_;
+  std::vector<Location> loc_;  // by id
+  // By id, the creation step: its low 32 bits here, and for the rare step of 2^32 or more the
+  // whole step in created_high_ ((id, step), ids ascending), where created_low_ holds kNone.
+  std::vector<std::uint32_t> created_low_;
+  std::vector<std::pair<HypothesisId, Step>> created_high_;
+  std::vector<std::pair<HypothesisId, HypothesisId>> parents_;  // (id, parent), ids ascending
 };
 
 }  // namespace srse
