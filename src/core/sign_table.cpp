@@ -10,7 +10,7 @@ TokenId SignTable::intern_token(std::string_view name) {
   token_names_.emplace_back(name);
   token_ids_.emplace(std::string(name), id);
   token_sign_.push_back(kNone);
-  signs_with_token_.emplace_back();
+  conjunctions_with_token_.emplace_back();
   return id;
 }
 
@@ -24,12 +24,13 @@ SignId SignTable::make_sign(std::vector<TokenId> items) {
   items.erase(std::unique(items.begin(), items.end()), items.end());
   if (auto it = sign_ids_.find(items); it != sign_ids_.end()) return it->second;
   const auto id = static_cast<SignId>(items_.size());
-  for (TokenId t : items) signs_with_token_[t].push_back(id);  // ids ascend: lists stay sorted
-  if (items.size() == 1) token_sign_[items[0]] = id;
+  if (items.size() == 1)
+    token_sign_[items[0]] = id;
+  else
+    for (TokenId t : items) conjunctions_with_token_[t].push_back(id);  // ids ascend: sorted
   sign_ids_.emplace(items, id);
+  tally_.push_back(Tally{0, 0, static_cast<std::uint32_t>(items.size())});
   items_.push_back(std::move(items));
-  hits_.push_back(0);
-  stamp_.push_back(0);
   return id;
 }
 
@@ -73,12 +74,14 @@ void SignTable::activate(const std::vector<TokenId>& tokens, std::vector<SignId>
   active.clear();
   ++epoch_;
   for (TokenId t : tokens) {
-    for (SignId s : signs_with_token_[t]) {
-      if (stamp_[s] != epoch_) {
-        stamp_[s] = epoch_;
-        hits_[s] = 0;
+    if (token_sign_[t] != kNone) active.push_back(token_sign_[t]);
+    for (SignId s : conjunctions_with_token_[t]) {
+      Tally& c = tally_[s];
+      if (c.stamp != epoch_) {
+        c.stamp = epoch_;
+        c.hits = 0;
       }
-      if (++hits_[s] == items_[s].size()) active.push_back(s);
+      if (++c.hits == c.items) active.push_back(s);
     }
   }
   std::sort(active.begin(), active.end());

@@ -42,7 +42,7 @@ class SignTable {
   SignId parse_sign(std::string_view text) const;
 
   /// Fills `active` (ascending) with every sign whose items all hold in `tokens` (ascending,
-  /// unique). Cost: the sum over active tokens of the number of signs containing each.
+  /// unique). Cost: the sum over active tokens of the number of conjunctions containing each.
   void activate(const std::vector<TokenId>& tokens, std::vector<SignId>& active);
 
  private:
@@ -51,10 +51,17 @@ class SignTable {
   std::vector<std::vector<TokenId>> items_;                 // per sign
   std::map<std::vector<TokenId>, SignId> sign_ids_;         // items → sign
   std::vector<SignId> token_sign_;                          // per token: its one-token sign
-  std::vector<std::vector<SignId>> signs_with_token_;       // per token: signs containing it
-  // Activation scratch: a per-sign hit counter valid only where stamp_ == epoch_.
-  std::vector<std::uint32_t> hits_;
-  std::vector<std::uint64_t> stamp_;
+  // Per token: the signs of two or more items containing it (a one-token sign is active with
+  // its token and needs no count, so a step of one-token signs reads no per-sign record).
+  std::vector<std::vector<SignId>> conjunctions_with_token_;
+  // Activation scratch, one record per sign so that counting a sign touches one cache line:
+  // hits is valid only where stamp == epoch_; items is the sign's item count.
+  struct Tally {
+    std::uint64_t stamp = 0;
+    std::uint32_t hits = 0;
+    std::uint32_t items = 0;
+  };
+  std::vector<Tally> tally_;
   std::uint64_t epoch_ = 0;
 };
 
