@@ -14,6 +14,9 @@
 //       depend on H; whatever growth remains in the time is the memory hierarchy's;
 //   BM_DpmBuild/H
 //       one DPM build towards a corner of the same kind of grid, every hypothesis reachable.
+// After the runs, a summary prints issue 15's ratios side by side (the step at 10^6 over 10^3
+// hypotheses, scattered and clustered; the DPM build over Boost's Dijkstra at 10^6 arcs, when
+// both ran) and the bytes per hypothesis.
 // Fixtures are built once per argument and cached, so that setup is never timed. Every random
 // choice comes from srse::Rng through srse::uniform_below / uniform_unit, so each run of the
 // program does exactly the same work. Not part of the test suite: `meson test --benchmark`.
@@ -206,6 +209,7 @@ struct GridFixture {
   std::uint32_t pos = 0;
   double setup_seconds = 0.0;
   std::size_t heap_growth = 0;  // heap bytes added by building the fixture (all of it)
+  std::size_t hyp_heap_growth = 0;  // heap bytes added while adding the hypotheses alone
   std::size_t rss_growth = 0;   // resident bytes added (rough: see heap_bytes)
   std::size_t dpm_heap_growth = 0;  // heap bytes added by the first DPM build (DPM fixtures)
   bool dpm_built = false;
@@ -256,6 +260,7 @@ std::unique_ptr<GridFixture> make_grid_fixture(const GridSpec& spec) {
     f->sign.push_back(agent.make_sign({f->token.back()}));
   }
 
+  const std::size_t heap_before_hyps = heap_bytes();
   // The order in which (s1, r) pairs receive their hypotheses: pair by pair (clustered), or the
   // true transitions of every pair first and then the random ones in a shuffled order of pairs
   // (scattered).
@@ -293,6 +298,7 @@ std::unique_ptr<GridFixture> make_grid_fixture(const GridSpec& spec) {
     for (std::uint32_t p : pairs) add_random(p);
   }
   pairs = {};  // released before measuring, so the figures are the fixture's own
+  f->hyp_heap_growth = heap_bytes() - std::min(heap_before_hyps, heap_bytes());
 
   f->pos = cells / 2;
   agent.start_trial();
@@ -325,6 +331,9 @@ void set_grid_counters(benchmark::State& state, const GridFixture& f) {
   // ...and everything building the fixture added to the heap: store, indices, the sign table
   // (token names, its two maps, per-token and per-sign vectors), the agent's per-sign arrays.
   state.counters["heap_bytes_per_hyp"] = static_cast<double>(f.heap_growth) / h;
+  // ...and what adding the hypotheses alone added to the heap (the store as the allocator
+  // sees it, its per-block overhead included; the signs were made before).
+  state.counters["hyp_heap_bytes_per_hyp"] = static_cast<double>(f.hyp_heap_growth) / h;
   state.counters["rss_MiB"] = static_cast<double>(f.rss_growth) / (1024.0 * 1024.0);
   state.counters["setup_s"] = f.setup_seconds;
 }
@@ -419,6 +428,89 @@ void BM_DpmBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_DpmBuild)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 
+// --- The summary: issue 15's ratios, side by side, from this run ---------------------------
+
+/// One benchmark's figures: CPU time per iteration in ns (the median when runs are repeated)
+/// and its counters.
+struct Figure {
+  double cpu_ns = 0.0;
+  benchmark::UserCounters counters;
+};
+
+/// Passes every run to the usual display reporter and keeps each benchmark's Figure.
+class SummaryReporter : public benchmark::BenchmarkReporter {
+ public:
+  explicit SummaryReporter(benchmark::BenchmarkReporter* display) : display_(display) {}
+  bool ReportContext(const Context& context) override { return display_->ReportContext(context); }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    display_->ReportRuns(runs);
+    for (const Run& r : runs) {
+      if (r.error_occurred) continue;
+      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      if (r.run_type == Run::RT_Aggregate && !median) continue;
+      const std::string name = r.run_name.str();
+      // A repeated benchmark reports its repetitions, then its aggregates: the median wins.
+      if (!median && figures_.count(name) > 0) continue;
+      figures_[name] = Figure{r.GetAdjustedCPUTime() * 1e9 / benchmark::GetTimeUnitMultiplier(r.time_unit),
+                              r.counters};
+    }
+  }
+  void Finalize() override { display_->Finalize(); }
+  const Figure* find(const std::string& name) const {
+    auto it = figures_.find(name);
+    return it == figures_.end() ? nullptr : &it->second;
+  }
+
+ private:
+  benchmark::BenchmarkReporter* display_;
+  std::map<std::string, Figure> figures_;
+};
+
+double counter(const Figure& f, const char* name) {
+  auto it = f.counters.find(name);
+  return it == f.counters.end() ? 0.0 : it->second.value;
+}
+
+/// "a / b = r×", or why it cannot be said (one of the two did not run).
+void print_ratio(const SummaryReporter& r, const char* what, const std::string& top,
+                 const std::string& bottom, double divisor, const char* unit, const char* target) {
+  const Figure* a = r.find(top);
+  const Figure* b = r.find(bottom);
+  if (a == nullptr || b == nullptr) {
+    std::printf("  %-46s not in this run (needs %s and %s)\n", what, top.c_str(), bottom.c_str());
+    return;
+  }
+  std::printf("  %-46s %10.1f / %-10.1f %s = %5.2fx   (issue 15: %s)\n", what, a->cpu_ns / divisor,
+              b->cpu_ns / divisor, unit, a->cpu_ns / b->cpu_ns, target);
+}
+
+void print_summary(const SummaryReporter& r) {
+  std::printf("\nSummary (CPU time per iteration, this run; see bench/bench_srse.cpp):\n");
+  print_ratio(r, "step, 10^6 / 10^3 hypotheses, scattered", "BM_StepVsHypotheses/1000000",
+              "BM_StepVsHypotheses/1000", 1.0, "ns", "<= 1.5x");
+  print_ratio(r, "step, 10^6 / 10^3 hypotheses, clustered", "BM_StepVsHypotheses_Clustered/1000000",
+              "BM_StepVsHypotheses_Clustered/1000", 1.0, "ns", "<= 1.5x");
+  print_ratio(r, "DPM build / Boost Dijkstra, 10^6 arcs", "BM_DpmBuild/1000000",
+              "BM_BoostDijkstra/1000000", 1e6, "ms", "<= 1.5x");
+  for (const char* name : {"BM_StepVsHypotheses/1000000", "BM_StepVsHypotheses_Clustered/1000000"}) {
+    const Figure* f = r.find(name);
+    if (f == nullptr) continue;
+    std::printf("  %-46s store %.1f, heap added by the hypotheses %.1f, whole fixture's heap %.1f"
+                "   (issue 15: <= 64 with indices)\n",
+                (std::string("bytes per hypothesis, ") + name).c_str(), counter(*f, "bytes_per_hyp"),
+                counter(*f, "hyp_heap_bytes_per_hyp"), counter(*f, "heap_bytes_per_hyp"));
+  }
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  // The library's own display reporter (it honours --benchmark_format; the library keeps it).
+  SummaryReporter summary(benchmark::CreateDefaultDisplayReporter());
+  benchmark::RunSpecifiedBenchmarks(&summary);
+  print_summary(summary);
+  benchmark::Shutdown();
+  return 0;
+}
