@@ -86,20 +86,15 @@ std::span<const InArc> HypothesisStore::predicting(SignId s2) const {
   return by_s2_[s2];
 }
 
-Hypothesis HypothesisStore::operator[](HypothesisId h) const {
-  const Location l = loc_[h];
-  const OutArc& a = by_s1_[l.s1][l.pos];
-  HypothesisId parent = kNone;
-  if (!parents_.empty()) {
-    auto it = std::lower_bound(parents_.begin(), parents_.end(), std::make_pair(h, HypothesisId{0}));
-    if (it != parents_.end() && it->first == h) parent = it->second;
-  }
-  Step created = created_low_[h];
-  if (created == kNone) {
-    auto it = std::lower_bound(created_high_.begin(), created_high_.end(), std::make_pair(h, Step{0}));
-    created = it->second;  // every kNone here has its entry
-  }
-  return Hypothesis{l.s1, a.r1, a.s2, a.delay, a.cm, a.activations, a.successes, created, parent};
+Step HypothesisStore::created_high(HypothesisId h) const {
+  // Every id whose created_low_ is kNone has its entry here.
+  return std::lower_bound(created_high_.begin(), created_high_.end(), std::make_pair(h, Step{0}))
+      ->second;
+}
+
+HypothesisId HypothesisStore::parent_of(HypothesisId h) const {
+  auto it = std::lower_bound(parents_.begin(), parents_.end(), std::make_pair(h, HypothesisId{0}));
+  return it != parents_.end() && it->first == h ? it->second : kNone;
 }
 
 void HypothesisStore::restore_counts(HypothesisId h, std::uint32_t activations,

@@ -92,8 +92,16 @@ class HypothesisStore {
     return s1 < by_s1_.size() ? std::span<const OutArc>(by_s1_[s1]) : std::span<const OutArc>();
   }
 
-  /// Everything about hypothesis h, assembled from the indices.
-  Hypothesis operator[](HypothesisId h) const;
+  /// Everything about hypothesis h, assembled from the indices. Inline, so that a caller
+  /// reading only some fields (the DPM: r1, t, Cm) loads only those.
+  Hypothesis operator[](HypothesisId h) const {
+    const Location l = loc_[h];
+    const OutArc& a = by_s1_[l.s1][l.pos];
+    const std::uint32_t low = created_low_[h];
+    return Hypothesis{l.s1, a.r1, a.s2, a.delay, a.cm, a.activations, a.successes,
+                      low != kNone ? Step{low} : created_high(h),
+                      parents_.empty() ? kNone : parent_of(h)};
+  }
   Location location(HypothesisId h) const { return loc_[h]; }
   /// The location of h, given where it was (`hint`, e.g. when it was activated): the hint if h
   /// is still there, else its current location. s1 must be h's.
@@ -129,6 +137,9 @@ class HypothesisStore {
 
  private:
   void ensure_sign(SignId s);
+  // The sparse parts of operator[] (pure: a caller that ignores them does not call them).
+  [[gnu::pure]] Step created_high(HypothesisId h) const;
+  [[gnu::pure]] HypothesisId parent_of(HypothesisId h) const;
   /// Where (r1, s2, t) sits in by_s1_[s1], and whether it is already there.
   std::pair<std::size_t, bool> slot(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay) const;
 
