@@ -354,8 +354,10 @@ void run_grid_steps(benchmark::State& state, GridFixture& f) {
       static_cast<double>(predictions) / static_cast<double>(state.iterations());
   // Should be 0 except in BM_StepSubnormalCm (see kGridBeta).
   std::size_t subnormal = 0;
-  for (const Hypothesis& h : agent.hypotheses().all())
-    if (h.cm > 0.0 && h.cm < DBL_MIN) ++subnormal;
+  // Through the by-s1 entries, where Cm lives (all() would copy every hypothesis).
+  for (SignId s = 0; s < agent.signs().size(); ++s)
+    for (const OutArc& arc : agent.hypotheses().from(s))
+      if (arc.cm > 0.0 && arc.cm < DBL_MIN) ++subnormal;
   state.counters["subnormal_cm_share"] =
       static_cast<double>(subnormal) / static_cast<double>(agent.hypotheses().size());
 }
