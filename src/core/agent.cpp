@@ -103,17 +103,19 @@ void Agent::validate_predictions(Step n) {
   auto& bucket = due_bucket(n);
   for (const Due& due : bucket) {
     const HypothesisId h = due.id;
+    // The entry is read and written before anything that may allocate (the push_backs below),
+    // so that its address is computed once.
     const HypothesisStore::Location at = store_.relocate(h, due.where);
     const OutArc& hyp = store_.at(at);
-    predicted_at_[hyp.s2] = n + 1;
-    due_now_.emplace_back(hyp.s2, hyp.delay);
+    const SignId s2 = hyp.s2;
+    const std::uint32_t delay = hyp.delay;
+    const double before = hyp.cm;
     // s2 is active now: active_at_[s2] == n + 1, asked of the few active signs rather than
     // of a per-sign array that a large agent's cache does not hold.
-    const bool success = std::binary_search(active_.begin(), active_.end(), hyp.s2);
-    const double before = hyp.cm;
+    const bool success = std::binary_search(active_.begin(), active_.end(), s2);
     double cm = before;
     if (success) {
-      const bool boosted = params_.reward_boost && goals_.rewarded(hyp.s2);
+      const bool boosted = params_.reward_boost && goals_.rewarded(s2);
       const double a = boosted ? params_.reward_alpha : params_.alpha;
       cm = cm + a * (1.0 - cm);  // eqn 2a
     } else {
@@ -124,6 +126,8 @@ void Agent::validate_predictions(Step n) {
       if (cm < std::numeric_limits<double>::min()) cm = 0.0;
     }
     store_.corroborate(at, cm, success);
+    predicted_at_[s2] = n + 1;
+    due_now_.emplace_back(s2, delay);
     corroborations_.push_back(Corroboration{h, success, before, cm});
     note_cost_change(h);
   }
