@@ -41,6 +41,14 @@ if "$srse" view worlds/latent-33.maze --plugin ir-robot --keys tests/view/robot.
 else
   fail "view robot: $(cat "$tmp/err")"
 fi
+# ... and with the robot near the top, where the map panel's window leaves out the rows under
+# the map, the sensor panel is drawn inside the window (Overlay::view_*), not lost below it.
+printf 'g type:100 enter tick:5\n' >"$tmp/top.keys"
+"$srse" view worlds/latent-33.maze --plugin ir-robot --keys "$tmp/top.keys" --dump-screen "$tmp/top.txt" --size 100x30 ||
+  fail "view robot at step 100"
+sed -n 2p "$tmp/top.txt" | grep -q "world: latent-33 -*+" || { fail "robot at step 100: the window is not at the top"; cat "$tmp/top.txt"; }
+awk 'NR > 2 && /^\+/ { exit } NR > 2 { print }' "$tmp/top.txt" | grep -q "IR cm: 0 front" ||
+  { fail "robot at step 100: no sensor panel in the map panel"; cat "$tmp/top.txt"; }
 # At the documented minimum size no number or word is cut: the path's Pv and the goal's reward.
 for size in 80x24 100x30; do
   "$srse" view replays/valenced.srr --keys tests/view/replay-steps.keys --size $size >"$tmp/fit.txt"

@@ -528,8 +528,7 @@ void IrRobotWorld::place(double x, double y, double heading_deg) {
 }
 
 // The map at kCellW x kCellH characters a cell (srse-robot(7), VIEWER), the IR ray endpoints,
-// the robot's heading, and a sensor panel under the map, kept beneath the robot's column so that
-// the viewer's map panel, which centres on the robot, shows it.
+// the robot's heading, and a sensor panel: under the map, or inside the window the viewer shows.
 void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
   constexpr int kCellW = 4, kCellH = 2;
   const auto to_cx = [&](double x) { return static_cast<int>(std::floor(x / cell_ * kCellW)); };
@@ -576,11 +575,23 @@ void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
   const int rx = to_cx(x_), ry = to_cy(y_);
   canvas.put(rx, ry, arrows[octant], CellStyle::kRobot);
 
-  // The sensor panel: 22 columns, right under the map.
-  constexpr int kPanelW = 22;
+  // The sensor panel, 22 x 6: right under the map, beneath the robot's column; or, when the
+  // viewer shows a window of the drawing (Overlay::view_w) that does not hold that place, inside
+  // the window, in the corner away from the robot, over the map.
+  constexpr int kPanelW = 22, kPanelH = 6;
   const int map_w = maze_.cols * kCellW;
-  const int px = std::clamp(rx - kPanelW / 2, 0, std::max(0, map_w - kPanelW));
+  int px = std::clamp(rx - kPanelW / 2, 0, std::max(0, map_w - kPanelW));
   int py = maze_.rows * kCellH;
+  const bool in_view = px >= overlay.view_x && px + kPanelW <= overlay.view_x + overlay.view_w &&
+                       py >= overlay.view_y && py + kPanelH <= overlay.view_y + overlay.view_h;
+  if (!in_view && overlay.view_w >= kPanelW && overlay.view_h >= 2 * kPanelH) {
+    const bool robot_low = ry >= overlay.view_y + overlay.view_h / 2;
+    const bool robot_right = rx >= overlay.view_x + overlay.view_w / 2;
+    px = robot_right ? overlay.view_x : overlay.view_x + overlay.view_w - kPanelW;
+    py = robot_low ? overlay.view_y : overlay.view_y + overlay.view_h - kPanelH;
+    for (int j = 0; j < kPanelH; ++j)
+      for (int i = 0; i < kPanelW; ++i) canvas.put(px + i, py + j, ' ', CellStyle::kText);
+  }
   const auto text = [&](const std::string& s) {
     for (std::size_t i = 0; i < s.size(); ++i) canvas.put(px + static_cast<int>(i), py, s[i], CellStyle::kText);
     ++py;

@@ -31,7 +31,9 @@
 // ABI 5 (from 4) added geometry() and poses(): a world whose robot moves in the plane (the
 // ir-robot world) describes its map in metres and reports where the robot was at every
 // integration tick, for `srse run --trajectory` and its plot. A world with no such geometry
-// (grid-maze, tmaze) leaves Geometry empty and clears the poses: two lines.
+// (grid-maze, tmaze) leaves Geometry empty and clears the poses: two lines. Overlay gained the
+// window of the drawing the viewer shows (view_x, view_y, view_w, view_h), so that a world can
+// keep a panel of its own in view; a world that draws no such panel ignores it.
 #pragma once
 
 #include <cstdint>
@@ -139,6 +141,11 @@ class Canvas {
 struct Overlay {
   std::vector<std::uint32_t> goal_tokens;  ///< tokens of the current top goal
   std::vector<std::uint32_t> path_tokens;  ///< tokens along the valenced path, robot first
+  /// The window of the canvas the viewer shows when it shows only a part of the drawing (ABI 5):
+  /// its top-left cell and size; view_w == 0 when the whole drawing is shown or nothing is known.
+  /// A world may keep a small panel of its own (sensor readings) inside it. The map itself must
+  /// not depend on it: the host finds the window from a drawing made without it.
+  int view_x = 0, view_y = 0, view_w = 0, view_h = 0;
 };
 
 /// Where a robot that moves in the plane is (ABI 5). Metres in the world frame: x east, y north,

@@ -539,6 +539,11 @@ void Viewer::draw_map(Canvas& s, Rect r) const {
       }
   const int iw = r.w - 2, ih = r.h - 2;
   const int ox = viewport(map_w, iw, robot_x), oy = viewport(map_h, ih, robot_y);
+  if (map_w > iw || map_h > ih) {  // a window of the drawing: the world may keep a panel in it
+    ov.view_x = ox, ov.view_y = oy, ov.view_w = std::min(iw, map_w), ov.view_h = std::min(ih, map_h);
+    full = Canvas(full.width(), full.height());
+    a.world().render(full, ov);
+  }
   for (int j = 0; j < ih && oy + j < full.height(); ++j)
     for (int i = 0; i < iw && ox + i < full.width(); ++i)
       if (const Cell& c = full.at(ox + i, oy + j); c.ch != ' ') s.put(r.x + 1 + i, r.y + 1 + j, c.ch, c.style);
