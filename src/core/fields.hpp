@@ -103,8 +103,19 @@ class FieldHasher {
   void boolean(bool b) { h_.u64(b ? 1 : 0); }
   void string(const std::string& s) { h_.str(s); }
   void size(std::size_t n) { h_.u64(n); }
+  /// A field that first appears in a later version of its struct is left out of the hash while
+  /// it holds its default value: a state that the older version could hold hashes as it did
+  /// then, so replays recorded before the field existed still verify.
   template <class T>
-  void nested(const T& x) { write_fields(*this, x); }
+  void nested(const T& x) {
+    for_each_field(x, [this](const char*, const auto& f, auto... since) {
+      if constexpr (sizeof...(since) > 0) {
+        using F = std::remove_cvref_t<decltype(f)>;
+        if ((std::uint32_t(since) + ... + 0) > 1 && f == F{}) return;
+      }
+      write_value(*this, f);
+    });
+  }
 
  private:
   StateHasher& h_;
