@@ -57,6 +57,7 @@ endforeach
 unit_tests = {
   'rng' : ['test_rng.cpp'],
   'model' : ['test_model.cpp'],
+  'dpm' : ['test_dpm.cpp'],
   'maze' : ['test_maze.cpp', '../plugins/grid_maze/grid_maze.cpp'],
   'loader' : ['test_loader.cpp'],
   'conformance' : ['test_conformance.cpp'],

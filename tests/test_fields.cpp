@@ -124,6 +124,7 @@ AnimatState full_state() {
   if (a.created.empty()) a.created.push_back(0);
   if (a.predicted_now.empty()) a.predicted_now.push_back(0);
   if (a.params.creation_delays.empty()) a.params.creation_delays.push_back(1);
+  if (a.dpm.frontier.empty()) a.dpm.frontier.push_back(DynamicPolicyMap::Node{0, 1.0, 1, 0});
   if (s.spec.goal.empty()) s.spec.goal = "end";
   return s;
 }

@@ -28,6 +28,8 @@ po::options_description model_options(Params& p) {
      "delays t tried when creating a hypothesis")
     ("dpm-epsilon", po::value(&p.dpm_rebuild_epsilon)->default_value(p.dpm_rebuild_epsilon),
      "rebuild the DPM when an arc's Ce changed by more than this")
+    ("dpm-budget", po::value(&p.dpm_budget)->default_value(p.dpm_budget),
+     "arcs the DPM examines per cycle while under construction (0: unlimited)")
     ("vlpb", po::bool_switch(&p.vlpb), "enable valence level pre-bias (paper §4)")
     ("vlpb-gain", po::value(&p.vlpb_gain)->default_value(p.vlpb_gain, "0.5"), "VLPB gain")
     ("reward-alpha", po::value(&p.reward_alpha)->notifier([&p](double) { p.reward_boost = true; }),

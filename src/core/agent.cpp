@@ -253,6 +253,7 @@ void Agent::set_cm(HypothesisId h, double cm) {
 }
 
 void Agent::note_cost_change(HypothesisId h) {
+  dpm_.note_cost_change(h);  // the map reads this arc's Ce again at its next construction
   if (dpm_dirty_ || !dpm_.built()) return;
   const Hypothesis& hyp = store_[h];
   if (!dpm_.reached(hyp.s2)) return;  // an arc into a sign the DPM never reached cannot matter
@@ -262,6 +263,22 @@ void Agent::note_cost_change(HypothesisId h) {
     dpm_dirty_ = true;
 }
 
+// What decide() does to the map first, on `map` (dpm_, or a copy of it set aside): with no
+// budget, a map that is not up to date is rebuilt (repaired where that gives the same map);
+// with a budget, a map that is not up to date is begun again, and a map under construction is
+// advanced by one budget's worth of arcs.
+void Agent::bring_up_to_date(DynamicPolicyMap& map, SignId goal, bool up_to_date) const {
+  const std::uint64_t budget = params_.dpm_budget;
+  if (budget == 0) {
+    if (up_to_date) return;
+    map.update(goal, store_, response_cost_, signs_.size());
+    return;
+  }
+  if (!up_to_date) map.start(goal, store_, response_cost_, signs_.size());
+  else if (map.complete()) return;
+  map.advance(store_, response_cost_, signs_.size(), budget);
+}
+
 void Agent::rebuild_dpm_if_needed() {
   const Goal* top = goals_.top();
   if (top == nullptr) {
@@ -269,8 +286,9 @@ void Agent::rebuild_dpm_if_needed() {
     dpm_goal_ = kNone;
     return;
   }
-  if (dpm_up_to_date(*top)) return;
-  dpm_.build(top->sign, store_, response_cost_, signs_.size());
+  const bool up_to_date = dpm_up_to_date(*top);
+  if (up_to_date && dpm_.complete()) return;
+  bring_up_to_date(dpm_, top->sign, up_to_date);
   dpm_goal_ = top->sign;
   dpm_dirty_ = false;
   grow_per_sign();
@@ -282,7 +300,8 @@ const DynamicPolicyMap& Agent::plan() {
   return dpm_;
 }
 
-// The map is kept while it is for the top goal and nothing has marked it for rebuilding.
+// The map is kept while it is for the top goal and nothing has marked it for rebuilding (a map
+// under construction is kept too, and advanced).
 bool Agent::dpm_up_to_date(const Goal& top) const {
   return top.sign == dpm_goal_ && !dpm_dirty_ && dpm_.built();
 }
@@ -290,8 +309,10 @@ bool Agent::dpm_up_to_date(const Goal& top) const {
 const DynamicPolicyMap* Agent::next_dpm(DynamicPolicyMap& aside) const {
   const Goal* top = goals_.top();
   if (top == nullptr) return nullptr;
-  if (dpm_up_to_date(*top)) return &dpm_;
-  aside.build(top->sign, store_, response_cost_, signs_.size());
+  const bool up_to_date = dpm_up_to_date(*top);
+  if (up_to_date && dpm_.complete()) return &dpm_;
+  if (up_to_date || params_.dpm_budget == 0) aside = dpm_;  // continued (or repaired) as decide() would
+  bring_up_to_date(aside, top->sign, up_to_date);
   return &aside;
 }
 

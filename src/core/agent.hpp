@@ -179,6 +179,7 @@ class Agent {
   void validate_predictions(Step n);
   void create_hypotheses(Step n);
   void rebuild_dpm_if_needed();
+  void bring_up_to_date(DynamicPolicyMap& map, SignId goal, bool up_to_date) const;
   bool dpm_up_to_date(const Goal& top) const;
   /// The map decide() would choose in now: &dpm_, or `aside` built as decide() would build
   /// dpm_; nullptr with no top goal.

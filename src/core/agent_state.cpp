@@ -117,7 +117,7 @@ Agent Agent::from_state(const AgentState& s) {
     slot = e;
   }
 
-  a.dpm_.restore(s.dpm, n_signs, n_hyps);
+  a.dpm_.restore(s.dpm, a.store_, a.response_cost_, n_signs);
   a.dpm_dirty_ = s.dpm_dirty;
   if (s.dpm_goal != kNone && s.dpm_goal >= n_signs) bad("DPM goal out of range");
   a.dpm_goal_ = s.dpm_goal;

@@ -1,57 +1,464 @@
 #include "core/dynamic_policy_map.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <queue>
 #include <stdexcept>
 
 namespace srse {
 
+namespace {
+constexpr std::uint32_t kArity = 4;  // of the frontier heap
+}  // namespace
+
 void DynamicPolicyMap::clear() {
   goal_ = kNone;
   settled_.clear();
+  for (const Entry& e : heap_) cold_[e.sign].heap_pos = kNone;
+  heap_.clear();
   max_level_ = 0;
   arcs_examined_ = 0;
-  ++epoch_;
+  strictly_increasing_ = false;
+  if (++epoch_ >= (1u << 31)) {  // the tags would overflow: no sign is on any map
+    for (Hot& h : hot_) h.tag = 0;
+    epoch_ = 1;
+  }
 }
 
 double DynamicPolicyMap::built_cost(HypothesisId h) const {
-  if (!built() || h >= arc_stamp_.size() || arc_stamp_[h] != epoch_) return std::nan("");
-  return arc_cost_[h];
+  if (!built() || h >= synced_) return std::nan("");
+  const SignId s2 = target_[h];
+  if (!reached(s2) || slot_[h] >= cold_[s2].examined) return std::nan("");
+  const double ce = arc_of(h).ce;
+  return std::isfinite(ce) ? ce : std::nan("");
 }
 
-void DynamicPolicyMap::grow(std::size_t sign_count, std::size_t hypothesis_count) {
-  if (stamp_.size() < sign_count) {
-    stamp_.resize(sign_count, 0);
-    pv_.resize(sign_count);
-    level_.resize(sign_count);
-    arc_.resize(sign_count);
-    done_.resize(sign_count);
+void DynamicPolicyMap::note_cost_change(HypothesisId h) {
+  if (h >= synced_ || changed_[h]) return;  // not copied yet (read when it is), or listed
+  changed_[h] = 1;
+  changes_.push_back(h);
+}
+
+// ---- the copy of the graph: one pool, a segment per sign in sign order ---------------------
+//
+// A sign's arcs are contiguous, and signs follow each other in id order, as in a compressed
+// sparse row graph; each segment has room to grow. A segment that fills up moves to the end of
+// the pool with twice the room; when the space so abandoned would exceed half the pool, the
+// pool is laid out again in sign order instead. Appending is amortised O(1).
+
+void DynamicPolicyMap::lay_out(SignId roomy, std::uint32_t room) {
+  std::vector<InArc> pool;
+  std::size_t total = 0;
+  for (std::size_t s = 0; s < seg_.size(); ++s) {
+    const std::uint32_t size = seg_[s].size;
+    total += std::max<std::size_t>(size + size / 4 + 2, s == roomy ? room : 0);
   }
-  if (arc_stamp_.size() < hypothesis_count) {
-    arc_stamp_.resize(hypothesis_count, 0);
-    arc_cost_.resize(hypothesis_count);
+  pool.resize(total);
+  std::uint32_t begin = 0;
+  for (std::size_t s = 0; s < seg_.size(); ++s) {
+    Segment& g = seg_[s];
+    std::copy_n(pool_.begin() + g.begin, g.size, pool.begin() + begin);
+    g.begin = begin;
+    g.capacity = std::max<std::uint32_t>(g.size + g.size / 4 + 2, s == roomy ? room : 0);
+    begin += g.capacity;
+  }
+  pool_.swap(pool);
+  abandoned_ = 0;
+}
+
+std::uint32_t DynamicPolicyMap::append(SignId s2, const InArc& arc) {
+  if (seg_[s2].size == seg_[s2].capacity) {
+    const std::uint32_t room = std::max<std::uint32_t>(4, 2 * seg_[s2].capacity);
+    if (abandoned_ + seg_[s2].capacity > pool_.size() / 2) {
+      lay_out(s2, room);
+    } else {
+      Segment& g = seg_[s2];
+      const auto begin = static_cast<std::uint32_t>(pool_.size());
+      pool_.resize(pool_.size() + room);
+      std::copy_n(pool_.begin() + g.begin, g.size, pool_.begin() + begin);
+      abandoned_ += g.capacity;
+      g.begin = begin;
+      g.capacity = room;
+    }
+  }
+  Segment& g = seg_[s2];
+  pool_[g.begin + g.size] = arc;
+  return g.size++;
+}
+
+void DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<double>& response_cost,
+                            std::size_t sign_count) {
+  const std::size_t n = store.size();
+  for (std::size_t h = synced_; h < n; ++h)  // a sign the caller did not count (defensive)
+    sign_count = std::max<std::size_t>(sign_count, store[static_cast<HypothesisId>(h)].s2 + std::size_t{1});
+  if (hot_.size() < sign_count) {
+    hot_.resize(sign_count);
+    cold_.resize(sign_count);
+    seg_.resize(sign_count, Segment{static_cast<std::uint32_t>(pool_.size()), 0, 0});
+  }
+  if (synced_ >= n) return;
+  slot_.resize(n);
+  target_.resize(n);
+  changed_.resize(n, 0);
+  if (synced_ == 0) {  // the first copy: each segment sized for its arcs, in one layout
+    std::vector<std::uint32_t> count(seg_.size(), 0);
+    for (std::size_t h = 0; h < n; ++h) ++count[store[static_cast<HypothesisId>(h)].s2];
+    std::uint32_t begin = 0;
+    for (std::size_t s = 0; s < seg_.size(); ++s) {
+      seg_[s] = Segment{begin, 0, count[s] + count[s] / 4 + 2};
+      begin += seg_[s].capacity;
+    }
+    pool_.assign(begin, InArc{});
+    abandoned_ = 0;
+  }
+  for (std::size_t h = synced_; h < n; ++h) {
+    const Hypothesis& hyp = store[static_cast<HypothesisId>(h)];
+    target_[h] = hyp.s2;
+    slot_[h] = append(hyp.s2, InArc{hyp.s1, static_cast<HypothesisId>(h), cost_estimate(hyp, response_cost)});
+  }
+  synced_ = n;
+}
+
+void DynamicPolicyMap::apply_changes(const HypothesisStore& store,
+                                     const std::vector<double>& response_cost, bool settled_too) {
+  std::size_t keep = 0;
+  for (HypothesisId h : changes_) {
+    const SignId s2 = target_[h];
+    if (!settled_too && reached(s2)) {
+      changes_[keep++] = h;
+      continue;
+    }
+    arc_of(h).ce = cost_estimate(store[h], response_cost);
+    changed_[h] = 0;
+  }
+  changes_.resize(keep);
+}
+
+// ---- the frontier: a 4-ary heap over (Pv, sign) with decrease-key -------------------------
+
+void DynamicPolicyMap::sift_up(std::uint32_t i) {
+  const Entry e = heap_[i];
+  while (i > 0) {
+    const std::uint32_t parent = (i - 1) / kArity;
+    if (!before(e, heap_[parent])) break;
+    heap_[i] = heap_[parent];
+    cold_[heap_[i].sign].heap_pos = i;
+    i = parent;
+  }
+  heap_[i] = e;
+  cold_[e.sign].heap_pos = i;
+}
+
+void DynamicPolicyMap::sift_down(std::uint32_t i) {
+  const Entry e = heap_[i];
+  const auto n = static_cast<std::uint32_t>(heap_.size());
+  for (;;) {
+    const std::uint32_t first = kArity * i + 1;
+    if (first >= n) break;
+    std::uint32_t best = first;
+    const std::uint32_t end = std::min(first + kArity, n);
+    for (std::uint32_t c = first + 1; c < end; ++c)
+      if (before(heap_[c], heap_[best])) best = c;
+    if (!before(heap_[best], e)) break;
+    heap_[i] = heap_[best];
+    cold_[heap_[i].sign].heap_pos = i;
+    i = best;
+  }
+  heap_[i] = e;
+  cold_[e.sign].heap_pos = i;
+}
+
+void DynamicPolicyMap::heap_push_or_decrease(SignId s) {
+  const std::uint32_t pos = cold_[s].heap_pos;
+  if (pos == kNone) {
+    heap_.push_back(Entry{hot_[s].pv, s});
+    sift_up(static_cast<std::uint32_t>(heap_.size() - 1));
+  } else {
+    heap_[pos].pv = hot_[s].pv;
+    sift_up(pos);
   }
 }
+
+SignId DynamicPolicyMap::heap_pop() {
+  const SignId top = heap_.front().sign;
+  cold_[top].heap_pos = kNone;
+  const Entry last = heap_.back();
+  heap_.pop_back();
+  if (!heap_.empty()) {
+    heap_[0] = last;
+    sift_down(0);
+  }
+  return top;
+}
+
+// ---- construction -------------------------------------------------------------------------
+
+void DynamicPolicyMap::reach(SignId s, double pv, std::uint32_t level, HypothesisId arc) {
+  hot_[s] = Hot{pv, open_tag(), arc};
+  cold_[s].level = level;
+}
+
+void DynamicPolicyMap::start(SignId goal, const HypothesisStore& store,
+                             const std::vector<double>& response_cost, std::size_t sign_count) {
+  clear();
+  ++builds_;
+  goal_ = goal;
+  sync(store, response_cost, sign_count);
+  apply_changes(store, response_cost, true);
+  strictly_increasing_ = true;
+  reach(goal, 0.0, 0, kNone);
+  heap_push_or_decrease(goal);
+}
+
+// Settles the frontier's least (Pv, sign): equal Pv settles the lower sign id first, so the order
+// is total. Each arc into it offers its source s1 the path through it (eqn 3: Ce summed along
+// the path); an equal Pv goes to the lower hypothesis id while s1 is unsettled.
+void DynamicPolicyMap::settle_next() {
+  const SignId s2 = heap_pop();
+  // The sign most likely settled next is the frontier's least now: start fetching its arcs
+  // while this sign's are examined (a hint only; nothing depends on it).
+  if (!heap_.empty()) {
+    const Segment& next = seg_[heap_.front().sign];
+    const char* arcs = reinterpret_cast<const char*>(pool_.data() + next.begin);
+    const std::size_t bytes = std::min<std::size_t>(std::size_t{next.size} * sizeof(InArc), 1024);
+    for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(arcs + b);
+  }
+  Hot& settling = hot_[s2];
+  settling.tag = settled_tag();
+  settled_.push_back(s2);
+  const std::uint32_t level = cold_[s2].level;
+  if (level > max_level_) max_level_ = level;
+  const double pv = settling.pv;
+  const std::uint32_t next_level = level + 1;
+  const std::span<const InArc> into = arcs_into(s2);
+  cold_[s2].examined = static_cast<std::uint32_t>(into.size());
+  arcs_examined_ += into.size();
+  const std::uint32_t open = open_tag();
+  bool strict = true;
+  for (const InArc& in : into) {
+    const double ce = in.ce;
+    // Cm = 0 (or so small that Ce overflows) is no arc at all: nothing is reached through it.
+    if (!std::isfinite(ce)) continue;
+    const double candidate = pv + ce;
+    strict &= candidate > pv && candidate < kUnreached;
+    Hot& t = hot_[in.s1];
+    if ((t.tag >> 1) != epoch_) {
+      t = Hot{candidate, open, in.id};
+      cold_[in.s1].level = next_level;
+      heap_.push_back(Entry{candidate, in.s1});
+      sift_up(static_cast<std::uint32_t>(heap_.size() - 1));
+    } else if (t.tag == open && (candidate < t.pv || (candidate == t.pv && in.id < t.arc))) {
+      const bool cheaper = candidate < t.pv;
+      t.pv = candidate;
+      t.arc = in.id;
+      cold_[in.s1].level = next_level;
+      if (cheaper) {
+        const std::uint32_t pos = cold_[in.s1].heap_pos;
+        heap_[pos].pv = candidate;
+        sift_up(pos);
+      }
+    }
+  }
+  if (!strict) strictly_increasing_ = false;
+}
+
+bool DynamicPolicyMap::advance(const HypothesisStore& store, const std::vector<double>& response_cost,
+                               std::size_t sign_count, std::uint64_t budget) {
+  if (!built()) return false;
+  sync(store, response_cost, sign_count);
+  apply_changes(store, response_cost, false);  // settled signs keep the Ce they were examined with
+  const std::size_t before_call = arcs_examined_;
+  while (!heap_.empty()) {
+    settle_next();
+    if (budget != 0 && arcs_examined_ - before_call >= budget) break;
+  }
+  return heap_.empty();
+}
+
+void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
+                             const std::vector<double>& response_cost, std::size_t sign_count) {
+  start(goal, store, response_cost, sign_count);
+  advance(store, response_cost, sign_count, 0);
+}
+
+// ---- the incremental update -----------------------------------------------------------------
+//
+// Why it is exact. When every examined arc raises Pv strictly and finitely, build() settles the
+// signs in ascending (Pv, sign), and the map it makes is the one solution of
+//     (Pv(x), arc(x)) = lexicographic min over arcs h: x -> s2, s2 reached, Ce finite,
+//                       of (Pv(s2) + Ce(h), h);   level(x) = level(s2 of arc(x)) + 1
+// (the goal 0, level 0, no arc). update() restores that solution after some arcs changed:
+// every sign whose best arc changed is unreached together with the signs whose best path ran
+// through it (the subtree of best arcs), each of them is offered its arcs into the signs still
+// settled, each changed arc into a settled sign is offered to its source, and a uniform-cost
+// search from these offers settles what changed (an improved sign passes its improvement on
+// to its sources; a sign whose level changed passes the level on along its best arcs). The
+// settlement order is then the merge of the unchanged signs with the changed ones by
+// (Pv, sign), and the counters are recounted. Anything that would break the premise makes it
+// give up, and the caller builds in full.
+bool DynamicPolicyMap::repair(const HypothesisStore& store) {
+  if (++mark_epoch_ == 0) {  // the marks wrapped: forget them all
+    for (Cold& c : cold_) c.mark = 0;
+    mark_epoch_ = 1;
+  }
+  const std::uint32_t gen = mark_epoch_;
+  const std::size_t limit = settled_.size() / 4 + 16;  // past this a full build is as cheap
+  scratch_.clear();
+  auto mark = [&](SignId s) {
+    if (cold_[s].mark != gen) {
+      cold_[s].mark = gen;
+      scratch_.push_back(s);
+    }
+  };
+  auto strict = [](double pv, double candidate) {
+    return candidate > pv && candidate < kUnreached;
+  };
+  // Offers x the path through arc h at `candidate` with `level`.
+  auto offer = [&](SignId x, double candidate, std::uint32_t level, HypothesisId h) {
+    const Hot& t = hot_[x];
+    const bool fresh = !on_map(x);
+    if (t.tag == settled_tag() && cold_[x].mark == gen) return;  // settled again already: final
+    const bool better = fresh || candidate < t.pv || (candidate == t.pv && h < t.arc);
+    const bool relevel =
+        !better && h == t.arc && candidate == t.pv && level != cold_[x].level;
+    if (!better && !relevel) return;
+    reach(x, candidate, level, h);
+    mark(x);
+    heap_push_or_decrease(x);
+  };
+
+  // 1. Unreach every sign whose best arc changed, and the signs whose best path runs through it.
+  std::vector<SignId>& lost = lost_;
+  lost.clear();
+  auto lose = [&](SignId s) {
+    mark(s);
+    hot_[s].tag = 0;
+    lost.push_back(s);
+  };
+  for (HypothesisId h : changed_arcs_) {
+    const SignId s1 = arc_of(h).s1;
+    if (on_map(s1) && hot_[s1].arc == h) lose(s1);
+  }
+  for (std::size_t i = 0; i < lost.size(); ++i) {
+    for (const InArc& in : arcs_into(lost[i])) {
+      if (on_map(in.s1) && hot_[in.s1].arc == in.id) lose(in.s1);
+    }
+    if (lost.size() > limit) return false;
+  }
+  // 2. Offers from the signs still settled: to each lost sign its arcs into them, and to the
+  // source of each changed arc into them that arc.
+  const std::size_t lost_count = lost.size();
+  for (std::size_t i = 0; i < lost_count; ++i) {
+    const SignId x = lost[i];
+    for (const OutArc& out : store.from(x)) {
+      if (!reached(out.s2) || out.id >= synced_) continue;
+      const double ce = arc_of(out.id).ce;
+      if (!std::isfinite(ce)) continue;
+      const double pv2 = hot_[out.s2].pv;
+      const double candidate = pv2 + ce;
+      if (!strict(pv2, candidate)) return false;
+      offer(x, candidate, cold_[out.s2].level + 1, out.id);
+    }
+  }
+  for (HypothesisId h : changed_arcs_) {
+    const SignId s2 = target_[h];
+    if (!reached(s2)) continue;  // offered when (if) it is settled below
+    const InArc& in = arc_of(h);
+    if (!std::isfinite(in.ce)) continue;
+    const double pv2 = hot_[s2].pv;
+    const double candidate = pv2 + in.ce;
+    if (!strict(pv2, candidate)) return false;
+    offer(in.s1, candidate, cold_[s2].level + 1, h);
+  }
+  // 3. Uniform-cost search over what changed.
+  while (!heap_.empty()) {
+    const SignId u = heap_pop();
+    hot_[u].tag = settled_tag();
+    const double pv = hot_[u].pv;
+    const std::uint32_t next_level = cold_[u].level + 1;
+    for (const InArc& in : arcs_into(u)) {
+      if (!std::isfinite(in.ce)) continue;
+      const double candidate = pv + in.ce;
+      if (!strict(pv, candidate)) return false;
+      offer(in.s1, candidate, next_level, in.id);
+    }
+    if (scratch_.size() > limit) return false;
+  }
+  // 4. The settlement order: the unchanged signs, merged with the changed ones now reached.
+  std::size_t keep = 0;
+  for (SignId s : settled_)
+    if (cold_[s].mark != gen) settled_[keep++] = s;
+  settled_.resize(keep);
+  lost.clear();
+  for (SignId s : scratch_)
+    if (reached(s)) lost.push_back(s);
+  auto by_pv = [this](SignId a, SignId b) { return before(a, b); };
+  std::sort(lost.begin(), lost.end(), by_pv);
+  merged_.clear();
+  merged_.reserve(settled_.size() + lost.size());
+  std::merge(settled_.begin(), settled_.end(), lost.begin(), lost.end(), std::back_inserter(merged_),
+             by_pv);
+  settled_.swap(merged_);
+  // 5. The counters, as a build would count them (every arc into a settled sign is examined).
+  max_level_ = 0;
+  arcs_examined_ = 0;
+  for (SignId s : settled_) {
+    Cold& c = cold_[s];
+    c.examined = seg_[s].size;
+    arcs_examined_ += c.examined;
+    if (c.level > max_level_) max_level_ = c.level;
+  }
+  return true;
+}
+
+bool DynamicPolicyMap::update(SignId goal, const HypothesisStore& store,
+                              const std::vector<double>& response_cost, std::size_t sign_count) {
+  if (!complete() || goal != goal_ || !strictly_increasing_) {
+    build(goal, store, response_cost, sign_count);
+    return false;
+  }
+  const std::size_t first_new = synced_;
+  sync(store, response_cost, sign_count);
+  changed_arcs_.assign(changes_.begin(), changes_.end());
+  for (std::size_t h = first_new; h < synced_; ++h)
+    changed_arcs_.push_back(static_cast<HypothesisId>(h));
+  apply_changes(store, response_cost, true);
+  if (changed_arcs_.size() > settled_.size() / 8 + 16 || !repair(store)) {
+    build(goal, store, response_cost, sign_count);
+    return false;
+  }
+  ++builds_;
+  ++repairs_;
+  return true;
+}
+
+// ---- snapshots ------------------------------------------------------------------------------
 
 DynamicPolicyMap::Snapshot DynamicPolicyMap::snapshot() const {
   Snapshot out;
   out.builds = builds_;
   if (!built()) return out;
   out.goal = goal_;
-  for (SignId s : settled_) out.settled.push_back(Node{s, pv_[s], level_[s], arc_[s]});
-  for (std::size_t h = 0; h < arc_stamp_.size(); ++h)
-    if (arc_stamp_[h] == epoch_) out.arcs.emplace_back(static_cast<HypothesisId>(h), arc_cost_[h]);
+  for (SignId s : settled_) {
+    out.settled.push_back(Node{s, hot_[s].pv, cold_[s].level, hot_[s].arc});
+    for (std::uint32_t i = 0; i < cold_[s].examined; ++i)
+      if (const InArc& in = pool_[seg_[s].begin + i]; std::isfinite(in.ce)) out.arcs.emplace_back(in.id, in.ce);
+  }
+  std::sort(out.arcs.begin(), out.arcs.end());
+  for (const Entry& e : heap_) out.frontier.push_back(Node{e.sign, e.pv, cold_[e.sign].level, hot_[e.sign].arc});
+  std::sort(out.frontier.begin(), out.frontier.end(),
+            [](const Node& a, const Node& b) { return a.sign < b.sign; });
   out.max_level = max_level_;
   out.arcs_examined = arcs_examined_;
   return out;
 }
 
-void DynamicPolicyMap::restore(const Snapshot& s, std::size_t sign_count,
-                               std::size_t hypothesis_count) {
+void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
+                               const std::vector<double>& response_cost, std::size_t sign_count) {
   // Check everything first: a rejected snapshot leaves the map as it was.
+  const std::size_t hypothesis_count = store.size();
   const bool has_goal = s.goal != kNone;
   if (has_goal && s.goal >= sign_count) throw std::invalid_argument("DPM goal out of range");
-  if (!has_goal && (!s.settled.empty() || !s.arcs.empty()))
+  if (!has_goal && (!s.settled.empty() || !s.arcs.empty() || !s.frontier.empty()))
     throw std::invalid_argument("DPM without a goal has nodes");
   if (has_goal && (s.settled.empty() || s.settled[0].sign != s.goal))
     throw std::invalid_argument("DPM does not start at its goal");
@@ -62,81 +469,63 @@ void DynamicPolicyMap::restore(const Snapshot& s, std::size_t sign_count,
     if (n.arc != kNone && n.arc >= hypothesis_count)
       throw std::invalid_argument("DPM arc out of range");
   }
+  SignId last_sign = kNone;
+  for (const Node& n : s.frontier) {
+    if (n.sign >= sign_count || seen[n.sign] == 1 || (last_sign != kNone && n.sign <= last_sign))
+      throw std::invalid_argument("DPM frontier out of range or order");
+    last_sign = n.sign;
+    if (n.arc == kNone || n.arc >= hypothesis_count)
+      throw std::invalid_argument("DPM frontier arc out of range");
+  }
   HypothesisId last = kNone;
   for (const auto& [h, cost] : s.arcs) {
     if (h >= hypothesis_count || (last != kNone && h <= last))
       throw std::invalid_argument("DPM arc list out of range or order");
+    if (std::isnan(cost)) throw std::invalid_argument("DPM arc cost is not a number");
+    if (seen[store[h].s2] != 1) throw std::invalid_argument("DPM arc into an unsettled sign");
     last = h;
   }
+  // The copy of the graph is made afresh from the store (current Ce); the arcs the map
+  // examined get back the Ce they were examined with, and are read again at the next build.
   clear();
   builds_ = s.builds;
+  pool_.clear();
+  seg_.clear();
+  abandoned_ = 0;
+  hot_.clear();
+  cold_.clear();
+  slot_.clear();
+  target_.clear();
+  changed_.clear();
+  changes_.clear();
+  synced_ = 0;
+  sync(store, response_cost, sign_count);
   if (!has_goal) return;
-  grow(sign_count, hypothesis_count);
   goal_ = s.goal;
   for (const Node& n : s.settled) {
-    stamp_[n.sign] = epoch_;
-    pv_[n.sign] = n.pv;
-    level_[n.sign] = n.level;
-    arc_[n.sign] = n.arc;
-    done_[n.sign] = 1;
+    reach(n.sign, n.pv, n.level, n.arc);
+    hot_[n.sign].tag = settled_tag();
     settled_.push_back(n.sign);
   }
-  for (const auto& [h, cost] : s.arcs) {
-    arc_stamp_[h] = epoch_;
-    arc_cost_[h] = cost;
+  for (const Node& n : s.frontier) reach(n.sign, n.pv, n.level, n.arc);
+  for (const Node& n : s.frontier) heap_push_or_decrease(n.sign);
+  std::vector<double> examined_cost(hypothesis_count, std::nan(""));
+  for (const auto& [h, cost] : s.arcs) examined_cost[h] = cost;
+  for (SignId sign : settled_) {
+    const std::span<InArc> into = arcs_into(sign);
+    std::uint32_t examined = 0;
+    for (std::uint32_t i = 0; i < into.size(); ++i)
+      if (!std::isnan(examined_cost[into[i].id])) examined = i + 1;
+    // Arcs examined but not listed had no finite Ce then.
+    for (std::uint32_t i = 0; i < examined; ++i) {
+      const double cost = examined_cost[into[i].id];
+      into[i].ce = std::isnan(cost) ? kUnreached : cost;
+      note_cost_change(into[i].id);
+    }
+    cold_[sign].examined = examined;
   }
   max_level_ = s.max_level;
   arcs_examined_ = s.arcs_examined;
-}
-
-void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
-                             const std::vector<double>& response_cost, std::size_t sign_count) {
-  clear();
-  ++builds_;
-  goal_ = goal;
-  grow(sign_count, store.size());
-  auto touch = [&](SignId s, double pv, std::uint32_t level, HypothesisId arc) {
-    stamp_[s] = epoch_;
-    pv_[s] = pv;
-    level_[s] = level;
-    arc_[s] = arc;
-    done_[s] = 0;
-  };
-
-  // Min-heap on (Pv, sign): equal Pv settles the lower sign id first, so the order is total.
-  using Item = std::pair<double, SignId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> frontier;
-  touch(goal, 0.0, 0, kNone);
-  frontier.emplace(0.0, goal);
-  while (!frontier.empty()) {
-    const auto [pv, s2] = frontier.top();
-    frontier.pop();
-    if (done_[s2] || pv != pv_[s2]) continue;  // a stale entry
-    done_[s2] = 1;
-    settled_.push_back(s2);
-    if (level_[s2] > max_level_) max_level_ = level_[s2];
-    for (const InArc& in : store.predicting(s2)) {
-      const HypothesisId h = in.id;
-      ++arcs_examined_;
-      const double ce = cost_estimate(store[h], response_cost);  // eqn 4 over t steps
-      // Cm = 0 (or so small that Ce overflows) is no arc at all: nothing is reached through it.
-      if (!std::isfinite(ce)) continue;
-      arc_stamp_[h] = epoch_;
-      arc_cost_[h] = ce;
-      const SignId s1 = in.s1;
-      const double candidate = pv + ce;  // eqn 3: summed along the path
-      if (stamp_[s1] != epoch_) {
-        touch(s1, candidate, level_[s2] + 1, h);
-        frontier.emplace(candidate, s1);
-      } else if (!done_[s1] && (candidate < pv_[s1] || (candidate == pv_[s1] && h < arc_[s1]))) {
-        const bool cheaper = candidate < pv_[s1];
-        pv_[s1] = candidate;
-        level_[s1] = level_[s2] + 1;
-        arc_[s1] = h;
-        if (cheaper) frontier.emplace(candidate, s1);
-      }
-    }
-  }
 }
 
 }  // namespace srse

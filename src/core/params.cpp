@@ -23,6 +23,7 @@ std::string Params::validate() const {
   }
   if (!std::isfinite(dpm_rebuild_epsilon) || dpm_rebuild_epsilon < 0.0)
     return "dpm-epsilon: must be >= 0";
+  if (dpm_budget > kMaxDpmBudget) return "dpm-budget: must be in 0..1000000000000";
   if (!unit_interval(vlpb_gain)) return "vlpb-gain: must be in [0, 1]";
   if (!unit_interval(reward_alpha)) return "reward-alpha: must be in [0, 1]";
   if (!std::isfinite(goal_priority)) return "goal-priority: must be finite";

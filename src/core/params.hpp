@@ -11,6 +11,9 @@
 
 namespace srse {
 
+/// The largest --dpm-budget (a negative value given on a command line wraps past it).
+inline constexpr std::uint64_t kMaxDpmBudget = 1'000'000'000'000;
+
 struct Params {
   double alpha = 0.5;       ///< reinforcement rate α of eqn 2a, 0 <= α <= 1
   double beta = 0.2;        ///< extinction rate β of eqn 2b, 0 <= β <= 1
@@ -22,6 +25,10 @@ struct Params {
   /// A Cm change alters an arc's cost estimate Ce; the DPM is rebuilt when some arc in it
   /// changed by more than this since the DPM was built (0: any change rebuilds).
   double dpm_rebuild_epsilon = 0.0;
+  /// The anytime DPM (srse-model(7)): arcs examined per sense–act cycle while a map is under
+  /// construction, so that construction is spread over several cycles; 0: unlimited (the whole
+  /// map at once).
+  std::uint64_t dpm_budget = 0;
   bool vlpb = false;        ///< valence level pre-bias (paper §4)
   double vlpb_gain = 0.5;   ///< weight of the pre-bias: λ' = λ + (1-λ)·gain/(1+level)
   bool reward_boost = false;  ///< use reward_alpha for corroborations that reach a rewarded goal
@@ -38,6 +45,7 @@ SRSE_FIELDS(Params, "parameter") {
   v("dpm_rebuild_epsilon", s.dpm_rebuild_epsilon), v("vlpb", s.vlpb), v("vlpb_gain", s.vlpb_gain);
   v("reward_boost", s.reward_boost), v("reward_alpha", s.reward_alpha);
   v("goal_priority", s.goal_priority);
+  v("dpm_budget", s.dpm_budget, 2);
 }
 
 }  // namespace srse
