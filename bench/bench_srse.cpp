@@ -12,12 +12,16 @@
 //       grid (no plugin), λ = 0 and no goal, so H stays fixed. The step loop touches only the
 //       hypotheses of the active sign (predictions_per_step shows it), so its work does not
 //       depend on H; whatever growth remains in the time is the memory hierarchy's;
-//   BM_DpmBuild/H
-//       one DPM build towards a corner of the same kind of grid, every hypothesis reachable.
+//   BM_DpmBuild/H, BM_BoostDijkstra/H, BM_DpmIncremental/H
+//       one DPM build towards a corner of the same kind of grid, every hypothesis reachable;
+//       Boost.Graph's dijkstra_shortest_paths on the same reversed graph (CSR) beside it; and
+//       the incremental update after kPerPair arcs' Cm changed, with a full build's time.
 // Fixtures are built once per argument and cached, so that setup is never timed. Every random
 // choice comes from srse::Rng through srse::uniform_below / uniform_unit, so each run of the
 // program does exactly the same work. Not part of the test suite: `meson test --benchmark`.
 #include <benchmark/benchmark.h>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
 
 #include <malloc.h>
 #include <unistd.h>
@@ -25,6 +29,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -377,47 +382,174 @@ void BM_StepSubnormalCm(benchmark::State& state) {
 }
 BENCHMARK(BM_StepSubnormalCm)->Arg(1000);
 
-void BM_DpmBuild(benchmark::State& state) {
-  GridFixture& f = cached_fixture(g_dpm_fixtures, state.range(0), GridSpec{});
-  Agent& agent = *f.agent;
-  const SignId goal = f.sign[0];  // the top-left corner
-  // The arc into the goal from its east neighbour (move W): toggling its Cm marks the map dirty
-  // every iteration, so each dpm() call is one full build towards the same goal.
-  HypothesisId into_goal = kNone;
-  for (const OutArc& arc : agent.hypotheses().activated_by(f.sign[1], 3))
-    if (arc.s2 == goal) into_goal = arc.id;
-  if (into_goal == kNone) {
+/// The DPM benchmarks' graph: the fixture's agent with its goal, and a map of its own built on
+/// the agent's hypotheses (so that the benchmarks time the map alone, not the step loop).
+struct DpmBench {
+  GridFixture* f = nullptr;
+  SignId goal = kNone;
+  HypothesisId into_goal = kNone;  // the arc into the goal from its east neighbour (move W)
+  std::vector<double> costs = std::vector<double>(kResponses, 1.0);
+  DynamicPolicyMap map;
+};
+std::map<std::int64_t, std::unique_ptr<DpmBench>> g_dpm_benches;
+
+DpmBench* dpm_bench(benchmark::State& state) {
+  auto& slot = g_dpm_benches[state.range(0)];
+  if (slot) return slot.get();
+  auto b = std::make_unique<DpmBench>();
+  b->f = &cached_fixture(g_dpm_fixtures, state.range(0), GridSpec{});
+  GridFixture& f = *b->f;
+  b->goal = f.sign[0];  // the top-left corner
+  for (const OutArc& arc : f.agent->hypotheses().activated_by(f.sign[1], 3))
+    if (arc.s2 == b->goal) b->into_goal = arc.id;
+  if (b->into_goal == kNone) {
     state.SkipWithError("no arc into the goal");
-    return;
+    return nullptr;
   }
-  agent.assert_goal(goal, 1.0);  // re-asserting on a later run changes nothing
-  if (!f.dpm_built) {
-    // The first build sizes the map's per-sign and per-arc arrays (not timed).
-    const std::size_t heap_before = heap_bytes();
-    agent.plan();
-    f.dpm_heap_growth = heap_bytes() - std::min(heap_before, heap_bytes());
-    f.dpm_built = true;
-  }
-  bool toggle = false;
-  for (auto _ : state) {
-    toggle = !toggle;
-    agent.set_cm(into_goal, toggle ? 0.85 : 0.9);
-    const DynamicPolicyMap& map = agent.plan();
-    benchmark::DoNotOptimize(map.settled().data());
-  }
-  const DynamicPolicyMap& map = agent.plan();
-  set_grid_counters(state, f);
-  state.counters["dpm_bytes_per_hyp"] =
-      static_cast<double>(f.dpm_heap_growth) / static_cast<double>(agent.hypotheses().size());
+  // The first build copies the graph and sizes the map's arrays (not timed).
+  const std::size_t heap_before = heap_bytes();
+  b->map.build(b->goal, f.agent->hypotheses(), b->costs, f.agent->signs().size());
+  f.dpm_heap_growth = heap_bytes() - std::min(heap_before, heap_bytes());
+  slot = std::move(b);
+  return slot.get();
+}
+
+void set_dpm_counters(benchmark::State& state, const DpmBench& b) {
+  const DynamicPolicyMap& map = b.map;
+  set_grid_counters(state, *b.f);
+  state.counters["dpm_bytes_per_hyp"] = static_cast<double>(b.f->dpm_heap_growth) /
+                                        static_cast<double>(b.f->agent->hypotheses().size());
   state.counters["settled"] = static_cast<double>(map.settled().size());
   state.counters["arcs_examined"] = static_cast<double>(map.arcs_examined());
   state.counters["max_level"] = static_cast<double>(map.max_level());
+}
+
+// One full build towards the corner. Toggling the Cm of the arc into the goal changes one arc
+// every iteration, as a corroboration would; build() reads it again and builds from scratch.
+void BM_DpmBuild(benchmark::State& state) {
+  DpmBench* b = dpm_bench(state);
+  if (b == nullptr) return;
+  Agent& agent = *b->f->agent;
+  bool toggle = false;
+  for (auto _ : state) {
+    toggle = !toggle;
+    agent.set_cm(b->into_goal, toggle ? 0.85 : 0.9);
+    b->map.note_cost_change(b->into_goal);
+    b->map.build(b->goal, agent.hypotheses(), b->costs, agent.signs().size());
+    benchmark::DoNotOptimize(b->map.settled().data());
+  }
+  agent.set_cm(b->into_goal, 0.9);
+  b->map.note_cost_change(b->into_goal);
+  b->map.build(b->goal, agent.hypotheses(), b->costs, agent.signs().size());
+  set_dpm_counters(state, *b);
   // Time per examined arc: the build is O(H log S), so this should grow only slowly with H.
   state.counters["time_per_arc"] = benchmark::Counter(
-      static_cast<double>(map.arcs_examined()) * static_cast<double>(state.iterations()),
+      static_cast<double>(b->map.arcs_examined()) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DpmBuild)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+
+// The same reversed hypothesis graph (an edge s2 -> s1 of weight Ce per hypothesis of finite
+// Ce) as a Boost.Graph compressed_sparse_row_graph, and Boost's Dijkstra from the goal on it:
+// a plain shortest-path search with no levels, no tie rule and no per-arc record, over a graph
+// whose weights are precomputed, as the DPM's copy of the graph is. The graph is built once
+// per argument (not timed); each iteration is one dijkstra_shortest_paths call.
+struct BoostWeight {
+  double w;
+};
+using BoostCsr = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, BoostWeight>;
+std::map<std::int64_t, std::unique_ptr<BoostCsr>> g_boost_graphs;
+
+void BM_BoostDijkstra(benchmark::State& state) {
+  DpmBench* b = dpm_bench(state);
+  if (b == nullptr) return;
+  const HypothesisStore& store = b->f->agent->hypotheses();
+  const auto signs = b->f->agent->signs().size();
+  auto& graph = g_boost_graphs[state.range(0)];
+  if (!graph) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    std::vector<BoostWeight> weights;
+    for (std::size_t h = 0; h < store.size(); ++h) {
+      const Hypothesis& hyp = store[static_cast<HypothesisId>(h)];
+      const double ce = cost_estimate(hyp, b->costs);
+      if (!std::isfinite(ce)) continue;
+      edges.emplace_back(hyp.s2, hyp.s1);
+      weights.push_back(BoostWeight{ce});
+    }
+    graph = std::make_unique<BoostCsr>(boost::edges_are_unsorted_multi_pass, edges.begin(),
+                                       edges.end(), weights.begin(), signs);
+  }
+  std::vector<double> distance(signs);
+  std::vector<std::uint32_t> predecessor(signs);
+  for (auto _ : state) {
+    boost::dijkstra_shortest_paths(
+        *graph, static_cast<std::uint32_t>(b->goal),
+        boost::weight_map(boost::get(&BoostWeight::w, *graph))
+            .distance_map(boost::make_iterator_property_map(distance.begin(),
+                                                            boost::get(boost::vertex_index, *graph)))
+            .predecessor_map(boost::make_iterator_property_map(
+                predecessor.begin(), boost::get(boost::vertex_index, *graph))));
+    benchmark::DoNotOptimize(distance.data());
+  }
+  // The same distances as the DPM's Pv (a check that both searched the same graph).
+  std::size_t differ = 0;
+  for (std::size_t s = 0; s < signs; ++s)
+    if (distance[s] != b->map.pv(static_cast<SignId>(s))) ++differ;
+  state.counters["pv_mismatches"] = static_cast<double>(differ);
+  state.counters["edges"] = static_cast<double>(boost::num_edges(*graph));
+  state.counters["time_per_arc"] = benchmark::Counter(
+      static_cast<double>(boost::num_edges(*graph)) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BoostDijkstra)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+
+// The incremental DPM (paper §2.2's first economy): per iteration, kPerPair random arcs' Cm
+// change (one step's corroborations in this fixture) and update() repairs the map; the next
+// iteration changes the same arcs back, so the graph does not drift. The repaired share says
+// how often the repair applied (the rest were full builds), and build_ms is a full build of
+// the same map timed beside it, for the ratio.
+void BM_DpmIncremental(benchmark::State& state) {
+  DpmBench* b = dpm_bench(state);
+  if (b == nullptr) return;
+  Agent& agent = *b->f->agent;
+  const HypothesisStore& store = agent.hypotheses();
+  const auto signs = agent.signs().size();
+  Rng rng(kSeed, 0x696e'6372);
+  std::vector<std::pair<HypothesisId, double>> changed;  // the arcs changed, with their old Cm
+  const std::size_t repairs_before = b->map.repairs();
+  for (auto _ : state) {
+    if (changed.empty()) {
+      for (std::uint32_t k = 0; k < kPerPair; ++k) {
+        const auto h = uniform_below(rng, static_cast<std::uint32_t>(store.size()));
+        const double cm = store[h].cm;
+        changed.emplace_back(h, cm);
+        // A failure (eqn 2b, β 0.1) or a success (eqn 2a, α 0.1), half and half.
+        agent.set_cm(h, uniform_unit(rng) < 0.5 ? cm - 0.1 * cm : cm + 0.1 * (1.0 - cm));
+        b->map.note_cost_change(h);
+      }
+    } else {
+      for (auto it = changed.rbegin(); it != changed.rend(); ++it) {
+        agent.set_cm(it->first, it->second);
+        b->map.note_cost_change(it->first);
+      }
+      changed.clear();
+    }
+    b->map.update(b->goal, store, b->costs, signs);
+    benchmark::DoNotOptimize(b->map.settled().data());
+  }
+  for (auto it = changed.rbegin(); it != changed.rend(); ++it) {
+    agent.set_cm(it->first, it->second);
+    b->map.note_cost_change(it->first);
+  }
+  state.counters["repaired_share"] =
+      static_cast<double>(b->map.repairs() - repairs_before) / static_cast<double>(state.iterations());
+  const auto start = std::chrono::steady_clock::now();
+  constexpr int kBuilds = 10;
+  for (int i = 0; i < kBuilds; ++i) b->map.build(b->goal, store, b->costs, signs);
+  state.counters["build_ms"] = seconds_since(start) * 1000.0 / kBuilds;
+  set_dpm_counters(state, *b);
+}
+BENCHMARK(BM_DpmIncremental)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
