@@ -270,13 +270,15 @@ Params budgeted(std::uint64_t budget) {
 // was taken in a map still under construction.
 struct Run {
   std::vector<std::uint64_t> hashes;
+  std::vector<std::pair<ResponseId, Mode>> decisions;
   std::size_t partial_steps = 0;
 };
 Run run(std::uint64_t seed, const Params& params) {
   Animat animat(test::open_latent(seed), params, seed);
   Run out;
-  auto record = [&](const Animat& a, const Decision&) {
+  auto record = [&](const Animat& a, const Decision& d) {
     out.hashes.push_back(a.state_hash());
+    out.decisions.emplace_back(d.response, d.mode);
     if (a.agent().dpm().built() && !a.agent().dpm().complete()) ++out.partial_steps;
   };
   for (int trial = 1; trial <= 7; ++trial) {
@@ -295,8 +297,14 @@ TEST_CASE("DPM: the budgeted agent is deterministic, and the budget is felt") {
   REQUIRE(a.hashes.size() > 100);
   CHECK(a.hashes == b.hashes);
   CHECK(a.partial_steps > 0);  // decisions were taken in partial maps
-  CHECK(run(31, Params{}).partial_steps == 0);
-  CHECK(run(31, Params{}).hashes != a.hashes);
+  const Run unlimited = run(31, Params{});
+  CHECK(unlimited.partial_steps == 0);
+  CHECK(unlimited.decisions != a.decisions);  // and they were other decisions
+  // A budget no map here reaches completes every map in its first cycle: the run is the
+  // unlimited one (only the parameter in the hash differs).
+  const Run ample = run(31, budgeted(1'000'000));
+  CHECK(ample.partial_steps == 0);
+  CHECK(ample.decisions == unlimited.decisions);
 }
 
 TEST_CASE("DPM: a budgeted run checkpointed mid-construction continues exactly") {
