@@ -124,11 +124,12 @@ class Agent {
   const HypothesisStore& hypotheses() const { return store_; }
   const GoalList& goals() const { return goals_; }
   const Trace& trace() const { return trace_; }
-  /// The DPM as decide() last built it (the map behind the last valenced choice). Reading it
-  /// never changes the agent: only the step loop builds the map.
+  /// The DPM as decide() last built it (the map behind the last valenced choice); with a
+  /// dpm_budget, as far as its construction has got (a partial map answers for its settled
+  /// signs only). Reading it never changes the agent: only the step loop builds the map.
   const DynamicPolicyMap& dpm() const { return dpm_; }
   /// Brings the DPM up to date for the current top goal, exactly as decide() does first (and
-  /// records VLPB levels). Part of the step loop; exposed for hand-built graphs in tests and
+  /// records VLPB levels): rebuilt or repaired, or with a budget begun again or advanced. Part of the step loop; exposed for hand-built graphs in tests and
   /// benchmarks. Calling it where decide() would not changes the run.
   const DynamicPolicyMap& plan();
   /// The valenced choice (srse-model(7), RESPONSE SELECTION): among the active signs that
