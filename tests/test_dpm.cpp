@@ -258,6 +258,14 @@ TEST_CASE("DPM: a snapshot that does not fit is refused and changes nothing") {
   refused(s);
 }
 
+TEST_CASE("DPM: the budget is checked with the other parameters") {
+  Params p;
+  p.dpm_budget = kMaxDpmBudget;
+  CHECK(p.validate().empty());
+  p.dpm_budget = kMaxDpmBudget + 1;  // where a negative --dpm-budget would wrap to
+  CHECK(p.validate() == "dpm-budget: must be in 0..1000000000000");
+}
+
 namespace {
 
 Params budgeted(std::uint64_t budget) {

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -111,6 +112,8 @@ class FieldHasher {
     for_each_field(x, [this](const char*, const auto& f, auto... since) {
       if constexpr (sizeof...(since) > 0) {
         using F = std::remove_cvref_t<decltype(f)>;
+        static_assert(std::equality_comparable<F>,
+                      "a field added in a later version needs == (to be left out at its default)");
         if ((std::uint32_t(since) + ... + 0) > 1 && f == F{}) return;
       }
       write_value(*this, f);
