@@ -83,7 +83,7 @@ TEST_CASE("a divergence is reported at its event or seek point, naming what diff
   // The marks of every event: the generator's state, and the response a step took.
   for (std::size_t at : {std::size_t(0), std::size_t(37), clean.events.size() - 1}) {
     ReplayData d = clean;
-    d.events[at].rng_state ^= 1;
+    d.events[at].rng_mark ^= 1;
     ReplayPlayer player(std::move(d), h);
     const auto div = player.verify();
     REQUIRE(div.has_value());

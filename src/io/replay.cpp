@@ -22,7 +22,7 @@ const char* event_name(EventKind k) {
 
 namespace {
 
-// The events are one byte string, packed by hand (srse-files(5)): a step is 11 bytes, and
+// The events are one byte string, packed by hand (srse-files(5)): a step is 5 bytes, and
 // packing it costs a few nanoseconds, where an archive value by value cost ten times more.
 // Operator command and response are LEB128 varints of the value plus one (kNone is 0).
 void put(std::string& out, std::uint64_t v, int n) {
@@ -38,8 +38,8 @@ void put_text(std::string& out, const std::string& s) {
 }  // namespace
 
 void pack_event(std::string& out, const ReplayEvent& e) {
-  if (e.kind == EventKind::kStep) {  // the common case, in one append: 11 bytes at most 19
-    char b[19];
+  if (e.kind == EventKind::kStep) {  // the common case, in one append: 5 bytes, at most 13
+    char b[13];
     std::size_t n = 0;
     b[n++] = static_cast<char>(EventKind::kStep);
     for (std::uint32_t v : {e.operator_command, e.response}) {
@@ -47,7 +47,7 @@ void pack_event(std::string& out, const ReplayEvent& e) {
       while (x >= 0x80) b[n++] = static_cast<char>((x & 0x7f) | 0x80), x >>= 7;
       b[n++] = static_cast<char>(x);
     }
-    for (int i = 0; i < 8; ++i) b[n++] = static_cast<char>(e.rng_state >> (8 * i));
+    for (int i = 0; i < 2; ++i) b[n++] = static_cast<char>(e.rng_mark >> (8 * i));
     out.append(b, n);
     return;
   }
@@ -66,7 +66,7 @@ void pack_event(std::string& out, const ReplayEvent& e) {
       break;
     case EventKind::kRemoveGoal: put_text(out, e.sign); break;
   }
-  put(out, e.rng_state, 8);
+  put(out, e.rng_mark, 2);
 }
 
 namespace {
@@ -101,7 +101,7 @@ struct EventReader {
 };
 
 std::vector<ReplayEvent> unpack_events(std::string_view bytes, std::uint64_t count) {
-  if (count > bytes.size() / 9)
+  if (count > bytes.size() / 3)
     throw FormatError("payload: " + std::to_string(count) + " replay events cannot fit in " +
                       std::to_string(bytes.size()) + " bytes");
   std::vector<ReplayEvent> events(count);
@@ -131,7 +131,7 @@ std::vector<ReplayEvent> unpack_events(std::string_view bytes, std::uint64_t cou
         break;
       case EventKind::kRemoveGoal: e.sign = r.text(); break;
     }
-    e.rng_state = r.get(8);
+    e.rng_mark = static_cast<std::uint16_t>(r.get(2));
   }
   if (r.pos != bytes.size())
     throw FormatError("payload: " + std::to_string(bytes.size() - r.pos) + " bytes after the replay events");
@@ -243,7 +243,7 @@ CEREAL_CLASS_VERSION(srse::ReplayData, 1)
 namespace srse {
 
 void stamp_event(ReplayEvent& e, const Animat& a, const Decision& d) {
-  e.rng_state = a.agent().rng().raw_state();
+  e.rng_mark = rng_mark(a.agent().rng().raw_state());
   e.response = e.kind == EventKind::kStep ? d.response : kNone;
 }
 
@@ -280,7 +280,7 @@ void close_recording(ReplayData& data, std::uint64_t at, const Animat& animat) {
 std::string check_event(const ReplayData& data, std::size_t index, const Animat& animat,
                         const Decision& decision) {
   const ReplayEvent& e = data.events.at(index);
-  if (animat.agent().rng().raw_state() != e.rng_state) return "the RNG";
+  if (rng_mark(animat.agent().rng().raw_state()) != e.rng_mark) return "the RNG";
   if (e.kind == EventKind::kStep && decision.response != e.response) return "the response";
   const std::uint64_t at = index + 1;
   const auto it = std::lower_bound(data.checkpoints.begin(), data.checkpoints.end(), at,

@@ -45,8 +45,16 @@ struct ReplayEvent {
   double priority = 1.0;                    ///< kAssertGoal
   // The run's marks after the event (cheap to take at every event).
   std::uint32_t response = kNone;           ///< kStep: the response taken
-  std::uint64_t rng_state = 0;              ///< the agent's generator (raw pcg32 state)
+  std::uint16_t rng_mark = 0;               ///< the agent's generator: rng_mark(raw pcg32 state)
 };
+
+/// The generator's mark after an event: its 64-bit raw state folded to 16 bits (xor of the four
+/// 16-bit words). Two bytes an event instead of eight: a divergence changes the state, and
+/// misses the mark with odds of 1 in 65536 at that event; the next seek point compares the
+/// whole state anyway (srse-files(5), "Replay payload").
+constexpr std::uint16_t rng_mark(std::uint64_t raw) {
+  return static_cast<std::uint16_t>(raw ^ (raw >> 16) ^ (raw >> 32) ^ (raw >> 48));
+}
 
 /// A stored state: the animat after `at` events, and its encoding (a Cereal archive of its
 /// own), which is what the file holds; it is made once, when the state is stored.
@@ -141,7 +149,7 @@ class ReplayRecorder {
   void write(const std::filesystem::path& path, const Animat& animat);
 
  private:
-  ReplayData data_;  // all but the events, which are kept packed: a step is 11 bytes
+  ReplayData data_;  // all but the events, which are kept packed: a step is 5 bytes
   std::string packed_;
   std::uint64_t count_ = 0;
   SeekSchedule seeks_;
