@@ -222,6 +222,10 @@ TEST_CASE("a stored state is kept as a delta against the initial state where tha
                     "payload: a seek point's delta reads past the initial state");
   CHECK_THROWS_WITH(apply_state_delta("abc", std::string("\x01\x05xy", 4)),
                     "payload: a seek point's delta is truncated");
+  // Given bytes past the base's end, then a run that copies nothing: legal (the encoder never
+  // writes it, but it is well formed), where it once threw std::out_of_range (a fuzz finding,
+  // tests/fuzz/regressions/replay_payload).
+  CHECK(apply_state_delta("ab", std::string("\x00\x04wxyz\x00\x01!", 9)) == "wxyz!");
   // In a recording the seek points come back whole (the verify, seek and stable-image tests
   // read them through their deltas); scripts/bench-record shows what the deltas save.
 }

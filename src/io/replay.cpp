@@ -190,9 +190,11 @@ std::string apply_state_delta(std::string_view base, std::string_view delta) {
   std::string out;
   while (r.pos < delta.size()) {
     const std::uint64_t copy = varint(), given = varint();
-    if (copy > 0 && (out.size() > base.size() || copy > base.size() - out.size()))
-      throw FormatError("payload: a seek point's delta reads past the initial state");
-    out.append(base.substr(out.size(), copy));
+    if (copy > 0) {  // (no substr at all for none: out may already be longer than the base)
+      if (out.size() > base.size() || copy > base.size() - out.size())
+        throw FormatError("payload: a seek point's delta reads past the initial state");
+      out.append(base.substr(out.size(), copy));
+    }
     if (given > delta.size() - r.pos) throw FormatError("payload: a seek point's delta is truncated");
     out.append(delta.substr(r.pos, given));
     r.pos += given;
