@@ -266,7 +266,7 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
   FrameHeader version = h;
   version.plugin_version = "0.9.0";
   CHECK_THAT(rejection(reframed(version)),
-             Catch::Matchers::StartsWith("plugin: written by grid-maze 0.9.0, this is grid-maze 1.1.0"));
+             Catch::Matchers::StartsWith("plugin: written by grid-maze 0.9.0, this is grid-maze 1.2.0"));
 
   FrameHeader world = h;
   world.world_hash ^= 1;

@@ -16,7 +16,7 @@ expect 2 "srse: frobnicate: unknown command" -- "$srse" frobnicate
 expect 0 "" -- "$srse" run --help
 expect 0 "" -- "$srse" worlds --help
 expect 0 "" -- "$srse" worlds
-grep -q '^grid-maze *1.1.0' "$tmp/out" || { echo "FAIL: srse worlds does not list grid-maze 1.1.0"; fails=$((fails + 1)); }
+grep -q '^grid-maze *1.2.0' "$tmp/out" || { echo "FAIL: srse worlds does not list grid-maze 1.2.0"; fails=$((fails + 1)); }
 expect 2 "missing WORLD-FILE" -- "$srse" run
 expect 2 "unrecognised option" -- "$srse" run "$maze" --no-such-option
 expect 2 "--trials" -- "$srse" run "$maze" --trials 0

@@ -1,6 +1,7 @@
 // tests/test_maze.cpp — the .maze parser, the latent-learning maze and the grid-maze world.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <set>
@@ -197,9 +198,9 @@ TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maz
       {"duplicate key", "name: a\n; c\nname: b\nSG\n",
        "t.maze:3:1: duplicate header key 'name' (first given on line 1)"},
       {"unknown key", "name: a\ncolour: red\nSG\n",
-       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask)"},
+       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask, perception)"},
       {"keys are case-sensitive", "Name: a\nSG\n",
-       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask)"},
+       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask, perception)"},
       {"another plugin's file", "name: a\nplugin: t-maze\nSG\n",
        "t.maze:2:9: plugin must be 'grid-maze', not 't-maze'"},
       {"bad mask", "name: a\nmask:  wall\nSG\n",
@@ -313,7 +314,7 @@ TEST_CASE("grid-maze: info", "[maze][world]") {
   const auto world = srse::create_grid_maze(latent_config());
   const srse::WorldInfo& info = world->info();
   CHECK(info.name == "grid-maze");
-  CHECK(info.version == "1.1.0");
+  CHECK(info.version == "1.2.0");
   CHECK(info.world_name == "latent-33-v1");
   REQUIRE(info.tokens.size() == 33);
   CHECK(info.tokens.front() == "loc:1,1");
@@ -615,4 +616,190 @@ TEST_CASE("grid-maze: bad mask parameters are rejected with one line", "[maze][w
   rejects({{"mask", ""}}, "grid-maze: parameter mask: '' is not walls or none");
   rejects({{"mask", "walls"}, {"mask", "none"}}, "grid-maze: parameter 'mask' given twice");
   rejects({{"mask", "walls"}, {"slip", "0.1"}}, "grid-maze: unknown parameter 'slip'");
+}
+
+// --------------------------------------------------------------------------------------------
+// Perception: place (the default) or walls
+// --------------------------------------------------------------------------------------------
+
+namespace {
+
+// The name a cell of `rows` (the grid lines as written, ragged) should have under walls
+// perception, from the characters themselves: a side is a wall when the neighbour is '#', past
+// the end of its row or outside the grid.
+std::string expected_walls_name(const std::vector<std::string>& rows, int r, int c) {
+  if (rows[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] == 'G') return "end";
+  const auto open = [&](int rr, int cc) {
+    if (rr < 0 || cc < 0 || rr >= static_cast<int>(rows.size())) return false;
+    const std::string& row = rows[static_cast<std::size_t>(rr)];
+    return cc < static_cast<int>(row.size()) && row[static_cast<std::size_t>(cc)] != '#';
+  };
+  const int dr[] = {-1, 0, 1, 0}, dc[] = {0, 1, 0, -1};
+  std::string name = "walls:";
+  for (int d = 0; d < 4; ++d) name += open(r + dr[d], c + dc[d]) ? '-' : "NESW"[d];
+  return name;
+}
+
+// Puts the robot of `w` on (r, c) through its saved state (bytes 4 and 8: row and column).
+void put_robot(GridMazeWorld& w, int r, int c) {
+  std::vector<std::uint8_t> state = w.save();
+  state[4] = static_cast<std::uint8_t>(r);
+  state[8] = static_cast<std::uint8_t>(c);
+  w.load(state);
+}
+
+std::string token_name_at(const GridMazeWorld& w) {
+  const auto tokens = observed(w);
+  REQUIRE(tokens.size() == 1);
+  return w.info().tokens.at(tokens[0]);
+}
+
+}  // namespace
+
+TEST_CASE("parse_maze: the perception header", "[maze][perception]") {
+  CHECK(srse::maze::parse_maze("name: a\nSG\n", "t.maze").perception == srse::maze::Perception::kPlace);
+  CHECK(srse::maze::parse_maze("name: a\nperception: place\nSG\n", "t.maze").perception ==
+        srse::maze::Perception::kPlace);
+  const MazeFile walls = srse::maze::parse_maze("name: a\nperception:  walls \nSG\n", "t.maze");
+  CHECK(walls.perception == srse::maze::Perception::kWalls);
+  CHECK(walls.header.back() == std::pair<std::string, std::string>{"perception", "walls"});
+  const std::pair<std::string, std::string> bad[] = {
+      {"name: a\nperception: wall\nSG\n", "t.maze:2:13: perception must be 'place' or 'walls', not 'wall'"},
+      {"name: a\nperception:   Walls\nSG\n",
+       "t.maze:2:15: perception must be 'place' or 'walls', not 'Walls'"},
+      {"name: a\nperception:\nSG\n", "t.maze:2:12: perception must be 'place' or 'walls', not ''"},
+      {"name: a\nperception: aliased\nSG\n",
+       "t.maze:2:13: perception must be 'place' or 'walls', not 'aliased'"},
+      {"name: a\nperception: walls\n; c\nperception: walls\nSG\n",
+       "t.maze:4:1: duplicate header key 'perception' (first given on line 2)"},
+      {"name: a\nSG\nperception: walls\n", "t.maze:3:1: header line after the grid (header lines come first)"},
+  };
+  for (const auto& [text, message] : bad) {
+    INFO(text);
+    const std::string error = parse_error(text);
+    CHECK(error == message);
+    CHECK(error.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("grid-maze: walls perception gives each cell the token of its wall configuration",
+          "[maze][world][perception]") {
+  // Ragged rows (missing cells are walls), cells on every edge of the grid, and two cells with
+  // the same walls: (0,1) and (2,1), both walled north and south.
+  const std::vector<std::string> rows = {"S..", ".#.G", "..."};
+  std::string text = "name: small\nperception: walls\n";
+  for (const auto& r : rows) text += r + "\n";
+  GridMazeWorld w = world_from_text(text);
+  CHECK(w.perception() == srse::maze::Perception::kWalls);
+  const auto& tokens = w.info().tokens;
+
+  // The tokens are the names of the cells, each once, in the row-major order of the first cell
+  // that has it; every open cell perceives its own.
+  std::vector<std::string> expected_tokens;
+  for (const auto& [r, c] : w.maze().open_cells) {
+    const std::string name = expected_walls_name(rows, r, c);
+    INFO("cell " << r << "," << c << ": " << name);
+    if (std::find(expected_tokens.begin(), expected_tokens.end(), name) == expected_tokens.end())
+      expected_tokens.push_back(name);
+    put_robot(w, r, c);
+    CHECK(token_name_at(w) == name);
+    CHECK(tokens.at(w.token_at(r, c)) == name);
+  }
+  CHECK(tokens == expected_tokens);
+  CHECK(tokens.size() == w.maze().open_cells.size() - 1);  // 9 cells, one name shared by two
+  // A few by hand, to hold the derivation above to the spelling of srse-maze(5).
+  CHECK(tokens.front() == "walls:N--W");      // S: the grid's edge north and west
+  CHECK(tokens.at(w.token_at(0, 1)) == "walls:N-S-");
+  CHECK(w.token_at(2, 1) == w.token_at(0, 1));
+  CHECK(tokens.at(w.token_at(0, 2)) == "walls:NE--");  // east: past the end of a short row
+  CHECK(tokens.at(w.token_at(1, 2)) == "walls:---W");
+  CHECK(w.token_at(1, 1) == srse::kNone);
+  CHECK(tokens[w.info().end_token] == "end");
+  CHECK(w.token_at(1, 3) == w.info().end_token);
+
+  // Walking: what the robot perceives follows its cell; the responses are as ever.
+  w.reset(0);
+  CHECK(token_name_at(w) == "walls:N--W");
+  w.act(GridMazeWorld::kEast);
+  CHECK(token_name_at(w) == "walls:N-S-");
+  w.act(GridMazeWorld::kSouth);  // into the wall: stays
+  CHECK(token_name_at(w) == "walls:N-S-");
+  w.act(GridMazeWorld::kEast);
+  w.act(GridMazeWorld::kSouth);
+  w.act(GridMazeWorld::kEast);
+  CHECK(w.done());
+  CHECK(token_name_at(w) == "end");
+  CHECK(w.steps() == 5);
+}
+
+TEST_CASE("grid-maze: perception is configuration, not state; place is the world as before",
+          "[maze][world][perception]") {
+  const std::string grid = "#####\n#S..#\n#.#G#\n#...#\n#####\n";
+  GridMazeWorld place = world_from_text("name: m\n" + grid);
+  GridMazeWorld named_place = world_from_text("name: m\nperception: place\n" + grid);
+  GridMazeWorld walls = world_from_text("name: m\nperception: walls\n" + grid);
+  CHECK(place.perception() == srse::maze::Perception::kPlace);
+  CHECK(named_place.info().tokens == place.info().tokens);
+  CHECK(named_place.info().end_token == place.info().end_token);
+  REQUIRE(place.info().tokens.size() == place.maze().open_cells.size());
+  for (std::size_t i = 0; i < place.maze().open_cells.size(); ++i) {
+    const auto [r, c] = place.maze().open_cells[i];
+    CHECK(place.info().tokens[i] == "loc:" + std::to_string(r) + "," + std::to_string(c));
+  }
+  // The same responses, the same states: only the names of what is perceived differ.
+  for (const auto r : {GridMazeWorld::kEast, GridMazeWorld::kEast, GridMazeWorld::kSouth,
+                       GridMazeWorld::kWest, GridMazeWorld::kSouth}) {
+    place.act(r);
+    walls.act(r);
+    CHECK(walls.save() == place.save());
+    CHECK(walls.state_hash() == place.state_hash());
+    CHECK(legal(walls) == legal(place));
+  }
+  CHECK(walls.done() == place.done());
+}
+
+TEST_CASE("grid-maze: the perception parameter overrides the header; bad ones are one line",
+          "[maze][world][perception]") {
+  const MazeFile plain = srse::maze::parse_maze("name: m\nS.G\n", "t.maze");
+  const MazeFile walled = srse::maze::parse_maze("name: m\nperception: walls\nS.G\n", "t.maze");
+  const auto with = [](const MazeFile& m, std::vector<std::pair<std::string, std::string>> params) {
+    srse::WorldConfig config;
+    config.params = std::move(params);
+    return GridMazeWorld(m, config);
+  };
+  CHECK(GridMazeWorld(plain, srse::WorldConfig{}).info().tokens ==
+        std::vector<std::string>{"loc:0,0", "loc:0,1", "loc:0,2"});
+  CHECK(GridMazeWorld(walled, srse::WorldConfig{}).info().tokens ==
+        std::vector<std::string>{"walls:N-SW", "walls:N-S-", "end"});
+  CHECK(with(plain, {{"perception", "walls"}}).info().tokens == GridMazeWorld(walled, {}).info().tokens);
+  CHECK(with(walled, {{"perception", "place"}}).info().tokens == GridMazeWorld(plain, {}).info().tokens);
+  const GridMazeWorld both = with(plain, {{"mask", "walls"}, {"perception", "walls"}});
+  CHECK(both.mask() == srse::maze::Mask::kWalls);
+  CHECK(both.perception() == srse::maze::Perception::kWalls);
+
+  const auto rejects = [&](std::vector<std::pair<std::string, std::string>> params, const std::string& message) {
+    INFO(message);
+    CHECK_THROWS_MATCHES(with(plain, std::move(params)), srse::WorldError, Message(message));
+  };
+  rejects({{"perception", "wall"}}, "grid-maze: parameter perception: 'wall' is not place or walls");
+  rejects({{"perception", ""}}, "grid-maze: parameter perception: '' is not place or walls");
+  rejects({{"perception", "Walls"}}, "grid-maze: parameter perception: 'Walls' is not place or walls");
+  rejects({{"perception", "walls"}, {"perception", "walls"}}, "grid-maze: parameter 'perception' given twice");
+  rejects({{"perception", "walls"}, {"mask", "walls"}, {"mask", "none"}}, "grid-maze: parameter 'mask' given twice");
+  rejects({{"perception", "walls"}, {"perceptions", "walls"}}, "grid-maze: unknown parameter 'perceptions'");
+}
+
+TEST_CASE("grid-maze: under walls perception the overlay marks every cell of a token", "[maze][world][perception]") {
+  GridMazeWorld w = world_from_text("name: small\nperception: walls\nS..\n.#.G\n...\n");
+  w.reset(0);
+  srse::Overlay overlay;
+  overlay.path_tokens = {w.token_at(0, 1), 999};  // walls:N-S-, at (0,1) and (2,1)
+  overlay.goal_tokens = {w.info().end_token};
+  srse::Canvas canvas(4, 3);
+  w.render(canvas, overlay);
+  CHECK(canvas.row_text(0) == "@*.#");
+  CHECK(canvas.row_text(1) == ".#.g");
+  CHECK(canvas.row_text(2) == ".*.#");
+  CHECK(canvas.at(1, 2).style == srse::CellStyle::kPath);
+  CHECK(canvas.at(3, 1).style == srse::CellStyle::kGoal);
 }

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstring>
+#include <map>
 #include <string_view>
 #include <utility>
 
@@ -35,33 +36,69 @@ GridMazeWorld::GridMazeWorld(const WorldConfig& config)
     : GridMazeWorld(maze::load_maze(config.world_file), config) {}
 
 GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
-    : maze_(std::move(maze)), seed_(config.seed), mask_(maze_.mask) {
-  // One parameter, mask; a misspelt key must not silently run the wrong experiment.
-  bool mask_given = false;
+    : maze_(std::move(maze)),
+      seed_(config.seed),
+      mask_(maze_.mask),
+      perception_(maze_.perception) {
+  // Two parameters, mask and perception; a misspelt key must not silently run the wrong
+  // experiment.
+  bool mask_given = false, perception_given = false;
   for (const auto& [key, value] : config.params) {
-    if (key != "mask") fail("unknown parameter '" + key + "'");
-    if (mask_given) fail("parameter 'mask' given twice");
-    const auto mask = maze::parse_mask(value);
-    if (!mask) fail("parameter mask: '" + value + "' is not walls or none");
-    mask_ = *mask;
-    mask_given = true;
+    if (key != "mask" && key != "perception") fail("unknown parameter '" + key + "'");
+    bool& given = key == "mask" ? mask_given : perception_given;
+    if (given) fail("parameter '" + key + "' given twice");
+    given = true;
+    if (key == "mask") {
+      const auto mask = maze::parse_mask(value);
+      if (!mask) fail("parameter mask: '" + value + "' is not walls or none");
+      mask_ = *mask;
+    } else {
+      const auto perception = maze::parse_perception(value);
+      if (!perception) fail("parameter perception: '" + value + "' is not place or walls");
+      perception_ = *perception;
+    }
   }
 
   info_.name = kPluginName;
   info_.version = srse_world_version;  // SRSE_WORLD_PLUGIN below: the version, written once
   info_.world_name = maze_.name;
   for (const char* r : kResponseNames) info_.responses.push_back(ResponseInfo{r, 1.0});
-  token_of_cell_.assign(
-      static_cast<std::size_t>(maze_.rows) * static_cast<std::size_t>(maze_.cols), kNone);
-  for (const auto& [r, c] : maze_.open_cells) {
-    const auto token = static_cast<std::uint32_t>(info_.tokens.size());
-    token_of_cell_[static_cast<std::size_t>(r) * static_cast<std::size_t>(maze_.cols) +
-                   static_cast<std::size_t>(c)] = token;
-    info_.tokens.push_back("loc:" + std::to_string(r) + "," + std::to_string(c));
-  }
-  info_.end_token = token_at(maze_.end_row, maze_.end_col);
+  build_tokens();
   row_ = maze_.start_row;
   col_ = maze_.start_col;
+}
+
+// The tokens are the distinct names of the open cells in the row-major order of the first cell
+// that has each, so under place perception token i is open cell i, as it always was.
+void GridMazeWorld::build_tokens() {
+  token_of_cell_.assign(
+      static_cast<std::size_t>(maze_.rows) * static_cast<std::size_t>(maze_.cols), kNone);
+  std::map<std::string, std::uint32_t> token_named;  // for lookup only, never iterated
+  for (const auto& [r, c] : maze_.open_cells) {
+    std::string name = cell_token_name(r, c);
+    auto [it, is_new] =
+        token_named.emplace(std::move(name), static_cast<std::uint32_t>(info_.tokens.size()));
+    if (is_new) {
+      info_.tokens.push_back(it->first);
+      cells_of_token_.emplace_back();
+    }
+    token_of_cell_[static_cast<std::size_t>(r) * static_cast<std::size_t>(maze_.cols) +
+                   static_cast<std::size_t>(c)] = it->second;
+    cells_of_token_[it->second].emplace_back(r, c);
+  }
+  info_.end_token = token_at(maze_.end_row, maze_.end_col);
+}
+
+std::string GridMazeWorld::cell_token_name(int row, int col) const {
+  if (perception_ == maze::Perception::kPlace)
+    return "loc:" + std::to_string(row) + "," + std::to_string(col);
+  if (row == maze_.end_row && col == maze_.end_col) return "end";  // the food box is recognisable
+  // For N, E, S and W in turn, the direction's letter if that side is a wall (or the grid's
+  // edge), '-' if it is open.
+  std::string name = "walls:";
+  for (std::size_t d = 0; d < kResponseNames.size(); ++d)
+    name += maze_.is_open(row + kDeltaRow[d], col + kDeltaCol[d]) ? '-' : kResponseNames[d][0];
+  return name;
 }
 
 std::uint32_t GridMazeWorld::token_at(int row, int col) const {
@@ -162,13 +199,13 @@ void GridMazeWorld::render(Canvas& canvas, const Overlay& overlay) const {
       }
     }
   }
-  // Tokens are indices into open_cells, so the cell of a token is one lookup away. The overlay
+  // Every cell that shows a token is marked: one under place perception, all the cells of a
+  // wall configuration under walls, since the token stands for each of them alike. The overlay
   // comes from the host and may name tokens this world never reported; those are skipped.
   const auto mark = [&](const std::vector<std::uint32_t>& tokens, char ch, CellStyle style) {
     for (const std::uint32_t t : tokens) {
-      if (t >= maze_.open_cells.size()) continue;
-      const auto [r, c] = maze_.open_cells[t];
-      canvas.put(c, r, ch, style);
+      if (t >= cells_of_token_.size()) continue;
+      for (const auto& [r, c] : cells_of_token_[t]) canvas.put(c, r, ch, style);
     }
   };
   mark(overlay.path_tokens, '*', CellStyle::kPath);
@@ -182,4 +219,4 @@ std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
 
 }  // namespace srse
 
-SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.1.0")
+SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.2.0")

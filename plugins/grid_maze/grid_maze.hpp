@@ -1,12 +1,24 @@
 // grid_maze/grid_maze.hpp — the grid-maze world plugin (plugin name "grid-maze").
 //
 // A robot moves through a maze of square cells read from a `.maze` file (maze_file.hpp,
-// srse-maze(5)). It is the world of the paper's latent-learning experiment (§3.2, figure 2):
-// every open cell is a recognisable location, and the robot perceives exactly one token, the
-// location it stands on, named `loc:<row>,<col>` (0-based; row 0 is the first grid line of the
-// file). The robot has four responses, N, E, S and W, each costing 1.0; each moves it one cell,
-// and a move into a wall, or off the edge of the grid, leaves it where it is. A trial starts with
-// the robot on the start cell 'S' and is over when it stands on the end location 'G'.
+// srse-maze(5)). It is the world of the paper's latent-learning experiment (§3.2, figure 2). The
+// robot has four responses, N, E, S and W, each costing 1.0; each moves it one cell, and a move
+// into a wall, or off the edge of the grid, leaves it where it is. A trial starts with the robot
+// on the start cell 'S' and is over when it stands on the end location 'G'.
+//
+// Perception (the `perception` parameter, else the file's `perception:` line, else place): the
+// robot perceives exactly one token, that of the cell it stands on.
+//   place  every open cell is a recognisable location, `loc:<row>,<col>` (0-based; row 0 is the
+//          first grid line of the file) — the world as it was before the setting existed.
+//   walls  a cell is known only by which of its four sides are walls (or the grid's edge):
+//          `walls:` and for N, E, S, W in turn that letter for a wall, '-' for an opening, so
+//          `walls:-E-W` is a north-south corridor and `walls:N---` a T-junction open to E, S and
+//          W; the end location is `end` (the food box is recognisable, as in tmaze's aliased
+//          mode). Cells alike look alike: the perceptual aliasing of §2.3.
+// The tokens are the distinct names in the row-major order of the first open cell with each
+// (so under place, token i is open cell i); under walls only the configurations that occur.
+// The end token is the end location's. Like the mask, the setting is configuration, neither
+// saved nor hashed: the state is the robot's cell, whatever it perceives there.
 //
 // Availability (legal_responses(), the ABI's action mask) is the `mask` setting: `none` (the
 // default) lists all four responses always, exactly as before the mask existed; `walls` lists
@@ -16,9 +28,10 @@
 // Acting on an unlisted response is what it always was: the robot stays where it is, and the
 // step counts. The setting is configuration, not state: it is neither saved nor hashed.
 //
-// Parameters (WorldConfig::params): `mask=walls|none`, which overrides the file's `mask:` header
-// line. A bad value is rejected with `grid-maze: parameter mask: 'X' is not walls or none`, a
-// repeated key with `grid-maze: parameter 'mask' given twice`, and any other key with
+// Parameters (WorldConfig::params): `mask=walls|none` and `perception=place|walls`, which
+// override the file's `mask:` and `perception:` header lines. A bad value is rejected with
+// `grid-maze: parameter mask: 'X' is not walls or none` (`... perception: 'X' is not place or
+// walls`), a repeated key with `grid-maze: parameter 'mask' given twice`, and any other key with
 // `grid-maze: unknown parameter 'KEY'`. The world has no randomness; the seed is kept only so
 // the world behaves like every other plugin.
 //
@@ -49,6 +62,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <srse/types.hpp>
@@ -76,7 +90,7 @@ class GridMazeWorld : public World {
   /// Robot to 'S', step count to 0. The seed is stored, nothing else: the state after reset
   /// depends on nothing that came before.
   void reset(std::uint64_t seed) override;
-  /// Exactly one token: the robot's location.
+  /// Exactly one token: the robot's cell's (its location, or its walls; see perception()).
   void observe(std::vector<std::uint32_t>& tokens) const override;
   /// Moves the robot (walls and the grid's edge block it) and counts one step, also when the
   /// move is blocked and also after done(). response >= 4 throws WorldError, state unchanged.
@@ -98,8 +112,9 @@ class GridMazeWorld : public World {
   /// FNV-1a over row, column and steps (each as u64), the saved state in order.
   std::uint64_t state_hash() const override;
   /// One canvas cell per maze cell (x = column, y = row): '#' walls, '.' open cells, 'G' the end
-  /// location, then '*' on overlay path tokens, 'g' on goal tokens, and '@' on the robot last.
-  /// Token indices out of range are ignored; so are cells outside the canvas.
+  /// location, then '*' on every cell of an overlay path token, 'g' on every cell of a goal
+  /// token (under walls perception a token has all the cells of its configuration), and '@' on
+  /// the robot last. Token indices out of range are ignored; so are cells outside the canvas.
   void render(Canvas& canvas, const Overlay& overlay) const override;
 
   const maze::MazeFile& maze() const { return maze_; }
@@ -109,17 +124,26 @@ class GridMazeWorld : public World {
   std::uint64_t seed() const { return seed_; }
   /// The mask in force: the `mask` parameter if given, else the file's `mask:` line, else none.
   maze::Mask mask() const { return mask_; }
+  /// The perception in force: the `perception` parameter if given, else the file's
+  /// `perception:` line, else place.
+  maze::Perception perception() const { return perception_; }
   /// The token of an open cell, or kNone for walls and cells outside the grid.
   std::uint32_t token_at(int row, int col) const;
 
  private:
+  void build_tokens();
+  /// The token name of open cell (row, col) under perception_.
+  std::string cell_token_name(int row, int col) const;
+
   maze::MazeFile maze_;
   WorldInfo info_;
   std::vector<std::uint32_t> token_of_cell_;  // rows x cols, row-major; kNone on walls
+  std::vector<std::vector<std::pair<int, int>>> cells_of_token_;  // per token, row-major
   int row_ = 0, col_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t seed_ = 0;
   maze::Mask mask_ = maze::Mask::kNone;
+  maze::Perception perception_ = maze::Perception::kPlace;
 };
 
 /// The plugin's factory (exported as `srse_create_world`): a GridMazeWorld from `config`.

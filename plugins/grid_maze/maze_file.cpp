@@ -16,7 +16,8 @@
 namespace srse::maze {
 namespace {
 
-constexpr std::array<const char*, 4> kAllowedKeys = {"name", "plugin", "description", "mask"};
+constexpr std::array<const char*, 5> kAllowedKeys = {"name", "plugin", "description", "mask",
+                                                     "perception"};
 constexpr std::string_view kPluginName = "grid-maze";
 
 [[noreturn]] void fail(const std::string& file, int line, int col, const std::string& reason) {
@@ -109,8 +110,11 @@ void MazeParser::read_header_line(const HeaderLine& h) {
     reader_.fail_value(h, "plugin must be 'grid-maze', not '" + h.value + "'");
   if (h.key == "mask" && !parse_mask(h.value))
     reader_.fail_value(h, "mask must be 'walls' or 'none', not '" + h.value + "'");
+  if (h.key == "perception" && !parse_perception(h.value))
+    reader_.fail_value(h, "perception must be 'place' or 'walls', not '" + h.value + "'");
   if (h.key == "name") maze_.name = h.value;
   if (h.key == "mask") maze_.mask = *parse_mask(h.value);
+  if (h.key == "perception") maze_.perception = *parse_perception(h.value);
   maze_.header.emplace_back(h.key, h.value);
 }
 
@@ -193,6 +197,12 @@ MazeFile MazeParser::finish() {
 std::optional<Mask> parse_mask(std::string_view text) {
   if (text == "none") return Mask::kNone;
   if (text == "walls") return Mask::kWalls;
+  return std::nullopt;
+}
+
+std::optional<Perception> parse_perception(std::string_view text) {
+  if (text == "place") return Perception::kPlace;
+  if (text == "walls") return Perception::kWalls;
   return std::nullopt;
 }
 

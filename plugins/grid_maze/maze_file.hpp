@@ -7,6 +7,7 @@
 //   plugin: grid-maze        (optional; if present it must say grid-maze)
 //   description: free text   (optional)
 //   mask: walls              (optional: walls or none, the default; see grid_maze.hpp)
+//   perception: walls        (optional: place, the default, or walls; see grid_maze.hpp)
 //   #########
 //   #...G####
 //   #.##.####
@@ -21,8 +22,8 @@
 // FILES), which checks its keys, tabs and control characters; the values and the grid are checked
 // here. Rules the parser enforces, each failure reported as a WorldError whose what() is exactly one
 // line `file:line:col: reason` (1-based line and column of the offending character):
-//   - only the keys name, plugin, description and mask; each at most once; `name` non-empty;
-//     `mask` is `walls` or `none`;
+//   - only the keys name, plugin, description, mask and perception; each at most once; `name`
+//     non-empty; `mask` is `walls` or `none`; `perception` is `place` or `walls`;
 //   - header lines come before the grid; the first line that is neither a comment, nor blank,
 //     nor `key: value` starts the grid;
 //   - blank lines (empty or spaces only) may come anywhere before the grid and after it, but a
@@ -53,6 +54,15 @@ enum class Mask { kNone, kWalls };
 /// "none" or "walls" (the `mask` header value and the `mask` parameter); nullopt otherwise.
 std::optional<Mask> parse_mask(std::string_view text);
 
+/// What the robot perceives on a cell (World::observe): its location (kPlace, one token per cell),
+/// or which of its four sides are walls (kWalls, one token per wall configuration; `end` on the
+/// end location). See grid_maze.hpp.
+enum class Perception { kPlace, kWalls };
+
+/// "place" or "walls" (the `perception` header value and the `perception` parameter); nullopt
+/// otherwise.
+std::optional<Perception> parse_perception(std::string_view text);
+
 /// A parsed, validated maze file. Every invariant listed in the file comment above holds.
 struct MazeFile {
   std::string name;                                          ///< the `name` header value
@@ -64,6 +74,7 @@ struct MazeFile {
   int end_row = 0, end_col = 0;      ///< the 'G' cell
   std::vector<std::pair<int, int>> open_cells;  ///< every non-wall cell (row, col), row-major
   Mask mask = Mask::kNone;                      ///< the `mask` header, kNone when absent
+  Perception perception = Perception::kPlace;   ///< the `perception` header, kPlace when absent
 
   /// True if (row, col) is inside the grid and not a wall. Anything outside is a wall.
   bool is_open(int row, int col) const {
