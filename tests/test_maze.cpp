@@ -803,3 +803,128 @@ TEST_CASE("grid-maze: under walls perception the overlay marks every cell of a t
   CHECK(canvas.at(1, 2).style == srse::CellStyle::kPath);
   CHECK(canvas.at(3, 1).style == srse::CellStyle::kGoal);
 }
+
+// --------------------------------------------------------------------------------------------
+// worlds/aliased-corridors.maze
+// --------------------------------------------------------------------------------------------
+
+namespace {
+
+// The token sequences (oldest first, ending with `to`'s token) of every walk of `k` moves that
+// ends on `to`, turning back allowed, never through the end cell (a trial is over there).
+std::set<std::vector<std::uint32_t>> walk_traces(const GridMazeWorld& w, Cell to, int k) {
+  const MazeFile& m = w.maze();
+  const int dr[] = {-1, 0, 1, 0}, dc[] = {0, 1, 0, -1};
+  std::set<std::vector<std::uint32_t>> out;
+  std::vector<Cell> walk{to};  // backwards from `to`
+  const auto extend = [&](const auto& self) -> void {
+    if (static_cast<int>(walk.size()) == k + 1) {
+      std::vector<std::uint32_t> trace;
+      for (auto it = walk.rbegin(); it != walk.rend(); ++it) trace.push_back(w.token_at(it->first, it->second));
+      out.insert(trace);
+      return;
+    }
+    const auto [r, c] = walk.back();
+    for (int d = 0; d < 4; ++d) {
+      const Cell from{r + dr[d], c + dc[d]};
+      if (!m.is_open(from.first, from.second) || from == Cell{m.end_row, m.end_col}) continue;
+      walk.push_back(from);
+      self(self);
+      walk.pop_back();
+    }
+  };
+  extend(extend);
+  return out;
+}
+
+// The unique shortest route from S to G, S first; empty if there are two.
+std::vector<Cell> the_shortest_route(const MazeFile& m) {
+  std::vector<int> dist(static_cast<std::size_t>(m.rows * m.cols), -1), ways(dist.size(), 0);
+  std::vector<Cell> parent(dist.size());
+  const auto at = [&](Cell x) { return static_cast<std::size_t>(x.first * m.cols + x.second); };
+  const Cell s{m.start_row, m.start_col}, g{m.end_row, m.end_col};
+  std::deque<Cell> frontier{s};
+  dist[at(s)] = 0;
+  ways[at(s)] = 1;
+  const int dr[] = {-1, 0, 1, 0}, dc[] = {0, 1, 0, -1};
+  while (!frontier.empty()) {
+    const Cell x = frontier.front();
+    frontier.pop_front();
+    for (int d = 0; d < 4; ++d) {
+      const Cell y{x.first + dr[d], x.second + dc[d]};
+      if (!m.is_open(y.first, y.second)) continue;
+      if (dist[at(y)] < 0) {
+        dist[at(y)] = dist[at(x)] + 1, parent[at(y)] = x;
+        frontier.push_back(y);
+      }
+      if (dist[at(y)] == dist[at(x)] + 1) ways[at(y)] += ways[at(x)];
+    }
+  }
+  if (ways[at(g)] != 1) return {};
+  std::vector<Cell> route{g};
+  while (route.back() != s) route.push_back(parent[at(route.back())]);
+  return {route.rbegin(), route.rend()};
+}
+
+}  // namespace
+
+TEST_CASE("aliased-corridors.maze: 13 wall tokens; one tells no cell of the short route from its "
+          "aliases, the last three do",
+          "[maze][perception]") {
+  srse::WorldConfig config;
+  config.world_file = std::string(SRSE_SOURCE_DIR) + "/worlds/aliased-corridors.maze";
+  GridMazeWorld w(config);
+  const MazeFile& m = w.maze();
+  REQUIRE(m.perception == srse::maze::Perception::kWalls);
+  CHECK(m.mask == srse::maze::Mask::kWalls);
+  CHECK(m.open_cells.size() == 35);
+
+  // Three routes (no cell visited twice) of 11, 15 and 17 steps.
+  std::set<Cell> on_path{{m.start_row, m.start_col}};
+  std::vector<int> lengths;
+  simple_paths(m, m.start_row, m.start_col, on_path, 0, lengths);
+  std::sort(lengths.begin(), lengths.end());
+  CHECK(lengths == std::vector<int>{11, 15, 17});
+
+  // 13 distinct tokens: 5 of one cell each, 8 shared.
+  std::vector<std::vector<Cell>> cells(w.info().tokens.size());
+  for (const auto& [r, c] : m.open_cells) cells.at(w.token_at(r, c)).push_back({r, c});
+  CHECK(cells.size() == 13);
+  CHECK(std::count_if(cells.begin(), cells.end(), [](const auto& v) { return v.size() == 1; }) == 5);
+
+  const std::vector<Cell> route = the_shortest_route(m);
+  REQUIRE(route.size() == 12);
+  const std::set<Cell> on_route(route.begin(), route.end());
+  // For each cell of the route: how many tokens of the trace, back from its own, a robot walking
+  // the route must hold to tell the cell from every other cell with its token, reached by any
+  // walk (0: its token alone does); -1 if the route is too short behind it.
+  int shared = 0, depth_one = 0, depth_two = 0, deepest = 0;
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const Cell x = route[i];
+    const auto& aliases = cells[w.token_at(x.first, x.second)];
+    const bool shares = std::any_of(aliases.begin(), aliases.end(), [&](Cell y) { return !on_route.count(y); });
+    shared += shares ? 1 : 0;
+    int depth = -1;
+    for (int k = 0; k <= static_cast<int>(i) && depth < 0; ++k) {
+      std::vector<std::uint32_t> trace;
+      for (std::size_t j = i - static_cast<std::size_t>(k); j <= i; ++j)
+        trace.push_back(w.token_at(route[j].first, route[j].second));
+      bool told_apart = true;
+      for (const Cell& y : aliases)
+        if (y != x && walk_traces(w, y, k).count(trace)) told_apart = false;
+      if (told_apart) depth = k;
+    }
+    INFO("route cell " << i << " at " << x.first << "," << x.second << ", "
+                       << w.info().tokens[w.token_at(x.first, x.second)] << ": depth " << depth);
+    CHECK(depth >= 0);
+    depth_one += depth == 1 ? 1 : 0;
+    depth_two += depth == 2 ? 1 : 0;
+    deepest = std::max(deepest, depth);
+  }
+  // As the file's comment says: 9 cells of the route share their token with a cell off it, 6
+  // are told apart by the token before theirs, the other 3 by the two before, none needs more.
+  CHECK(shared == 9);
+  CHECK(depth_one == 6);
+  CHECK(depth_two == 3);
+  CHECK(deepest == 2);
+}
