@@ -275,6 +275,33 @@ TEST_CASE("ir-robot: tokens, place on and off, and the end token") {
   }
 }
 
+TEST_CASE("ir-robot: a file that says perception: walls has no place tokens unless place=on") {
+  const auto has_loc = [](const IrRobotWorld& w) {
+    const auto& t = w.info().tokens;
+    return std::any_of(t.begin(), t.end(), [](const std::string& n) { return n.rfind("loc:", 0) == 0; });
+  };
+  const auto robot = [](const std::string& header, Params params) {
+    WorldConfig c;
+    c.params = std::move(params);
+    return IrRobotWorld(maze::parse_maze("name: m\n" + header + "#####\n#S.G#\n#####\n", "m.maze"), c);
+  };
+  CHECK(has_loc(robot("", {})));
+  CHECK(has_loc(robot("perception: place\n", {})));
+  const IrRobotWorld walls = robot("perception: walls\n", {});
+  CHECK_FALSE(has_loc(walls));
+  // What place=off gives: the IR sectors, bump and end, the end token being `end`.
+  CHECK(walls.info().tokens == robot("", {{"place", "off"}}).info().tokens);
+  CHECK(walls.info().tokens[walls.info().end_token] == "end");
+  // The parameter overrides the file either way.
+  CHECK(has_loc(robot("perception: walls\n", {{"place", "on"}})));
+  CHECK_FALSE(has_loc(robot("perception: walls\n", {{"place", "off"}})));
+  CHECK(robot("perception: walls\n", {{"place", "on"}}).info().tokens == robot("", {}).info().tokens);
+  // The shipped aliased maze, as the host would open it.
+  WorldConfig c;
+  c.world_file = (test::source_dir() / "worlds" / "aliased-corridors.maze").string();
+  CHECK_FALSE(has_loc(IrRobotWorld(c)));
+}
+
 TEST_CASE("ir-robot: bad parameters are refused with one line naming them") {
   const auto refused = [](Params p, const std::string& what) {
     try {

@@ -156,6 +156,9 @@ IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maz
   bool mask_in_file = false;
   for (const auto& [key, value] : maze_.header) mask_in_file = mask_in_file || key == "mask";
   mask_ = !mask_in_file || maze_.mask == maze::Mask::kWalls;
+  // A file that says `perception: walls` means its places are not to be recognised: by default
+  // the robot has no place tokens there (and so perceives by IR); `place=` overrides it.
+  place_ = maze_.perception == maze::Perception::kPlace;
   std::vector<std::string> seen;
   std::optional<bool> ir_given;
   for (const auto& [key, value] : config.params) {
@@ -623,4 +626,4 @@ std::unique_ptr<World> create_ir_robot(const WorldConfig& config) {
 
 }  // namespace srse
 
-SRSE_WORLD_PLUGIN(srse::create_ir_robot, "1.0.0")
+SRSE_WORLD_PLUGIN(srse::create_ir_robot, "1.1.0")

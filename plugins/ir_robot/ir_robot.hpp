@@ -17,6 +17,7 @@
 // Tokens (indices in this order): `loc:r,c` per open cell (as grid-maze; place=on only), then
 // `ir:D:near|far|none` for D in N E S W (the sensor pointing nearest to D), then `bump`, then
 // (place=off only) `end`, perceived on the end cell. See srse-robot(7) for the thresholds.
+// place defaults to on, or to off for a file whose header says `perception: walls`.
 //
 // Exact reproducibility: the loop uses only + - * / and sqrt. The heading is kept in degrees;
 // its unit vector comes from a Taylor polynomial on the angle reduced to [-45, 45] degrees, and
