@@ -46,7 +46,7 @@ check() {
 }
 
 # Every in-tree plugin, with each shipped world file that names it (or is a .maze), with no
-# parameters and, for grid-maze, with each mask, for tmaze, aliased.
+# parameters and, for grid-maze, with each mask and each perception, for tmaze, aliased.
 "$srse" worlds >"$tmp/worlds" || fail "srse worlds"
 checked=0
 while read -r name _ _ _ so; do
@@ -57,7 +57,8 @@ while read -r name _ _ _ so; do
     [ "$name" = ir-robot ] && [ "${world##*.}" = maze ] && wp=ir-robot
     [ "$wp" = "$name" ] || continue
     params=("")
-    [ "$name" = grid-maze ] && params=("" "--param mask=none" "--param mask=walls")
+    [ "$name" = grid-maze ] && params=("" "--param mask=none" "--param mask=walls"
+                                       "--param perception=walls" "--param perception=place --param mask=none")
     [ "$name" = tmaze ] && params=("" "--param perception=aliased")
     [ "$name" = ir-robot ] && params=("" "--param place=off" "--param ir=on --param noise=0.02"
                                       "--param mask=none --param noise=0.05"

@@ -49,7 +49,8 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
 // a plugin with options lists here the ones that change its behaviour (srse-plugin(7)).
 const std::map<std::string, std::vector<std::vector<std::pair<std::string, std::string>>>>
     kExtraParams = {
-        {"grid-maze", {{{"mask", "walls"}}}},
+        // The mask on each file; each perception on each file, whatever its header says.
+        {"grid-maze", {{{"mask", "walls"}}, {{"perception", "walls"}}, {{"perception", "place"}}}},
         // Each perception on each file, whatever its header says.
         {"tmaze", {{{"perception", "aliased"}}, {{"perception", "distinct"}}}},
         // Without place recognition; places with IR and noise; no mask (walls bumped into).
