@@ -85,7 +85,7 @@ sdk_headers = [
 install_headers(sdk_headers, subdir : 'srse')
 sdk_data_dir = get_option('datadir') / 'srse'
 install_data(world_plugin_map, install_dir : sdk_data_dir)
-install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze',
+install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze', 'worlds/aliased-corridors.maze',
              install_dir : sdk_data_dir / 'worlds')
 # The ABI number, read from the header that defines it, so that the .pc can never disagree.
 world_abi = import('fs').read('src/srse/world.hpp').split('inline constexpr std::uint32_t kWorldAbi = ')[1].split(';')[0].strip()
