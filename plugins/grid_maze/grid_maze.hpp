@@ -31,7 +31,7 @@
 // Parameters (WorldConfig::params): `mask=walls|none` and `perception=place|walls`, which
 // override the file's `mask:` and `perception:` header lines. A bad value is rejected with
 // `grid-maze: parameter mask: 'X' is not walls or none` (`... perception: 'X' is not place or
-// walls`), a repeated key with `grid-maze: parameter 'mask' given twice`, and any other key with
+// walls`), a repeated key with `grid-maze: parameter 'KEY' given twice`, and any other key with
 // `grid-maze: unknown parameter 'KEY'`. The world has no randomness; the seed is kept only so
 // the world behaves like every other plugin.
 //
