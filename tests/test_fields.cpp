@@ -126,6 +126,13 @@ AnimatState full_state() {
   if (a.params.creation_delays.empty()) a.params.creation_delays.push_back(1);
   if (a.dpm.frontier.empty()) a.dpm.frontier.push_back(DynamicPolicyMap::Node{0, 1.0, 1, 0});
   if (s.spec.goal.empty()) s.spec.goal = "end";
+  if (a.temporal_tokens.empty()) a.temporal_tokens.push_back(TemporalToken{1, 0, 1});
+  if (a.free_hypotheses.empty()) a.free_hypotheses.push_back(0);
+  if (a.active_count.empty()) a.active_count.push_back(3);
+  if (a.studies.empty()) a.studies.push_back(Study{0, 1, 1, {Candidate{0, 1, 1, 0}}});
+  if (a.study_marks.empty()) a.study_marks.emplace_back(0, 40);
+  if (a.differentiated_now.empty()) a.differentiated_now.push_back(0);
+  if (a.removed_now.empty()) a.removed_now.push_back(Removal{0, Hypothesis{}, true});
   return s;
 }
 

@@ -56,7 +56,7 @@ struct ResumeCommand final : Command {
                   static_cast<unsigned long long>(animat->trials_done() + (animat->in_trial() ? 1 : 0)),
                   static_cast<unsigned long long>(animat->agent().step()),
                   static_cast<unsigned long long>(animat->state_hash()));
-      print_trial_header();
+      print_trial_header(animat->agent().params().keeps_statistics());
     }
     return run_loop(*animat, loop_);
   }
@@ -83,7 +83,8 @@ struct ReplayCommand final : Command {
   int run() override {
     auto player = ReplayPlayer::open(file_, world_);
     const std::size_t n = player->size();
-    if (!quiet_ && !verify_) print_trial_header();
+    const bool management = player->animat().agent().params().keeps_statistics();
+    if (!quiet_ && !verify_) print_trial_header(management);
     std::uint64_t steps = 0, trials = 0;
     while (player->position() < n) {
       const EventKind kind = player->event(player->position()).kind;
@@ -95,7 +96,7 @@ struct ReplayCommand final : Command {
       if (kind == EventKind::kStep) ++steps;
       if (kind == EventKind::kEndTrial) {
         ++trials;
-        if (!quiet_ && !verify_) print_trial_line(player->animat().trial_result());
+        if (!quiet_ && !verify_) print_trial_line(player->animat().trial_result(), management);
       }
     }
     std::printf("%s %zu events (%llu steps, %llu trial%s): every hash matches; final state hash "

@@ -82,7 +82,7 @@ struct RunCommand final : Command {
                   static_cast<unsigned long long>(run.trials),
                   run.goal.empty() ? ", no goal" : (", goal " + run.goal + " from trial " +
                                                     std::to_string(run.goal_from_trial)).c_str());
-      print_trial_header();
+      print_trial_header(params_.keeps_statistics());
     }
     return run_loop(animat, loop_);
   }

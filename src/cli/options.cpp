@@ -35,7 +35,29 @@ po::options_description model_options(Params& p) {
     ("reward-alpha", po::value(&p.reward_alpha)->notifier([&p](double) { p.reward_boost = true; }),
      "enable reward-boosted α with this value at a rewarded goal")
     ("goal-priority", po::value(&p.goal_priority)->default_value(p.goal_priority),
-     "priority of the goal the trial protocol asserts");
+     "priority of the goal the trial protocol asserts")
+    ("differentiation",
+     po::value<std::string>()
+         ->default_value(p.differentiation ? "on" : "off")
+         ->notifier([&p](const std::string& v) {
+           if (v != "on" && v != "off")
+             throw UsageError("--differentiation: expected on or off, got '" + v + "'");
+           p.differentiation = v == "on";
+         }),
+     "judge hypotheses: discard those at chance, differentiate partial ones (on|off)")
+    ("max-hypotheses", po::value(&p.max_hypotheses)->default_value(p.max_hypotheses),
+     "the most live hypotheses, evicting the lowest-ranked past it (0: no cap)")
+    ("min-evidence", po::value(&p.min_evidence)->default_value(p.min_evidence),
+     "predictions a hypothesis makes before it is judged")
+    ("reliable-rate", po::value(&p.reliable_rate)->default_value(p.reliable_rate, "0.9"),
+     "success rate from which a judged hypothesis is reliable")
+    ("chance-margin", po::value(&p.chance_margin)->default_value(p.chance_margin, "0"),
+     "a success rate at most chance plus this is at chance")
+    ("differentiation-depth",
+     po::value(&p.differentiation_depth)->default_value(p.differentiation_depth),
+     "steps back a temporal token may look")
+    ("max-sign-items", po::value(&p.max_sign_items)->default_value(p.max_sign_items),
+     "the most tokens in a sign made by differentiation");
   return o;
 }
 

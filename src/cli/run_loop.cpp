@@ -8,17 +8,25 @@
 
 namespace srse::cli {
 
-void print_trial_header() {
-  std::printf("%6s %8s %11s %6s %-10s %9s\n", "trial", "steps", "hypotheses", "signs", "mode",
+void print_trial_header(bool management) {
+  std::printf("%6s %8s %11s %6s %-10s %9s", "trial", "steps", "hypotheses", "signs", "mode",
               "valenced");
+  if (management)
+    std::printf(" %8s %7s %9s %6s %9s %7s", "reliable", "partial", "at-chance", "differ",
+                "discarded", "evicted");
+  std::printf("\n");
 }
 
-void print_trial_line(const TrialResult& r) {
-  std::printf("%6llu %8llu %11zu %6zu %-10s %9llu%s\n", static_cast<unsigned long long>(r.trial),
+void print_trial_line(const TrialResult& r, bool management) {
+  std::printf("%6llu %8llu %11zu %6zu %-10s %9llu", static_cast<unsigned long long>(r.trial),
               static_cast<unsigned long long>(r.steps), r.hypotheses, r.signs,
               r.mode_summary().c_str(),
-              static_cast<unsigned long long>(r.steps_by_mode[int(Mode::kValenced)]),
-              r.reached_end ? "" : "  (step cap)");
+              static_cast<unsigned long long>(r.steps_by_mode[int(Mode::kValenced)]));
+  if (management)
+    std::printf(" %8zu %7zu %9zu %6llu %9llu %7llu", r.reliable, r.partial, r.at_chance,
+                static_cast<unsigned long long>(r.differentiated),
+                static_cast<unsigned long long>(r.discarded), static_cast<unsigned long long>(r.evicted));
+  std::printf("%s\n", r.reached_end ? "" : "  (step cap)");
 }
 
 namespace {
@@ -150,7 +158,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
       e.kind = EventKind::kEndTrial;
       events.apply(std::move(e));
       stats.add(animat.trial_result(), rewarded);
-      if (!o.quiet) print_trial_line(animat.trial_result());
+      if (!o.quiet) print_trial_line(animat.trial_result(), animat.agent().params().keeps_statistics());
     } else {
       events.apply(ReplayEvent{});
       if (trajectory) trajectory->add(animat);

@@ -22,10 +22,11 @@ struct RunLoopOptions {
   bool plot = true;                   ///< with a trajectory, its plot too (gnuplot)
 };
 
-/// Prints the column header of the per-trial lines.
-void print_trial_header();
+/// Prints the column header of the per-trial lines; `management`: with the hypothesis
+/// management columns (the agent judges hypotheses or has a cap).
+void print_trial_header(bool management);
 /// Prints one per-trial line.
-void print_trial_line(const TrialResult& r);
+void print_trial_line(const TrialResult& r, bool management);
 
 /// Runs `animat` until `options.run.trials` trials are done (or the stop step), and writes the
 /// trajectory if asked (its world must have metric geometry: check_trajectory()). Returns 0.

@@ -69,9 +69,18 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   }
   std::sort(novel_.begin(), novel_.end());
   grow_per_sign();
+  // Ids removed at the last perception may now name new hypotheses (its events are gone).
+  store_.release_removed();
+  differentiated_now_.clear();
+  removed_now_.clear();
 
-  signs_.activate(tokens_, active_);
+  derive_temporal_tokens(n);
+  signs_.activate(sign_tokens_, active_);
   for (SignId s : active_) active_at_[s] = n + 1;
+  if (params_.keeps_statistics()) {
+    if (active_count_.size() < signs_.size()) active_count_.resize(signs_.size(), 0);
+    for (SignId s : active_) ++active_count_[s];
+  }
   // decide() will read the hypotheses of the signs active now: start fetching them while
   // validation and creation work on what is already in cache.
   for (SignId s : active_) store_.prefetch(s);
@@ -79,6 +88,22 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   validate_predictions(n);
   goals_.satisfy(active_);
   create_hypotheses(n);
+  if (!to_differentiate_.empty() || !to_discard_.empty() || params_.max_hypotheses > 0) {
+    for (const auto& [parent, token] : to_differentiate_) {
+      const Hypothesis p = store_[parent];
+      std::vector<TokenId> items = signs_.items(p.s1);
+      items.push_back(token);
+      const SignId s1 = make_sign(std::move(items));
+      grow_per_sign();
+      const HypothesisId h = add_hypothesis(s1, p.r1, p.s2, p.delay, params_.cm_initial, n, parent);
+      if (h == kNone) continue;  // that competitor exists already
+      differentiated_now_.push_back(h);
+      ++differentiated_count_;
+    }
+    to_differentiate_.clear();
+    remove_hypotheses(to_discard_, false);
+    enforce_cap();
+  }
 
   TraceEntry& entry = trace_.push(n);
   entry.tokens = tokens_;
@@ -130,6 +155,7 @@ void Agent::validate_predictions(Step n) {
     due_now_.emplace_back(s2, delay);
     corroborations_.push_back(Corroboration{h, success, before, cm});
     note_cost_change(h);
+    if (params_.differentiation) judge(h, at, success, n - delay);
   }
   bucket.clear();  // validated predictions are discarded
   std::sort(due_now_.begin(), due_now_.end());
@@ -167,9 +193,7 @@ void Agent::create_hypotheses(Step n) {
       if (candidates_.empty()) continue;
       if (!bernoulli(rng_, learning_probability(s2))) continue;
       const auto pick = uniform_below(rng_, static_cast<std::uint32_t>(candidates_.size()));
-      const HypothesisId h = store_.add(candidates_[pick], r1, s2, t, params_.cm_initial, n);
-      created_.push_back(h);
-      if (dpm_.built() && dpm_.reached(s2)) dpm_dirty_ = true;
+      created_.push_back(add_hypothesis(candidates_[pick], r1, s2, t, params_.cm_initial, n));
     }
   }
 }
@@ -261,8 +285,20 @@ HypothesisId Agent::create_hypothesis(SignId s1, ResponseId r1, SignId s2, std::
   if (s1 >= signs_.size() || s2 >= signs_.size() || r1 >= response_cost_.size() || delay < 1 ||
       delay > params_.trace_length)
     throw std::out_of_range("create_hypothesis: sign, response or delay out of range");
-  const HypothesisId h = store_.add(s1, r1, s2, delay, cm, step_);
-  if (h != kNone && dpm_.built() && dpm_.reached(s2)) dpm_dirty_ = true;
+  return add_hypothesis(s1, r1, s2, delay, cm, step_);
+}
+
+HypothesisId Agent::add_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay,
+                                   double cm, Step created, HypothesisId parent) {
+  const HypothesisId h = store_.add(s1, r1, s2, delay, cm, created, parent);
+  if (h == kNone) return h;
+  if (h < dpm_.synced()) {
+    // A reused id: the map's copy of the graph does not have it where it belongs.
+    dpm_.forget_graph();
+    dpm_dirty_ = true;
+  } else if (dpm_.built() && dpm_.reached(s2)) {
+    dpm_dirty_ = true;
+  }
   return h;
 }
 

@@ -15,6 +15,7 @@
 // hypotheses, signs and goals are kept.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -76,6 +77,64 @@ struct Corroboration {
 SRSE_FIELDS(Corroboration, "corroboration") {
   v("hypothesis", s.hypothesis), v("success", s.success), v("cm_before", s.cm_before);
   v("cm_after", s.cm_after);
+}
+
+/// How a judged hypothesis predicts (paper §2.3; srse-model(7), HYPOTHESIS MANAGEMENT): from
+/// its success rate p = successes / activations once it has made min_evidence predictions,
+/// against the rate at which its s2 appears when it does not predict it (its chance rate).
+enum class HypothesisClass : std::uint8_t {
+  kUnjudged,   ///< fewer than min_evidence predictions
+  kReliable,   ///< p >= reliable_rate: "(nearly) always correctly"
+  kPartial,    ///< between: "only partially" — an underspecified s1, to be differentiated
+  kAtChance,   ///< p <= chance rate + chance_margin: "at or below the rate of chance"
+};
+inline constexpr std::size_t kHypothesisClassCount = 4;
+const char* class_name(HypothesisClass c);
+
+/// The live hypotheses by class.
+struct Census {
+  std::array<std::size_t, kHypothesisClassCount> count{};
+  std::size_t operator[](HypothesisClass c) const { return count[static_cast<std::size_t>(c)]; }
+};
+
+/// A feature a partial hypothesis's successes are tested against: token `token` (a world
+/// token) active `lag` steps before the activation (0: at the activation, with s1), counted in
+/// the studied predictions it was present at.
+struct Candidate {
+  TokenId token = 0;
+  std::uint32_t lag = 0;
+  std::uint32_t successes = 0;
+  std::uint32_t failures = 0;
+  friend bool operator==(const Candidate&, const Candidate&) = default;
+};
+SRSE_FIELDS(Candidate, "candidate") {
+  v("token", s.token), v("lag", s.lag), v("successes", s.successes), v("failures", s.failures);
+}
+
+/// A partial hypothesis under study for differentiation: its next min_evidence validated
+/// predictions, and the features present at them (taken from the first corroborated one;
+/// failures before it count against every feature).
+struct Study {
+  HypothesisId hypothesis = 0;
+  std::uint32_t successes = 0;
+  std::uint32_t failures = 0;
+  std::vector<Candidate> candidates;
+  friend bool operator==(const Study&, const Study&) = default;
+};
+SRSE_FIELDS(Study, "study") {
+  v("hypothesis", s.hypothesis), v("successes", s.successes), v("failures", s.failures);
+  v("candidates", s.candidates);
+}
+
+/// A hypothesis removed at this step: as it was, and why.
+struct Removal {
+  HypothesisId id = 0;
+  Hypothesis hypothesis;
+  bool evicted = false;  ///< by the cap; else discarded as at chance
+  friend bool operator==(const Removal&, const Removal&) = default;
+};
+SRSE_FIELDS(Removal, "removal") {
+  v("id", s.id), v("hypothesis", s.hypothesis), v("evicted", s.evicted);
 }
 
 struct AgentState;
@@ -164,6 +223,25 @@ class Agent {
   /// The learning probability for a hypothesis predicting s2: λ, or λ' under VLPB.
   double learning_probability(SignId s2) const;
   const Rng& rng() const { return rng_; }
+
+  // --- hypothesis management (paper §2.3) ----------------------------------------------------
+  /// The chance rate of h: how often its s2 has been active at the steps h did not predict it,
+  /// (A(s2) − successes) / (steps − activations), with A(s2) the perceptions at which s2 was
+  /// active; 0 when the agent keeps no statistics (Params::keeps_statistics).
+  double chance_rate(HypothesisId h) const;
+  HypothesisClass classify(HypothesisId h) const;
+  Census census() const;
+  /// The tokens h's s1 adds to its parent's s1 (empty without a live parent).
+  std::vector<TokenId> extra_tokens(HypothesisId h) const;
+  std::uint64_t differentiated_count() const { return differentiated_count_; }
+  std::uint64_t discarded_count() const { return discarded_count_; }
+  std::uint64_t evicted_count() const { return evicted_count_; }
+  const std::vector<Study>& studies() const { return studies_; }
+  /// This step's hypothesis management: competitors made, hypotheses removed.
+  const std::vector<HypothesisId>& differentiated() const { return differentiated_now_; }
+  const std::vector<Removal>& removed() const { return removed_now_; }
+  /// Perceptions at which sign s was active (kept when Params::keeps_statistics()).
+  std::uint64_t activity(SignId s) const { return s < active_count_.size() ? active_count_[s] : 0; }
   /// FNV-1a 64 over the whole canonical state (signs, hypotheses, pending predictions, traces,
   /// goals, rules, VLPB levels, DPM, RNG and counters).
   std::uint64_t state_hash() const;
@@ -190,6 +268,16 @@ class Agent {
   ValencedArc least_cost(const DynamicPolicyMap& map) const;
   ResponseId course_response(const Hypothesis& course, std::uint32_t d) const;
   void note_cost_change(HypothesisId h);
+  /// store_.add, keeping the DPM consistent (marked for rebuild, its copy dropped for a reused id).
+  HypothesisId add_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
+                              Step created, HypothesisId parent = kNone);
+  HypothesisClass classify_counts(std::uint32_t activations, std::uint32_t successes, SignId s2) const;
+  void derive_temporal_tokens(Step n);
+  void judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated);
+  void observe_study(Study& study, SignId s1, bool success, Step activated);
+  void conclude_study(const Study& study, Step n);
+  void remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted);
+  void enforce_cap();
   /// A pending prediction: the hypothesis, and where its OutArc was when it was made, so that
   /// validation reads the block prediction read (relocated only if an add() has moved it
   /// since). It reads as its hypothesis id wherever only the id matters (least_cost, pending).
@@ -231,6 +319,21 @@ class Agent {
   // Scratch: (s2, t) of every prediction due at this perception, sorted. Filled by validation
   // and read by creation in the same perceive(), so it is never part of the saved state.
   std::vector<std::pair<SignId, std::uint32_t>> due_now_;
+
+  // Hypothesis management (paper §2.3).
+  std::vector<std::uint64_t> active_count_;      // per sign, when keeping statistics
+  std::vector<Study> studies_;                   // ascending hypothesis id
+  // (id, activations when its last study ended), ascending id: the next study waits until
+  // activations have doubled.
+  std::vector<std::pair<HypothesisId, std::uint32_t>> study_marks_;
+  std::uint64_t differentiated_count_ = 0, discarded_count_ = 0, evicted_count_ = 0;
+  std::vector<HypothesisId> differentiated_now_;
+  std::vector<Removal> removed_now_;
+  // Scratch of one perception: the tokens that activate signs (world and temporal), the
+  // hypotheses judged at chance, the competitors to make ((parent, token of the feature)).
+  std::vector<TokenId> sign_tokens_;
+  std::vector<HypothesisId> to_discard_;
+  std::vector<std::pair<HypothesisId, TokenId>> to_differentiate_;
 };
 
 }  // namespace srse

@@ -48,6 +48,16 @@ AgentState Agent::snapshot() const {
   s.corroborations = corroborations_;
   s.created = created_;
   s.predicted_now = predicted_now_;
+  s.temporal_tokens = signs_.temporal_tokens();
+  s.free_hypotheses = store_.free_ids();
+  s.active_count = active_count_;
+  s.studies = studies_;
+  s.study_marks = study_marks_;
+  s.differentiated_count = differentiated_count_;
+  s.discarded_count = discarded_count_;
+  s.evicted_count = evicted_count_;
+  s.differentiated_now = differentiated_now_;
+  s.removed_now = removed_now_;
   return s;
 }
 
@@ -59,8 +69,25 @@ Agent Agent::from_state(const AgentState& s) {
   if ((s.rng_increment & 1u) == 0) bad("RNG increment is even (not a pcg32 stream)");
   a.rng_.set_raw(s.rng_state, s.rng_increment);
 
-  for (std::size_t t = 0; t < s.tokens.size(); ++t)
+  // Temporal tokens are made from their base (an earlier world token) where they stand.
+  for (std::size_t i = 0; i < s.temporal_tokens.size(); ++i) {
+    const TemporalToken& t = s.temporal_tokens[i];
+    if (t.token >= s.tokens.size() || (i > 0 && t.token <= s.temporal_tokens[i - 1].token))
+      bad("temporal token out of range or order");
+    if (t.base >= t.token || t.lag < 1 || t.lag > s.params.trace_length)
+      bad("temporal token's base or lag out of range");
+  }
+  std::size_t next_temporal = 0;
+  for (std::size_t t = 0; t < s.tokens.size(); ++t) {
+    if (next_temporal < s.temporal_tokens.size() && s.temporal_tokens[next_temporal].token == t) {
+      const TemporalToken& tt = s.temporal_tokens[next_temporal++];
+      if (a.signs_.temporal(tt.base) != nullptr) bad("temporal token of a temporal token");
+      if (a.signs_.temporal_token(tt.base, tt.lag) != t || a.signs_.token_name(static_cast<TokenId>(t)) != s.tokens[t])
+        bad("temporal token '" + s.tokens[t] + "' does not match its base and lag");
+      continue;
+    }
     if (a.signs_.intern_token(s.tokens[t]) != t) bad("token '" + s.tokens[t] + "' appears twice");
+  }
   if (s.token_seen.size() > s.tokens.size()) bad("more token flags than tokens");
   for (auto f : s.token_seen)
     if (f > 1) bad("token flag is not 0 or 1");
@@ -77,18 +104,36 @@ Agent Agent::from_state(const AgentState& s) {
   }
   const std::size_t n_signs = s.signs.size();
 
-  for (std::size_t i = 0; i < s.hypotheses.size(); ++i) {
+  // The saved hypotheses are the live ones in id order; the ids between them are the free ones.
+  const std::size_t n_hyps = s.hypotheses.size() + s.free_hypotheses.size();
+  if (n_hyps >= kNone) bad("too many hypotheses");
+  for (std::size_t i = 0; i < s.free_hypotheses.size(); ++i)
+    if (s.free_hypotheses[i] >= n_hyps || (i > 0 && s.free_hypotheses[i] <= s.free_hypotheses[i - 1]))
+      bad("free hypothesis id out of range or order");
+  const auto is_free = [&](HypothesisId h) {
+    return std::binary_search(s.free_hypotheses.begin(), s.free_hypotheses.end(), h);
+  };
+  HypothesisId id = 0;
+  for (std::size_t i = 0; i < s.hypotheses.size(); ++i, ++id) {
+    while (is_free(id)) ++id;
     const Hypothesis& h = s.hypotheses[i];
     if (h.s1 >= n_signs || h.s2 >= n_signs) bad("hypothesis sign out of range");
     if (h.r1 >= s.response_cost.size()) bad("hypothesis response out of range");
     if (h.delay < 1 || h.delay > s.params.trace_length) bad("hypothesis delay out of range");
     if (!(h.cm >= 0.0 && h.cm <= 1.0)) bad("hypothesis Cm outside [0, 1]");
-    if (h.parent != kNone && h.parent >= i) bad("hypothesis parent out of range");
-    if (a.store_.add(h.s1, h.r1, h.s2, h.delay, h.cm, h.created, h.parent) != i)
+    if (h.successes > h.activations) bad("hypothesis has more successes than predictions");
+    if (h.parent != kNone && (h.parent >= n_hyps || h.parent == id || is_free(h.parent)))
+      bad("hypothesis parent out of range");
+    if (a.store_.add(h.s1, h.r1, h.s2, h.delay, h.cm, h.created, h.parent, id) != id)
       bad("a hypothesis appears twice");
-    a.store_.restore_counts(static_cast<HypothesisId>(i), h.activations, h.successes);
+    a.store_.restore_counts(id, h.activations, h.successes);
   }
-  const std::size_t n_hyps = s.hypotheses.size();
+  // Free ids after the last live one.
+  while (a.store_.id_end() < n_hyps) {
+    const HypothesisId next = static_cast<HypothesisId>(a.store_.id_end());
+    a.store_.add_free(next);
+  }
+  const auto live = [&](HypothesisId h) { return a.store_.alive(h); };
 
   for (std::size_t i = 0; i < s.goals.size(); ++i) {
     const Goal& g = s.goals[i];
@@ -125,7 +170,7 @@ Agent Agent::from_state(const AgentState& s) {
   Step last_due = s.step;
   for (const auto& [due, h] : s.pending) {
     if (due < last_due || due >= s.step + a.due_.size()) bad("pending prediction due out of range");
-    if (h >= n_hyps) bad("pending prediction hypothesis out of range");
+    if (h >= n_hyps || !live(h)) bad("pending prediction hypothesis out of range");
     last_due = due;
     a.due_bucket(due).push_back(Due{h, a.store_.location(h)});
   }
@@ -150,8 +195,37 @@ Agent Agent::from_state(const AgentState& s) {
   check_ids(s.novel, n_signs, "novel sign");
   check_ids(s.created, n_hyps, "created hypothesis");
   check_ids(s.predicted_now, n_hyps, "prediction");
+  check_ids(s.differentiated_now, n_hyps, "differentiated hypothesis");
+  for (HypothesisId h : s.created) if (!live(h)) bad("created hypothesis is not live");
+  for (HypothesisId h : s.predicted_now) if (!live(h)) bad("prediction of a hypothesis not live");
+  for (HypothesisId h : s.differentiated_now) if (!live(h)) bad("differentiated hypothesis is not live");
   for (const Corroboration& c : s.corroborations)
-    if (c.hypothesis >= n_hyps) bad("corroboration out of range");
+    if (c.hypothesis >= n_hyps || !live(c.hypothesis)) bad("corroboration out of range");
+  for (const Removal& r : s.removed_now)
+    if (r.id >= n_hyps || live(r.id)) bad("removed hypothesis is live or out of range");
+  if (s.active_count.size() > n_signs) bad("more activity counts than signs");
+  for (std::size_t i = 0; i < s.studies.size(); ++i) {
+    const Study& st = s.studies[i];
+    if (st.hypothesis >= n_hyps || !live(st.hypothesis) ||
+        (i > 0 && st.hypothesis <= s.studies[i - 1].hypothesis))
+      bad("study of a hypothesis out of range or order");
+    for (const Candidate& c : st.candidates)
+      if (c.token >= s.tokens.size() || c.lag > s.params.trace_length ||
+          c.successes > st.successes || c.failures > st.failures)
+        bad("study candidate out of range");
+  }
+  for (std::size_t i = 0; i < s.study_marks.size(); ++i)
+    if (s.study_marks[i].first >= n_hyps || !live(s.study_marks[i].first) ||
+        (i > 0 && s.study_marks[i].first <= s.study_marks[i - 1].first))
+      bad("study mark out of range or order");
+  a.active_count_ = s.active_count;
+  a.studies_ = s.studies;
+  a.study_marks_ = s.study_marks;
+  a.differentiated_count_ = s.differentiated_count;
+  a.discarded_count_ = s.discarded_count;
+  a.evicted_count_ = s.evicted_count;
+  a.differentiated_now_ = s.differentiated_now;
+  a.removed_now_ = s.removed_now;
   a.tokens_ = s.tokens_now;
   a.active_ = s.active;
   a.novel_ = s.novel;

@@ -42,6 +42,16 @@ struct AgentState {
   std::vector<Corroboration> corroborations;
   std::vector<HypothesisId> created;
   std::vector<HypothesisId> predicted_now;
+  // Hypothesis management (paper §2.3): all empty or zero while differentiation is off and no
+  // cap is set, so such a state hashes as it did before these fields existed.
+  std::vector<TemporalToken> temporal_tokens;   ///< ascending token id
+  std::vector<HypothesisId> free_hypotheses;    ///< free ids below hypotheses + free, ascending
+  std::vector<std::uint64_t> active_count;      ///< per sign (statistics)
+  std::vector<Study> studies;                   ///< ascending hypothesis id
+  std::vector<std::pair<HypothesisId, std::uint32_t>> study_marks;  ///< ascending id
+  std::uint64_t differentiated_count = 0, discarded_count = 0, evicted_count = 0;
+  std::vector<HypothesisId> differentiated_now;
+  std::vector<Removal> removed_now;
 };
 
 /// The one list of the agent's state: Agent::state_hash hashes it, checkpoints save and load it
@@ -63,6 +73,11 @@ SRSE_FIELDS(AgentState, "agent") {
   v("tokens_now", s.tokens_now), v("active", s.active), v("novel", s.novel);
   v("corroborations", s.corroborations), v("created", s.created);
   v("predicted_now", s.predicted_now);
+  v("temporal_tokens", s.temporal_tokens, 2), v("free_hypotheses", s.free_hypotheses, 2);
+  v("active_count", s.active_count, 2), v("studies", s.studies, 2);
+  v("study_marks", s.study_marks, 2), v("differentiated_count", s.differentiated_count, 2);
+  v("discarded_count", s.discarded_count, 2), v("evicted_count", s.evicted_count, 2);
+  v("differentiated_now", s.differentiated_now, 2), v("removed_now", s.removed_now, 2);
 }
 
 }  // namespace srse

@@ -87,21 +87,25 @@ std::uint32_t DynamicPolicyMap::append(SignId s2, const InArc& arc) {
 
 void DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<double>& response_cost,
                             std::size_t sign_count) {
-  const std::size_t n = store.size();
+  // Ids below synced_ are copied (or were free when the copy was made: a hypothesis added under
+  // a reused id is announced by forget_graph(), see Agent); the copy skips free ids.
+  const std::size_t n = store.id_end();
   for (std::size_t h = synced_; h < n; ++h)  // a sign the caller did not count (defensive)
-    sign_count = std::max<std::size_t>(sign_count, store[static_cast<HypothesisId>(h)].s2 + std::size_t{1});
+    if (store.alive(static_cast<HypothesisId>(h)))
+      sign_count = std::max<std::size_t>(sign_count, store[static_cast<HypothesisId>(h)].s2 + std::size_t{1});
   if (hot_.size() < sign_count) {
     hot_.resize(sign_count);
     cold_.resize(sign_count);
     seg_.resize(sign_count, Segment{static_cast<std::uint32_t>(pool_.size()), 0, 0});
   }
   if (synced_ >= n) return;
-  slot_.resize(n);
-  target_.resize(n);
+  slot_.resize(n, kNone);
+  target_.resize(n, kNone);
   changed_.resize(n, 0);
   if (synced_ == 0) {  // the first copy: each segment sized for its arcs, in one layout
     std::vector<std::uint32_t> count(seg_.size(), 0);
-    for (std::size_t h = 0; h < n; ++h) ++count[store[static_cast<HypothesisId>(h)].s2];
+    for (std::size_t h = 0; h < n; ++h)
+      if (store.alive(static_cast<HypothesisId>(h))) ++count[store[static_cast<HypothesisId>(h)].s2];
     std::uint32_t begin = 0;
     for (std::size_t s = 0; s < seg_.size(); ++s) {
       seg_[s] = Segment{begin, 0, count[s] + count[s] / 4 + 2};
@@ -111,11 +115,26 @@ void DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<doub
     abandoned_ = 0;
   }
   for (std::size_t h = synced_; h < n; ++h) {
+    if (!store.alive(static_cast<HypothesisId>(h))) continue;
     const Hypothesis& hyp = store[static_cast<HypothesisId>(h)];
     target_[h] = hyp.s2;
     slot_[h] = append(hyp.s2, InArc{hyp.s1, static_cast<HypothesisId>(h), cost_estimate(hyp, response_cost)});
   }
   synced_ = n;
+}
+
+void DynamicPolicyMap::forget_graph() {
+  clear();
+  pool_.clear();
+  seg_.clear();
+  abandoned_ = 0;
+  hot_.clear();
+  cold_.clear();
+  slot_.clear();
+  target_.clear();
+  changed_.clear();
+  changes_.clear();
+  synced_ = 0;
 }
 
 void DynamicPolicyMap::apply_changes(const HypothesisStore& store,
@@ -420,7 +439,7 @@ bool DynamicPolicyMap::update(SignId goal, const HypothesisStore& store,
   sync(store, response_cost, sign_count);
   changed_arcs_.assign(changes_.begin(), changes_.end());
   for (std::size_t h = first_new; h < synced_; ++h)
-    changed_arcs_.push_back(static_cast<HypothesisId>(h));
+    if (target_[h] != kNone) changed_arcs_.push_back(static_cast<HypothesisId>(h));  // not free
   apply_changes(store, response_cost, true);
   if (changed_arcs_.size() > settled_.size() / 8 + 16 || !repair(store)) {
     build(goal, store, response_cost, sign_count);
@@ -455,7 +474,7 @@ DynamicPolicyMap::Snapshot DynamicPolicyMap::snapshot() const {
 void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
                                const std::vector<double>& response_cost, std::size_t sign_count) {
   // Check everything first: a rejected snapshot leaves the map as it was.
-  const std::size_t hypothesis_count = store.size();
+  const std::size_t hypothesis_count = store.id_end();
   const bool has_goal = s.goal != kNone;
   if (has_goal && s.goal >= sign_count) throw std::invalid_argument("DPM goal out of range");
   if (!has_goal && (!s.settled.empty() || !s.arcs.empty() || !s.frontier.empty()))
@@ -466,7 +485,7 @@ void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
   for (const Node& n : s.settled) {
     if (n.sign >= sign_count || seen[n.sign]) throw std::invalid_argument("DPM node out of range");
     seen[n.sign] = 1;
-    if (n.arc != kNone && n.arc >= hypothesis_count)
+    if (n.arc != kNone && (n.arc >= hypothesis_count || !store.alive(n.arc)))
       throw std::invalid_argument("DPM arc out of range");
   }
   SignId last_sign = kNone;
@@ -474,12 +493,12 @@ void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
     if (n.sign >= sign_count || seen[n.sign] == 1 || (last_sign != kNone && n.sign <= last_sign))
       throw std::invalid_argument("DPM frontier out of range or order");
     last_sign = n.sign;
-    if (n.arc == kNone || n.arc >= hypothesis_count)
+    if (n.arc == kNone || n.arc >= hypothesis_count || !store.alive(n.arc))
       throw std::invalid_argument("DPM frontier arc out of range");
   }
   HypothesisId last = kNone;
   for (const auto& [h, cost] : s.arcs) {
-    if (h >= hypothesis_count || (last != kNone && h <= last))
+    if (h >= hypothesis_count || !store.alive(h) || (last != kNone && h <= last))
       throw std::invalid_argument("DPM arc list out of range or order");
     if (std::isnan(cost)) throw std::invalid_argument("DPM arc cost is not a number");
     if (seen[store[h].s2] != 1) throw std::invalid_argument("DPM arc into an unsettled sign");
@@ -487,18 +506,8 @@ void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
   }
   // The copy of the graph is made afresh from the store (current Ce); the arcs the map
   // examined get back the Ce they were examined with, and are read again at the next build.
-  clear();
+  forget_graph();
   builds_ = s.builds;
-  pool_.clear();
-  seg_.clear();
-  abandoned_ = 0;
-  hot_.clear();
-  cold_.clear();
-  slot_.clear();
-  target_.clear();
-  changed_.clear();
-  changes_.clear();
-  synced_ = 0;
   sync(store, response_cost, sign_count);
   if (!has_goal) return;
   goal_ = s.goal;

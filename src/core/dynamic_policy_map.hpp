@@ -101,6 +101,11 @@ class DynamicPolicyMap {
   void note_cost_change(HypothesisId h);
   /// Discards the map (the top goal was satisfied or withdrawn).
   void clear();
+  /// Clears the map and drops its copy of the graph, which the next construction makes afresh
+  /// from the store: for a store that lost hypotheses, or gained one under a reused id.
+  void forget_graph();
+  /// Ids below this are in the map's copy of the graph (or were free when it was made).
+  std::size_t synced() const { return synced_; }
 
   bool built() const { return goal_ != kNone; }
   /// Built, and no construction in progress.

@@ -107,18 +107,36 @@ class FieldHasher {
   /// A field that first appears in a later version of its struct is left out of the hash while
   /// it holds its default value: a state that the older version could hold hashes as it did
   /// then, so replays recorded before the field existed still verify.
+  /// The default is the field's value in a default-constructed struct (a member initialiser
+  /// counts: min_evidence = 20 is at its default when it is 20).
   template <class T>
   void nested(const T& x) {
-    for_each_field(x, [this](const char*, const auto& f, auto... since) {
+    static const std::vector<const void*> defaults = default_fields<T>();
+    std::size_t i = 0;
+    for_each_field(x, [this, &i](const char*, const auto& f, auto... since) {
+      const std::size_t at = i++;
       if constexpr (sizeof...(since) > 0) {
         using F = std::remove_cvref_t<decltype(f)>;
         static_assert(std::equality_comparable<F>,
                       "a field added in a later version needs == (to be left out at its default)");
-        if ((std::uint32_t(since) + ... + 0) > 1 && f == F{}) return;
+        if ((std::uint32_t(since) + ... + 0) > 1 && f == *static_cast<const F*>(defaults[at])) return;
       }
       write_value(*this, f);
     });
   }
+
+ private:
+  /// The address of every field of one default-constructed T, in list order (kept for the
+  /// program's life; the same walk in the same order makes index i the same field).
+  template <class T>
+  static std::vector<const void*> default_fields() {
+    static const T value{};
+    std::vector<const void*> out;
+    for_each_field(value, [&out](const char*, const auto& f, auto...) { out.push_back(&f); });
+    return out;
+  }
+
+ public:
 
  private:
   StateHasher& h_;

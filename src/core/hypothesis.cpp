@@ -1,6 +1,7 @@
 #include "core/hypothesis.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <tuple>
 
 namespace srse {
@@ -42,30 +43,93 @@ std::pair<std::size_t, bool> HypothesisStore::slot(SignId s1, ResponseId r1, Sig
 }
 
 HypothesisId HypothesisStore::add(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay,
-                                  double cm, Step created, HypothesisId parent) {
+                                  double cm, Step created, HypothesisId parent, HypothesisId id) {
   ensure_sign(std::max(s1, s2));
   const auto [pos, found] = slot(s1, r1, s2, delay);
   if (found) return kNone;
-  const auto id = static_cast<HypothesisId>(loc_.size());
+  if (id != kNone) {
+    // A restored state names each id: the ones skipped on the way to it are free.
+    while (loc_.size() < id) {
+      free_.insert(free_.begin(), static_cast<HypothesisId>(loc_.size()));
+      loc_.push_back(Location{kNone, 0});
+      created_low_.push_back(0);
+    }
+  } else if (!free_.empty()) {
+    id = free_.back();
+    free_.pop_back();
+  }
+  const bool reused = id != kNone && id < loc_.size();
+  if (id == kNone) id = static_cast<HypothesisId>(loc_.size());
   auto& out = by_s1_[s1];
   make_room(out);
   out.insert(out.begin() + static_cast<std::ptrdiff_t>(pos), OutArc{r1, s2, delay, id, 0, 0, cm});
-  make_room(loc_);
-  loc_.push_back(Location{s1, static_cast<std::uint32_t>(pos)});
+  if (!reused) {
+    make_room(loc_);
+    loc_.emplace_back();
+    make_room(created_low_);
+    created_low_.emplace_back();
+  }
+  loc_[id] = Location{s1, static_cast<std::uint32_t>(pos)};
   // The entries after the new one moved up by one.
   for (std::size_t i = pos + 1; i < out.size(); ++i) loc_[out[i].id].pos = static_cast<std::uint32_t>(i);
-  make_room(created_low_);
+  // The sparse lists stay in id order (a reused id may sit anywhere in them).
   if (created < kNone) {
-    created_low_.push_back(static_cast<std::uint32_t>(created));
+    created_low_[id] = static_cast<std::uint32_t>(created);
   } else {
-    created_low_.push_back(kNone);
-    created_high_.emplace_back(id, created);
+    created_low_[id] = kNone;
+    created_high_.insert(std::lower_bound(created_high_.begin(), created_high_.end(),
+                                          std::make_pair(id, Step{0})),
+                         std::make_pair(id, created));
   }
-  if (parent != kNone) parents_.emplace_back(id, parent);
+  if (parent != kNone)
+    parents_.insert(std::lower_bound(parents_.begin(), parents_.end(), std::make_pair(id, HypothesisId{0})),
+                    std::make_pair(id, parent));
   auto& in = by_s2_[s2];
   make_room(in);
-  in.push_back(InArc{s1, r1, id});
+  in.insert(std::lower_bound(in.begin(), in.end(), id,
+                             [](const InArc& a, HypothesisId h) { return a.id < h; }),
+            InArc{s1, r1, id});
   return id;
+}
+
+void HypothesisStore::remove(HypothesisId h) {
+  const Location l = loc_[h];
+  auto& out = by_s1_[l.s1];
+  const SignId s2 = out[l.pos].s2;
+  out.erase(out.begin() + l.pos);
+  for (std::size_t i = l.pos; i < out.size(); ++i) loc_[out[i].id].pos = static_cast<std::uint32_t>(i);
+  auto& in = by_s2_[s2];
+  in.erase(std::lower_bound(in.begin(), in.end(), h,
+                            [](const InArc& a, HypothesisId id) { return a.id < id; }));
+  loc_[h] = Location{kNone, 0};
+  if (created_low_[h] == kNone) {
+    created_high_.erase(std::lower_bound(created_high_.begin(), created_high_.end(),
+                                         std::make_pair(h, Step{0})));
+  }
+  created_low_[h] = 0;
+  // Its own parent link, and the links of hypotheses differentiated from it.
+  std::erase_if(parents_, [h](const auto& p) { return p.first == h || p.second == h; });
+  removed_.push_back(h);
+}
+
+void HypothesisStore::add_free(HypothesisId h) {
+  free_.insert(free_.begin(), h);
+  loc_.push_back(Location{kNone, 0});
+  created_low_.push_back(0);
+}
+
+void HypothesisStore::release_removed() {
+  if (removed_.empty()) return;
+  free_.insert(free_.end(), removed_.begin(), removed_.end());
+  std::sort(free_.begin(), free_.end(), std::greater<>());
+  removed_.clear();
+}
+
+std::vector<HypothesisId> HypothesisStore::free_ids() const {
+  std::vector<HypothesisId> ids(free_.begin(), free_.end());
+  ids.insert(ids.end(), removed_.begin(), removed_.end());
+  std::sort(ids.begin(), ids.end());
+  return ids;
 }
 
 bool HypothesisStore::contains(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay) const {
@@ -107,14 +171,15 @@ void HypothesisStore::restore_counts(HypothesisId h, std::uint32_t activations,
 std::vector<Hypothesis> HypothesisStore::all() const {
   std::vector<Hypothesis> out;
   out.reserve(size());
-  for (HypothesisId h = 0; h < size(); ++h) out.push_back((*this)[h]);
+  for (HypothesisId h = 0; h < id_end(); ++h)
+    if (alive(h)) out.push_back((*this)[h]);
   return out;
 }
 
 std::size_t HypothesisStore::memory_bytes() const {
   // Capacities, not sizes: what the allocator holds (its own per-block overhead aside).
   std::size_t bytes = held_bytes(loc_) + held_bytes(created_low_) + held_bytes(created_high_) +
-                      held_bytes(parents_) +
+                      held_bytes(parents_) + held_bytes(free_) + held_bytes(removed_) +
                       held_bytes(by_s1_) + held_bytes(by_s2_);
   for (const auto& v : by_s1_) bytes += v.capacity() * sizeof(OutArc);
   for (const auto& v : by_s2_) bytes += v.capacity() * sizeof(InArc);

@@ -20,6 +20,10 @@
 // id (operator[], the DPM) goes through its location.
 // Every vector grows by an eighth (at least 4 entries), not by doubling, so that memory stays
 // close to 56 bytes per hypothesis with all indices (32 + 12 + 8 + 4).
+// Hypotheses can be removed (discarded or evicted, srse-model(7) HYPOTHESIS MANAGEMENT); their
+// ids are reused, lowest first, from the step after, so that every id-indexed array is bounded
+// by the most hypotheses ever live at once, and which id a hypothesis gets is a function of the
+// run (checkpoints save the free ids).
 #pragma once
 
 #include <span>
@@ -43,6 +47,7 @@ struct Hypothesis {
   std::uint32_t successes = 0;       ///< predictions corroborated
   Step created = 0;                  ///< agent step at creation
   HypothesisId parent = kNone;       ///< the hypothesis this one was differentiated from
+  friend bool operator==(const Hypothesis&, const Hypothesis&) = default;
 };
 
 SRSE_FIELDS(Hypothesis, "hypothesis") {
@@ -79,9 +84,25 @@ class HypothesisStore {
     std::uint32_t pos;
   };
 
-  /// Adds s1 + r1 ->t s2 unless that exact hypothesis exists (then returns kNone).
+  /// Adds s1 + r1 ->t s2 unless that exact hypothesis exists (then returns kNone). Its id is
+  /// the lowest free one (an id given up by remove() before the last release_removed()), else
+  /// the next new one; `id`, for a restored state, asks for that new id exactly (the ids
+  /// skipped on the way become free).
   HypothesisId add(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
-                   Step created, HypothesisId parent = kNone);
+                   Step created, HypothesisId parent = kNone, HypothesisId id = kNone);
+  /// Removes a live hypothesis from every index. Its id is not reused before the next
+  /// release_removed(), so that this step's events still name what they named; a hypothesis
+  /// differentiated from it loses its parent (the id will name another hypothesis).
+  void remove(HypothesisId h);
+  /// For a restored state: the next new id is free.
+  void add_free(HypothesisId h);
+  /// Makes the ids removed since the last call free for add().
+  void release_removed();
+  bool alive(HypothesisId h) const { return h < loc_.size() && loc_[h].s1 != kNone; }
+  /// One past the largest id in use or free: ids are below it.
+  std::size_t id_end() const { return loc_.size(); }
+  /// The ids below id_end() that name no hypothesis, ascending.
+  std::vector<HypothesisId> free_ids() const;
   bool contains(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay) const;
   /// The hypotheses made active when s1 is active and r1 is taken (a run of from(s1)).
   std::span<const OutArc> activated_by(SignId s1, ResponseId r1) const;
@@ -126,8 +147,9 @@ class HypothesisStore {
   }
   /// For a restored state: the counters a saved hypothesis had.
   void restore_counts(HypothesisId h, std::uint32_t activations, std::uint32_t successes);
-  std::size_t size() const { return loc_.size(); }
-  /// Every hypothesis in id order (assembled: a copy).
+  /// Live hypotheses.
+  std::size_t size() const { return loc_.size() - free_.size() - removed_.size(); }
+  /// Every live hypothesis in id order (assembled: a copy).
   std::vector<Hypothesis> all() const;
   /// Bytes held by the store and its indices (for the benchmark's bytes per hypothesis).
   std::size_t memory_bytes() const;
@@ -151,6 +173,8 @@ class HypothesisStore {
   std::vector<std::uint32_t> created_low_;
   std::vector<std::pair<HypothesisId, Step>> created_high_;
   std::vector<std::pair<HypothesisId, HypothesisId>> parents_;  // (id, parent), ids ascending
+  std::vector<HypothesisId> free_;     // free ids, descending (the lowest is taken first)
+  std::vector<HypothesisId> removed_;  // removed since the last release_removed()
 };
 
 }  // namespace srse

@@ -1,5 +1,6 @@
 #include "core/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace srse {
@@ -27,6 +28,16 @@ std::string Params::validate() const {
   if (!unit_interval(vlpb_gain)) return "vlpb-gain: must be in [0, 1]";
   if (!unit_interval(reward_alpha)) return "reward-alpha: must be in [0, 1]";
   if (!std::isfinite(goal_priority)) return "goal-priority: must be finite";
+  if (min_evidence < 1 || min_evidence > 1'000'000) return "min-evidence: must be in 1..1000000";
+  if (!unit_interval(reliable_rate) || reliable_rate == 0.0) return "reliable-rate: must be in (0, 1]";
+  if (!unit_interval(chance_margin)) return "chance-margin: must be in [0, 1]";
+  std::uint32_t longest = 0;
+  for (auto t : creation_delays) longest = std::max(longest, t);
+  // The trace must still hold the step before an activation when its prediction falls due.
+  if (differentiation_depth < 1 || (differentiation && differentiation_depth + longest > trace_length))
+    return "differentiation-depth: must be in 1..trace-length minus the longest creation delay";
+  if (max_sign_items < 1 || max_sign_items > 64) return "max-sign-items: must be in 1..64";
+  if (max_hypotheses > kMaxHypothesisCap) return "max-hypotheses: must be in 0..4000000000";
   return {};
 }
 

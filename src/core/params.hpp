@@ -13,6 +13,8 @@ namespace srse {
 
 /// The largest --dpm-budget (a negative value given on a command line wraps past it).
 inline constexpr std::uint64_t kMaxDpmBudget = 1'000'000'000'000;
+/// The largest --max-hypotheses (hypothesis ids are 32-bit, kNone excluded).
+inline constexpr std::uint64_t kMaxHypothesisCap = 4'000'000'000;
 
 struct Params {
   double alpha = 0.5;       ///< reinforcement rate α of eqn 2a, 0 <= α <= 1
@@ -35,6 +37,25 @@ struct Params {
   double reward_alpha = 0.9;  ///< the boosted α (paper §4 alternative)
   double goal_priority = 1.0; ///< the priority of goals asserted by the trial protocol
 
+  // --- hypothesis management (paper §2.3; srse-model(7), HYPOTHESIS MANAGEMENT) ---------------
+  /// Judge hypotheses: discard those at or below chance and differentiate partial ones.
+  bool differentiation = false;
+  /// Predictions a hypothesis must have made before it is judged (and a study's length).
+  std::uint32_t min_evidence = 20;
+  /// A judged hypothesis whose success rate is at least this is reliable.
+  double reliable_rate = 0.9;
+  /// A judged hypothesis whose success rate is at most chance + this margin is at chance.
+  double chance_margin = 0.0;
+  /// Temporal tokens look back this many steps (1..): "token k was active d steps earlier".
+  std::uint32_t differentiation_depth = 2;
+  /// The most tokens a sign made by differentiation may hold (1: judge and discard only).
+  std::uint32_t max_sign_items = 4;
+  /// The most live hypotheses (0: no cap); past it the lowest-ranked are evicted.
+  std::uint64_t max_hypotheses = 0;
+
+  /// Whether the per-sign activity counts behind the chance rate are kept.
+  bool keeps_statistics() const { return differentiation || max_hypotheses > 0; }
+
   /// Empty when every field is in range; otherwise "<field>: <why>" for the first bad field.
   std::string validate() const;
 };
@@ -46,6 +67,10 @@ SRSE_FIELDS(Params, "parameter") {
   v("reward_boost", s.reward_boost), v("reward_alpha", s.reward_alpha);
   v("goal_priority", s.goal_priority);
   v("dpm_budget", s.dpm_budget, 2);
+  v("differentiation", s.differentiation, 3), v("min_evidence", s.min_evidence, 3);
+  v("reliable_rate", s.reliable_rate, 3), v("chance_margin", s.chance_margin, 3);
+  v("differentiation_depth", s.differentiation_depth, 3);
+  v("max_sign_items", s.max_sign_items, 3), v("max_hypotheses", s.max_hypotheses, 3);
 }
 
 }  // namespace srse

@@ -1,17 +1,41 @@
 #include "core/sign_table.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace srse {
 
-TokenId SignTable::intern_token(std::string_view name) {
-  if (auto it = token_ids_.find(name); it != token_ids_.end()) return it->second;
+TokenId SignTable::new_token(std::string_view name) {
   const auto id = static_cast<TokenId>(token_names_.size());
   token_names_.emplace_back(name);
-  token_ids_.emplace(std::string(name), id);
   token_sign_.push_back(kNone);
   conjunctions_with_token_.emplace_back();
   return id;
+}
+
+TokenId SignTable::intern_token(std::string_view name) {
+  if (auto it = token_ids_.find(name); it != token_ids_.end()) return it->second;
+  const TokenId id = new_token(name);
+  token_ids_.emplace(std::string(name), id);
+  return id;
+}
+
+TokenId SignTable::temporal_token(TokenId base, std::uint32_t lag) {
+  std::vector<TokenId> found;
+  temporal_of(base, lag, found);
+  if (!found.empty()) return found.front();
+  // Not in token_ids_: a world token of the same name stays a token of its own.
+  const TokenId id = new_token(token_names_[base] + "@-" + std::to_string(lag));
+  if (temporal_by_base_.size() <= base) temporal_by_base_.resize(base + 1);
+  temporal_by_base_[base].emplace_back(lag, id);
+  temporal_.push_back(TemporalToken{id, base, lag});
+  return id;
+}
+
+const TemporalToken* SignTable::temporal(TokenId t) const {
+  auto it = std::lower_bound(temporal_.begin(), temporal_.end(), t,
+                             [](const TemporalToken& x, TokenId id) { return x.token < id; });
+  return it != temporal_.end() && it->token == t ? &*it : nullptr;
 }
 
 TokenId SignTable::find_token(std::string_view name) const {

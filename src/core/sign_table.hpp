@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "srse/types.hpp"
 
 namespace srse {
@@ -19,6 +20,20 @@ namespace srse {
 /// caller can reject "a&&b".
 std::vector<std::string> split_sign_text(std::string_view text);
 
+/// A temporal token (paper §2.3, differentiation from the token trace): `base` was active `lag`
+/// steps before the current one. It is never reported by a world; the agent derives it from its
+/// token trace, and its name, "base@-lag", is not one a world token can take from it (a world
+/// token of that name is another token).
+struct TemporalToken {
+  TokenId token = 0;
+  TokenId base = 0;
+  std::uint32_t lag = 0;
+  friend bool operator==(const TemporalToken&, const TemporalToken&) = default;
+};
+SRSE_FIELDS(TemporalToken, "temporal token") {
+  v("token", s.token), v("base", s.base), v("lag", s.lag);
+}
+
 class SignTable {
  public:
   /// The id of a token name, interning it if new. Interning does not mean the token was seen.
@@ -26,6 +41,19 @@ class SignTable {
   /// kNone if the name was never interned.
   TokenId find_token(std::string_view name) const;
   const std::string& token_name(TokenId t) const { return token_names_[t]; }
+  /// The temporal token "base was active `lag` steps ago", made if new (lag >= 1, base a world
+  /// token).
+  TokenId temporal_token(TokenId base, std::uint32_t lag);
+  /// The temporal token t, or nullptr for a world token.
+  const TemporalToken* temporal(TokenId t) const;
+  /// Every temporal token, in id order.
+  const std::vector<TemporalToken>& temporal_tokens() const { return temporal_; }
+  /// Appends the temporal tokens of `base` at `lag` (none, or one) to `out`.
+  void temporal_of(TokenId base, std::uint32_t lag, std::vector<TokenId>& out) const {
+    if (base >= temporal_by_base_.size()) return;
+    for (const auto& [l, t] : temporal_by_base_[base])
+      if (l == lag) out.push_back(t);
+  }
   std::size_t token_count() const { return token_names_.size(); }
 
   /// The sign with exactly these items (sorted, unique, each an interned token), created if new.
@@ -46,7 +74,10 @@ class SignTable {
   void activate(const std::vector<TokenId>& tokens, std::vector<SignId>& active);
 
  private:
+  TokenId new_token(std::string_view name);
   std::vector<std::string> token_names_;
+  std::vector<TemporalToken> temporal_;                      // by id of the temporal token
+  std::vector<std::vector<std::pair<std::uint32_t, TokenId>>> temporal_by_base_;  // (lag, token)
   std::map<std::string, TokenId, std::less<>> token_ids_;
   std::vector<std::vector<TokenId>> items_;                 // per sign
   std::map<std::vector<TokenId>, SignId> sign_ids_;         // items → sign

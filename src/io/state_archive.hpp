@@ -235,7 +235,7 @@ void load(A& ar, T& value, std::uint32_t version) {
 
 }  // namespace srse
 
-CEREAL_CLASS_VERSION(srse::Params, 2)
+CEREAL_CLASS_VERSION(srse::Params, 3)
 CEREAL_CLASS_VERSION(srse::Hypothesis, 1)
 CEREAL_CLASS_VERSION(srse::Goal, 1)
 CEREAL_CLASS_VERSION(srse::BehaviourRule, 1)
@@ -243,7 +243,11 @@ CEREAL_CLASS_VERSION(srse::Corroboration, 1)
 CEREAL_CLASS_VERSION(srse::DynamicPolicyMap::Node, 1)
 CEREAL_CLASS_VERSION(srse::TraceEntry, 1)
 CEREAL_CLASS_VERSION(srse::DynamicPolicyMap::Snapshot, 2)
-CEREAL_CLASS_VERSION(srse::AgentState, 1)
+CEREAL_CLASS_VERSION(srse::AgentState, 2)
+CEREAL_CLASS_VERSION(srse::TemporalToken, 1)
+CEREAL_CLASS_VERSION(srse::Candidate, 1)
+CEREAL_CLASS_VERSION(srse::Study, 1)
+CEREAL_CLASS_VERSION(srse::Removal, 1)
 CEREAL_CLASS_VERSION(srse::TrialSpec, 1)
-CEREAL_CLASS_VERSION(srse::TrialResult, 1)
+CEREAL_CLASS_VERSION(srse::TrialResult, 2)
 CEREAL_CLASS_VERSION(srse::AnimatState, 1)

@@ -70,6 +70,8 @@ void Animat::begin_trial(const TrialSpec& spec) {
   spec_ = spec;
   current_ = TrialResult{};
   current_.trial = trials_done_ + 1;
+  current_.management_base = {agent_.differentiated_count(), agent_.discarded_count(),
+                              agent_.evicted_count()};
   in_trial_ = true;
   WorldCalls(*world_).reset(mix_seed(seed_, current_.trial), agent_.step());
   agent_.start_trial();
@@ -106,6 +108,15 @@ TrialResult Animat::end_trial() {
   current_.reached_end = world_->done();
   current_.hypotheses = agent_.hypotheses().size();
   current_.signs = agent_.signs().size();
+  if (agent_.params().keeps_statistics()) {
+    const Census c = agent_.census();
+    current_.reliable = c[HypothesisClass::kReliable];
+    current_.partial = c[HypothesisClass::kPartial];
+    current_.at_chance = c[HypothesisClass::kAtChance];
+  }
+  current_.differentiated = agent_.differentiated_count() - current_.management_base[0];
+  current_.discarded = agent_.discarded_count() - current_.management_base[1];
+  current_.evicted = agent_.evicted_count() - current_.management_base[2];
   return current_;
 }
 

@@ -37,6 +37,12 @@ struct TrialResult {
   std::array<std::uint64_t, kModeCount> steps_by_mode{};  ///< indexed by Mode
   std::size_t hypotheses = 0;    ///< at trial end
   std::size_t signs = 0;
+  // Hypothesis management (srse-model(7), HYPOTHESIS MANAGEMENT), at the trial's end: the live
+  // hypotheses by class, and the competitors made, hypotheses discarded and evicted in it.
+  std::size_t reliable = 0, partial = 0, at_chance = 0;
+  std::uint64_t differentiated = 0, discarded = 0, evicted = 0;
+  /// The agent's running totals of those three when the trial began.
+  std::array<std::uint64_t, 3> management_base{};
   /// "exploring", "valenced", "operator", "rule", or "mixed" when more than one mode was used.
   std::string mode_summary() const;
 };
@@ -47,6 +53,9 @@ SRSE_FIELDS(TrialSpec, "trial") {
 SRSE_FIELDS(TrialResult, "trial result") {
   v("trial", s.trial), v("steps", s.steps), v("reached_end", s.reached_end);
   v("steps_by_mode", s.steps_by_mode), v("hypotheses", s.hypotheses), v("signs", s.signs);
+  v("reliable", s.reliable, 2), v("partial", s.partial, 2), v("at_chance", s.at_chance, 2);
+  v("differentiated", s.differentiated, 2), v("discarded", s.discarded, 2);
+  v("evicted", s.evicted, 2), v("management_base", s.management_base, 2);
 }
 
 /// The complete state of an Animat: its agent, its world's saved bytes and the protocol's.

@@ -1,0 +1,259 @@
+// core/management.cpp — hypothesis management (paper §2.3): judging hypotheses against chance,
+// discarding those at chance, differentiating partial ones, and the cap on live hypotheses.
+//
+// The rules, and why they are these, are in srse-model(7), HYPOTHESIS MANAGEMENT. In short:
+//   judge       every validated prediction of a hypothesis with at least min_evidence
+//               predictions classifies it from its success rate p and its chance rate c:
+//               reliable (p >= reliable_rate), at chance (p <= c + chance_margin), else partial.
+//   discard     a hypothesis judged at chance is removed at the end of the perception.
+//   study       a partial hypothesis (whose s1 can take one more token) is studied over its next
+//               min_evidence validated predictions: which features — a world token active with
+//               s1, or a world token active `lag` steps earlier (1..differentiation_depth) —
+//               were present at its successes and at its failures.
+//   differentiate  at the study's end, the feature that removes at least half of the failures
+//               (rate p_f >= p + (1 − p)/2 among the studied predictions it was present at, seen
+//               at a quarter of the successes or more, and at least two) is added to s1: the
+//               competitor s1 & f + r1 ->t s2, whose parent is the studied hypothesis. A current
+//               token is preferred to a temporal one; then the higher p_f, the shorter lag, the
+//               more successes, the lower token id. The next study of the same hypothesis waits
+//               until its activations have doubled.
+//   cap         with max_hypotheses N, when a perception leaves more than N live hypotheses, the
+//               lowest-ranked are evicted down to N − N/32 (a batch, so that the ranking, which
+//               reads every hypothesis, runs once per N/32 creations): at chance first, then
+//               the lowest Cm, then the lowest id; never an arc of a valenced path from a sign
+//               active now in the last DPM.
+#include "core/agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace srse {
+
+const char* class_name(HypothesisClass c) {
+  switch (c) {
+    case HypothesisClass::kUnjudged: return "unjudged";
+    case HypothesisClass::kReliable: return "reliable";
+    case HypothesisClass::kPartial: return "partial";
+    case HypothesisClass::kAtChance: return "at-chance";
+  }
+  return "?";
+}
+
+namespace {
+bool holds(const TraceEntry* entry, TokenId t) {
+  return entry != nullptr && std::binary_search(entry->tokens.begin(), entry->tokens.end(), t);
+}
+}  // namespace
+
+// The tokens that activate signs now: the world's, and every temporal token whose base was
+// active its lag steps ago (the trace holds steps n − 1 back; a trial's first steps have none).
+void Agent::derive_temporal_tokens(Step n) {
+  sign_tokens_ = tokens_;
+  if (signs_.temporal_tokens().empty()) return;
+  std::uint32_t deepest = 0;
+  for (const TemporalToken& t : signs_.temporal_tokens()) deepest = std::max(deepest, t.lag);
+  for (std::uint32_t lag = 1; lag <= deepest && lag <= n; ++lag)
+    if (const TraceEntry* past = trace_.at_step(n - lag))
+      for (TokenId base : past->tokens) signs_.temporal_of(base, lag, sign_tokens_);
+  std::sort(sign_tokens_.begin(), sign_tokens_.end());
+}
+
+double Agent::chance_rate(HypothesisId h) const {
+  const OutArc& a = store_.at(store_.location(h));
+  if (!params_.keeps_statistics()) return 0.0;
+  const double others = static_cast<double>(step_) - a.activations;
+  if (!(others > 0.0)) return 0.0;
+  const double seen = static_cast<double>(activity(a.s2)) - a.successes;
+  return std::clamp(seen / others, 0.0, 1.0);
+}
+
+HypothesisClass Agent::classify_counts(std::uint32_t activations, std::uint32_t successes,
+                                       SignId s2) const {
+  if (activations < params_.min_evidence) return HypothesisClass::kUnjudged;
+  const double p = static_cast<double>(successes) / activations;
+  if (p >= params_.reliable_rate) return HypothesisClass::kReliable;
+  double chance = 0.0;
+  if (params_.keeps_statistics()) {
+    const double others = static_cast<double>(step_) - activations;
+    if (others > 0.0)
+      chance = std::clamp((static_cast<double>(activity(s2)) - successes) / others, 0.0, 1.0);
+  }
+  if (p <= chance + params_.chance_margin) return HypothesisClass::kAtChance;
+  return HypothesisClass::kPartial;
+}
+
+HypothesisClass Agent::classify(HypothesisId h) const {
+  const OutArc& a = store_.at(store_.location(h));
+  return classify_counts(a.activations, a.successes, a.s2);
+}
+
+Census Agent::census() const {
+  Census c;
+  for (SignId s = 0; s < signs_.size(); ++s)
+    for (const OutArc& a : store_.from(s))
+      ++c.count[static_cast<std::size_t>(classify_counts(a.activations, a.successes, a.s2))];
+  return c;
+}
+
+std::vector<TokenId> Agent::extra_tokens(HypothesisId h) const {
+  const Hypothesis hyp = store_[h];
+  std::vector<TokenId> extra;
+  if (hyp.parent == kNone || !store_.alive(hyp.parent)) return extra;
+  const auto& mine = signs_.items(hyp.s1);
+  const auto& theirs = signs_.items(store_[hyp.parent].s1);
+  std::set_difference(mine.begin(), mine.end(), theirs.begin(), theirs.end(),
+                      std::back_inserter(extra));
+  return extra;
+}
+
+// Called for each validated prediction of h (Cm and counters already updated), made at step
+// `activated`.
+void Agent::judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated) {
+  const OutArc& a = store_.at(at);
+  auto study = std::lower_bound(studies_.begin(), studies_.end(), h,
+                                [](const Study& s, HypothesisId id) { return s.hypothesis < id; });
+  bool studying = study != studies_.end() && study->hypothesis == h;
+  const HypothesisClass c = classify_counts(a.activations, a.successes, a.s2);
+  if (c == HypothesisClass::kAtChance) {
+    to_discard_.push_back(h);
+    if (studying) studies_.erase(study);
+    return;
+  }
+  if (!studying && c == HypothesisClass::kPartial &&
+      signs_.items(at.s1).size() < params_.max_sign_items) {
+    auto mark = std::lower_bound(study_marks_.begin(), study_marks_.end(), std::make_pair(h, 0u));
+    const std::uint32_t last = mark != study_marks_.end() && mark->first == h ? mark->second : 0;
+    if (a.activations >= 2 * static_cast<std::uint64_t>(last)) {
+      study = studies_.insert(study, Study{h, 0, 0, {}});
+      studying = true;
+    }
+  }
+  if (!studying) return;
+  observe_study(*study, at.s1, success, activated);
+  if (study->successes + study->failures < params_.min_evidence) return;
+  conclude_study(*study, activated);
+  auto mark = std::lower_bound(study_marks_.begin(), study_marks_.end(), std::make_pair(h, 0u));
+  if (mark != study_marks_.end() && mark->first == h) mark->second = a.activations;
+  else study_marks_.insert(mark, std::make_pair(h, a.activations));
+  studies_.erase(study);
+}
+
+// One studied prediction: the features present at its activation are counted.
+void Agent::observe_study(Study& study, SignId s1, bool success, Step activated) {
+  const auto& items = signs_.items(s1);
+  const auto in_s1 = [&](TokenId t) { return std::binary_search(items.begin(), items.end(), t); };
+  // A temporal feature already in s1 as its temporal token is no candidate.
+  const auto in_s1_at = [&](TokenId base, std::uint32_t lag) {
+    std::vector<TokenId> found;
+    signs_.temporal_of(base, lag, found);
+    return !found.empty() && in_s1(found.front());
+  };
+  const auto entry = [&](std::uint32_t lag) {
+    return activated >= lag ? trace_.at_step(activated - lag) : nullptr;
+  };
+  if (success && study.successes == 0) {
+    // The first corroborated prediction names the candidates: every feature present at it.
+    for (std::uint32_t lag = 0; lag <= params_.differentiation_depth; ++lag)
+      if (const TraceEntry* e = entry(lag))
+        for (TokenId t : e->tokens) {
+          if (lag == 0 ? in_s1(t) : in_s1_at(t, lag)) continue;
+          // Failures so far were not looked at: they count against every candidate.
+          study.candidates.push_back(Candidate{t, lag, 0, study.failures});
+        }
+  }
+  if (success) ++study.successes;
+  else ++study.failures;
+  for (Candidate& c : study.candidates)
+    if (holds(entry(c.lag), c.token)) ++(success ? c.successes : c.failures);
+}
+
+// The end of a study: the competitor to make, if a feature removes half of the failures.
+void Agent::conclude_study(const Study& study, Step /*n*/) {
+  const double p = static_cast<double>(study.successes) / (study.successes + study.failures);
+  const double need = p + (1.0 - p) / 2.0;
+  const std::uint32_t support = std::max<std::uint32_t>(2, (study.successes + 3) / 4);
+  const Candidate* best = nullptr;
+  double best_rate = 0.0;
+  // Ranked by (temporal?, −p_f, lag, −successes, token): the smallest wins.
+  const auto key = [](const Candidate& c, double rate) {
+    return std::make_tuple(c.lag > 0, -rate, c.lag, -static_cast<std::int64_t>(c.successes), c.token);
+  };
+  for (const Candidate& c : study.candidates) {
+    if (c.successes < support) continue;
+    const double rate = static_cast<double>(c.successes) / (c.successes + c.failures);
+    if (rate < need) continue;
+    if (best == nullptr || key(c, rate) < key(*best, best_rate)) {
+      best = &c;
+      best_rate = rate;
+    }
+  }
+  if (best == nullptr) return;
+  const TokenId token = best->lag == 0 ? best->token : signs_.temporal_token(best->token, best->lag);
+  if (token_seen_.size() < signs_.token_count()) token_seen_.resize(signs_.token_count(), 0);
+  to_differentiate_.emplace_back(study.hypothesis, token);
+}
+
+// Removes the hypotheses `ids` (any order, no duplicates) and every trace of them in the step
+// loop: pending predictions, studies, the DPM (rebuilt afresh at the next decision).
+void Agent::remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted) {
+  if (ids.empty()) return;
+  std::sort(ids.begin(), ids.end());
+  const auto gone = [&](HypothesisId h) { return std::binary_search(ids.begin(), ids.end(), h); };
+  for (HypothesisId h : ids) {
+    removed_now_.push_back(Removal{h, store_[h], evicted});
+    store_.remove(h);
+  }
+  for (auto& bucket : due_) std::erase_if(bucket, [&](const Due& d) { return gone(d.id); });
+  std::erase_if(studies_, [&](const Study& s) { return gone(s.hypothesis); });
+  std::erase_if(study_marks_, [&](const auto& m) { return gone(m.first); });
+  // This step's events name live hypotheses only (removed_now_ keeps what the removed were).
+  std::erase_if(corroborations_, [&](const Corroboration& c) { return gone(c.hypothesis); });
+  std::erase_if(created_, gone);
+  std::erase_if(differentiated_now_, gone);
+  dpm_.forget_graph();
+  dpm_dirty_ = true;
+  (evicted ? evicted_count_ : discarded_count_) += ids.size();
+  ids.clear();
+}
+
+void Agent::enforce_cap() {
+  const std::uint64_t cap = params_.max_hypotheses;
+  if (cap == 0 || store_.size() <= cap) return;
+  // Arcs of the valenced paths from the signs active now, in the map the last decision used.
+  std::vector<HypothesisId> kept;
+  if (dpm_.built())
+    for (SignId s : active_)
+      // At most one link per settled sign (a built map holds no cycle; see valenced_path).
+      for (std::size_t links = 0, at = s;
+           dpm_.best_arc(static_cast<SignId>(at)) != kNone && links < dpm_.settled().size(); ++links) {
+        const HypothesisId arc = dpm_.best_arc(static_cast<SignId>(at));
+        if (!store_.alive(arc)) break;
+        kept.push_back(arc);
+        at = store_[arc].s2;
+      }
+  std::sort(kept.begin(), kept.end());
+  struct Rank {
+    bool judged_fit;
+    double cm;
+    HypothesisId id;
+  };
+  std::vector<Rank> ranks;
+  ranks.reserve(store_.size());
+  for (SignId s = 0; s < signs_.size(); ++s)
+    for (const OutArc& a : store_.from(s))
+      if (!std::binary_search(kept.begin(), kept.end(), a.id))
+        ranks.push_back(Rank{classify_counts(a.activations, a.successes, a.s2) != HypothesisClass::kAtChance,
+                             a.cm, a.id});
+  const std::uint64_t target = cap - cap / 32;
+  const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(store_.size() - target, ranks.size()));
+  const auto before = [](const Rank& x, const Rank& y) {
+    return std::tie(x.judged_fit, x.cm, x.id) < std::tie(y.judged_fit, y.cm, y.id);
+  };
+  std::nth_element(ranks.begin(), ranks.begin() + static_cast<std::ptrdiff_t>(k), ranks.end(), before);
+  std::vector<HypothesisId> victims;
+  for (std::size_t i = 0; i < k; ++i) victims.push_back(ranks[i].id);
+  remove_hypotheses(victims, true);
+}
+
+}  // namespace srse
