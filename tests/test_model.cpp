@@ -668,15 +668,21 @@ TEST_CASE("mask: an entry out of range throws std::out_of_range and changes noth
   CHECK(e.agent.decide(std::nullopt, ok).response == 1);  // still in the step: it can go on
 }
 
-TEST_CASE("mask: operator commands, behaviour rules and valenced choices are not restricted") {
+TEST_CASE("mask: a valenced choice passes over an unavailable response; operator and rules do not") {
   Fixture f;
   build_graph(f);
   auto& a = f.agent;
-  const std::vector<ResponseId> only0{0};
+  const std::vector<ResponseId> only0{0}, both{0, 1};
   f.see('C');
+  CHECK(a.valenced_choice(both).response == 1);  // C +r1-> G
+  CHECK(a.valenced_choice().response == 1);      // no mask: every response is available
   Decision d = a.decide(std::nullopt, only0);
+  CHECK(d.mode == Mode::kExploring);  // C is the only active sign, and its arc needs r1
+  CHECK(d.response == 0);
+  f.see('C');
+  d = a.decide(std::nullopt, both);
   CHECK(d.mode == Mode::kValenced);
-  CHECK(d.response == 1);  // C +r1-> G, although only r0 is available
+  CHECK(d.response == 1);
   f.see('E');
   d = a.decide(1, only0);
   CHECK(d.mode == Mode::kOperator);

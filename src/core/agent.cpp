@@ -227,7 +227,7 @@ Decision Agent::decide(std::optional<ResponseId> operator_command,
   }
   if (d.response == kNone) {
     // A course whose next response no hypothesis names (response kNone) is kept by exploring.
-    if (const ValencedArc choice = valenced_choice();
+    if (const ValencedArc choice = valenced_choice(available);
         choice.arc != kNone && choice.response != kNone) {
       d.via_sign = choice.sign;
       d.via_arc = choice.arc;
@@ -378,12 +378,15 @@ ValencedArc link(const DynamicPolicyMap& map, const HypothesisStore& store, Sign
 }
 }  // namespace
 
-ValencedArc Agent::least_cost(const DynamicPolicyMap& map) const {
+ValencedArc Agent::least_cost(const DynamicPolicyMap& map, std::span<const ResponseId> available) const {
+  const auto allowed = [&](ResponseId r) {
+    return available.empty() || r == kNone || std::find(available.begin(), available.end(), r) != available.end();
+  };
   ValencedArc choice;
   // active ascends and only a strictly lower Pv replaces the choice: ties go to the lower id.
   double best = DynamicPolicyMap::kUnreached;
   for (SignId s : active_)
-    if (map.best_arc(s) != kNone && map.pv(s) < best) {
+    if (map.best_arc(s) != kNone && map.pv(s) < best && allowed(store_[map.best_arc(s)].r1)) {
       best = map.pv(s);
       choice = link(map, store_, s);
     }
@@ -400,6 +403,7 @@ ValencedArc Agent::least_cost(const DynamicPolicyMap& map) const {
       const double rest =
           response_cost_[hyp.r1] * static_cast<double>(d) / hyp.cm + map.pv(hyp.s2);
       if (!(rest < best)) continue;
+      if (!allowed(course_response(hyp, static_cast<std::uint32_t>(d)))) continue;
       best = rest;
       choice = {hyp.s1, h, rest, map.level(hyp.s2) + 1,
                 course_response(hyp, static_cast<std::uint32_t>(d))};
@@ -432,10 +436,10 @@ ResponseId Agent::course_response(const Hypothesis& course, std::uint32_t d) con
   return response;
 }
 
-ValencedArc Agent::valenced_choice() const {
+ValencedArc Agent::valenced_choice(std::span<const ResponseId> available) const {
   DynamicPolicyMap aside;
   const DynamicPolicyMap* map = next_dpm(aside);
-  return map == nullptr ? ValencedArc{} : least_cost(*map);
+  return map == nullptr ? ValencedArc{} : least_cost(*map, available);
 }
 
 std::vector<ValencedArc> Agent::valenced_path() const {

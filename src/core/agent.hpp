@@ -151,10 +151,11 @@ class Agent {
   void perceive(const std::vector<TokenId>& tokens);
   /// The response for the perception just made (srse-model(7), RESPONSE SELECTION).
   /// `available`: the responses the world says are available now (its legal_responses()), each
-  /// < response_count(); empty means all. Only default exploration, and so a course kept by
-  /// exploring, is restricted to them: it draws available[uniform_below(rng, size)], which for
-  /// the full list is the draw of no mask. Operator commands, behaviour rules and valenced
-  /// choices are not (a hypothesis names a response the animat has taken). Throws
+  /// < response_count(); empty means all. Default exploration draws among them:
+  /// available[uniform_below(rng, size)], which for the full list is the draw of no mask. A
+  /// valenced choice passes over an active sign whose arc (or a course whose next response)
+  /// is not available (valenced_choice(available)). Operator commands and behaviour rules are
+  /// not restricted. Throws
   /// std::out_of_range, before anything changes, for an entry or an operator command out of
   /// range.
   Decision decide(std::optional<ResponseId> operator_command = std::nullopt,
@@ -200,7 +201,9 @@ class Agent {
   /// here aside), so between perceive() and decide() this is the choice decide() will take
   /// unless the operator or a rule chooses. decide() takes its valenced responses from here.
   /// Reading it never changes the agent.
-  ValencedArc valenced_choice() const;
+  /// `available` as for decide(): an active sign whose best arc's response (a course whose
+  /// next response) is not in it is passed over; empty: every response is available.
+  ValencedArc valenced_choice(std::span<const ResponseId> available = {}) const;
   /// The valenced path from valenced_choice() in the same map: the chosen link first, then
   /// each arc's s2 with its own best arc, down to the goal (arc kNone). Empty when there is no
   /// choice. At most one link per settled sign: a cycle, which a built map cannot hold (every
@@ -265,7 +268,7 @@ class Agent {
   const DynamicPolicyMap* next_dpm(DynamicPolicyMap& aside) const;
   /// The valenced choice in `map`: the active sign of least Pv, or a course in progress that
   /// is cheaper still.
-  ValencedArc least_cost(const DynamicPolicyMap& map) const;
+  ValencedArc least_cost(const DynamicPolicyMap& map, std::span<const ResponseId> available = {}) const;
   ResponseId course_response(const Hypothesis& course, std::uint32_t d) const;
   void note_cost_change(HypothesisId h);
   /// store_.add, keeping the DPM consistent (marked for rebuild, its copy dropped for a reused id).
