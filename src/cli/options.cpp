@@ -36,9 +36,11 @@ po::options_description model_options(Params& p) {
      "enable reward-boosted α with this value at a rewarded goal")
     ("goal-priority", po::value(&p.goal_priority)->default_value(p.goal_priority),
      "priority of the goal the trial protocol asserts")
+    // The CLI's default is on; the core's (Params::differentiation) stays off, so that an
+    // agent built without the CLI, a saved state and its hash are as before management.
     ("differentiation",
      po::value<std::string>()
-         ->default_value(p.differentiation ? "on" : "off")
+         ->default_value("on")
          ->notifier([&p](const std::string& v) {
            if (v != "on" && v != "off")
              throw UsageError("--differentiation: expected on or off, got '" + v + "'");
