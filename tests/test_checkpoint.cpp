@@ -254,10 +254,17 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
   CHECK_THAT(rejection(reframed(future)),
              Catch::Matchers::StartsWith("version: format version " +
                                          std::to_string(kFormatVersion + 1) + " is newer"));
-  // Format 1 checkpoints hold the same payload as format 2 ones and are read.
-  FrameHeader one = h;
-  one.format_version = 1;
-  CHECK(rejection(reframed(one)).empty());
+  // Checkpoints older than format 4 predate hypothesis management and are refused by name.
+  for (std::uint32_t old = 1; old < kFormatVersion; ++old) {
+    FrameHeader before = h;
+    before.format_version = old;
+    CHECK(rejection(reframed(before)) ==
+          "version: checkpoint format version " + std::to_string(old) + ", this srse reads " +
+              std::to_string(kFormatVersion) +
+              ": resume it with the srse that wrote it, or run it again with --differentiation "
+              "off (the same run)");
+  }
+
 
   FrameHeader other = h;
   other.plugin_name = "no-such-world";

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <string>
 
 #include "io/replay.hpp"
 #include "srse/rng.hpp"
@@ -48,6 +49,14 @@ std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_
   goal.priority = 2.0;
   rec.apply(animat, goal);
   return rec.image(animat);
+}
+
+// The "final state hash: H" that srse run prints last.
+std::uint64_t final_hash(const std::string& out) {
+  const std::string key = "final state hash: ";
+  const auto at = out.rfind(key);
+  REQUIRE(at != std::string::npos);
+  return std::stoull(out.substr(at + key.size(), 16), nullptr, 16);
 }
 
 std::optional<Divergence> verify_image(const std::string& image) {
@@ -248,12 +257,40 @@ TEST_CASE("a replay of an older format is refused by name: re-record it") {
   std::string_view payload;
   const std::string image = read_file(test::source_dir() / "replays" / "valenced.srr");
   FrameHeader h = decode_frame(image, kReplayMagic, payload);
-  for (std::uint32_t old : {1u, 2u}) {
+  for (std::uint32_t old = 1; old < kFormatVersion; ++old) {
     h.format_version = old;
     CHECK_THROWS_WITH(decode_replay(encode_frame(h, payload)),
-                      "version: replay format version " + std::to_string(old) +
-                          ", this srse reads 3: re-record it with srse run ... --record (the run "
-                          "itself is unchanged)");
+                      "version: replay format version " + std::to_string(old) + ", this srse reads " +
+                          std::to_string(kFormatVersion) +
+                          ": re-record it with srse run ... --record --differentiation off (the "
+                          "same run)");
+  }
+}
+
+TEST_CASE("--differentiation off reproduces the runs of before hypothesis management bit for bit") {
+  // The final state hashes the shipped replays had in format 3, before hypothesis management
+  // (and pinned since format 2): with differentiation off and no cap the model, and so the
+  // state, is unchanged. The same commands they were recorded with, recording as they did.
+  const test::PrivateDir dir;
+  const std::string out = "'" + dir.path + "/off.srr'";
+  const struct {
+    const char* args;
+    std::uint64_t final_hash;
+  } runs[] = {
+      {"--trials 1 --seed 1", 0x9156f15428f6efabull},
+      {"--trials 11 --seed 2 --goal end --goal-from-trial 11 --record-from-trial 11",
+       0x67d4e0b3ce4a800full},
+  };
+  for (const auto& r : runs) {
+    INFO(r.args);
+    const std::string args = "run '" + test::latent_maze().string() + "' -q " + r.args;
+    CHECK(final_hash(test::srse_output(args + " --differentiation off --record " + out)) ==
+          r.final_hash);
+    auto player = ReplayPlayer::open(dir.path + "/off.srr");
+    CHECK_FALSE(player->verify().has_value());
+    CHECK(player->animat().state_hash() == r.final_hash);
+    // The default (on) keeps statistics even where nothing is differentiated: another state.
+    CHECK(final_hash(test::srse_output(args)) != r.final_hash);
   }
 }
 
@@ -266,8 +303,8 @@ TEST_CASE("the shipped replays verify and end on their pinned hashes") {
     std::uint64_t final_hash;
     std::size_t events;
   } shipped[] = {
-      {"replays/explore.srr", 0x9156f15428f6efabull, 275},
-      {"replays/valenced.srr", 0x67d4e0b3ce4a800full, 11},
+      {"replays/explore.srr", 0x2631154558a5c485ull, 275},
+      {"replays/valenced.srr", 0xae95d6aaccd67210ull, 11},
   };
   for (const auto& s : shipped) {
     INFO(s.file);
@@ -275,5 +312,7 @@ TEST_CASE("the shipped replays verify and end on their pinned hashes") {
     CHECK(player->size() == s.events);
     CHECK_FALSE(player->verify().has_value());
     CHECK(player->animat().state_hash() == s.final_hash);
+    // Recorded with srse run's default, hypothesis management on.
+    CHECK(player->animat().agent().params().differentiation);
   }
 }

@@ -3,6 +3,7 @@
 
 #include <stdlib.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,19 @@
 namespace srse::test {
 
 inline std::filesystem::path source_dir() { return SRSE_SOURCE_DIR; }
+
+/// The standard output of the shell command line `srse ARGS`; throws (failing the test) when
+/// it cannot be started or does not exit with status 0.
+inline std::string srse_output(const std::string& args) {
+  const std::string cmd = std::string(SRSE_EXE) + " " + args;
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) throw std::runtime_error("cannot start: " + cmd);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  if (::pclose(p) != 0) throw std::runtime_error("failed: " + cmd);
+  return out;
+}
 inline std::filesystem::path latent_maze() { return source_dir() / "worlds" / "latent-33.maze"; }
 
 /// A directory of this process's own, removed with its contents at the end of the test: a fixed

@@ -113,13 +113,19 @@ FrameHeader decode_frame(std::string_view image, std::string_view magic, std::st
     throw FormatError("version: format version " + std::to_string(h.format_version) +
                       " is newer than this srse (reads " + std::to_string(kFormatVersion) + ")");
   if (h.format_version == 0) throw FormatError("version: format version 0 is not valid");
-  // Format 3 changed a replay's payload (marks per event, budgeted seek points) and format 2
-  // what its hashes cover, so an older replay cannot be read; an older checkpoint holds the
-  // same payload and is read.
-  if (h.format_version < kFormatVersion && magic == kReplayMagic)
-    throw FormatError("version: replay format version " + std::to_string(h.format_version) +
-                      ", this srse reads " + std::to_string(kFormatVersion) +
-                      ": re-record it with srse run ... --record (the run itself is unchanged)");
+  // Format 4 added hypothesis management to the saved state and made it srse run's default;
+  // format 3 changed a replay's payload (marks per event, budgeted seek points) and format 2
+  // what its hashes cover. An older file of either kind is refused: a run made before
+  // management is the same run with --differentiation off, so that is the remedy named.
+  if (h.format_version < kFormatVersion)
+    throw FormatError("version: " + std::string(magic == kReplayMagic ? "replay" : "checkpoint") +
+                      " format version " + std::to_string(h.format_version) + ", this srse reads " +
+                      std::to_string(kFormatVersion) +
+                      (magic == kReplayMagic
+                           ? ": re-record it with srse run ... --record --differentiation off "
+                             "(the same run)"
+                           : ": resume it with the srse that wrote it, or run it again with "
+                             "--differentiation off (the same run)"));
   h.header_length = static_cast<std::uint32_t>(r.get(4, "header length"));
   if (h.header_length < kMinHeader || h.header_length > kMaxHeader)
     throw FormatError("header: header length " + std::to_string(h.header_length) + " is impossible");

@@ -32,8 +32,10 @@ namespace srse {
 /// 2: the state hashes recorded in replays cover every field of the saved state.
 /// 3: replays store cheap marks per event and seek points placed by a byte budget instead of
 /// four state hashes per event and a state every 100 events (replay.hpp).
-/// Older replays are refused; checkpoints of formats 1 and 2, whose payload is the same, are read.
-inline constexpr std::uint32_t kFormatVersion = 3;
+/// 4: hypothesis management (paper §2.3): the saved state holds the free hypothesis ids,
+/// temporal tokens, studies and counters, and srse run's default is --differentiation on.
+/// Older files of either kind are refused, naming the remedy (frame.cpp).
+inline constexpr std::uint32_t kFormatVersion = 4;
 inline constexpr std::string_view kCheckpointMagic = "SRSECKPT";
 inline constexpr std::string_view kReplayMagic = "SRSEREPL";
 
