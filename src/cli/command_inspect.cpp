@@ -2,6 +2,7 @@
 // (srse-inspect(1), srse-files(5)). The JSON is written with nlohmann-json; its "state" object
 // is the saved state's own field list (core/fields.hpp), so every field shows.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <type_traits>
 
@@ -52,7 +53,24 @@ struct Contents {
   RunConfig run;
   AnimatState state;  // the checkpoint's, or the replay's last stored state
   std::size_t events = 0, checkpoints = 0;
+  // The agent rebuilt from `state.agent`: what classifies hypotheses and names their signs.
+  std::shared_ptr<const Agent> agent;
 };
+
+// A sign as its token names joined with '&' (temporal tokens as base@-lag).
+std::string sign_name(const Agent& agent, SignId s) {
+  std::string n;
+  for (TokenId t : agent.signs().items(s)) n += (n.empty() ? "" : "&") + agent.signs().token_name(t);
+  return n;
+}
+
+// Live hypothesis ids, ascending (ids of removed hypotheses are gaps).
+std::vector<HypothesisId> live_ids(const Agent& agent) {
+  std::vector<HypothesisId> ids;
+  for (std::size_t h = 0; h < agent.hypotheses().id_end(); ++h)
+    if (agent.hypotheses().alive(static_cast<HypothesisId>(h))) ids.push_back(static_cast<HypothesisId>(h));
+  return ids;
+}
 
 Contents read_contents(const std::string& file) {
   Contents c;
@@ -72,7 +90,8 @@ Contents read_contents(const std::string& file) {
       c.state = std::move(k.animat);
       c.run = k.run;
     }
-    (void)Agent::from_state(c.state.agent);  // every id shown below is checked first
+    // Every id shown below is checked first.
+    c.agent = std::make_shared<const Agent>(Agent::from_state(c.state.agent));
   } catch (const FormatError& e) {
     throw FormatError(file + ": " + e.what());
   } catch (const std::invalid_argument& e) {
@@ -101,15 +120,44 @@ void print_text(const std::string& file, const Contents& c) {
               c.replay ? "last stored state:" : "state:",
               static_cast<unsigned long long>(c.state.trials_done), static_cast<unsigned long long>(a.step),
               a.signs.size(), a.hypotheses.size(), a.goals.size());
+  const Agent& agent = *c.agent;
+  const Census census = agent.census();
+  std::printf("management:      differentiation %s, %llu differentiated, %llu discarded, %llu evicted\n",
+              a.params.differentiation ? "on" : "off",
+              static_cast<unsigned long long>(agent.differentiated_count()),
+              static_cast<unsigned long long>(agent.discarded_count()),
+              static_cast<unsigned long long>(agent.evicted_count()));
+  std::printf("classes:         %zu unjudged, %zu reliable, %zu partial, %zu at-chance\n",
+              census[HypothesisClass::kUnjudged], census[HypothesisClass::kReliable],
+              census[HypothesisClass::kPartial], census[HypothesisClass::kAtChance]);
+  // One line per hypothesis: id, the hypothesis, Cm, successes/activations, class, parent.
+  for (HypothesisId id : live_ids(agent)) {
+    const Hypothesis x = agent.hypotheses()[id];
+    std::string parent;
+    if (x.parent != kNone) {
+      parent = "  parent " + std::to_string(x.parent) + " +";
+      for (TokenId t : agent.extra_tokens(id)) parent += " " + agent.signs().token_name(t);
+    }
+    std::printf("%u: %s + %u ->%u %s  cm %.17g  %u/%u  %s%s\n", id, sign_name(agent, x.s1).c_str(),
+                x.r1, x.delay, sign_name(agent, x.s2).c_str(), x.cm, x.successes, x.activations,
+                class_name(agent.classify(id)), parent.c_str());
+  }
 }
 
 ordered_json to_json(const std::string& file, const Contents& c) {
   const FrameHeader& h = c.header;
   const AgentState& a = c.state.agent;
-  auto sign_name = [&](SignId s) {
-    std::string n;
-    for (TokenId t : a.signs.at(s)) n += (n.empty() ? "" : "&") + a.tokens.at(t);
+  const Agent& agent = *c.agent;
+  const auto names = [&](const std::vector<TokenId>& tokens) {
+    ordered_json n = ordered_json::array();
+    for (TokenId t : tokens) n.push_back(agent.signs().token_name(t));
     return n;
+  };
+  const auto hypothesis = [&](HypothesisId id, const Hypothesis& x) {
+    return ordered_json{{"id", id}, {"s1", sign_name(agent, x.s1)}, {"r1", x.r1},
+                        {"s2", sign_name(agent, x.s2)}, {"t", x.delay}, {"cm", x.cm},
+                        {"activations", x.activations}, {"successes", x.successes},
+                        {"created", x.created}};
   };
   ordered_json j;
   j["file"] = file;
@@ -126,13 +174,50 @@ ordered_json to_json(const std::string& file, const Contents& c) {
                  {"hypotheses", a.hypotheses.size()}, {"goals", a.goals.size()},
                  {"pending", a.pending.size()}};
   ordered_json hyps = ordered_json::array();
-  for (std::size_t i = 0; i < a.hypotheses.size(); ++i) {
-    const Hypothesis& x = a.hypotheses[i];
-    hyps.push_back({{"id", i}, {"s1", sign_name(x.s1)}, {"r1", x.r1}, {"s2", sign_name(x.s2)},
-                    {"t", x.delay}, {"cm", x.cm}, {"activations", x.activations},
-                    {"successes", x.successes}, {"created", x.created}});
+  for (HypothesisId id : live_ids(agent)) {
+    const Hypothesis x = agent.hypotheses()[id];
+    ordered_json o = hypothesis(id, x);
+    o["class"] = class_name(agent.classify(id));
+    o["chance_rate"] = agent.chance_rate(id);
+    o["parent"] = x.parent == kNone ? ordered_json(nullptr) : ordered_json(x.parent);
+    o["extra_tokens"] = names(agent.extra_tokens(id));
+    hyps.push_back(std::move(o));
   }
   j["hypotheses"] = std::move(hyps);
+  const Census census = agent.census();
+  ordered_json m;
+  m["differentiation"] = a.params.differentiation;
+  m["differentiated"] = agent.differentiated_count();
+  m["discarded"] = agent.discarded_count();
+  m["evicted"] = agent.evicted_count();
+  m["classes"] = ordered_json::object();
+  for (std::size_t k = 0; k < kHypothesisClassCount; ++k)
+    m["classes"][class_name(static_cast<HypothesisClass>(k))] = census.count[k];
+  m["free_ids"] = agent.hypotheses().free_ids();
+  ordered_json temporal = ordered_json::array();
+  for (const TemporalToken& t : agent.signs().temporal_tokens())
+    temporal.push_back({{"token", agent.signs().token_name(t.token)},
+                        {"base", agent.signs().token_name(t.base)}, {"lag", t.lag}});
+  m["temporal_tokens"] = std::move(temporal);
+  ordered_json studies = ordered_json::array();
+  for (const Study& st : agent.studies()) {
+    ordered_json candidates = ordered_json::array();
+    for (const Candidate& f : st.candidates)
+      candidates.push_back({{"token", agent.signs().token_name(f.token)}, {"lag", f.lag},
+                            {"successes", f.successes}, {"failures", f.failures}});
+    studies.push_back({{"hypothesis", st.hypothesis}, {"successes", st.successes},
+                       {"failures", st.failures}, {"candidates", std::move(candidates)}});
+  }
+  m["studies"] = std::move(studies);
+  m["differentiated_now"] = agent.differentiated();
+  ordered_json removed = ordered_json::array();
+  for (const Removal& r : agent.removed()) {
+    ordered_json o = hypothesis(r.id, r.hypothesis);
+    o["evicted"] = r.evicted;
+    removed.push_back(std::move(o));
+  }
+  m["removed_now"] = std::move(removed);
+  j["management"] = std::move(m);
   j["state"] = ToJson::of(c.state);
   return j;
 }
@@ -142,7 +227,8 @@ struct InspectCommand final : Command {
     auto o = command_options();
     o.add_options()
         ("json", po::bool_switch(&json_),
-         "print JSON: header, run, counts, every hypothesis and the whole saved state");
+         "print JSON: header, run, counts, every hypothesis, hypothesis management and the whole "
+         "saved state");
     if (!parse_with_file("inspect", "FILE.srck|FILE.srr", o, file_, args)) return false;
     if (file_.empty()) throw UsageError("missing FILE (see srse inspect --help)");
     return true;
