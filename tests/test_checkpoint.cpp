@@ -51,9 +51,9 @@ void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 
 namespace {
 
-RunConfig run_config(std::uint64_t seed) {
+RunConfig run_config(std::uint64_t seed, const fs::path& world) {
   RunConfig r;
-  r.world_file = test::latent_maze().string();
+  r.world_file = world.string();
   r.plugin = "grid-maze";
   r.seed = seed;
   r.trials = 6;
@@ -66,8 +66,10 @@ RunConfig run_config(std::uint64_t seed) {
 struct Driver {
   RunConfig run;
   std::unique_ptr<Animat> animat;
-  explicit Driver(std::uint64_t seed) : run(run_config(seed)) {
-    animat = std::make_unique<Animat>(test::open_latent(seed), Params{}, seed);
+  explicit Driver(std::uint64_t seed, const Params& params = Params{},
+                  const fs::path& world = test::latent_maze())
+      : run(run_config(seed, world)) {
+    animat = std::make_unique<Animat>(WorldSource::open(world)->create(seed, {}), params, seed);
   }
   TrialSpec spec_for(std::uint64_t trial) const {
     TrialSpec s;
@@ -139,6 +141,63 @@ TEST_CASE("checkpoint at step k, restore into a fresh animat: identical continua
     before.insert(before.end(), after.begin(), after.end());
     CHECK(before == full);
   }
+}
+
+TEST_CASE("differentiation on (aliased maze): a mid-run checkpoint resumes bit-identically") {
+  // Hypotheses are judged, discarded and differentiated (temporal tokens, studies, reused ids)
+  // on both sides of the checkpoint, so every part of the management state is carried over.
+  Params p;
+  p.differentiation = true;
+  const fs::path maze = test::source_dir() / "worlds" / "aliased-corridors.maze";
+  const auto driver = [&] {
+    Driver d(7, p, maze);
+    d.run.trials = 8;
+    return d;
+  };
+  Driver reference = driver();
+  const auto full = reference.hashes_from(*reference.animat);
+  const Agent& end = reference.animat->agent();
+  INFO("steps " << full.size() << ", differentiated " << end.differentiated_count() << ", discarded "
+                << end.discarded_count());
+  REQUIRE(end.differentiated_count() > 0);
+  REQUIRE(end.discarded_count() > 0);
+  // The first k after which the run has differentiated, discarded and still studies something.
+  std::size_t k = 0;
+  std::uint64_t differentiated_at_k = 0, removed_at_k = 0;
+  {
+    Driver d = driver();
+    for (; d.advance(*d.animat); ++k) {
+      const Agent& a = d.animat->agent();
+      if (a.differentiated_count() > 0 && a.discarded_count() > 0 && !a.studies().empty() &&
+          !a.signs().temporal_tokens().empty() && !a.hypotheses().free_ids().empty()) {
+        differentiated_at_k = a.differentiated_count();
+        removed_at_k = a.discarded_count();
+        ++k;
+        break;
+      }
+    }
+  }
+  REQUIRE(differentiated_at_k > 0);
+  INFO("checkpoint after " << k << " protocol steps");
+  REQUIRE(k < full.size());
+  for (std::size_t at : {k, (k + full.size()) / 2}) {
+    INFO("at " << at);
+    Driver d = driver();
+    std::vector<std::uint64_t> before;
+    const std::string image = checkpoint_at(d, at, before);
+    auto resumed = restore_animat(decode_checkpoint(image));
+    CHECK(resumed->state_hash() == d.animat->state_hash());
+    CHECK(resumed->agent().studies() == d.animat->agent().studies());
+    Driver cont = driver();
+    const auto after = cont.hashes_from(*resumed);
+    before.insert(before.end(), after.begin(), after.end());
+    CHECK(before == full);
+    // Management went on after the checkpoint, so the comparison covered it.
+    CHECK(resumed->agent().differentiated_count() == end.differentiated_count());
+    CHECK(resumed->agent().discarded_count() == end.discarded_count());
+  }
+  CHECK(end.differentiated_count() > differentiated_at_k);
+  CHECK(end.discarded_count() > removed_at_k);
 }
 
 TEST_CASE("save, load, save gives identical bytes") {
@@ -264,7 +323,6 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
               ": resume it with the srse that wrote it, or run it again with --differentiation "
               "off (the same run)");
   }
-
 
   FrameHeader other = h;
   other.plugin_name = "no-such-world";
