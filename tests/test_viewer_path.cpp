@@ -280,3 +280,118 @@ TEST_CASE("the live timeline seeks by the recorder's budget: back lands where st
   CHECK(player->data().checkpoints.back().at == session->size());
   std::filesystem::remove_all(dir);
 }
+
+// --- hypothesis management in the viewer (paper §2.3) -------------------------------------------
+
+namespace {
+
+// The rows of the large browser at 100x30 with the map and goal list hidden (the whole width):
+// the title, and each row's id and class cells.
+struct BrowserDump {
+  std::string title;
+  std::vector<std::pair<HypothesisId, std::string>> rows;
+};
+
+BrowserDump dump_browser(const viewer::Viewer& v) {
+  Canvas screen(100, 30);
+  v.draw(screen);
+  BrowserDump d;
+  d.title = screen.row_text(1);
+  const std::string header = screen.row_text(2);
+  const std::size_t class_at = header.find(" class ");
+  REQUIRE(header.rfind("|id s1 ", 0) != std::string::npos);
+  REQUIRE(class_at != std::string::npos);
+  for (int y = 3; y < 28; ++y) {
+    const std::string row = screen.row_text(y);
+    if (row.size() < class_at + 2 || row.find_first_not_of(" |") == std::string::npos) break;
+    std::istringstream id(row.substr(1));
+    HypothesisId h = 0;
+    if (!(id >> h)) break;
+    std::istringstream cls(row.substr(class_at + 1));
+    std::string c;
+    cls >> c;
+    d.rows.emplace_back(h, c);
+  }
+  return d;
+}
+
+// "hypotheses 1-24 of 66, ..." -> 66; "hypotheses 0" -> 0.
+std::size_t matching(const std::string& title) {
+  const std::size_t of = title.find(" of ");
+  if (of == std::string::npos) return 0;
+  return std::stoul(title.substr(of + 4));
+}
+
+}  // namespace
+
+TEST_CASE("the viewer lists live hypotheses by class and shows each step's removals (aliased)") {
+  RunConfig run;
+  run.world_file = (test::source_dir() / "worlds" / "aliased-corridors.maze").string();
+  run.trials = 40;
+  run.goal = "end";
+  run.max_steps = 600;
+  Params params;
+  params.differentiation = true;
+  params.max_hypotheses = 60;  // evictions as well as discards
+  auto session = viewer::Session::live(run, params);
+  const Agent& agent = session->animat().agent();
+  viewer::Viewer events(*session), browser(*session);
+  for (int key : {'h', 'M', 'L'}) browser.handle_key(key);
+  std::size_t gaps = 0, differentiated = 0, discarded = 0, evicted = 0, filtered = 0;
+  while (session->blocked().empty() && agent.step() < 6000) {
+    REQUIRE(session->forward());
+    const auto& store = agent.hypotheses();
+    // This step's events are in the predictions panel.
+    if (!agent.differentiated().empty() || !agent.removed().empty()) {
+      Canvas screen(100, 30);
+      events.draw(screen);
+      std::string all;
+      for (int y = 0; y < 30; ++y) all += screen.row_text(y) + "\n";
+      INFO("step " << agent.step() << "\n" << all);
+      for (HypothesisId id : agent.differentiated()) {
+        const HypothesisId parent = store[id].parent;
+        const std::string from =
+            std::to_string(id) + " from " + (store.alive(parent) ? std::to_string(parent) : "-");
+        CHECK(all.find(from) != std::string::npos);
+        ++differentiated;
+      }
+      for (const Removal& rm : agent.removed()) {
+        CHECK(!store.alive(rm.id));
+        CHECK(all.find(rm.evicted ? "evicted (the cap)" : "discarded (at chance)") != std::string::npos);
+        ++(rm.evicted ? evicted : discarded);
+      }
+    }
+    if (store.id_end() == store.size() || agent.step() % 50 != 0) continue;
+    // Ids have gaps: every class filter lists exactly the live hypotheses of that class.
+    ++gaps;
+    std::array<std::size_t, kHypothesisClassCount> count{};
+    for (HypothesisId h = 0; h < store.id_end(); ++h)
+      if (store.alive(h)) ++count[static_cast<std::size_t>(agent.classify(h))];
+    std::size_t listed = 0;
+    for (const HypothesisClass c : {HypothesisClass::kReliable, HypothesisClass::kPartial,
+                                    HypothesisClass::kAtChance, HypothesisClass::kUnjudged}) {
+      browser.handle_key('C');
+      const BrowserDump d = dump_browser(browser);
+      INFO("step " << agent.step() << ", class " << class_name(c) << ": " << d.title);
+      CHECK(d.title.find(std::string("class ") + class_name(c)) != std::string::npos);
+      CHECK(matching(d.title) == count[static_cast<std::size_t>(c)]);
+      CHECK(d.rows.size() == std::min<std::size_t>(count[static_cast<std::size_t>(c)], 24));
+      for (const auto& [h, name] : d.rows) {
+        CHECK(store.alive(h));
+        CHECK(name == class_name(c));
+      }
+      listed += matching(d.title);
+      if (d.rows.size() < store.size()) ++filtered;
+    }
+    CHECK(listed == store.size());
+    browser.handle_key('C');  // back to all
+    const BrowserDump all = dump_browser(browser);
+    CHECK(matching(all.title) == store.size());
+    CHECK(all.title.find("class ") == std::string::npos);
+  }
+  CHECK(gaps > 10);
+  CHECK(differentiated > 0);
+  CHECK(discarded > 0);
+  CHECK(evicted > 0);
+  CHECK(filtered > 0);
+}

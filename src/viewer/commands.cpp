@@ -24,6 +24,8 @@ const std::vector<CommandInfo>& command_table() {
       {CommandId::kPageDown, kKeyPageDown, kKeyNone, "page-down", "scroll down a page"},
       {CommandId::kSort, 's', kKeyNone, "sort", "sort hypotheses by Cm / activations / creation"},
       {CommandId::kFilter, '/', kKeyNone, "filter", "filter hypotheses by a sign (empty: all)"},
+      {CommandId::kClassFilter, 'C', kKeyNone, "class",
+       "filter by class: reliable / partial / at-chance / unjudged / all"},
       {CommandId::kOperator, 'o', kKeyNone, "operator",
        "take control as the operator / hand it back to the model"},
       {CommandId::kAssertGoal, 'G', kKeyNone, "assert-goal", "assert a known sign as a goal"},

@@ -11,7 +11,7 @@ namespace srse::viewer {
 enum class CommandId {
   kStepForward, kStepBack, kRunPause, kFaster, kSlower, kJump, kNextTrial, kTogglePanelMap,
   kTogglePanelTraces, kTogglePanelPredictions, kTogglePanelPath, kTogglePanelGoals,
-  kBrowser, kScrollUp, kScrollDown, kPageUp, kPageDown, kSort, kFilter, kOperator,
+  kBrowser, kScrollUp, kScrollDown, kPageUp, kPageDown, kSort, kFilter, kClassFilter, kOperator,
   kAssertGoal, kRemoveGoal, kWriteReplay, kWriteCheckpoint, kHelp, kQuit,
 };
 

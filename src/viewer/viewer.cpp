@@ -70,15 +70,47 @@ const std::string& response_name(const Animat& a, ResponseId r) {
   return r < rs.size() ? rs[r].name : none;
 }
 
-// A table row about hypothesis `id`: `before`, its s1 r1 s2 as three cells (so that its signs
+// A table row about hypothesis `h`: `before`, its s1 r1 s2 as three cells (so that its signs
 // can be shortened when narrow), then `after`.
-std::vector<std::string> hypothesis_row(const Animat& an, HypothesisId id, std::vector<std::string> before,
+std::vector<std::string> hypothesis_row(const Animat& an, const Hypothesis& h, std::vector<std::string> before,
                                         const std::vector<std::string>& after) {
   const Agent& a = an.agent();
-  const Hypothesis& h = a.hypotheses()[id];
   before.insert(before.end(), {a.signs().sign_name(h.s1), response_name(an, h.r1), a.signs().sign_name(h.s2)});
   before.insert(before.end(), after.begin(), after.end());
   return before;
+}
+
+// ... about the live hypothesis `id`; an id that names none (removed: the core drops removed
+// ones from the step's events, so this is only a guard) shows as "?" rather than being read.
+std::vector<std::string> hypothesis_row(const Animat& an, HypothesisId id, std::vector<std::string> before,
+                                        const std::vector<std::string>& after) {
+  const Agent& a = an.agent();
+  if (!a.hypotheses().alive(id)) {
+    before.insert(before.end(), {"?", "?", "?"});
+    before.insert(before.end(), after.size(), "");
+    return before;
+  }
+  return hypothesis_row(an, a.hypotheses()[id], std::move(before), after);
+}
+
+// The tokens the s1 of `id` adds to its parent's, as a sign is named ("a&b@-1"); "-" without
+// a parent.
+std::string extra_name(const Agent& a, HypothesisId id) {
+  const std::vector<TokenId> extra = a.extra_tokens(id);
+  if (extra.empty()) return "-";
+  std::string name;
+  for (TokenId t : extra) name += (name.empty() ? "" : "&") + a.signs().token_name(t);
+  return name;
+}
+
+// Whether `id` was differentiated from a hypothesis still live (its parent; "-" if not).
+bool has_parent(const Agent& a, HypothesisId id) {
+  const HypothesisId p = a.hypotheses()[id].parent;
+  return p != kNone && a.hypotheses().alive(p);
+}
+
+std::string parent_name(const Agent& a, HypothesisId id) {
+  return has_parent(a, id) ? std::to_string(a.hypotheses()[id].parent) : "-";
 }
 
 // A step or event number as typed: digits only. (std::stoull took "-5" as a huge number and
@@ -137,7 +169,10 @@ std::vector<SignId> Viewer::chooser_signs() const {
 std::vector<HypothesisId> Viewer::browser_rows() const {
   const Agent& a = session_.animat().agent();
   std::vector<HypothesisId> rows;
-  for (HypothesisId h = 0; h < a.hypotheses().size(); ++h) {
+  // Ids have gaps where hypotheses were removed (HypothesisStore::alive): a dead id is never read.
+  for (HypothesisId h = 0; h < a.hypotheses().id_end(); ++h) {
+    if (!a.hypotheses().alive(h)) continue;
+    if (class_filter_ && a.classify(h) != *class_filter_) continue;
     const Hypothesis& x = a.hypotheses()[h];
     if (!filter_.empty() && a.signs().sign_name(x.s1).find(filter_) == std::string::npos &&
         a.signs().sign_name(x.s2).find(filter_) == std::string::npos)
@@ -326,6 +361,7 @@ void Viewer::run_command(const CommandInfo& c) {
       scroll_ = 0;
       break;
     case CommandId::kFilter: open_prompt(PromptFor::kFilter, filter_); break;
+    case CommandId::kClassFilter: cycle_class_filter(); break;
     case CommandId::kOperator:
     case CommandId::kAssertGoal:
     case CommandId::kRemoveGoal: operator_command(c); break;
@@ -389,6 +425,21 @@ void Viewer::scroll_browser(const CommandInfo& c) {
   const int to = std::clamp(scroll_ + by, 0, end);
   if (to == scroll_) say(c.key, by < 0 ? "at the top of the hypotheses" : "at the end of the hypotheses");
   scroll_ = to;
+}
+
+// C: all -> reliable -> partial -> at-chance -> unjudged -> all. The message says how many
+// match, as the browser's title does.
+void Viewer::cycle_class_filter() {
+  static constexpr HypothesisClass kOrder[] = {HypothesisClass::kReliable, HypothesisClass::kPartial,
+                                               HypothesisClass::kAtChance, HypothesisClass::kUnjudged};
+  if (!class_filter_) class_filter_ = kOrder[0];
+  else if (*class_filter_ == kOrder[3]) class_filter_.reset();
+  else class_filter_ = *(std::find(std::begin(kOrder), std::end(kOrder), *class_filter_) + 1);
+  scroll_ = 0;
+  const std::size_t live = session_.animat().agent().hypotheses().size();
+  if (!class_filter_) say('C', fmt("all %zu hypotheses", live));
+  else
+    say('C', fmt("%s only: %zu of %zu hypotheses", class_name(*class_filter_), browser_rows().size(), live));
 }
 
 // Operator actions change the run, so a recorded session refuses them all alike.
@@ -477,7 +528,9 @@ Layout Viewer::layout(int width, int height) const {
   const auto [map_w, map_h] = map_extent(session_.animat().world(), world_canvas_size());
   // The left column is as narrow as the goals allow, for the tables beside it (at 80x24 the
   // valenced path's five columns just fit), and a wide map gets a viewport.
-  const int left_w = std::clamp(map_w + 2, 23, std::max(23, width * 3 / 10));
+  // With both hidden, the column is left out and the others take its room.
+  const int left_w =
+      !show_map_ && !show_goals_ ? 0 : std::clamp(map_w + 2, 23, std::max(23, width * 3 / 10));
   const int rest = width - left_w;
   const int mid_w = std::min(rest / 2, std::max(34, rest * 2 / 5)), right_w = rest - mid_w;
   // Left column: map, goals.
@@ -596,6 +649,27 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   if (made.rows() == 0) line("  (none)");
   y += put_table(s, made, x, y, w, end - y, false, plain);
   if (!a.created().empty()) line(fmt("created: %zu new", a.created().size()));
+  // Hypothesis management at this step (paper §2.3): the competitors made, with the hypothesis
+  // each was differentiated from and the tokens its s1 adds; the hypotheses removed.
+  // (A competitor is its parent with tokens added to s1: "44 from 30 +a@-1".)
+  if (!a.differentiated().empty()) {
+    line("differentiated:");
+    Table diff({{.right = true}, {}, {.right = true}, {.min_width = 4}});
+    for (HypothesisId id : a.differentiated())
+      if (a.hypotheses().alive(id))
+        diff.add_row({std::to_string(id), "from", parent_name(a, id), "+" + extra_name(a, id)});
+    y += put_table(s, diff, x, y, w, end - y, false, plain);
+  }
+  for (const bool evicted : {false, true}) {
+    Table gone({{.right = true}, sign, resp, sign, {.right = true}});
+    for (const Removal& rm : a.removed())
+      if (rm.evicted == evicted)
+        gone.add_row(
+            hypothesis_row(an, rm.hypothesis, {std::to_string(rm.id)}, {fmt("%.2f", rm.hypothesis.cm)}));
+    if (gone.rows() == 0) continue;
+    line(evicted ? "evicted (the cap), Cm:" : "discarded (at chance), Cm:");
+    y += put_table(s, gone, x, y, w, end - y, false, [](std::size_t) { return CellStyle::kGoal; });
+  }
 }
 
 void Viewer::draw_path(Canvas& s, Rect r) const {
@@ -612,7 +686,7 @@ void Viewer::draw_path(Canvas& s, Rect r) const {
            {.header = "level", .short_header = "lv", .right = true, .drop = 2}});
   for (const ValencedArc& link : path) {
     std::string resp = "goal", ce;
-    if (link.arc != kNone) {
+    if (link.arc != kNone && a.hypotheses().alive(link.arc)) {
       const Hypothesis& hh = a.hypotheses()[link.arc];
       resp = response_name(an, hh.r1);
       ce = fmt("%.3f", cost_estimate(hh, a.response_cost()));  // eqn 4 over the arc's t
@@ -651,19 +725,31 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
   std::vector<Column> title = {{.header = "hypotheses " + (rows.empty() ? "0" : range),
                                 .short_header = "hypotheses " + (rows.empty() ? "0" : fmt("%d-%d/%zu", first + 1, last, rows.size()))},
                                {.header = std::string("by ") + by, .drop = 1}};
+  if (class_filter_) title.push_back({.header = std::string("class ") + class_name(*class_filter_)});
   if (!filter_.empty()) title.push_back({.header = "filter " + filter_, .min_width = 8});
   box(s, r, fields(title, r.w - 6, ", "));
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  Table t({{.header = "id", .right = true, .drop = 5}, {.header = "s1", .min_width = 4}, {.header = "r"},
-           {.header = "s2", .min_width = 4}, {.header = "Cm", .right = true},
-           {.header = "act", .right = true, .drop = 3}, {.header = "succ", .right = true, .drop = 4},
-           {.header = "t", .right = true, .drop = 6}, {.header = "made", .right = true, .drop = 7}});
+  // Dropped when narrow, first to last: made, t, adds, succ, act, parent, id, class (a parent
+  // names an id, so both stay longer than the counts). Parent and adds are shown when some
+  // hypothesis listed has a parent (one made by differentiation).
+  const bool parents = std::any_of(rows.begin(), rows.end(), [&](HypothesisId h) { return has_parent(a, h); });
+  std::vector<Column> columns = {
+      {.header = "id", .right = true, .drop = 3}, {.header = "s1", .min_width = 4}, {.header = "r"},
+      {.header = "s2", .min_width = 4}, {.header = "Cm", .right = true}, {.header = "class", .drop = 2},
+      {.header = "act", .right = true, .drop = 5}, {.header = "succ", .right = true, .drop = 6},
+      {.header = "t", .right = true, .drop = 8}, {.header = "made", .right = true, .drop = 9}};
+  if (parents)
+    columns.insert(columns.end(), {{.header = "parent", .short_header = "par", .right = true, .drop = 4},
+                                   {.header = "adds", .drop = 7, .min_width = 4}});
+  Table t(std::move(columns));
   for (int i = first; i < last; ++i) {
     const Hypothesis& h = a.hypotheses()[rows[i]];
-    t.add_row(hypothesis_row(an, rows[i], {std::to_string(rows[i])},
-                             {fmt("%.3f", h.cm), std::to_string(h.activations), std::to_string(h.successes),
-                              std::to_string(h.delay), std::to_string(h.created)}));
+    std::vector<std::string> after = {fmt("%.3f", h.cm), class_name(a.classify(rows[i])),
+                                      std::to_string(h.activations), std::to_string(h.successes),
+                                      std::to_string(h.delay), std::to_string(h.created)};
+    if (parents) after.insert(after.end(), {parent_name(a, rows[i]), extra_name(a, rows[i])});
+    t.add_row(hypothesis_row(an, h, {std::to_string(rows[i])}, after));
   }
   put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
 }
@@ -692,10 +778,20 @@ void Viewer::draw_status(Canvas& s) const {
       {.header = fmt("trial %llu", static_cast<unsigned long long>(a.trials_done() + (a.in_trial() ? 1 : 0)))},
       {.header = mode},
       {.header = fmt("hypotheses %zu", a.agent().hypotheses().size()),
-       .short_header = fmt("hyp %zu", a.agent().hypotheses().size()), .drop = 1},
-      {.header = fmt("seed %llu", static_cast<unsigned long long>(a.seed())), .drop = 2},
+       .short_header = fmt("hyp %zu", a.agent().hypotheses().size()), .drop = 1}};
+  // The totals of hypothesis management, once there is one to show (a run without it keeps
+  // its status line).
+  const Agent& agent = a.agent();
+  if (agent.differentiated_count() + agent.discarded_count() + agent.evicted_count() > 0)
+    f.push_back({.header = fmt("diff %llu disc %llu evict %llu",
+                               static_cast<unsigned long long>(agent.differentiated_count()),
+                               static_cast<unsigned long long>(agent.discarded_count()),
+                               static_cast<unsigned long long>(agent.evicted_count())),
+                 .drop = 2});
+  f.insert(f.end(), {
+      {.header = fmt("seed %llu", static_cast<unsigned long long>(a.seed())), .drop = 3},
       {.header = fmt("event %zu/%zu", session_.position(), session_.size())},
-      {.header = session_.is_live() ? "live" : "replay"}};
+      {.header = session_.is_live() ? "live" : "replay"}});
   if (running_) f.push_back({.header = fmt("running x%d", speed_)});
   fill(s, {0, y, s.width(), 1}, CellStyle::kText);
   text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());

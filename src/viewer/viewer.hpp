@@ -70,6 +70,7 @@ class Viewer {
   bool& panel_shown(CommandId toggle);
   void toggle_panel(const CommandInfo& c);
   void scroll_browser(const CommandInfo& c);
+  void cycle_class_filter();
   void operator_command(const CommandInfo& c);
   void operator_key(int key);
   void choose_goal(const std::vector<SignId>& signs);
@@ -107,6 +108,7 @@ class Viewer {
        show_goals_ = true, big_browser_ = false;
   SortBy sort_ = SortBy::kCm;
   std::string filter_;
+  std::optional<HypothesisClass> class_filter_;  // C: only hypotheses of this class
   int scroll_ = 0;
   int help_scroll_ = 0;  // first help line shown
   mutable int canvas_size_ = 0;  // world_canvas_size(), 0 until first asked
