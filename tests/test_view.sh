@@ -12,10 +12,11 @@ trap 'rm -rf "$tmp"; tmux kill-server 2>/dev/null' EXIT
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
-# Goldens: the screen after a key script at a fixed size (NAME:KEYS:FILE:SIZE; the golden is
-# tests/view/NAME.golden, the script tests/view/KEYS.keys). To update one on purpose:
-#   srse view FILE --keys tests/view/KEYS.keys --size SIZE --dump-screen tests/view/NAME.golden
+# Goldens: the screen after a key script at a fixed size (NAME:KEYS:FILE:SIZE[:OPTIONS]; the
+# golden is tests/view/NAME.golden, the script tests/view/KEYS.keys). To update one on purpose:
+#   srse view FILE OPTIONS --keys tests/view/KEYS.keys --size SIZE --dump-screen tests/view/NAME.golden
 # and read the new screen before committing it.
+manage="--goal end --differentiation on"
 for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
             replay-steps-80x24:replay-steps:replays/valenced.srr:80x24 \
             replay-end:replay-end:replays/valenced.srr:100x30 \
@@ -27,9 +28,13 @@ for case in replay-steps:replay-steps:replays/valenced.srr:100x30 \
             browser-80x24:browser:replays/valenced.srr:80x24 \
             operator:operator:worlds/latent-33.maze:100x30 \
             operator-80x24:operator:worlds/latent-33.maze:80x24 \
-            tmaze:tmaze:worlds/tolman-honzik-14.tmaze:100x30; do
-  IFS=: read -r name keys file size <<<"$case"
-  if ! "$srse" view "$file" --keys "tests/view/$keys.keys" --dump-screen "$tmp/$name.txt" --size "$size" 2>"$tmp/err"; then
+            tmaze:tmaze:worlds/tolman-honzik-14.tmaze:100x30 \
+            "manage-events:manage-events:worlds/aliased-corridors.maze:100x30:$manage" \
+            "manage-reliable:manage-reliable:worlds/aliased-corridors.maze:100x30:$manage" \
+            "manage-partial:manage-partial:worlds/aliased-corridors.maze:100x30:$manage"; do
+  IFS=: read -r name keys file size options <<<"$case"
+  # shellcheck disable=SC2086
+  if ! "$srse" view "$file" $options --keys "tests/view/$keys.keys" --dump-screen "$tmp/$name.txt" --size "$size" 2>"$tmp/err"; then
     fail "view $name: $(cat "$tmp/err")"; continue
   fi
   diff -u "tests/view/$name.golden" "$tmp/$name.txt" >"$tmp/diff" || { fail "screen $name differs:"; cat "$tmp/diff"; }
@@ -49,6 +54,32 @@ printf 'g type:100 enter tick:5\n' >"$tmp/top.keys"
 sed -n 2p "$tmp/top.txt" | grep -q "world: latent-33 -*+" || { fail "robot at step 100: the window is not at the top"; cat "$tmp/top.txt"; }
 awk 'NR > 2 && /^\+/ { exit } NR > 2 { print }' "$tmp/top.txt" | grep -q "IR cm: 0 front" ||
   { fail "robot at step 100: no sensor panel in the map panel"; cat "$tmp/top.txt"; }
+# The class filter (C) lists one class only, fewer than all, and says so in the title; checked
+# on the screens just drawn (not the goldens), so a filter that did nothing fails here too.
+# class_rows SCREEN: the class cell of each row of the large browser, found under its header.
+class_rows() {
+  awk 'NR == 3 { at = index($0, " class ") + 1 } NR > 3 && at > 1 && /^\|[ 0-9]*[0-9] / {
+         split(substr($0, at), cell, " "); print cell[1] }' "$1"
+}
+for c in reliable:manage-reliable partial:manage-partial; do
+  class=${c%%:*} screen=$tmp/${c#*:}.txt
+  [ -s "$screen" ] || continue  # its view failed above
+  rows=$(class_rows "$screen" | wc -l)
+  others=$(class_rows "$screen" | grep -cvx "$class")
+  matched=$(sed -n '2s/.* of \([0-9]*\),.*/\1/p' "$screen")
+  live=$(tail -1 "$screen" | sed -n 's/.*| hyp\(otheses\)\{0,1\} \([0-9]*\) |.*/\2/p')
+  { [ "$rows" -gt 0 ] && [ "$others" -eq 0 ] && sed -n 2p "$screen" | grep -q ", class $class -" &&
+    [ -n "$matched" ] && [ -n "$live" ] && [ "$matched" -lt "$live" ]; } ||
+    { fail "C ($class): $rows rows, $others of another class, $matched of $live match"; cat "$screen"; }
+done
+# The reliable screen shows a hypothesis made by differentiation: its parent and what it adds.
+grep -qE '^\|[ 0-9]+ .* reliable .* [0-9]+ walls:[-NESW]+@-[0-9]+ *\|$' "$tmp/manage-reliable.txt" ||
+  fail "manage-reliable: no differentiated hypothesis with its parent and added token"
+# ... and the events screen the competitor made at that step and the totals.
+grep -qE '^\|.*\|\|[0-9]+ from [0-9]+ \+walls:' "$tmp/manage-events.txt" &&
+  tail -1 "$tmp/manage-events.txt" | grep -qE '\| diff [1-9][0-9]* disc [0-9]+ evict [0-9]+ \|' ||
+  { fail "manage-events: no differentiation event or no totals"; cat "$tmp/manage-events.txt"; }
+
 # At the documented minimum size no number or word is cut: the path's Pv and the goal's reward.
 for size in 80x24 100x30; do
   "$srse" view replays/valenced.srr --keys tests/view/replay-steps.keys --size $size >"$tmp/fit.txt"
@@ -304,6 +335,22 @@ if command -v tmux >/dev/null; then
   tmux capture-pane -t v -p >"$tmp/quit.txt"
   grep -q "VIEWER-EXITED" "$tmp/quit.txt" || { fail "tmux: quit did not end the viewer"; cat "$tmp/quit.txt"; }
   grep -q "srse view" "$tmp/quit.txt" && fail "tmux: the viewer's screen is still shown after quit (terminal not restored)"
+  # The class filter on a real terminal: the partial hypotheses after 5000 steps with
+  # differentiation, as the headless golden has them (tmux drops trailing blanks).
+  # shellcheck disable=SC2086
+  tmux new-session -d -s m -x 100 -y 30 "$srse view worlds/aliased-corridors.maze $manage; sleep 30"
+  sleep 1
+  tmux send-keys -t m g 5000 Enter
+  for _ in $(seq 20); do
+    sleep 0.5
+    tmux capture-pane -t m -p | grep -q "^ step 5000 " && break
+  done
+  tmux send-keys -t m h M L C C
+  sleep 1
+  tmux capture-pane -t m -p >"$tmp/manage.txt"
+  sed 's/ *$//' tests/view/manage-partial.golden | diff -u - <(sed 's/ *$//' "$tmp/manage.txt") >"$tmp/diff" ||
+    { fail "tmux: the partial hypotheses differ from manage-partial.golden:"; cat "$tmp/diff"; }
+  tmux send-keys -t m q
   # SIGINT (Ctrl-C) ends the viewer like any interrupted srse: the screen restored, one line,
   # exit status 130.
   tmux new-session -d -s c -x 100 -y 30 "$srse view worlds/latent-33.maze; echo VIEWER-EXIT=\$?; sleep 30"
