@@ -68,7 +68,7 @@ for c in reliable:manage-reliable partial:manage-partial; do
   others=$(class_rows "$screen" | grep -cvx "$class")
   matched=$(sed -n '2s/.* of \([0-9]*\),.*/\1/p' "$screen")
   live=$(tail -1 "$screen" | sed -n 's/.*| hyp\(otheses\)\{0,1\} \([0-9]*\) |.*/\2/p')
-  { [ "$rows" -gt 0 ] && [ "$others" -eq 0 ] && sed -n 2p "$screen" | grep -q ", class $class -" &&
+  { [ "$rows" -gt 0 ] && [ "$others" -eq 0 ] && sed -n 2p "$screen" | grep -q "^+- $class hypotheses " &&
     [ -n "$matched" ] && [ -n "$live" ] && [ "$matched" -lt "$live" ]; } ||
     { fail "C ($class): $rows rows, $others of another class, $matched of $live match"; cat "$screen"; }
 done

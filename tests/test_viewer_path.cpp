@@ -373,7 +373,7 @@ TEST_CASE("the viewer lists live hypotheses by class and shows each step's remov
       browser.handle_key('C');
       const BrowserDump d = dump_browser(browser);
       INFO("step " << agent.step() << ", class " << class_name(c) << ": " << d.title);
-      CHECK(d.title.find(std::string("class ") + class_name(c)) != std::string::npos);
+      CHECK(d.title.find(std::string("+- ") + class_name(c) + " hypotheses ") != std::string::npos);
       CHECK(matching(d.title) == count[static_cast<std::size_t>(c)]);
       CHECK(d.rows.size() == std::min<std::size_t>(count[static_cast<std::size_t>(c)], 24));
       for (const auto& [h, name] : d.rows) {
@@ -387,7 +387,7 @@ TEST_CASE("the viewer lists live hypotheses by class and shows each step's remov
     browser.handle_key('C');  // back to all
     const BrowserDump all = dump_browser(browser);
     CHECK(matching(all.title) == store.size());
-    CHECK(all.title.find("class ") == std::string::npos);
+    CHECK(all.title.rfind("+- hypotheses ", 0) == 0);
   }
   CHECK(gaps > 10);
   CHECK(differentiated > 0);

@@ -722,10 +722,12 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
   const int last = std::min(first + visible, int(rows.size()));
   const char* by = sort_ == SortBy::kCm ? "Cm" : sort_ == SortBy::kActivations ? "activations" : "creation";
   const std::string range = fmt("%d-%d of %zu", first + 1, last, rows.size());
-  std::vector<Column> title = {{.header = "hypotheses " + (rows.empty() ? "0" : range),
-                                .short_header = "hypotheses " + (rows.empty() ? "0" : fmt("%d-%d/%zu", first + 1, last, rows.size()))},
-                               {.header = std::string("by ") + by, .drop = 1}};
-  if (class_filter_) title.push_back({.header = std::string("class ") + class_name(*class_filter_)});
+  // The class filter names the rows: "partial hypotheses 1-13 of 23", narrow "partial 1-8/23".
+  const std::string what = class_filter_ ? class_name(*class_filter_) : "hypotheses";
+  std::vector<Column> title = {
+      {.header = (class_filter_ ? what + " hypotheses " : what + " ") + (rows.empty() ? "0" : range),
+       .short_header = what + " " + (rows.empty() ? "0" : fmt("%d-%d/%zu", first + 1, last, rows.size()))},
+      {.header = std::string("by ") + by, .drop = 1}};
   if (!filter_.empty()) title.push_back({.header = "filter " + filter_, .min_width = 8});
   box(s, r, fields(title, r.w - 6, ", "));
   const Animat& an = session_.animat();
