@@ -48,10 +48,14 @@
 #include "run/plugin_loader.hpp"
 #include "run/q_agent.hpp"
 #include "srse/rng.hpp"
+#include "summary_reporter.hpp"
 
 namespace {
 
 using namespace srse;
+using bench::counter;
+using bench::Figure;
+using bench::SummaryReporter;
 
 constexpr std::uint64_t kSeed = 1;
 
@@ -563,47 +567,6 @@ void BM_DpmIncremental(benchmark::State& state) {
 BENCHMARK(BM_DpmIncremental)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMicrosecond);
 
 // --- The summary: issue 15's ratios, side by side, from this run ---------------------------
-
-/// One benchmark's figures: CPU time per iteration in ns (the median when runs are repeated)
-/// and its counters.
-struct Figure {
-  double cpu_ns = 0.0;
-  benchmark::UserCounters counters;
-};
-
-/// Passes every run to the usual display reporter and keeps each benchmark's Figure.
-class SummaryReporter : public benchmark::BenchmarkReporter {
- public:
-  explicit SummaryReporter(benchmark::BenchmarkReporter* display) : display_(display) {}
-  bool ReportContext(const Context& context) override { return display_->ReportContext(context); }
-  void ReportRuns(const std::vector<Run>& runs) override {
-    display_->ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
-      if (r.run_type == Run::RT_Aggregate && !median) continue;
-      const std::string name = r.run_name.str();
-      // A repeated benchmark reports its repetitions, then its aggregates: the median wins.
-      if (!median && figures_.count(name) > 0) continue;
-      figures_[name] = Figure{r.GetAdjustedCPUTime() * 1e9 / benchmark::GetTimeUnitMultiplier(r.time_unit),
-                              r.counters};
-    }
-  }
-  void Finalize() override { display_->Finalize(); }
-  const Figure* find(const std::string& name) const {
-    auto it = figures_.find(name);
-    return it == figures_.end() ? nullptr : &it->second;
-  }
-
- private:
-  benchmark::BenchmarkReporter* display_;
-  std::map<std::string, Figure> figures_;
-};
-
-double counter(const Figure& f, const char* name) {
-  auto it = f.counters.find(name);
-  return it == f.counters.end() ? 0.0 : it->second.value;
-}
 
 /// "a / b = r×", or why it cannot be said (one of the two did not run).
 void print_ratio(const SummaryReporter& r, const char* what, const std::string& top,
