@@ -12,6 +12,13 @@ bench_robot_exe = executable('srse-bench-robot', 'bench_robot.cpp',
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
 benchmark('robot', bench_robot_exe, depends : world_plugins, timeout : 1800)
+# Hypothesis management (paper §2.3): ns per step with differentiation off and on on latent-33 and
+# the two aliased worlds, and the cost of --max-hypotheses.
+bench_management_exe = executable('srse-bench-management', 'bench_management.cpp',
+  dependencies : [run_dep, benchmark_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+benchmark('management', bench_management_exe, depends : world_plugins, timeout : 1800)
 # The soak (bench/soak.cpp): 10^7 steps on a generated 256×256 maze (seconds in a release build). Built here
 # but registered nowhere: run build-release/bench/srse-soak by hand.
 soak_exe = executable('srse-soak', 'soak.cpp',
