@@ -23,4 +23,5 @@ benchmark('management', bench_management_exe, depends : world_plugins, timeout :
 # but registered nowhere: run build-release/bench/srse-soak by hand.
 soak_exe = executable('srse-soak', 'soak.cpp',
   dependencies : [run_dep],
-  include_directories : public_inc)
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
