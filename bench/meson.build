@@ -19,8 +19,9 @@ bench_management_exe = executable('srse-bench-management', 'bench_management.cpp
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
 benchmark('management', bench_management_exe, depends : world_plugins, timeout : 1800)
-# The soak (bench/soak.cpp): 10^7 steps on a generated 256×256 maze (seconds in a release build). Built here
-# but registered nowhere: run build-release/bench/srse-soak by hand.
+# The soak (bench/soak.cpp): 10^7 steps on a generated 256×256 maze (seconds in a release build), or with
+# --aliased on an aliased world with differentiation and a cap. Built here but registered nowhere: run
+# build-release/bench/srse-soak by hand.
 soak_exe = executable('srse-soak', 'soak.cpp',
   dependencies : [run_dep],
   include_directories : public_inc,

@@ -137,6 +137,8 @@ Options parse(int argc, char** argv) {
     }
     throw std::invalid_argument("unknown option '" + std::string(arg) + "'");
   }
+  if (!o.png.empty() && o.csv.empty())
+    throw std::invalid_argument("png: needs --csv (gnuplot plots the CSV)");
   return o;
 }
 
@@ -363,7 +365,6 @@ int run(const Options& o) {
     }
   }
   if (!o.png.empty()) {
-    if (o.csv.empty()) throw std::invalid_argument("png: needs --csv (gnuplot reads the CSV)");
     plot(o.csv, o.png, "srse-soak: " + what + (o.differentiation ? ", differentiation on" : "") +
                            (o.max_hypotheses ? ", max-hypotheses " + std::to_string(o.max_hypotheses) : ""));
   }
