@@ -177,7 +177,8 @@ TEST_CASE("differentiation: no competitor when no feature removes half the failu
   // Six activations of a per cycle, followed by b c c b b c. The token before each a is the
   // outcome before it (c b c c b b): at the successes it is c, c, b; at the failures b, c, b. So
   // c@-1 holds at 2 of 3 successes and 1 of 3 failures (rate 2/3), b@-1 at 1/3, and a@-2 at all
-  // (1/2): none reaches 1/2 + (1 − 1/2)/2 = 3/4, and there is no current token besides a.
+  // (1/2): none reaches 1/2 + (1 − 1/2)/2 = 3/4 (nor reliable_rate), and there is no current
+  // token besides a.
   Cycle c({{"a"}, {"b"}, {"a"}, {"c"}, {"a"}, {"c"}, {"a"}, {"b"}, {"a"}, {"b"}, {"a"}, {"c"}});
   const HypothesisId h = c.agent.create_hypothesis(c.sign("a"), 0, c.sign("b"), 1, 0.5);
   c.run(600);
@@ -186,6 +187,26 @@ TEST_CASE("differentiation: no competitor when no feature removes half the failu
   CHECK(c.agent.hypotheses()[h].activations >= 4 * c.agent.params().min_evidence);  // studied twice
   CHECK(c.children(h).empty());
   CHECK(c.agent.differentiated_count() == 0);
+}
+
+TEST_CASE("differentiation: a feature that removes most failures but leaves the competitor partial") {
+  // a + 0 -> b holds 4 times in 8. k comes before a at the 4 successes and at 1 failure: k@-1
+  // would remove 3 of the 4 failures (rate 4/5 = 0.8 >= 3/4) but its competitor would be
+  // partial (0.8 < reliable_rate 0.9); b@-2 reaches 3/4 only. So no competitor is made.
+  Cycle c({{"k"}, {"a"}, {"b"}, {"k"}, {"a"}, {"b"}, {"k"}, {"a"}, {"b"}, {"k"}, {"a"}, {"b"},
+           {"k"}, {"a"}, {"c"}, {"n"}, {"a"}, {"c"}, {"n"}, {"a"}, {"c"}, {"n"}, {"a"}, {"c"}});
+  const HypothesisId h = c.agent.create_hypothesis(c.sign("a"), 0, c.sign("b"), 1, 0.5);
+  c.run(600);
+  REQUIRE(c.agent.classify(h) == HypothesisClass::kPartial);
+  CHECK(c.children(h).empty());
+  // With reliable_rate at 0.7 (the floor is then 3/4) the same studies make a&k@-1.
+  Params p = Cycle::managed();
+  p.reliable_rate = 0.7;
+  Cycle d(c.cycle, p);
+  const HypothesisId g = d.agent.create_hypothesis(d.sign("a"), 0, d.sign("b"), 1, 0.5);
+  d.run(600);
+  REQUIRE(d.children(g).size() == 1);
+  CHECK(d.agent.signs().sign_name(d.agent.hypotheses()[d.children(g)[0]].s1) == "a&k@-1");
 }
 
 TEST_CASE("max_sign_items 1 judges and discards but never differentiates") {

@@ -10,9 +10,10 @@
 //               min_evidence validated predictions: which features — a world token active with
 //               s1, or a world token active `lag` steps earlier (1..differentiation_depth) —
 //               were present at its successes and at its failures.
-//   differentiate  at the study's end, the feature that removes at least half of the failures
-//               (rate p_f >= p + (1 − p)/2 among the studied predictions it was present at, seen
-//               at a quarter of the successes or more, and at least two) is added to s1: the
+//   differentiate  at the study's end, the feature that makes a reliable competitor and removes
+//               at least half of the failures (rate p_f >= max(reliable_rate, p + (1 − p)/2)
+//               among the studied predictions it was present at, seen at a quarter of the
+//               successes or more, and at least two) is added to s1: the
 //               competitor s1 & f + r1 ->t s2, whose parent is the studied hypothesis. A current
 //               token is preferred to a temporal one; then the higher p_f, the shorter lag, the
 //               more successes, the lower token id. The next study of the same hypothesis waits
@@ -168,10 +169,10 @@ void Agent::observe_study(Study& study, SignId s1, bool success, Step activated)
     if (holds(entry(c.lag), c.token)) ++(success ? c.successes : c.failures);
 }
 
-// The end of a study: the competitor to make, if a feature removes half of the failures.
+// The end of a study: the competitor to make, if a feature makes a reliable one.
 void Agent::conclude_study(const Study& study, Step /*n*/) {
   const double p = static_cast<double>(study.successes) / (study.successes + study.failures);
-  const double need = p + (1.0 - p) / 2.0;
+  const double need = std::max(p + (1.0 - p) / 2.0, params_.reliable_rate);
   const std::uint32_t support = std::max<std::uint32_t>(2, (study.successes + 3) / 4);
   const Candidate* best = nullptr;
   double best_rate = 0.0;
