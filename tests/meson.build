@@ -77,6 +77,7 @@ unit_tests = {
   'fields' : ['test_fields.cpp'],
   'hypothesis_store' : ['test_hypothesis_store.cpp'],
   'management' : ['test_management.cpp'],
+  'differentiation' : ['test_differentiation.cpp'],
   'inspect' : ['test_inspect.cpp'],
   'world_file' : ['test_world_file.cpp'],
   'world_open' : ['test_world_open.cpp'],
