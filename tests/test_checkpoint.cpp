@@ -321,7 +321,7 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
           "version: checkpoint format version " + std::to_string(old) + ", this srse reads " +
               std::to_string(kFormatVersion) +
               ": resume it with the srse that wrote it, or run it again with --differentiation "
-              "off (the same run)");
+              "off (the same run without aliasing)");
   }
 
   FrameHeader other = h;

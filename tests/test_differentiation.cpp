@@ -10,7 +10,7 @@
 //   - on the aliased 14-unit T-maze the rewarded group enters fewer culs with differentiation
 //     than without, on every day after day 5 (the first days are spent gathering the evidence
 //     a hypothesis needs before it is judged: min_evidence predictions).
-// doc/reproduction.md ("Differentiation") reports these and the runs not asserted here (other
+// doc/reproduction.md ("Hypothesis management on aliased worlds") reports these and the runs not asserted here (other
 // seeds, the robot with place recognition off, group 2 on the aliased T-maze).
 #include <catch2/catch.hpp>
 

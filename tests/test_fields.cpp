@@ -133,6 +133,7 @@ AnimatState full_state() {
   if (a.study_marks.empty()) a.study_marks.emplace_back(0, 40);
   if (a.differentiated_now.empty()) a.differentiated_now.push_back(0);
   if (a.removed_now.empty()) a.removed_now.push_back(Removal{0, Hypothesis{}, true});
+  if (a.kept_arcs.empty()) a.kept_arcs.push_back(0);
   return s;
 }
 

@@ -209,6 +209,21 @@ TEST_CASE("differentiation: a feature that removes most failures but leaves the 
   CHECK(d.agent.signs().sign_name(d.agent.hypotheses()[d.children(g)[0]].s1) == "a&k@-1");
 }
 
+TEST_CASE("a delayed hypothesis is judged on its validated predictions, not its pending ones") {
+  // k + 0 ->6 k always holds (k is active every other step), with three predictions pending
+  // whenever one falls due: counted as failures they would make it partial (17 of 20).
+  Params p = Cycle::managed();
+  p.trace_length = 10;
+  Cycle c({{"k", "m"}, {"n"}}, p);
+  const HypothesisId h = c.agent.create_hypothesis(c.sign("k"), 0, c.sign("k"), 6, 0.5);
+  c.run(200);
+  REQUIRE(c.agent.hypotheses().alive(h));
+  CHECK(c.agent.hypotheses()[h].successes + 3 == c.agent.hypotheses()[h].activations);
+  CHECK(c.children(h).empty());
+  CHECK(c.agent.studies().empty());
+  CHECK(c.agent.differentiated_count() == 0);
+}
+
 TEST_CASE("max_sign_items 1 judges and discards but never differentiates") {
   Params p = Cycle::managed();
   p.max_sign_items = 1;
@@ -235,8 +250,8 @@ TEST_CASE("the cap evicts at chance first, then the lowest Cm, never a valenced-
   c.agent.assert_goal(c.sign("s7"), 1.0);
   c.step();  // perceives s0 and builds the map: s0 ... s7 on the path
   REQUIRE(c.agent.dpm().best_arc(c.sign("s0")) == path[0]);
-  // Spare arcs into signs that lead nowhere, Cm above the path's (s0's arc was corroborated once
-  // since: 0.505, still the lowest); none has evidence, so the ranking is by Cm, then id.
+  // Spare arcs into signs that lead nowhere, Cm above the path's; none has evidence, so the
+  // ranking is by Cm, then id.
   std::vector<HypothesisId> spare;
   for (int u = 0; u < 10; ++u) {
     const SignId dead_end = c.agent.make_sign({c.agent.intern_token("u" + std::to_string(u))});
@@ -246,19 +261,40 @@ TEST_CASE("the cap evicts at chance first, then the lowest Cm, never a valenced-
   }
   const std::size_t before = c.agent.hypotheses().size();
   REQUIRE(before == path.size() + spare.size());
-  c.step();  // the perception that enforces the cap (s1 is active: the path from it is kept)
+  c.step();  // the perception that enforces the cap
   CHECK(c.agent.hypotheses().size() == 64 - 64 / 32);
   CHECK(c.agent.evicted_count() == before - (64 - 64 / 32));
-  // The arcs of the path from s1 survive although their Cm is the lowest; s0's arc is not on a
-  // path from an active sign any more and goes first.
-  for (std::size_t i = 1; i < path.size(); ++i) CHECK(c.agent.hypotheses().alive(path[i]));
-  CHECK_FALSE(c.agent.hypotheses().alive(path[0]));
+  // The arcs of the path the last decision followed (from s0) survive although their Cm is the
+  // lowest of all.
+  for (std::size_t i = 0; i < path.size(); ++i) CHECK(c.agent.hypotheses().alive(path[i]));
   // Every spare arc still live has a Cm no lower than every evicted one's.
   REQUIRE(c.agent.removed().size() == c.agent.evicted_count());
   for (const Removal& r : c.agent.removed()) {
     CHECK(r.evicted);
     for (HypothesisId h : spare)
       if (c.agent.hypotheses().alive(h)) CHECK(c.agent.hypotheses()[h].cm >= r.hypothesis.cm);
+  }
+  // Later evictions keep the path too, when new hypotheses take the freed ids (which drops the
+  // map's copy of the graph in the same perception that enforces the cap).
+  for (int round = 0; round < 3; ++round) {
+    c.step();  // frees the ids removed at the last perception; the map is built for s2...
+    std::size_t made = 0;
+    for (int u = 10; made < 20; ++u) {
+      const SignId dead_end =
+          c.agent.make_sign({c.agent.intern_token("v" + std::to_string(round) + "." + std::to_string(u))});
+      for (int i = 0; i < 8 && made < 20; ++i, ++made)
+        c.agent.create_hypothesis(c.sign("s" + std::to_string(i)), 1, dead_end, 1, 0.9);
+    }
+    REQUIRE(c.agent.hypotheses().size() > 64);
+    REQUIRE_FALSE(c.agent.kept_arcs().empty());
+    c.step();
+    CHECK(c.agent.hypotheses().size() <= 64);
+    // The last decision was made at s{at}: every path arc from it on is kept.
+    const std::size_t at = (c.at - 2) % 8;
+    for (std::size_t i = at; i < path.size(); ++i) {
+      INFO("round " << round << ", active s" << at << ", path arc " << i);
+      CHECK(c.agent.hypotheses().alive(path[i]));
+    }
   }
 }
 
@@ -332,6 +368,18 @@ TEST_CASE("from_state rejects inconsistent management state") {
   {
     AgentState s = good;
     s.studies.push_back(Study{99, 0, 0, {}});
+    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
+  }
+  {
+    AgentState s = good;
+    if (s.pending.empty()) s.pending.emplace_back(s.step, 0);  // a prediction of hypothesis 0 due next
+    s.pending.insert(s.pending.begin(), s.pending.front());  // one prediction twice
+    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
+  }
+  {
+    AgentState s = good;
+    s.removed_now.push_back(Removal{static_cast<HypothesisId>(s.hypotheses.size() + s.free_hypotheses.size()),
+                                    Hypothesis{999, 0, 0}, false});  // a sign that does not exist
     CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
   }
 }

@@ -263,7 +263,7 @@ TEST_CASE("a replay of an older format is refused by name: re-record it") {
                       "version: replay format version " + std::to_string(old) + ", this srse reads " +
                           std::to_string(kFormatVersion) +
                           ": re-record it with srse run ... --record --differentiation off (the "
-                          "same run)");
+                          "same run without aliasing)");
   }
 }
 

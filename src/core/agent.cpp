@@ -52,6 +52,12 @@ void Agent::start_trial() {
 
 void Agent::perceive(const std::vector<TokenId>& tokens) {
   const Step n = step_;
+  // Cleared however perceive() ends (a throw included), so no saved state has it set.
+  struct Perceiving {
+    bool& flag;
+    explicit Perceiving(bool& f) : flag(f) { flag = true; }
+    ~Perceiving() { flag = false; }
+  } perceiving(perceiving_);
   tokens_ = tokens;
   std::sort(tokens_.begin(), tokens_.end());
   tokens_.erase(std::unique(tokens_.begin(), tokens_.end()), tokens_.end());
@@ -81,6 +87,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
     if (active_count_.size() < signs_.size()) active_count_.resize(signs_.size(), 0);
     for (SignId s : active_) ++active_count_[s];
   }
+
   // decide() will read the hypotheses of the signs active now: start fetching them while
   // validation and creation work on what is already in cache.
   for (SignId s : active_) store_.prefetch(s);
@@ -260,6 +267,9 @@ Decision Agent::decide(std::optional<ResponseId> operator_command,
     }
   }
   trace_.newest().response = d.response;
+  // The arcs the cap keeps at the next perception: the valenced paths of the map this decision
+  // was made in (that perception may drop the map, through a removal or a reused id).
+  if (params_.max_hypotheses > 0) note_valenced_arcs();
   in_step_ = false;
   return d;
 }

@@ -243,6 +243,9 @@ class Agent {
   /// This step's hypothesis management: competitors made, hypotheses removed.
   const std::vector<HypothesisId>& differentiated() const { return differentiated_now_; }
   const std::vector<Removal>& removed() const { return removed_now_; }
+  /// With a cap: the arcs of the valenced paths of the last decision, which the cap keeps at
+  /// the next perception (ascending ids).
+  const std::vector<HypothesisId>& kept_arcs() const { return kept_; }
   /// Perceptions at which sign s was active (kept when Params::keeps_statistics()).
   std::uint64_t activity(SignId s) const { return s < active_count_.size() ? active_count_[s] : 0; }
   /// FNV-1a 64 over the whole canonical state (signs, hypotheses, pending predictions, traces,
@@ -275,12 +278,15 @@ class Agent {
   HypothesisId add_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
                               Step created, HypothesisId parent = kNone);
   HypothesisClass classify_counts(std::uint32_t activations, std::uint32_t successes, SignId s2) const;
+  double perceptions_counted() const;
   void derive_temporal_tokens(Step n);
   void judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated);
   void observe_study(Study& study, SignId s1, bool success, Step activated);
   void conclude_study(const Study& study, Step n);
   void remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted);
   void enforce_cap();
+  void note_valenced_arcs();
+  std::uint32_t still_pending(SignId s1, ResponseId r1, Step activated) const;
   /// A pending prediction: the hypothesis, and where its OutArc was when it was made, so that
   /// validation reads the block prediction read (relocated only if an add() has moved it
   /// since). It reads as its hypothesis id wherever only the id matters (least_cost, pending).
@@ -335,7 +341,9 @@ class Agent {
   // Scratch of one perception: the tokens that activate signs (world and temporal), the
   // hypotheses judged at chance, the competitors to make ((parent, token of the feature)).
   std::vector<TokenId> sign_tokens_;
+  bool perceiving_ = false;  // inside perceive() (never true in a saved state)
   std::vector<HypothesisId> to_discard_;
+  std::vector<HypothesisId> kept_;  // the valenced arcs the cap keeps at the next perception
   std::vector<std::pair<HypothesisId, TokenId>> to_differentiate_;
 };
 

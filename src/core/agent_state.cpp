@@ -58,6 +58,7 @@ AgentState Agent::snapshot() const {
   s.evicted_count = evicted_count_;
   s.differentiated_now = differentiated_now_;
   s.removed_now = removed_now_;
+  s.kept_arcs = kept_;
   return s;
 }
 
@@ -133,6 +134,7 @@ Agent Agent::from_state(const AgentState& s) {
     const HypothesisId next = static_cast<HypothesisId>(a.store_.id_end());
     a.store_.add_free(next);
   }
+  a.store_.release_removed();  // puts the free ids in the order add() takes them
   const auto live = [&](HypothesisId h) { return a.store_.alive(h); };
 
   for (std::size_t i = 0; i < s.goals.size(); ++i) {
@@ -155,6 +157,12 @@ Agent Agent::from_state(const AgentState& s) {
     if (i > 0 && e.step <= s.trace[i - 1].step) bad("trace steps are not increasing");
     if (e.step >= s.step) bad("trace step is not in the past");
     check_ids(e.tokens, s.tokens.size(), "trace token");
+    // The trace holds what the world reported, sorted (studies search it).
+    if (!std::is_sorted(e.tokens.begin(), e.tokens.end()) ||
+        std::adjacent_find(e.tokens.begin(), e.tokens.end()) != e.tokens.end())
+      bad("trace tokens are not sorted and unique");
+    for (TokenId t : e.tokens)
+      if (a.signs_.temporal(t) != nullptr) bad("trace token is a temporal token");
     check_ids(e.signs, n_signs, "trace sign");
     if (e.response != kNone && e.response >= s.response_cost.size())
       bad("trace response out of range");
@@ -170,6 +178,8 @@ Agent Agent::from_state(const AgentState& s) {
   Step last_due = s.step;
   for (const auto& [due, h] : s.pending) {
     if (due < last_due || due >= s.step + a.due_.size()) bad("pending prediction due out of range");
+    for (const Due& d : a.due_bucket(due))
+      if (d.id == h) bad("a pending prediction appears twice");
     if (h >= n_hyps || !live(h)) bad("pending prediction hypothesis out of range");
     last_due = due;
     a.due_bucket(due).push_back(Due{h, a.store_.location(h)});
@@ -201,8 +211,12 @@ Agent Agent::from_state(const AgentState& s) {
   for (HypothesisId h : s.differentiated_now) if (!live(h)) bad("differentiated hypothesis is not live");
   for (const Corroboration& c : s.corroborations)
     if (c.hypothesis >= n_hyps || !live(c.hypothesis)) bad("corroboration out of range");
-  for (const Removal& r : s.removed_now)
+  for (const Removal& r : s.removed_now) {
     if (r.id >= n_hyps || live(r.id)) bad("removed hypothesis is live or out of range");
+    const Hypothesis& h = r.hypothesis;
+    if (h.s1 >= n_signs || h.s2 >= n_signs || h.r1 >= s.response_cost.size())
+      bad("removed hypothesis names a sign or response out of range");
+  }
   if (s.active_count.size() > n_signs) bad("more activity counts than signs");
   for (std::size_t i = 0; i < s.studies.size(); ++i) {
     const Study& st = s.studies[i];
@@ -210,7 +224,8 @@ Agent Agent::from_state(const AgentState& s) {
         (i > 0 && st.hypothesis <= s.studies[i - 1].hypothesis))
       bad("study of a hypothesis out of range or order");
     for (const Candidate& c : st.candidates)
-      if (c.token >= s.tokens.size() || c.lag > s.params.trace_length ||
+      if (c.token >= s.tokens.size() || a.signs_.temporal(c.token) != nullptr ||
+          c.lag > s.params.trace_length ||
           c.successes > st.successes || c.failures > st.failures)
         bad("study candidate out of range");
   }
@@ -226,6 +241,10 @@ Agent Agent::from_state(const AgentState& s) {
   a.evicted_count_ = s.evicted_count;
   a.differentiated_now_ = s.differentiated_now;
   a.removed_now_ = s.removed_now;
+  for (std::size_t i = 0; i < s.kept_arcs.size(); ++i)
+    if (s.kept_arcs[i] >= n_hyps || !live(s.kept_arcs[i]) || (i > 0 && s.kept_arcs[i] <= s.kept_arcs[i - 1]))
+      bad("kept arc out of range or order");
+  a.kept_ = s.kept_arcs;
   a.tokens_ = s.tokens_now;
   a.active_ = s.active;
   a.novel_ = s.novel;

@@ -52,6 +52,7 @@ struct AgentState {
   std::uint64_t differentiated_count = 0, discarded_count = 0, evicted_count = 0;
   std::vector<HypothesisId> differentiated_now;
   std::vector<Removal> removed_now;
+  std::vector<HypothesisId> kept_arcs;          ///< ascending: the valenced arcs the cap keeps
 };
 
 /// The one list of the agent's state: Agent::state_hash hashes it, checkpoints save and load it
@@ -78,6 +79,7 @@ SRSE_FIELDS(AgentState, "agent") {
   v("study_marks", s.study_marks, 2), v("differentiated_count", s.differentiated_count, 2);
   v("discarded_count", s.discarded_count, 2), v("evicted_count", s.evicted_count, 2);
   v("differentiated_now", s.differentiated_now, 2), v("removed_now", s.removed_now, 2);
+  v("kept_arcs", s.kept_arcs, 3);
 }
 
 }  // namespace srse

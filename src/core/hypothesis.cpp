@@ -50,7 +50,7 @@ HypothesisId HypothesisStore::add(SignId s1, ResponseId r1, SignId s2, std::uint
   if (id != kNone) {
     // A restored state names each id: the ones skipped on the way to it are free.
     while (loc_.size() < id) {
-      free_.insert(free_.begin(), static_cast<HypothesisId>(loc_.size()));
+      removed_.push_back(static_cast<HypothesisId>(loc_.size()));  // free after release_removed()
       loc_.push_back(Location{kNone, 0});
       created_low_.push_back(0);
     }
@@ -113,7 +113,7 @@ void HypothesisStore::remove(HypothesisId h) {
 }
 
 void HypothesisStore::add_free(HypothesisId h) {
-  free_.insert(free_.begin(), h);
+  removed_.push_back(h);
   loc_.push_back(Location{kNone, 0});
   created_low_.push_back(0);
 }

@@ -87,14 +87,14 @@ class HypothesisStore {
   /// Adds s1 + r1 ->t s2 unless that exact hypothesis exists (then returns kNone). Its id is
   /// the lowest free one (an id given up by remove() before the last release_removed()), else
   /// the next new one; `id`, for a restored state, asks for that new id exactly (the ids
-  /// skipped on the way become free).
+  /// skipped on the way become free at the next release_removed()).
   HypothesisId add(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
                    Step created, HypothesisId parent = kNone, HypothesisId id = kNone);
   /// Removes a live hypothesis from every index. Its id is not reused before the next
   /// release_removed(), so that this step's events still name what they named; a hypothesis
   /// differentiated from it loses its parent (the id will name another hypothesis).
   void remove(HypothesisId h);
-  /// For a restored state: the next new id is free.
+  /// For a restored state: the next new id is free (from the next release_removed()).
   void add_free(HypothesisId h);
   /// Makes the ids removed since the last call free for add().
   void release_removed();

@@ -3,7 +3,8 @@
 //
 // The rules, and why they are these, are in srse-model(7), HYPOTHESIS MANAGEMENT. In short:
 //   judge       every validated prediction of a hypothesis with at least min_evidence
-//               predictions classifies it from its success rate p and its chance rate c:
+//               validated predictions (those still pending are not counted) classifies it
+//               from its success rate p and its chance rate c:
 //               reliable (p >= reliable_rate), at chance (p <= c + chance_margin), else partial.
 //   discard     a hypothesis judged at chance is removed at the end of the perception.
 //   study       a partial hypothesis (whose s1 can take one more token) is studied over its next
@@ -60,10 +61,16 @@ void Agent::derive_temporal_tokens(Step n) {
   std::sort(sign_tokens_.begin(), sign_tokens_.end());
 }
 
+// The perceptions counted in active_count_: the current one too while perceive() runs (it
+// counts the signs active now before validating), so judging and reading agree.
+double Agent::perceptions_counted() const {
+  return static_cast<double>(step_) + (perceiving_ ? 1.0 : 0.0);
+}
+
 double Agent::chance_rate(HypothesisId h) const {
   const OutArc& a = store_.at(store_.location(h));
   if (!params_.keeps_statistics()) return 0.0;
-  const double others = static_cast<double>(step_) - a.activations;
+  const double others = perceptions_counted() - a.activations;
   if (!(others > 0.0)) return 0.0;
   const double seen = static_cast<double>(activity(a.s2)) - a.successes;
   return std::clamp(seen / others, 0.0, 1.0);
@@ -76,7 +83,7 @@ HypothesisClass Agent::classify_counts(std::uint32_t activations, std::uint32_t 
   if (p >= params_.reliable_rate) return HypothesisClass::kReliable;
   double chance = 0.0;
   if (params_.keeps_statistics()) {
-    const double others = static_cast<double>(step_) - activations;
+    const double others = perceptions_counted() - activations;
     if (others > 0.0)
       chance = std::clamp((static_cast<double>(activity(s2)) - successes) / others, 0.0, 1.0);
   }
@@ -110,8 +117,21 @@ std::vector<TokenId> Agent::extra_tokens(HypothesisId h) const {
 
 // Called for each validated prediction of h (Cm and counters already updated), made at step
 // `activated`.
+// Predictions of h made after `activated` and not yet due: those of the steps since, at which
+// its s1 was active and its r1 taken (the trace holds them: t <= trace_length). A pending
+// prediction is neither a success nor a failure yet, so it is not judged.
+std::uint32_t Agent::still_pending(SignId s1, ResponseId r1, Step activated) const {
+  std::uint32_t pending = 0;
+  for (Step k = activated + 1; k < step_; ++k)
+    if (const TraceEntry* e = trace_.at_step(k);
+        e != nullptr && e->response == r1 && std::binary_search(e->signs.begin(), e->signs.end(), s1))
+      ++pending;
+  return pending;
+}
+
 void Agent::judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated) {
-  const OutArc& a = store_.at(at);
+  OutArc a = store_.at(at);
+  if (a.delay > 1) a.activations -= still_pending(at.s1, a.r1, activated);
   auto study = std::lower_bound(studies_.begin(), studies_.end(), h,
                                 [](const Study& s, HypothesisId id) { return s.hypothesis < id; });
   bool studying = study != studies_.end() && study->hypothesis == h;
@@ -195,11 +215,12 @@ void Agent::conclude_study(const Study& study, Step /*n*/) {
   to_differentiate_.emplace_back(study.hypothesis, token);
 }
 
-// Removes the hypotheses `ids` (any order, no duplicates) and every trace of them in the step
+// Removes the hypotheses `ids` (any order) and every trace of them in the step
 // loop: pending predictions, studies, the DPM (rebuilt afresh at the next decision).
 void Agent::remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted) {
   if (ids.empty()) return;
   std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   const auto gone = [&](HypothesisId h) { return std::binary_search(ids.begin(), ids.end(), h); };
   for (HypothesisId h : ids) {
     removed_now_.push_back(Removal{h, store_[h], evicted});
@@ -218,22 +239,28 @@ void Agent::remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted) {
   ids.clear();
 }
 
+// The arcs of the valenced paths from the signs active at this decision, in the map it was made
+// in, ascending: what the cap keeps at the next perception.
+void Agent::note_valenced_arcs() {
+  kept_.clear();
+  if (!dpm_.built()) return;
+  for (SignId s : active_)
+    // At most one link per settled sign (a built map holds no cycle; see valenced_path).
+    for (std::size_t links = 0, at = s;
+         dpm_.best_arc(static_cast<SignId>(at)) != kNone && links < dpm_.settled().size(); ++links) {
+      const HypothesisId arc = dpm_.best_arc(static_cast<SignId>(at));
+      if (!store_.alive(arc)) break;
+      kept_.push_back(arc);
+      at = store_[arc].s2;
+    }
+  std::sort(kept_.begin(), kept_.end());
+  kept_.erase(std::unique(kept_.begin(), kept_.end()), kept_.end());
+}
+
 void Agent::enforce_cap() {
   const std::uint64_t cap = params_.max_hypotheses;
   if (cap == 0 || store_.size() <= cap) return;
-  // Arcs of the valenced paths from the signs active now, in the map the last decision used.
-  std::vector<HypothesisId> kept;
-  if (dpm_.built())
-    for (SignId s : active_)
-      // At most one link per settled sign (a built map holds no cycle; see valenced_path).
-      for (std::size_t links = 0, at = s;
-           dpm_.best_arc(static_cast<SignId>(at)) != kNone && links < dpm_.settled().size(); ++links) {
-        const HypothesisId arc = dpm_.best_arc(static_cast<SignId>(at));
-        if (!store_.alive(arc)) break;
-        kept.push_back(arc);
-        at = store_[arc].s2;
-      }
-  std::sort(kept.begin(), kept.end());
+  const std::vector<HypothesisId>& kept = kept_;
   struct Rank {
     bool judged_fit;
     double cm;

@@ -34,8 +34,12 @@ std::string Params::validate() const {
   std::uint32_t longest = 0;
   for (auto t : creation_delays) longest = std::max(longest, t);
   // The trace must still hold the step before an activation when its prediction falls due.
-  if (differentiation_depth < 1 || (differentiation && differentiation_depth + longest > trace_length))
-    return "differentiation-depth: must be in 1..trace-length minus the longest creation delay";
+  if (differentiation_depth < 1) return "differentiation-depth: must be at least 1";
+  if (differentiation && differentiation_depth + longest > trace_length)
+    return "differentiation-depth: " + std::to_string(differentiation_depth) +
+           " steps before a creation delay of " + std::to_string(longest) + " need trace-length " +
+           std::to_string(differentiation_depth + longest) + " or more (give --trace-length, a smaller " +
+           "--differentiation-depth, or --differentiation off)";
   if (max_sign_items < 1 || max_sign_items > 64) return "max-sign-items: must be in 1..64";
   if (max_hypotheses > kMaxHypothesisCap) return "max-hypotheses: must be in 0..4000000000";
   return {};

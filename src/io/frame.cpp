@@ -116,16 +116,18 @@ FrameHeader decode_frame(std::string_view image, std::string_view magic, std::st
   // Format 4 added hypothesis management to the saved state and made it srse run's default;
   // format 3 changed a replay's payload (marks per event, budgeted seek points) and format 2
   // what its hashes cover. An older file of either kind is refused: a run made before
-  // management is the same run with --differentiation off, so that is the remedy named.
+  // management is the same run with --differentiation off (where signs do not alias places of
+  // different available responses: valenced choices now respect the mask), so that is the
+  // remedy named.
   if (h.format_version < kFormatVersion)
     throw FormatError("version: " + std::string(magic == kReplayMagic ? "replay" : "checkpoint") +
                       " format version " + std::to_string(h.format_version) + ", this srse reads " +
                       std::to_string(kFormatVersion) +
                       (magic == kReplayMagic
                            ? ": re-record it with srse run ... --record --differentiation off "
-                             "(the same run)"
+                             "(the same run without aliasing)"
                            : ": resume it with the srse that wrote it, or run it again with "
-                             "--differentiation off (the same run)"));
+                             "--differentiation off (the same run without aliasing)"));
   h.header_length = static_cast<std::uint32_t>(r.get(4, "header length"));
   if (h.header_length < kMinHeader || h.header_length > kMaxHeader)
     throw FormatError("header: header length " + std::to_string(h.header_length) + " is impossible");
