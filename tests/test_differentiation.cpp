@@ -18,9 +18,11 @@
 #include <vector>
 
 #include "run/experiment.hpp"
+#include "experiment_support.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
+using srse::test::mean_over;
 
 namespace {
 
@@ -36,12 +38,6 @@ ExperimentConfig config(const char* name, const char* world, bool differentiatio
   c.jobs = 2;
   c.params.differentiation = differentiation;
   return c;
-}
-
-double mean_over(const std::vector<TrialStats>& s, int first, int last) {
-  double sum = 0;
-  for (int t = first; t <= last; ++t) sum += s[t - 1].mean;
-  return sum / (last - first + 1);
 }
 
 }  // namespace

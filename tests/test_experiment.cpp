@@ -24,9 +24,11 @@
 #include "run/experiment.hpp"
 #include "run/q_agent.hpp"
 #include "run/world_calls.hpp"
+#include "experiment_support.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
+using srse::test::mean_over;
 namespace fs = std::filesystem;
 
 namespace {
@@ -41,12 +43,6 @@ ExperimentConfig latent_config(std::vector<AgentKind> agents, unsigned jobs = 2)
   c.trials = 14;
   c.jobs = jobs;
   return c;
-}
-
-double mean_over(const std::vector<TrialStats>& s, int first, int last) {
-  double sum = 0;
-  for (int t = first; t <= last; ++t) sum += s[t - 1].mean;
-  return sum / (last - first + 1);
 }
 
 const ExperimentResult& latent_result() {

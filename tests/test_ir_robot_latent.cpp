@@ -5,9 +5,11 @@
 #include <catch2/catch.hpp>
 
 #include "run/experiment.hpp"
+#include "experiment_support.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
+using srse::test::mean_over;
 
 namespace {
 
@@ -21,12 +23,6 @@ ExperimentConfig robot_latent_config(std::string plugin) {
   c.trials = 14;
   c.jobs = 2;
   return c;
-}
-
-double mean_over(const std::vector<TrialStats>& s, int first, int last) {
-  double sum = 0;
-  for (int t = first; t <= last; ++t) sum += s[t - 1].mean;
-  return sum / (last - first + 1);
 }
 
 }  // namespace

@@ -80,8 +80,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   differentiated_now_.clear();
   removed_now_.clear();
 
-  derive_temporal_tokens(n);
-  signs_.activate(sign_tokens_, active_);
+  signs_.activate(derive_temporal_tokens(n), active_);
   for (SignId s : active_) active_at_[s] = n + 1;
   if (params_.keeps_statistics()) {
     if (active_count_.size() < signs_.size()) active_count_.resize(signs_.size(), 0);

@@ -279,7 +279,7 @@ class Agent {
                               Step created, HypothesisId parent = kNone);
   HypothesisClass classify_counts(std::uint32_t activations, std::uint32_t successes, SignId s2) const;
   double perceptions_counted() const;
-  void derive_temporal_tokens(Step n);
+  const std::vector<TokenId>& derive_temporal_tokens(Step n);
   void judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated);
   void observe_study(Study& study, SignId s1, bool success, Step activated);
   void conclude_study(const Study& study, Step n);

@@ -218,21 +218,21 @@ Agent Agent::from_state(const AgentState& s) {
       bad("removed hypothesis names a sign or response out of range");
   }
   if (s.active_count.size() > n_signs) bad("more activity counts than signs");
-  for (std::size_t i = 0; i < s.studies.size(); ++i) {
-    const Study& st = s.studies[i];
-    if (st.hypothesis >= n_hyps || !live(st.hypothesis) ||
-        (i > 0 && st.hypothesis <= s.studies[i - 1].hypothesis))
-      bad("study of a hypothesis out of range or order");
+  // A list of live hypotheses, ascending ids (`id` reads the id of an entry).
+  const auto check_live_ascending = [&](const auto& list, auto id, const char* what) {
+    for (std::size_t i = 0; i < list.size(); ++i)
+      if (id(list[i]) >= n_hyps || !live(id(list[i])) || (i > 0 && id(list[i]) <= id(list[i - 1])))
+        bad(std::string(what) + " out of range or order");
+  };
+  check_live_ascending(s.studies, [](const Study& st) { return st.hypothesis; }, "study of a hypothesis");
+  for (const Study& st : s.studies) {
     for (const Candidate& c : st.candidates)
       if (c.token >= s.tokens.size() || a.signs_.temporal(c.token) != nullptr ||
           c.lag > s.params.trace_length ||
           c.successes > st.successes || c.failures > st.failures)
         bad("study candidate out of range");
   }
-  for (std::size_t i = 0; i < s.study_marks.size(); ++i)
-    if (s.study_marks[i].first >= n_hyps || !live(s.study_marks[i].first) ||
-        (i > 0 && s.study_marks[i].first <= s.study_marks[i - 1].first))
-      bad("study mark out of range or order");
+  check_live_ascending(s.study_marks, [](const auto& m) { return m.first; }, "study mark");
   a.active_count_ = s.active_count;
   a.studies_ = s.studies;
   a.study_marks_ = s.study_marks;
@@ -241,9 +241,7 @@ Agent Agent::from_state(const AgentState& s) {
   a.evicted_count_ = s.evicted_count;
   a.differentiated_now_ = s.differentiated_now;
   a.removed_now_ = s.removed_now;
-  for (std::size_t i = 0; i < s.kept_arcs.size(); ++i)
-    if (s.kept_arcs[i] >= n_hyps || !live(s.kept_arcs[i]) || (i > 0 && s.kept_arcs[i] <= s.kept_arcs[i - 1]))
-      bad("kept arc out of range or order");
+  check_live_ascending(s.kept_arcs, [](HypothesisId h) { return h; }, "kept arc");
   a.kept_ = s.kept_arcs;
   a.tokens_ = s.tokens_now;
   a.active_ = s.active;

@@ -50,15 +50,17 @@ bool holds(const TraceEntry* entry, TokenId t) {
 
 // The tokens that activate signs now: the world's, and every temporal token whose base was
 // active its lag steps ago (the trace holds steps n − 1 back; a trial's first steps have none).
-void Agent::derive_temporal_tokens(Step n) {
+// Without temporal tokens these are the world's tokens themselves, not a copy.
+const std::vector<TokenId>& Agent::derive_temporal_tokens(Step n) {
+  if (signs_.temporal_tokens().empty()) return tokens_;
   sign_tokens_ = tokens_;
-  if (signs_.temporal_tokens().empty()) return;
   std::uint32_t deepest = 0;
   for (const TemporalToken& t : signs_.temporal_tokens()) deepest = std::max(deepest, t.lag);
   for (std::uint32_t lag = 1; lag <= deepest && lag <= n; ++lag)
     if (const TraceEntry* past = trace_.at_step(n - lag))
       for (TokenId base : past->tokens) signs_.temporal_of(base, lag, sign_tokens_);
   std::sort(sign_tokens_.begin(), sign_tokens_.end());
+  return sign_tokens_;
 }
 
 // The perceptions counted in active_count_: the current one too while perceive() runs (it
