@@ -157,7 +157,7 @@ test('slurm-sweep', find_program('bash'),
      args : [files('test_slurm.sh'), srse_exe.full_path(), meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 600)
 # run/sweep: grid order, the shards' partition, shard files' refusals, merge for every N.
-sweep_grid_exe = executable('test_sweep_grid', 'test_sweep.cpp', '../src/run/sweep.cpp',
+sweep_grid_exe = executable('test_sweep_grid', 'test_sweep.cpp',
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [io_dep])
 test('sweep-grid', sweep_grid_exe, timeout : 120)

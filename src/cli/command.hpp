@@ -15,6 +15,7 @@
 
 #include "core/params.hpp"
 #include "io/atomic_file.hpp"
+#include "run/experiment.hpp"
 #include "run/run_config.hpp"
 
 namespace srse::cli {
@@ -55,22 +56,23 @@ std::unique_ptr<Command> make_check_plugin_command();
 std::unique_ptr<Command> make_sweep_command();
 std::unique_ptr<Command> make_merge_command();
 
-/// The files a sweep's results are: DIR/sweep.csv, and with `plot` sweep.dat, sweep.gp,
-/// sweep.png and sweep.svg (srse-sweep(1), OUTPUT).
-std::vector<std::filesystem::path> sweep_files(const std::filesystem::path& dir, bool plot);
 /// Checks a sweep's outputs before any work, as `srse experiment` does: the directory takes
-/// files, none of them is a device or one of the inputs already in `roles`, gnuplot is there
-/// when `plot`.
+/// files, none of them is a device or one of the inputs already in `roles`, a link among them
+/// leads into a directory that takes files, gnuplot is there when `plot`.
 void check_sweep_outputs(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& outputs,
                          bool plot, FileRoles& roles);
 /// The whole of a regular file of at most `max_bytes` bytes (checked before reading); throws
 /// std::runtime_error "<path>: <why>" (no such file, not a regular file, too big, unreadable).
+/// With `first`, the file must begin with it (else "<path>: <not_first>"), which is checked on
+/// its first bytes before the rest is read.
 std::string read_sweep_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
-                            const std::string& what);
-/// Writes a sweep's CSV (and plots) to DIR: what both `srse sweep` and `srse merge` write, all
-/// renamed together at the end. Returns sweep_files(dir, plot).
-std::vector<std::filesystem::path> write_sweep(const std::string& csv, const std::filesystem::path& dir,
-                                               bool plot);
+                            const std::string& what, const std::string& first = {},
+                            const std::string& not_first = {});
+
+/// `srse experiment ARGS` parsed as the command parses them (throws UsageError), its default
+/// world file resolved (std::runtime_error when it is nowhere): what srse sweep checks of every
+/// point before any runs.
+ExperimentConfig parse_experiment(const std::vector<std::string>& args);
 
 /// A command's options, -h/--help first.
 po::options_description command_options(const char* title = "Options");

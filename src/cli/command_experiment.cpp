@@ -1,6 +1,7 @@
 // srse experiment — the paper's experiments over many animats (srse-experiment(1)).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -41,8 +42,10 @@ std::string default_world_file(const std::string& relative) {
     const fs::path file = dir / fs::path(relative).filename();
     if (fs::is_regular_file(file, ec)) return file.string();
   }
-  std::string where;
-  for (const auto& dir : dirs) where += (where.empty() ? "" : " nor in ") + dir.string();
+  std::string where;  // each directory once: the two are the same in an install at its prefix
+  for (std::size_t i = 0; i < dirs.size(); ++i)
+    if (std::find(dirs.begin(), dirs.begin() + i, dirs[i]) == dirs.begin() + i)
+      where += (where.empty() ? "" : " nor in ") + dirs[i].string();
   throw std::runtime_error("--world: " + relative + " (the default) is not in the current directory" +
                            (where.empty() ? "" : " nor in " + where) + "; give --world FILE");
 }
@@ -104,22 +107,26 @@ struct ExperimentCommand final : Command {
     return true;
   }
 
+  /// The default world file, looked up (once) where srse finds it.
+  void resolve_world() {
+    if (!world_given_ && !world_resolved_) config_.world_file = default_world_file(config_.world_file);
+    world_resolved_ = true;
+  }
+  const ExperimentConfig& config() const { return config_; }
+
   int run() override {
     // The outputs are checked before hours of work: the directory can be made and written, no
-    // file there is a device or an input.
-    if (!world_given_) config_.world_file = default_world_file(config_.world_file);
+    // file there is a device or an input, a link there leads into a directory that takes files.
+    resolve_world();
     probe_output_directory(out_, "--out");
     if (!no_plot_) check_plotter();
     FileRoles roles;
     roles.input("--world", config_.world_file);
-    // Whether the world reports time_ms (and so gets a seconds plot) is known once it runs:
-    // the files of either case are checked.
-    for (const auto& f : results_files(config_.name, out_, !no_plot_, /*seconds=*/true)) {
-      try {
-        (void)output_target(f);  // an existing result file must be a regular file
-      } catch (const std::runtime_error& e) {
-        throw std::runtime_error(std::string("--out ") + e.what());
-      }
+    if (config_.plugin.find('/') != std::string::npos) roles.input("--plugin", config_.plugin);
+    // Whether the world reports time_ms (and so gets a seconds plot) is known once it runs, and
+    // --no-plot removes older plots: the files of every case are checked.
+    for (const auto& f : results_files(config_.name, out_, /*plot=*/true, /*seconds=*/true)) {
+      check_existing_output(f, "--out");
       roles.output("--out", f);
     }
     roles.check();
@@ -221,11 +228,18 @@ struct ExperimentCommand final : Command {
   std::string protocol_ = "found";
   std::string out_ = "results";
   bool no_plot_ = false;
-  bool world_given_ = false;
+  bool world_given_ = false, world_resolved_ = false;
 };
 
 }  // namespace
 
 std::unique_ptr<Command> make_experiment_command() { return std::make_unique<ExperimentCommand>(); }
+
+ExperimentConfig parse_experiment(const std::vector<std::string>& args) {
+  ExperimentCommand command;
+  if (!command.setup(args)) throw UsageError("the options ask for help, not a run");
+  command.resolve_world();
+  return command.config();
+}
 
 }  // namespace srse::cli

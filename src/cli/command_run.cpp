@@ -6,6 +6,7 @@
 #include "cli/run_loop.hpp"
 #include "io/atomic_file.hpp"
 #include "io/results.hpp"
+#include "io/scripts.hpp"
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
 
@@ -61,12 +62,16 @@ struct RunCommand final : Command {
     if (run.plugin.find('/') != std::string::npos) files.input("--plugin", run.plugin);
     files.output("--checkpoint", run.checkpoint_path);
     files.output("--record", loop_.record_path);
-    if (!loop_.trajectory_path.empty())
-      for (const auto& f : trajectory_files(loop_.trajectory_path, loop_.plot)) files.output("--trajectory", f);
     if (!run.checkpoint_path.empty()) check_output_file(run.checkpoint_path, "--checkpoint");
     if (!loop_.record_path.empty()) check_output_file(loop_.record_path, "--record");
     if (!loop_.trajectory_path.empty()) {
-      for (const auto& f : trajectory_files(loop_.trajectory_path, loop_.plot)) check_output_file(f, "--trajectory");
+      // Every file of the trajectory is checked: --no-plot removes an older plot beside the CSV.
+      for (const auto& f : trajectory_files(loop_.trajectory_path, true)) {
+        files.output("--trajectory", f);
+        if (loop_.plot || f == loop_.trajectory_path) check_output_file(f, "--trajectory");
+        else check_existing_output(f, "--trajectory");
+        if (loop_.plot) check_gnuplot_name(f, "--trajectory");  // the .gp names its files
+      }
       if (loop_.plot) check_plotter();
     }
     files.check();

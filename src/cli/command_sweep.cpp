@@ -1,23 +1,25 @@
-// srse sweep — a grid of `srse experiment` runs, whole or one shard of it (srse-sweep(1)); and
-// the outputs that srse merge writes the same way (write_sweep).
+// srse sweep — a grid of `srse experiment` runs, whole or one shard of it, or the Slurm job
+// script that runs its shards (srse-sweep(1)).
 #include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "cli/command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/frame.hpp"
 #include "io/results.hpp"
+#include "io/scripts.hpp"
 #include "run/sweep.hpp"
 #include "version.hpp"
 
@@ -30,47 +32,6 @@ namespace {
 /// A sweep spec is a few lines: a bigger file is not one.
 constexpr std::uintmax_t kMaxSpecBytes = std::uintmax_t(1) << 20;
 
-// Runs gnuplot on `script` with the variables `vars` (-e) and waits; registered with
-// io/cleanup.hpp from before it exists, so an interrupted srse never leaves it running.
-void run_gnuplot(const std::string& vars, const std::string& script) {
-  const char* argv[] = {"gnuplot", "-e", vars.c_str(), script.c_str(), nullptr};
-  std::unique_ptr<CleanupGuard> guard;
-  pid_t pid;
-  {
-    SignalBlock block;  // no interruption between fork and registration
-    pid = ::fork();
-    if (pid == 0) {
-      sigset_t none;
-      sigemptyset(&none);
-      ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
-      const int null = ::open("/dev/null", O_WRONLY);  // srse's one line says what failed
-      if (null >= 0) ::dup2(null, 1), ::dup2(null, 2);
-      ::execvp(argv[0], const_cast<char* const*>(argv));
-      ::_exit(127);
-    }
-    if (pid < 0) throw std::runtime_error(std::string("gnuplot: cannot start: ") + std::strerror(errno));
-    guard = std::make_unique<CleanupGuard>(CleanupGuard::ChildProcess{}, pid);
-  }
-  siginfo_t info{};  // wait without reaping first, so that the pid cannot be reused meanwhile
-  while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) < 0)
-    if (errno != EINTR) throw std::runtime_error(std::string("gnuplot: cannot wait: ") + std::strerror(errno));
-  guard.reset();
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(WIFEXITED(status) && WEXITSTATUS(status) == 127
-                                 ? "gnuplot: not found (install gnuplot-nox, or give --no-plot)"
-                                 : "gnuplot failed on " + script + " (run it to see why)");
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-
 // While it lives, standard output goes to /dev/null: what a point's `srse experiment` prints.
 class QuietStdout {
  public:
@@ -78,8 +39,9 @@ class QuietStdout {
     std::cout.flush();
     std::fflush(stdout);
     saved_ = ::dup(1);
+    if (saved_ < 0) throw std::runtime_error(std::string("standard output: ") + std::strerror(errno));
     const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-    if (saved_ < 0 || null < 0) throw std::runtime_error(std::string("/dev/null: ") + std::strerror(errno));
+    if (null < 0) throw std::runtime_error(std::string("/dev/null: ") + std::strerror(errno));
     ::dup2(null, 1);
     ::close(null);
   }
@@ -96,14 +58,48 @@ class QuietStdout {
   int saved_ = -1;
 };
 
-// The directory the points write their CSV into, removed with what is in it.
-struct ScratchDirectory {
-  fs::path path;
+// The private directory the points write their CSV into: made anew, with a unique name, by
+// exclusive creation (mkdtemp: mode 0700, never an existing directory or a link planted under
+// its name), and removed with what is in it (remove_all follows no link), also when srse is
+// interrupted (io/cleanup.hpp).
+class ScratchDirectory {
+ public:
+  explicit ScratchDirectory(const fs::path& dir) {
+    std::string name = (dir / ".sweep-points.XXXXXX").string();
+    if (::mkdtemp(name.data()) == nullptr)
+      throw std::runtime_error("--out " + dir.string() + ": cannot make a scratch directory in it: " +
+                               std::strerror(errno));
+    path_ = name;
+    guard_ = std::make_unique<CleanupGuard>(CleanupGuard::TemporaryDirectory{}, name);
+  }
   ~ScratchDirectory() {
     std::error_code ec;
-    if (!path.empty()) fs::remove_all(path, ec);
+    fs::remove_all(path_, ec);
   }
+  ScratchDirectory(const ScratchDirectory&) = delete;
+  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+  std::unique_ptr<CleanupGuard> guard_;
 };
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+// Whether Slurm takes `dir` literally in an #SBATCH line (which has no quoting of its own).
+bool slurm_plain(const std::string& dir) {
+  if (dir.empty()) return false;
+  for (const char c : dir)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+          std::string_view("/._+,=@:-").find(c) != std::string_view::npos))
+      return false;
+  return true;
+}
 
 struct SweepCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
@@ -136,30 +132,21 @@ struct SweepCommand final : Command {
 
   int run() override {
     const SweepSpec spec = parse_sweep_spec(read_sweep_file(spec_file_, kMaxSpecBytes, "a sweep spec"), spec_file_);
-    // Every point's options are checked before any runs, and every shard checks all of them:
-    // a bad value fails each shard at once, not one shard after hours.
-    for (std::uint64_t i = 0; i < spec.points(); ++i) {
-      try {
-        if (!make_experiment_command()->setup(spec.arguments(i)))
-          throw std::runtime_error(spec.where("") + "the options ask for help, not a run");
-      } catch (const UsageError& e) {
-        throw std::runtime_error(spec.where(e.what()) + e.what() +
-                                 (spec.axes.empty() ? "" : " (point " + std::to_string(i) + ": " + spec.describe(i) + ")"));
-      }
-    }
+    FileRoles roles;
+    roles.input("SPEC", spec_file_);
+    const std::uint64_t spec_hash = check_points(spec, roles);
     if (!emit_.empty()) return emit_slurm(spec);
 
     const ShardId id = sharded_ ? shard_id_ : ShardId{0, 1};
     const fs::path dir = out_;
+    // Without --shard, every file of the sweep's results is checked: --no-plot removes older plots.
     const std::vector<fs::path> outputs =
-        sharded_ ? std::vector<fs::path>{dir / shard_file_name(id)} : sweep_files(dir, !no_plot_);
-    FileRoles roles;
-    roles.input("SPEC", spec_file_);
+        sharded_ ? std::vector<fs::path>{dir / shard_file_name(id)} : sweep_files(dir, true);
     check_sweep_outputs(dir, outputs, !sharded_ && !no_plot_, roles);
 
     Shard shard;
     shard.version = kVersion;
-    shard.spec_hash = fnv1a(spec.canonical());
+    shard.spec_hash = spec_hash;
     shard.id = id;
     shard.points = spec.points();
     shard.indices = shard_points(id, spec.points());
@@ -167,34 +154,79 @@ struct SweepCommand final : Command {
     for (const auto& a : spec.axes) axes.push_back(a.name);
     shard.header = sweep_header(axes, kResultsCsvHeader);
     check_output_directory(dir, "--out");
-    // Named by host and pid: the shards of one sweep may share DIR over a network file system.
-    char host[256] = "";
-    (void)::gethostname(host, sizeof host - 1);
-    ScratchDirectory scratch{dir / (".sweep-points." + std::string(host) + "." + std::to_string(::getpid()))};
-    fs::create_directory(scratch.path);
+    const ScratchDirectory scratch(dir);
     std::size_t done = 0;
     for (const std::uint64_t i : shard.indices) {
       const auto start = std::chrono::steady_clock::now();  // reported only
-      shard.rows.push_back(sweep_rows(i, spec.values(i), run_point(spec, i, scratch.path)));
+      shard.rows.push_back(sweep_rows(i, spec.values(i), run_point(spec, i, scratch.path())));
       const std::string what = spec.axes.empty() ? "" : " " + spec.describe(i) + ":";
       std::printf("point %llu (%zu of %zu%s):%s %.2f s\n", static_cast<unsigned long long>(i), ++done,
                   shard.indices.size(), sharded_ ? (" in shard " + shard_).c_str() : "", what.c_str(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       std::fflush(stdout);
     }
+    std::vector<fs::path> written = outputs;
     if (sharded_) {
       write_file_atomically(outputs[0], format_shard(shard, fnv1a));
     } else {
       // The unsharded sweep is the merge of its one shard: the same bytes by construction.
-      (void)write_sweep(merge_shards({shard}, {spec_file_}), dir, !no_plot_);
+      written = write_sweep(merge_shards({shard}, {spec_file_}), dir, !no_plot_);
     }
-    for (const auto& f : outputs) std::printf("wrote %s\n", f.c_str());
+    for (const auto& f : written) std::printf("wrote %s\n", f.c_str());
     return 0;
   }
 
  private:
   static std::string shard_file_name(ShardId id) {
     return "sweep-shard-" + std::to_string(id.k) + "-of-" + std::to_string(id.n) + ".csv";
+  }
+
+  // "FILE:LINE: point I (AXES): " for a failure of point i, about the options `about` when the
+  // message names none.
+  static std::string at_point(const SweepSpec& spec, std::uint64_t i, const std::string& message,
+                              const std::vector<std::string>& about = {}) {
+    return spec.where(message, i, about) + "point " + std::to_string(i) +
+           (spec.axes.empty() ? "" : " (" + spec.describe(i) + ")") + ": ";
+  }
+
+  // Every point of the grid is checked before any runs, and every shard checks all of them, so
+  // that a bad value fails each shard at once, not one shard after hours: its options (parsed
+  // by srse experiment itself), its world file and plugin (opened), its world parameters (a
+  // world made with them), each distinct world once. Each world file and plugin file a point
+  // reads is an input the outputs must not be. Returns the sweep's identity, hashed into every
+  // shard: the grid (the spec's canonical text) and the bytes of the world files and the name
+  // and version of the plugins the points read, so that shards run on other worlds or plugins
+  // are not merged.
+  static std::uint64_t check_points(const SweepSpec& spec, FileRoles& roles) {
+    std::string identity = spec.canonical();
+    using WorldKey = std::tuple<std::string, std::string, std::string,
+                                std::vector<std::pair<std::string, std::string>>>;
+    std::set<WorldKey> checked;
+    std::set<std::string> inputs;
+    for (std::uint64_t i = 0; i < spec.points(); ++i) {
+      ExperimentConfig c;
+      try {
+        c = parse_experiment(spec.arguments(i));
+      } catch (const UsageError& e) {
+        throw std::runtime_error(spec.where(e.what(), i) + e.what() +
+                                 (spec.axes.empty() ? "" : " (point " + std::to_string(i) + ": " + spec.describe(i) + ")"));
+      } catch (const std::exception& e) {
+        throw std::runtime_error(at_point(spec, i, e.what()) + e.what());
+      }
+      if (inputs.insert("w" + c.world_file).second) roles.input("the world file of point " + std::to_string(i), c.world_file);
+      if (c.plugin.find('/') != std::string::npos && inputs.insert("p" + c.plugin).second)
+        roles.input("the --plugin of point " + std::to_string(i), c.plugin);
+      if (!checked.insert({c.name, c.world_file, c.plugin, c.world_params}).second) continue;
+      try {
+        const auto source = check_experiment_world(c);
+        // The bytes, not the path: a default world found elsewhere on another machine is the same.
+        identity += "world " + hex(source->hash()) + " plugin " + source->plugin().name() + " " +
+                    source->plugin().version() + "\n";
+      } catch (const std::exception& e) {  // about the world, its plugin or its parameters
+        throw std::runtime_error(at_point(spec, i, e.what(), {"world", "plugin", "param"}) + e.what());
+      }
+    }
+    return fnv1a(identity);
   }
 
   // Runs point i as `srse experiment` with its CSV in `scratch`; returns the CSV's rows.
@@ -210,8 +242,7 @@ struct SweepCommand final : Command {
       QuietStdout quiet;
       if (cmd->run() != 0) throw std::runtime_error("the experiment failed");
     } catch (const std::exception& e) {
-      const std::string point = spec.axes.empty() ? "" : " (" + spec.describe(i) + ")";
-      throw std::runtime_error(spec.where(e.what()) + "point " + std::to_string(i) + point + ": " + e.what());
+      throw std::runtime_error(at_point(spec, i, e.what()) + e.what());
     }
     std::string text = read_sweep_file(csv, std::uintmax_t(1) << 32, "a point's results");
     fs::remove(csv);
@@ -221,25 +252,31 @@ struct SweepCommand final : Command {
     return text.substr(header.size());
   }
 
+  // The job script follows the rule of io/scripts.hpp: every path in it is a shell_quote word,
+  // comments too (one line each whatever the bytes); #SBATCH lines have no quoting, so the
+  // directory is given to --chdir only when Slurm takes it literally, and the job changes to it
+  // itself in any case.
   int emit_slurm(const SweepSpec& spec) const {
     const std::uint64_t n = shards_ ? std::min<std::uint64_t>(shards_, spec.points()) : spec.points();
     std::error_code ec;
     const fs::path exe = fs::canonical("/proc/self/exe", ec);
-    const fs::path cwd = fs::current_path();
+    const std::string cwd = fs::current_path().string();
     const fs::path spec_path = fs::absolute(spec_file_), out = fs::absolute(out_);
-    const std::string merge = shell_quote(exe.string()) + " merge " + shell_quote(out.string()) +
-                              "/sweep-shard-*-of-" + std::to_string(n) + ".csv --out " + shell_quote(out.string());
+    const std::string srse = shell_quote(exe.string());
+    const std::string merge = srse + " merge " + shell_quote(out.string()) + "/sweep-shard-*-of-" +
+                              std::to_string(n) + ".csv --out " + shell_quote(out.string());
     std::string s = "#!/bin/bash\n";
-    s += "# srse sweep " + spec_file_ + " as a Slurm job array: " + std::to_string(spec.points()) +
+    s += "# srse sweep " + shell_quote(spec_file_) + " as a Slurm job array: " + std::to_string(spec.points()) +
          " grid points of " + spec.experiment + " in " + std::to_string(n) + " shards (srse-sweep(1)).\n";
     s += "# Submit it with: sbatch FILE (sbatch --wait FILE to wait for every task); then merge with\n";
     s += "#   " + merge + "\n";
     s += "#SBATCH --job-name=srse-sweep\n";
     s += "#SBATCH --array=0-" + std::to_string(n - 1) + "\n";
     s += "#SBATCH --ntasks=1\n";
-    s += "#SBATCH --chdir=" + cwd.string() + "\n";
+    if (slurm_plain(cwd)) s += "#SBATCH --chdir=" + cwd + "\n";
     s += "set -eu\n";
-    s += "exec " + shell_quote(exe.string()) + " sweep " + shell_quote(spec_path.string()) + " --shard \"$SLURM_ARRAY_TASK_ID/" +
+    s += "cd -- " + shell_quote(cwd) + "\n";
+    s += "exec " + srse + " sweep " + shell_quote(spec_path.string()) + " --shard \"$SLURM_ARRAY_TASK_ID/" +
          std::to_string(n) + "\" --out " + shell_quote(out.string()) + "\n";
     std::fputs(s.c_str(), stdout);
     return 0;
@@ -253,28 +290,32 @@ struct SweepCommand final : Command {
 
 }  // namespace
 
-std::string read_sweep_file(const fs::path& path, std::uintmax_t max_bytes, const std::string& what) {
+std::string read_sweep_file(const fs::path& path, std::uintmax_t max_bytes, const std::string& what,
+                            const std::string& first, const std::string& not_first) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
   if (!fs::exists(status)) throw std::runtime_error(path.string() + ": no such file");
   if (!fs::is_regular_file(status)) throw std::runtime_error(path.string() + ": not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read: " + std::strerror(errno));
+  // What the file must begin with is read and checked first: a large file that is not one is
+  // refused before the rest of it is read.
+  std::string text(first.size(), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text != first) throw std::runtime_error(path.string() + ": " + not_first);
   const auto size = fs::file_size(path, ec);
   if (ec) throw std::runtime_error(path.string() + ": cannot read: " + ec.message());
   if (size > max_bytes)
     throw std::runtime_error(path.string() + ": " + std::to_string(size) + " bytes, more than " + what +
                              " has (at most " + std::to_string(max_bytes) + ")");
-  std::ifstream in(path, std::ios::binary);
-  std::string text(size, '\0');
-  if (!in.read(text.data(), static_cast<std::streamsize>(size)) || in.peek() != std::ifstream::traits_type::eof())
+  if (size < text.size()) throw std::runtime_error(path.string() + ": cannot read (it changed while being read?)");
+  const std::size_t start = text.size();
+  text.resize(size);
+  if (!in.read(text.data() + start, static_cast<std::streamsize>(size - start)) ||
+      in.peek() != std::ifstream::traits_type::eof())
     throw std::runtime_error(path.string() + ": cannot read (it changed while being read?)");
   return text;
-}
-
-std::vector<fs::path> sweep_files(const fs::path& dir, bool plot) {
-  std::vector<fs::path> files = {dir / "sweep.csv"};
-  if (plot)
-    for (const char* name : {"sweep.dat", "sweep.gp", "sweep.png", "sweep.svg"}) files.push_back(dir / name);
-  return files;
 }
 
 void check_sweep_outputs(const fs::path& dir, const std::vector<fs::path>& outputs, bool plot,
@@ -282,45 +323,10 @@ void check_sweep_outputs(const fs::path& dir, const std::vector<fs::path>& outpu
   probe_output_directory(dir, "--out");
   if (plot) check_plotter();
   for (const auto& f : outputs) {
-    try {
-      (void)output_target(f);  // an existing output must be a regular file
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string("--out ") + e.what());
-    }
+    check_existing_output(f, "--out");
     roles.output("--out", f);
   }
   roles.check();
-}
-
-std::vector<fs::path> write_sweep(const std::string& csv, const fs::path& dir, bool plot) {
-  check_output_directory(dir, "--out");
-  const auto files = sweep_files(dir, plot);
-  std::vector<std::unique_ptr<PendingFile>> pending;
-  for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
-  pending[0]->write(csv);
-  if (plot) {
-    std::string data;
-    pending[2]->write(sweep_plot(csv, data));
-    pending[1]->write(data);
-    try {
-      run_gnuplot("data=" + gnuplot_string(pending[1]->temporary()) + "; png=" +
-                      gnuplot_string(pending[3]->temporary()) + "; svg=" + gnuplot_string(pending[4]->temporary()),
-                  pending[2]->temporary());
-    } catch (const std::exception& e) {
-      // The numbers are kept (the script redraws them); older images are removed.
-      commit_all({pending[0].get(), pending[1].get(), pending[2].get()});
-      for (std::size_t i = 3; i < files.size(); ++i) {
-        std::error_code ec;
-        fs::remove(files[i], ec);
-      }
-      throw std::runtime_error("plot: " + std::string(e.what()) + "; wrote " + files[0].string() +
-                               ", sweep.dat and sweep.gp, no images");
-    }
-  }
-  std::vector<PendingFile*> all;
-  for (auto& p : pending) all.push_back(p.get());
-  commit_all(all);
-  return files;
 }
 
 std::unique_ptr<Command> make_sweep_command() { return std::make_unique<SweepCommand>(); }

@@ -10,6 +10,7 @@
 
 #include "cli/command.hpp"
 #include "io/cleanup.hpp"
+#include "io/scripts.hpp"
 #include "version.hpp"
 
 namespace srse::cli {
@@ -64,13 +65,14 @@ int run_command(const srse::cli::Subcommand& sub, const std::vector<std::string>
     if (!cmd->setup(args)) return 0;
     return cmd->run();
   } catch (const srse::cli::UsageError& e) {
-    std::fprintf(stderr, "srse: %s: %s\n", sub.name, e.what());
+    // One line, whatever bytes the names in the message hold (io/scripts.hpp, printable).
+    std::fprintf(stderr, "srse: %s: %s\n", sub.name, srse::printable(e.what()).c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "srse: %s: out of memory\n", sub.name);
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "srse: %s\n", e.what());
+    std::fprintf(stderr, "srse: %s\n", srse::printable(e.what()).c_str());
     return 1;
   }
 }

@@ -2,7 +2,6 @@ srse_exe = executable('srse',
   'main.cpp', 'options.cpp', 'command_run.cpp', 'command_worlds.cpp',
   'command_experiment.cpp', 'command_files.cpp', 'command_inspect.cpp', 'run_loop.cpp',
   'command_view.cpp', 'command_check_plugin.cpp', 'command_sweep.cpp', 'command_merge.cpp',
-  '../run/sweep.cpp',
   include_directories : [public_inc, gen_inc],
   cpp_args : [
     '-DSRSE_INSTALL_WORLD_DIR="@0@"'.format(world_install_dir),

@@ -107,9 +107,13 @@ void write_file_atomically(const fs::path& path, std::string_view bytes) {
   f.commit();
 }
 
-void commit_all(const std::vector<PendingFile*>& files) {
+void commit_all(const std::vector<PendingFile*>& files, const std::vector<fs::path>& stale) {
   SignalBlock block;
   for (PendingFile* f : files) f->commit();
+  for (const auto& f : stale) {
+    struct stat st {};
+    if (::lstat(f.c_str(), &st) == 0 && (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) ::unlink(f.c_str());
+  }
 }
 
 namespace {
@@ -172,10 +176,19 @@ void check_output_file(const fs::path& path, const std::string& label) {
     throw std::runtime_error(label + " " + path.string() + ": not a regular file");
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec))
-    throw std::runtime_error(label + " " + path.string() + ": no such directory " + dir.string());
+    throw std::runtime_error(label + " " + path.string() +
+                             (target == path ? ": no such directory " + dir.string()
+                                             : ": a symbolic link to " + target.string() + ", in " +
+                                                   dir.string() + (fs::exists(dir, ec) ? ", which is not a directory"
+                                                                                : ", which does not exist")));
   if (const int err = probe_directory(dir); err != 0)
     throw std::runtime_error(label + " " + path.string() + ": cannot write in " + dir.string() +
                              ": " + std::strerror(err));
+}
+
+void check_existing_output(const fs::path& path, const std::string& label) {
+  struct stat st {};
+  if (!path.empty() && ::lstat(path.c_str(), &st) == 0) check_output_file(path, label);
 }
 
 void FileRoles::input(std::string label, fs::path path) {

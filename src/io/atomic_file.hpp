@@ -48,13 +48,21 @@ class PendingFile {
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
 /// Commits every file of a set, with SIGINT/SIGTERM/SIGHUP held back until the last rename:
-/// an interruption leaves either all of the old files or all of the new ones.
-void commit_all(const std::vector<PendingFile*>& files);
+/// an interruption leaves either all of the old files or all of the new ones. Then, in the same
+/// block, removes `stale`: the files of an older set that the new one does not have (plots of
+/// an older run beside a CSV written without them), each only when it is a regular file or a
+/// symbolic link (the link itself), never a directory or a device.
+void commit_all(const std::vector<PendingFile*>& files,
+                const std::vector<std::filesystem::path>& stale = {});
 
 /// Checks an output file before any work: `path` is not empty, is not an existing non-regular
 /// file, and its directory exists and takes a new file (a probe file is created and removed).
 /// Throws std::runtime_error "<label> <path>: <why>".
 void check_output_file(const std::filesystem::path& path, const std::string& label);
+/// check_output_file for an output that already exists (a file, or a link: its target's
+/// directory must exist and take files); nothing for one that does not yet, whose directory
+/// is checked on its own (check_output_directory, probe_output_directory).
+void check_existing_output(const std::filesystem::path& path, const std::string& label);
 /// Makes an output directory when the results are ready: creates it if needed, and probes that
 /// a file can be created in it. Throws std::runtime_error "<label> <dir>: <why>".
 void check_output_directory(const std::filesystem::path& dir, const std::string& label);

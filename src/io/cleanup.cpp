@@ -41,6 +41,9 @@ extern "C" void on_fatal_signal(int sig) {
   }
   for (int i = 0; i < kSlots; ++i)
     if (g_temp_state[i].load() == 2) ::unlink(g_temp_path[i]);
+  // Then the temporary directories, emptied by the pass above (rmdir fails on anything else).
+  for (int i = 0; i < kSlots; ++i)
+    if (g_temp_state[i].load() == 2) ::rmdir(g_temp_path[i]);
   put(sig == SIGINT ? "srse: interrupted by SIGINT\n"
                     : sig == SIGTERM ? "srse: interrupted by SIGTERM\n" : "srse: interrupted by SIGHUP\n");
   ::_exit(128 + sig);

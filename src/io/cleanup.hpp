@@ -1,7 +1,7 @@
 // io/cleanup.hpp — what srse leaves behind when it is interrupted: nothing.
 //
-// Every temporary file srse writes and every child process it starts (gnuplot) is registered
-// here for as long as it exists. install_signal_cleanup() makes SIGINT, SIGTERM and SIGHUP stop
+// Every temporary file (and directory) srse writes and every child process it starts (gnuplot)
+// is registered here for as long as it exists. install_signal_cleanup() makes SIGINT, SIGTERM and SIGHUP stop
 // the children (SIGKILL, then wait for them, so none goes on writing after srse has gone),
 // remove the registered temporaries, print "srse: interrupted by SIGINT" and exit 128 + the
 // signal number (130, 143, 129). It also ignores SIGXFSZ, so that a write over a file-size limit
@@ -21,13 +21,16 @@ namespace srse {
 void install_signal_cleanup();
 
 /// While it lives, one thing srse must not leave behind if it is interrupted: a temporary file
-/// (removed) or a child process (killed and reaped). Registering throws std::runtime_error only
+/// (removed), a temporary directory (removed once the temporary files in it are; it holds
+/// nothing else) or a child process (killed and reaped). Registering throws std::runtime_error only
 /// when every slot is taken (a child is then killed at once) or a path is too long.
 class CleanupGuard {
  public:
   struct TemporaryFile {};
+  struct TemporaryDirectory {};
   struct ChildProcess {};
   CleanupGuard(TemporaryFile, const std::string& path);
+  CleanupGuard(TemporaryDirectory, const std::string& path) : CleanupGuard(TemporaryFile{}, path) {}
   CleanupGuard(ChildProcess, pid_t pid);
   ~CleanupGuard();
   CleanupGuard(const CleanupGuard&) = delete;

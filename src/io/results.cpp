@@ -1,20 +1,17 @@
 #include "io/results.hpp"
 
-#include <signal.h>
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
-#include "io/cleanup.hpp"
+#include "io/scripts.hpp"
+#include "run/sweep.hpp"
 
 namespace srse {
 
@@ -39,111 +36,60 @@ std::string series_name(const ExperimentResult& r, std::size_t a, std::size_t g)
                                     : group;
 }
 
-// Runs argv[0] with the arguments and waits; throws unless it exits 0, with the first line it
-// wrote on standard error (its other output, warnings included, is not shown). The child is
-// registered with io/cleanup.hpp from before it exists, so an interrupted srse never leaves it
-// running.
-void run_program(const std::vector<std::string>& argv, const std::string& what) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  int err[2];
-  if (::pipe2(err, O_CLOEXEC) != 0) throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(errno));
-  std::unique_ptr<CleanupGuard> guard;
-  pid_t pid = -1;
-  {
-    SignalBlock block;  // no interruption between fork and registration
-    pid = ::fork();
-    if (pid == 0) {
-      ::signal(SIGXFSZ, SIG_DFL);
-      sigset_t none;
-      sigemptyset(&none);
-      ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
-      ::dup2(err[1], 2);
-      ::execvp(args[0], args.data());
-      ::_exit(127);
-    }
-    const int fork_errno = errno;
-    ::close(err[1]);
-    if (pid < 0) {
-      ::close(err[0]);
-      throw std::runtime_error(argv[0] + ": cannot start: " + std::strerror(fork_errno));
-    }
-    guard = std::make_unique<CleanupGuard>(CleanupGuard::ChildProcess{}, pid);
-  }
-  std::string messages;  // read to the end first: a child blocked on a full pipe never exits
-  char buf[4096];
-  for (ssize_t n; (n = ::read(err[0], buf, sizeof buf)) != 0;) {
-    if (n > 0 && messages.size() < 65536) messages.append(buf, static_cast<std::size_t>(n));
-    if (n < 0 && errno != EINTR) break;
-  }
-  ::close(err[0]);
-  // Wait without reaping first: while the child is a zombie its pid cannot be reused, so the
-  // signal handler can never kill an unrelated process that got the same pid.
-  siginfo_t info{};
-  while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) < 0) {
-    if (errno != EINTR) throw std::runtime_error(argv[0] + ": cannot wait: " + std::strerror(errno));
-  }
-  guard.reset();
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    throw std::runtime_error(argv[0] + ": not found (install gnuplot-nox, or give --no-plot)");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string first = messages.substr(0, messages.find('\n'));
-    first.erase(0, first.find_first_not_of(" \t"));
-    throw std::runtime_error(argv[0] + " failed on " + what +
-                             (first.empty() ? std::string() : ": " + first));
-  }
-}
-
 // "mean,median,ci95_low,ci95_high" of a Spread, the median with `median_digits` decimals (a
 // median of counts is a whole or a half number; of milliseconds in seconds, 4 decimals).
 std::string spread_columns(const Spread& s, int median_digits) {
   return format("%.4f,%.*f,%.4f,%.4f", s.mean, median_digits, s.median, s.ci_low, s.ci_high);
 }
 
-// A gnuplot single-quoted string: a quote inside is written twice.
-std::string gnuplot_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-
-// Runs gnuplot on the script pending[script] with `data` set to pending[data]'s temporary and
-// each image variable to its pending image's temporary, and checks that every image was
-// written. When it fails, the files before the first image (the numbers, worth keeping; the
-// script redraws them) are committed, the images of an older run removed rather than left
-// beside them, and it throws "plot: why; wrote A, B and C, no images".
+// Runs gnuplot on the script pending[script] with the files to draw as its arguments:
+// pending[data]'s temporary first, then each image's (in the order of `images`, the order of
+// the script's gnuplot_file_variable lines), and checks that every image was written. When it
+// fails, the files before the first image (the numbers, worth keeping; the script redraws
+// them) are committed, the images of an older run removed rather than left beside them, and it
+// throws "plot: why; wrote A, B and C, no images".
 void draw_images(const std::vector<fs::path>& files,
                  const std::vector<std::unique_ptr<PendingFile>>& pending, std::size_t data,
-                 std::size_t script, const std::vector<std::pair<const char*, std::size_t>>& images) {
-  std::string vars = "data=" + gnuplot_quote(pending[data]->temporary());
-  for (const auto& [var, i] : images) vars += std::string("; ") + var + "=" + gnuplot_quote(pending[i]->temporary());
+                 std::size_t script, const std::vector<std::size_t>& images) {
+  auto named = [&](std::size_t i) { return PendingName{pending[i]->temporary(), files[i].string()}; };
+  std::vector<PendingName> args = {named(data)};
+  for (const std::size_t i : images) args.push_back(named(i));
   try {
-    run_program({"gnuplot", "-e", vars, pending[script]->temporary()}, files[script].string());
-    for (const auto& [var, i] : images) {
+    run_gnuplot(named(script), args);
+    for (const std::size_t i : images) {
       std::error_code ec;
       if (fs::file_size(pending[i]->temporary(), ec) == 0 || ec)
         throw std::runtime_error("gnuplot wrote no " + files[i].extension().string().substr(1) + " image");
     }
   } catch (const std::exception& e) {
-    const std::size_t kept = images.front().second;
+    const std::size_t kept = images.front();
     std::vector<PendingFile*> numbers;
     std::string wrote = files[0].string();
     for (std::size_t i = 0; i < kept; ++i) {
       numbers.push_back(pending[i].get());
       if (i > 0) wrote += (i + 1 == kept ? " and " : ", ") + files[i].filename().string();
     }
-    commit_all(numbers);
-    for (const auto& [var, i] : images) {
-      std::error_code ec;
-      fs::remove(files[i], ec);
-    }
+    std::vector<fs::path> older;
+    for (const std::size_t i : images) older.push_back(files[i]);
+    commit_all(numbers, older);
     throw std::runtime_error(std::string("plot: ") + e.what() + "; wrote " + wrote + ", no images");
   }
+}
+
+// The files of `all` that are not in `kept`: what an older run left that this one does not write.
+std::vector<fs::path> not_in(const std::vector<fs::path>& all, const std::vector<fs::path>& kept) {
+  std::vector<fs::path> out;
+  for (const auto& f : all)
+    if (std::find(kept.begin(), kept.end(), f) == kept.end()) out.push_back(f);
+  return out;
+}
+
+// Commits every pending file, then removes the files of `all` that were not written.
+void commit_set(const std::vector<std::unique_ptr<PendingFile>>& pending,
+                const std::vector<fs::path>& written, const std::vector<fs::path>& all) {
+  std::vector<PendingFile*> files;
+  for (const auto& p : pending) files.push_back(p.get());
+  commit_all(files, not_in(all, written));
 }
 
 }  // namespace
@@ -281,10 +227,9 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
       // One colour per agent, one dash pattern and point shape per group.
       auto add = [&](std::string& plots, int column) {
         if (!plots.empty()) plots += ", \\\n     ";
-        plots += format("data index %d using 1:%d with linespoints lw 2 lc %zu dt %zu pt %zu "
-                        "title '%s: %s'",
-                        index, column, a + 1, g + 1, g + 5, series_name(r, a, g).c_str(),
-                        r.config.groups[g].label.c_str());
+        plots += format("data index %d using 1:%d with linespoints lw 2 lc %zu dt %zu pt %zu title ",
+                        index, column, a + 1, g + 1, g + 5) +
+                 gnuplot_text(series_name(r, a, g) + ": " + r.config.groups[g].label);
       };
       add(steps, 2);
       if (with_errors) add(errors, 6);
@@ -299,8 +244,8 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
 // per trial are on a log axis like the paper's figure 3; tolman-honzik's errors per day on a
 // linear one like its figure 1, in NAME.png/.svg, and its steps in NAME-steps.png/.svg; a
 // world's simulated seconds per trial on a linear axis in NAME-seconds.png/.svg.
-std::string plot_script(const ExperimentResult& r, const fs::path& dir, const std::string& steps,
-                        const std::string& errors, const std::string& seconds) {
+std::string plot_script(const ExperimentResult& r, const std::vector<fs::path>& files,
+                        const std::string& steps, const std::string& errors, const std::string& seconds) {
   const std::string name = r.config.name;
   const bool with_errors = needs_errors(name);
   const std::string title =
@@ -310,23 +255,16 @@ std::string plot_script(const ExperimentResult& r, const fs::path& dir, const st
   const std::string steps_png = with_errors ? "steps_png" : "png";
   const std::string steps_svg = with_errors ? "steps_svg" : "svg";
   const std::string unit = with_errors ? "day" : "trial";
-  std::string script;
-  script += "if (!exists('png')) png = " + gnuplot_quote((dir / (name + ".png")).string()) + "\n";
-  script += "if (!exists('svg')) svg = " + gnuplot_quote((dir / (name + ".svg")).string()) + "\n";
-  if (with_errors) {
-    script += "if (!exists('steps_png')) steps_png = " +
-              gnuplot_quote((dir / (name + "-steps.png")).string()) + "\n";
-    script += "if (!exists('steps_svg')) steps_svg = " +
-              gnuplot_quote((dir / (name + "-steps.svg")).string()) + "\n";
-  }
-  if (r.has_seconds) {
-    script += "if (!exists('seconds_png')) seconds_png = " +
-              gnuplot_quote((dir / (name + "-seconds.png")).string()) + "\n";
-    script += "if (!exists('seconds_svg')) seconds_svg = " +
-              gnuplot_quote((dir / (name + "-seconds.svg")).string()) + "\n";
-  }
-  script += "if (!exists('data')) data = " + gnuplot_quote((dir / (name + ".dat")).string()) + "\n";
-  script += "set title " + gnuplot_quote(title) + "\nset grid\nset key outside right top vertical\n";
+  std::string script = "# The plots of srse experiment " + name + " (srse-experiment(1)), drawn from " +
+                       files[1].filename().string() + " beside this script:\n#   gnuplot " +
+                       files[2].filename().string() + "\n";
+  script += gnuplot_preamble();
+  // The files: data is argument 1 of `gnuplot -c`, the images 2.. (draw_images' order).
+  script += gnuplot_file_variable("data", 1, files[1].filename().string());
+  const std::vector<const char*> vars = image_variables(name, r.has_seconds);
+  for (std::size_t i = 3; i < files.size(); ++i)
+    script += gnuplot_file_variable(vars[i - 3], int(i - 1), files[i].filename().string());
+  script += "set title " + gnuplot_text(title) + " noenhanced\nset grid\nset key outside right top vertical\n";
   script += "set xrange [0.5:" + std::to_string(r.config.trials) + ".5]\nset xlabel '" + unit + "'\n";
   if (with_errors) {
     script += "set ylabel 'mean errors/day'\nset yrange [0:*]\n";
@@ -372,24 +310,29 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
   if (plot) {
     std::string steps, errors, seconds;
     pending[1]->write(plot_data(r, steps, errors, seconds));
-    pending[2]->write(plot_script(r, dir, steps, errors, seconds));
+    pending[2]->write(plot_script(r, files, steps, errors, seconds));
     // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg, then
     // (time_ms) seconds_png, seconds_svg.
-    const std::vector<const char*> vars = image_variables(name, r.has_seconds);
-    std::vector<std::pair<const char*, std::size_t>> images;
-    for (std::size_t i = 3; i < files.size(); ++i) images.emplace_back(vars[i - 3], i);
+    std::vector<std::size_t> images;
+    for (std::size_t i = 3; i < files.size(); ++i) images.push_back(i);
     draw_images(files, pending, 1, 2, images);
   }
-  std::vector<PendingFile*> all;
-  for (auto& p : pending) all.push_back(p.get());
-  commit_all(all);
-  if (plot && !r.has_seconds)  // a seconds plot of an older run is not of these results
-    for (const char* ext : {"-seconds.png", "-seconds.svg"}) {
-      std::error_code ec;
-      fs::remove(dir / (name + ext), ec);
-    }
+  // The files of an older run that these results do not have (its plots, after --no-plot; its
+  // seconds plot, for a world without time_ms) go in the same commit: none is left to disagree.
+  commit_set(pending, files, results_files(name, dir, true, true));
   return files;
 }
+
+namespace {
+
+// FILE.csv -> FILE<suffix>; a name without ".csv" gets the suffix appended.
+fs::path beside(const fs::path& csv, const std::string& suffix) {
+  fs::path p = csv;
+  if (p.extension() == ".csv") p.replace_extension();
+  return p.string() + suffix;
+}
+
+}  // namespace
 
 const char* const kTrajectoryCsvHeader = "trial,step,tick,t,x,y,heading";
 
@@ -410,13 +353,16 @@ std::string Trajectory::csv() const { return std::string(kTrajectoryCsvHeader) +
 std::string Trajectory::plot_script(const fs::path& csv, const fs::path& png) const {
   const Geometry& g = geometry_;
   std::string script;
-  script += "if (!exists('png')) png = " + gnuplot_quote(png.string()) + "\n";
-  script += "if (!exists('data')) data = " + gnuplot_quote(csv.string()) + "\n";
+  script += "# The path of srse run --trajectory (srse-run(1)), drawn from " + printable(csv.filename().string()) +
+            " beside this script:\n#   gnuplot " + printable(beside(csv, ".gp").filename().string()) + "\n";
+  script += gnuplot_preamble();
+  script += gnuplot_file_variable("data", 1, csv.filename().string());  // `gnuplot -c` arguments
+  script += gnuplot_file_variable("png", 2, png.filename().string());
   // About 800 pixels along the longer side, the other in proportion (plus the margins).
   const double scale = 800 / std::max(g.width, g.height);
   script += format("set terminal pngcairo size %d,%d font 'sans,10'\nset output png\n",
                    int(g.width * scale) + 260, int(g.height * scale) + 160);
-  script += "set title " + gnuplot_quote(title_) + " noenhanced\n";
+  script += "set title " + gnuplot_text(title_) + " noenhanced\n";
   script += "set datafile separator ','\nset size ratio -1\n";  // equal scales on both axes
   script += format("set xrange [0:%.9g]\nset yrange [0:%.9g]\n", g.width, g.height);
   script += "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset key off\n";
@@ -444,16 +390,6 @@ std::string Trajectory::plot_script(const fs::path& csv, const fs::path& png) co
   return script;
 }
 
-namespace {
-
-// FILE.csv -> FILE<suffix>; a name without ".csv" gets the suffix appended.
-fs::path beside(const fs::path& csv, const std::string& suffix) {
-  fs::path p = csv;
-  if (p.extension() == ".csv") p.replace_extension();
-  return p.string() + suffix;
-}
-
-}  // namespace
 
 std::vector<fs::path> trajectory_files(const fs::path& csv, bool plot) {
   std::vector<fs::path> files = {csv};
@@ -468,11 +404,125 @@ std::vector<fs::path> write_trajectory(const Trajectory& t, const fs::path& csv,
   pending[0]->write(t.csv());
   if (plot) {
     pending[1]->write(t.plot_script(files[0], files[2]));
-    draw_images(files, pending, 0, 1, {{"png", 2}});
+    draw_images(files, pending, 0, 1, {2});
   }
-  std::vector<PendingFile*> all;
-  for (auto& p : pending) all.push_back(p.get());
-  commit_all(all);
+  commit_set(pending, files, trajectory_files(csv, true));  // --no-plot: no older plot is left
+  return files;
+}
+
+
+std::vector<fs::path> sweep_files(const fs::path& dir, bool plot) {
+  std::vector<fs::path> files = {dir / "sweep.csv"};
+  if (plot)
+    for (const char* name : {"sweep.dat", "sweep.gp", "sweep.png", "sweep.svg"}) files.push_back(dir / name);
+  return files;
+}
+
+namespace {
+
+// A count of the sweep's CSV (a point or a trial), checked: the CSV may come from shards.
+std::uint64_t sweep_number(const std::string& field, std::size_t line, std::uint64_t max) {
+  if (field.empty() || field.size() > 18 || field.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoull(field) > max)
+    throw std::runtime_error("plot: line " + std::to_string(line) + ": '" + field + "' is not a number of 0.." +
+                             std::to_string(max));
+  return std::stoull(field);
+}
+
+}  // namespace
+
+std::string sweep_plot(const std::string& csv, std::string& data) {
+  const auto lines = text_lines(csv);
+  const auto header = lines.empty() ? std::vector<std::string>{} : csv_fields(lines[0]);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error("plot: the CSV has no column '" + name + "'");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t c_point = column("point"), c_agent = column("agent"), c_group = column("group"),
+                    c_trial = column("trial"), c_mean = column("mean"), c_exp = column("experiment");
+  std::vector<std::size_t> c_axes;
+  std::string axes;
+  for (std::size_t c = 0; c < header.size(); ++c)
+    if (header[c].compare(0, 2, "--") == 0) {
+      c_axes.push_back(c);
+      axes += (axes.empty() ? "" : " ") + header[c];
+    }
+  // Per series (in order of appearance): per point, the mean of its last trial.
+  std::vector<std::string> series;
+  std::vector<std::map<std::uint64_t, std::pair<std::uint64_t, std::string>>> last;
+  std::vector<std::string> labels;
+  std::string experiment;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = csv_fields(lines[i]);
+    if (f.size() != header.size()) throw std::runtime_error("plot: line " + std::to_string(i + 1) + " has " +
+                                                            std::to_string(f.size()) + " fields");
+    const std::uint64_t point = sweep_number(f[c_point], i + 1, kMaxSweepPoints - 1);
+    const std::uint64_t trial = sweep_number(f[c_trial], i + 1, std::uint64_t(1) << 32);
+    if (experiment.empty()) experiment = f[c_exp];
+    if (point >= labels.size()) {
+      std::string label;
+      for (auto c : c_axes) label += (label.empty() ? "" : " ") + f[c];
+      labels.resize(point + 1);
+      labels[point] = label;
+    }
+    const std::string name = f[c_agent] + " " + f[c_group];
+    auto s = std::find(series.begin(), series.end(), name);
+    if (s == series.end()) {
+      series.push_back(name);
+      last.emplace_back();
+      s = series.end() - 1;
+    }
+    auto& slot = last[static_cast<std::size_t>(s - series.begin())][point];
+    if (trial >= slot.first) slot = {trial, f[c_mean]};
+  }
+  data.clear();
+  std::string plots;
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    data += "# " + printable(series[s]) + "\n# point mean_steps_last_trial\n";
+    for (const auto& [point, value] : last[s]) data += std::to_string(point) + " " + value.second + "\n";
+    data += "\n\n";
+    plots += (plots.empty() ? "" : ", \\\n     ") +
+             format("data index %zu using 1:2 with linespoints lw 2 lc %zu pt %zu title ", s, s + 1, s % 10 + 4) +
+             gnuplot_text(series[s]);
+  }
+  std::string script;
+  script += "# The plot of srse sweep (srse-sweep(1)), drawn from sweep.dat beside this script:\n";
+  script += "#   gnuplot sweep.gp\n";
+  script += gnuplot_preamble();
+  script += gnuplot_file_variable("data", 1, "sweep.dat");  // `gnuplot -c` arguments: write_sweep's
+  script += gnuplot_file_variable("png", 2, "sweep.png");
+  script += gnuplot_file_variable("svg", 3, "sweep.svg");
+  script += "set title " + gnuplot_text("sweep of " + experiment + ": mean steps in the last trial of each grid point") + "\n";
+  script += "set grid\nset key outside right top vertical\nset logscale y\n";
+  script += "set xlabel " + gnuplot_text("grid point" + (axes.empty() ? "" : ": " + axes)) + "\n";
+  script += "set ylabel 'mean steps, last trial (log scale)'\n";
+  script += "set xrange [-0.5:" + std::to_string(labels.size()) + "-0.5]\n";
+  if (labels.size() <= 64 && !c_axes.empty()) {
+    script += "set xtics rotate by -45 (";
+    for (std::size_t p = 0; p < labels.size(); ++p)
+      script += (p ? ", " : "") + gnuplot_tic_label(labels[p]) + " " + std::to_string(p);
+    script += ")\n";
+  }
+  script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output png\n";
+  script += "plot " + (plots.empty() ? std::string("NaN notitle") : plots) + "\n";
+  script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\nunset output\n";
+  return script;
+}
+
+std::vector<fs::path> write_sweep(const std::string& csv, const fs::path& dir, bool plot) {
+  check_output_directory(dir, "--out");
+  const auto files = sweep_files(dir, plot);
+  std::vector<std::unique_ptr<PendingFile>> pending;
+  for (const auto& f : files) pending.push_back(std::make_unique<PendingFile>(f));
+  pending[0]->write(csv);
+  if (plot) {
+    std::string data;
+    pending[2]->write(sweep_plot(csv, data));
+    pending[1]->write(data);
+    draw_images(files, pending, 1, 2, {3, 4});
+  }
+  commit_set(pending, files, sweep_files(dir, true));  // --no-plot: no older plot is left
   return files;
 }
 

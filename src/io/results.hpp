@@ -31,14 +31,17 @@ std::vector<std::filesystem::path> results_files(const std::string& name,
                                                  const std::filesystem::path& dir, bool plot,
                                                  bool seconds = false);
 /// Writes DIR/NAME.csv, DIR/NAME.dat (gnuplot data), DIR/NAME.gp (a script that redraws the
-/// plots on its own), and runs gnuplot for DIR/NAME.png and DIR/NAME.svg (and, tolman-honzik,
-/// DIR/NAME-steps.png and DIR/NAME-steps.svg; for a world with time_ms, DIR/NAME-seconds.png
-/// and DIR/NAME-seconds.svg, which are otherwise removed): exactly results_files(). All are
-/// written under temporary names and renamed together at the end, so DIR holds either the old
-/// set or the complete new one. Returns the paths written. Throws std::runtime_error when the
-/// directory cannot be created or written, or a file there is not a regular file; when gnuplot
-/// fails, the CSV, data and script are still written (older images are removed) and then it
-/// throws.
+/// plots on its own from the files beside it, io/scripts.hpp), and runs gnuplot for
+/// DIR/NAME.png and DIR/NAME.svg (and, tolman-honzik, DIR/NAME-steps.png and
+/// DIR/NAME-steps.svg; for a world with time_ms, DIR/NAME-seconds.png and
+/// DIR/NAME-seconds.svg): exactly results_files(). All are written under temporary names and
+/// renamed together at the end, and the files of results_files(name, dir, true, true) that are
+/// not written (the plots, without `plot`; the seconds plot, for a world without time_ms) are
+/// removed in the same commit, so DIR holds either the old set or the complete new one, never
+/// a plot that disagrees with the CSV. Returns the paths written. Throws std::runtime_error
+/// when the directory cannot be created or written, or a file there is not a regular file;
+/// when gnuplot fails, the CSV, data and script are still written (older images are removed)
+/// and then it throws.
 std::vector<std::filesystem::path> write_results(const ExperimentResult& result,
                                                  const std::filesystem::path& dir,
                                                  bool plot = true);
@@ -61,7 +64,8 @@ class Trajectory {
   /// A gnuplot script that draws the walls as filled boxes and each trial's path as a line,
   /// coloured by trial, over equal axis scales, the first pose marked "start" and the last
   /// "end". It reads the variables `data` (the CSV) and `png` (the image), whose defaults are
-  /// `csv` and `png`.
+  /// the files named like `csv` and `png` beside the script. Throws ScriptTextError for a name
+  /// with a newline (check_gnuplot_name refuses it before the run).
   std::string plot_script(const std::filesystem::path& csv, const std::filesystem::path& png) const;
 
  private:
@@ -76,10 +80,26 @@ class Trajectory {
 /// and .png image, named like `csv` with ".csv" replaced (or, without it, appended to).
 std::vector<std::filesystem::path> trajectory_files(const std::filesystem::path& csv, bool plot);
 /// Writes trajectory_files() under temporary names and renames them together at the end, the
-/// image drawn by gnuplot. Throws std::runtime_error when a file cannot be written; when
+/// image drawn by gnuplot; without `plot`, an older script and image beside the CSV are
+/// removed in the same commit. Throws std::runtime_error when a file cannot be written; when
 /// gnuplot fails, the CSV and the script are still written (an older image is removed) and
 /// then it throws "plot: ...".
 std::vector<std::filesystem::path> write_trajectory(const Trajectory& trajectory,
                                                     const std::filesystem::path& csv, bool plot);
+
+/// The files a sweep's results are: DIR/sweep.csv, and with `plot` sweep.dat, sweep.gp,
+/// sweep.png and sweep.svg (srse-sweep(1), OUTPUT).
+std::vector<std::filesystem::path> sweep_files(const std::filesystem::path& dir, bool plot);
+/// The plot of a sweep's CSV (srse sweep and srse merge): for every series (agent and group),
+/// the mean steps of each point's last trial against the point, labelled with the axes'
+/// values. `data` receives the gnuplot data (one block per series); the script is returned. It
+/// finds its files beside itself (io/scripts.hpp), so the bytes do not depend on where it was
+/// written. Throws std::runtime_error "plot: ..." for a CSV that is not a sweep's.
+std::string sweep_plot(const std::string& csv, std::string& data);
+/// Writes a sweep's CSV (and plots) to DIR: what both `srse sweep` and `srse merge` write, all
+/// renamed together at the end; without `plot`, older plots there are removed in the same
+/// commit. Returns sweep_files(dir, plot).
+std::vector<std::filesystem::path> write_sweep(const std::string& csv, const std::filesystem::path& dir,
+                                               bool plot);
 
 }  // namespace srse

@@ -253,29 +253,47 @@ void summarise_runs(ExperimentResult& result) {
   }
 }
 
+// The experiment's world opened and probed: a world made with the parameters and reset, the
+// counters it reports (the same in every state), those the experiment needs checked.
+struct ProbedWorld {
+  std::shared_ptr<const WorldSource> source;
+  std::shared_ptr<World> probe;
+  bool has_errors = false, has_seconds = false;
+};
+
+ProbedWorld probe_world(const ExperimentConfig& c) {
+  ProbedWorld w;
+  w.source = WorldSource::open(c.world_file, c.plugin);
+  w.probe = w.source->create(0, c.world_params);
+  WorldCalls calls(*w.probe);
+  calls.reset(0, 0);
+  w.has_errors = calls.counter(kErrorsCounter, 0).has_value();
+  w.has_seconds = calls.counter(kTimeCounter, 0).has_value();
+  if (!w.has_errors && needs_errors(c.name))
+    throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
+                             "' counter (" + c.name + " needs it)");
+  return w;
+}
+
 }  // namespace
+
+std::shared_ptr<const WorldSource> check_experiment_world(const ExperimentConfig& c) {
+  return probe_world(c).source;
+}
 
 ExperimentResult run_experiment(const ExperimentConfig& c,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   if (c.animats == 0 || c.trials == 0 || c.groups.empty() || c.agents.empty())
     throw std::invalid_argument("an experiment needs animats, trials, groups and agents");
   // The world file is read once; every animat's world is made from those bytes.
-  const auto source = WorldSource::open(c.world_file, c.plugin);
-
+  ProbedWorld world = probe_world(c);
+  const auto& source = world.source;
   ExperimentResult result;
   result.config = c;
-  {
-    // Whether the world counts errors: it lists the same counters in every state.
-    const auto probe = source->create(0, c.world_params);
-    WorldCalls calls(*probe);
-    calls.reset(0, 0);
-    result.has_errors = calls.counter(kErrorsCounter, 0).has_value();
-    result.has_seconds = calls.counter(kTimeCounter, 0).has_value();
-    if (!result.has_errors && needs_errors(c.name))
-      throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
-                               "' counter (" + c.name + " needs it)");
-    result.shortest_route = shortest_route(*probe);
-  }
+  result.has_errors = world.has_errors;
+  result.has_seconds = world.has_seconds;
+  result.shortest_route = shortest_route(*world.probe);
+  world.probe.reset();
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
   result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(
                                    n_groups, std::vector<AnimatRun>(c.animats)));

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/params.hpp"
+#include "run/plugin_loader.hpp"
 #include "run/q_agent.hpp"
 
 namespace srse {
@@ -129,6 +130,12 @@ struct ExperimentResult {
 /// thread finished one, one call at a time.
 ExperimentResult run_experiment(const ExperimentConfig& config,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// What run_experiment checks of the world before any animat runs, alone: the world file
+/// opened with its plugin, a world made with the parameters and reset, and the counters the
+/// experiment needs (tolman-honzik: errors). Returns the world source (its hash and plugin).
+/// Throws as run_experiment would (srse sweep checks every point with it before any runs).
+std::shared_ptr<const WorldSource> check_experiment_world(const ExperimentConfig& config);
 
 /// The groups of paper §3.2: 1 rewarded every trial, 2 from `reward_trial` on, 3 never.
 std::vector<Group> latent_learning_groups(std::uint32_t reward_trial);

@@ -21,7 +21,9 @@ bool option_name(const std::string& s) {
   });
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
+}  // namespace
+
+std::vector<std::string> text_lines(const std::string& text) {
   std::vector<std::string> lines;
   std::size_t start = 0;
   while (start < text.size()) {
@@ -33,14 +35,17 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
+namespace {
+
 std::string hex(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
   return buf;
 }
 
-// The CSV fields of one line (quoted fields unquoted).
-std::vector<std::string> csv_split(const std::string& line) {
+}  // namespace
+
+std::vector<std::string> csv_fields(const std::string& line) {
   std::vector<std::string> fields(1);
   bool quoted = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
@@ -58,6 +63,8 @@ std::vector<std::string> csv_split(const std::string& line) {
   }
   return fields;
 }
+
+namespace {
 
 // The options srse sweep sets itself, or that would make a point print help instead of run.
 const char* reserved_reason(const std::string& name) {
@@ -77,7 +84,9 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file) {
   auto error = [&](const std::string& why) {
     return SweepSpecError(file + ":" + std::to_string(number) + ": " + why);
   };
-  for (std::string line : lines_of(text)) {
+  if (text.compare(0, 3, "\xef\xbb\xbf") == 0)
+    throw SweepSpecError(file + ":1:1: the file starts with a UTF-8 byte-order mark (save it without one)");
+  for (std::string line : text_lines(text)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     line = trim(line);
@@ -190,7 +199,8 @@ std::string SweepSpec::canonical() const {
   return out;
 }
 
-std::string SweepSpec::where(const std::string& message) const {
+std::string SweepSpec::where(const std::string& message, std::uint64_t point,
+                             const std::vector<std::string>& about) const {
   int line = experiment_line;
   std::size_t best = 0;
   auto consider = [&](const std::string& name, int at) {
@@ -206,9 +216,28 @@ std::string SweepSpec::where(const std::string& message) const {
   };
   for (const auto& o : options) consider(o.name, o.line);
   for (const auto& a : axes) consider(a.name, a.line);
-  // No option named: a fixed option whose value the message quotes (a file that is not there).
-  for (const auto& o : options)
-    if (best == 0 && o.value.size() >= 3 && message.find(o.value) != std::string::npos) line = o.line;
+  if (best > 0) return file + ":" + std::to_string(line) + ": ";
+  // No option named: a fixed option, or the point's value of an axis, whose value the message
+  // quotes (a file that is not there), the longest one.
+  auto quoted = [&](const std::string& value, int at) {
+    if (value.size() >= 3 && value.size() > best && message.find(value) != std::string::npos) {
+      best = value.size();
+      line = at;
+    }
+  };
+  for (const auto& o : options) quoted(o.value, o.line);
+  if (point < points()) {
+    const auto v = values(point);
+    for (std::size_t a = 0; a < axes.size(); ++a) quoted(v[a], axes[a].line);
+  }
+  if (best > 0) return file + ":" + std::to_string(line) + ": ";
+  // Still nothing: the first axis, else fixed option, of those the message is about.
+  for (const auto& name : about)
+    for (const auto& a : axes)
+      if (a.name == name) return file + ":" + std::to_string(a.line) + ": ";
+  for (const auto& name : about)
+    for (const auto& o : options)
+      if (o.name == name) return file + ":" + std::to_string(o.line) + ": ";
   return file + ":" + std::to_string(line) + ": ";
 }
 
@@ -259,7 +288,7 @@ std::string sweep_rows(std::uint64_t point, const std::vector<std::string>& valu
   for (const auto& v : values) prefix += "," + csv_field(v);
   prefix += ",";
   std::string out;
-  for (const auto& line : lines_of(experiment_rows))
+  for (const auto& line : text_lines(experiment_rows))
     if (!line.empty()) out += prefix + line + "\n";
   return out;
 }
@@ -284,7 +313,7 @@ std::string format_shard(const Shard& s, std::uint64_t (*checksum)(std::string_v
 
 Shard parse_shard_file(const std::string& text, std::uint64_t (*checksum)(std::string_view)) {
   Shard s;
-  const auto lines = lines_of(text);
+  const auto lines = text_lines(text);
   auto field = [&](std::size_t i, const std::string& prefix) {
     if (i >= lines.size() || lines[i].compare(0, prefix.size(), prefix) != 0)
       throw std::runtime_error(i == 0 ? "not a shard of srse sweep (no '# srse sweep shard K/N' line)"
@@ -324,11 +353,17 @@ Shard parse_shard_file(const std::string& text, std::uint64_t (*checksum)(std::s
   if (lines.size() < 7 || text.back() != '\n' || lines.back().compare(0, 6, "# end ") != 0)
     throw std::runtime_error("truncated: no '# end' line");
   s.header = lines[5];
+  const std::size_t columns = csv_fields(s.header).size();
+  if (s.header.compare(0, 6, "point,") != 0)
+    throw std::runtime_error("damaged: line 6 should be the header, beginning 'point,'");
   std::string rows;
   s.rows.assign(s.indices.size(), std::string());
   std::size_t at = 0;  // the position in indices of the point being read
   for (std::size_t i = 6; i + 1 < lines.size(); ++i) {
     const std::string& line = lines[i];
+    if (const std::size_t n = csv_fields(line).size(); n != columns)
+      throw std::runtime_error("line " + std::to_string(i + 1) + ": " + std::to_string(n) + " fields, but the header has " +
+                               std::to_string(columns));
     rows += line + "\n";
     const auto comma = line.find(',');
     const std::uint64_t point = number(line.substr(0, comma));
@@ -383,89 +418,6 @@ std::string merge_shards(const std::vector<Shard>& shards, const std::vector<std
   std::string csv = first.header + "\n";
   for (std::uint64_t i = 0; i < first.points; ++i) csv += by_k[i % first.id.n]->rows[i / first.id.n];
   return csv;
-}
-
-std::string gnuplot_string(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string sweep_plot(const std::string& csv, std::string& data) {
-  const auto lines = lines_of(csv);
-  const auto header = lines.empty() ? std::vector<std::string>{} : csv_split(lines[0]);
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw std::runtime_error("plot: the CSV has no column '" + name + "'");
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t c_point = column("point"), c_agent = column("agent"), c_group = column("group"),
-                    c_trial = column("trial"), c_mean = column("mean"), c_exp = column("experiment");
-  std::vector<std::size_t> c_axes;
-  std::string axes;
-  for (std::size_t c = 0; c < header.size(); ++c)
-    if (header[c].compare(0, 2, "--") == 0) {
-      c_axes.push_back(c);
-      axes += (axes.empty() ? "" : " ") + header[c];
-    }
-  // Per series (in order of appearance): per point, the mean of its last trial.
-  std::vector<std::string> series;
-  std::vector<std::map<std::uint64_t, std::pair<std::uint64_t, std::string>>> last;
-  std::vector<std::string> labels;
-  std::string experiment;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const auto f = csv_split(lines[i]);
-    if (f.size() != header.size()) throw std::runtime_error("plot: line " + std::to_string(i + 1) + " has " +
-                                                            std::to_string(f.size()) + " fields");
-    const std::uint64_t point = std::stoull(f[c_point]), trial = std::stoull(f[c_trial]);
-    if (experiment.empty()) experiment = f[c_exp];
-    if (point >= labels.size()) {
-      std::string label;
-      for (auto c : c_axes) label += (label.empty() ? "" : " ") + f[c];
-      labels.resize(point + 1);
-      labels[point] = label;
-    }
-    const std::string name = f[c_agent] + " " + f[c_group];
-    auto s = std::find(series.begin(), series.end(), name);
-    if (s == series.end()) {
-      series.push_back(name);
-      last.emplace_back();
-      s = series.end() - 1;
-    }
-    auto& slot = last[static_cast<std::size_t>(s - series.begin())][point];
-    if (trial >= slot.first) slot = {trial, f[c_mean]};
-  }
-  data.clear();
-  std::string plots;
-  for (std::size_t s = 0; s < series.size(); ++s) {
-    data += "# " + series[s] + "\n# point mean_steps_last_trial\n";
-    for (const auto& [point, value] : last[s]) data += std::to_string(point) + " " + value.second + "\n";
-    data += "\n\n";
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "data index %zu using 1:2 with linespoints lw 2 lc %zu pt %zu title ",
-                  s, s + 1, s % 10 + 4);
-    plots += (plots.empty() ? "" : ", \\\n     ") + std::string(buf) + gnuplot_string(series[s]);
-  }
-  std::string script;
-  script += "# The plot of srse sweep (srse-sweep(1)); run it in the output directory: gnuplot sweep.gp\n";
-  script += "if (!exists('data')) data = 'sweep.dat'\n";
-  script += "if (!exists('png')) png = 'sweep.png'\n";
-  script += "if (!exists('svg')) svg = 'sweep.svg'\n";
-  script += "set title " + gnuplot_string("sweep of " + experiment + ": mean steps in the last trial of each grid point") + "\n";
-  script += "set grid\nset key outside right top vertical\nset logscale y\n";
-  script += "set xlabel " + gnuplot_string("grid point" + (axes.empty() ? "" : ": " + axes)) + "\n";
-  script += "set ylabel 'mean steps, last trial (log scale)'\n";
-  script += "set xrange [-0.5:" + std::to_string(labels.size()) + "-0.5]\n";
-  if (labels.size() <= 64 && !c_axes.empty()) {
-    script += "set xtics rotate by -45 (";
-    for (std::size_t p = 0; p < labels.size(); ++p)
-      script += (p ? ", " : "") + gnuplot_string(labels[p]) + " " + std::to_string(p);
-    script += ")\n";
-  }
-  script += "set terminal pngcairo size 1200,640 font 'sans,11'\nset output png\n";
-  script += "plot " + (plots.empty() ? std::string("NaN notitle") : plots) + "\n";
-  script += "set terminal svg size 1200,640 dynamic font 'sans,11'\nset output svg\nreplot\nunset output\n";
-  return script;
 }
 
 }  // namespace srse

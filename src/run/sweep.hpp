@@ -56,9 +56,13 @@ struct SweepSpec {
   /// spec's identity, hashed into every shard.
   std::string canonical() const;
   /// "FILE:LINE: " for the spec line that an experiment's error message is about: the line of
-  /// the longest option name it mentions as "--name", else of the first fixed option whose value
-  /// (of 3 characters or more) it quotes, else the experiment's line.
-  std::string where(const std::string& message) const;
+  /// the longest option name it mentions as "--name", else of the fixed option, or the axis at
+  /// point `point` (when given), whose value (of 3 characters or more) it quotes, the longest
+  /// such value, else of the first axis, then fixed option, among `about` (the options the
+  /// message is about when it names none), else the experiment's line.
+  std::string where(const std::string& message, std::uint64_t point = kNoPoint,
+                    const std::vector<std::string>& about = {}) const;
+  static constexpr std::uint64_t kNoPoint = ~std::uint64_t(0);
 };
 
 /// Parses a spec (srse-sweep(1), SPEC FORMAT). Throws SweepSpecError.
@@ -76,6 +80,10 @@ std::vector<std::uint64_t> shard_points(ShardId shard, std::uint64_t points);
 std::string sweep_header(const std::vector<std::string>& axes, const std::string& experiment_header);
 /// CSV field: quoted (quotes doubled) when it holds a comma, a quote or a line break.
 std::string csv_field(const std::string& s);
+/// The fields of one CSV line (quoted fields unquoted).
+std::vector<std::string> csv_fields(const std::string& line);
+/// The lines of a text, without their '\n' (a last line without one included).
+std::vector<std::string> text_lines(const std::string& text);
 /// One point's rows: each row of the experiment's CSV (header removed) prefixed with the point
 /// index and the axes' values.
 std::string sweep_rows(std::uint64_t point, const std::vector<std::string>& values,
@@ -102,15 +110,5 @@ Shard parse_shard_file(const std::string& text, std::uint64_t (*checksum)(std::s
 /// file, for messages), and returns the sweep's CSV: the header, then every point's rows in
 /// grid order. Throws std::runtime_error naming the file and the reason.
 std::string merge_shards(const std::vector<Shard>& shards, const std::vector<std::string>& names);
-
-/// A gnuplot single-quoted string (a quote inside written twice).
-std::string gnuplot_string(const std::string& s);
-
-/// The plot of a sweep's CSV: for every series (agent and group), the mean steps of each
-/// point's last trial against the point, labelled with the axes' values. `data` receives the
-/// gnuplot data (one block per series); the script is returned. The script names its files
-/// without a directory (sweep.dat, sweep.png, sweep.svg), so it redraws in the output
-/// directory and the bytes do not depend on where it was written.
-std::string sweep_plot(const std::string& csv, std::string& data);
 
 }  // namespace srse
