@@ -124,8 +124,7 @@ void require_range(const std::string& name, std::uint64_t value, std::uint64_t l
 
 /// Upper bounds of the counts srse accepts (documented in the man pages): large enough for any
 /// experiment, small enough that a typo is an error, not an hour of work or out of memory.
-inline constexpr std::uint64_t kMaxTrials = 1'000'000'000;
-inline constexpr std::uint64_t kMaxStepsPerTrial = 1'000'000'000;
+/// (kMaxTrials and kMaxStepsPerTrial, a run's, are in run/run_config.hpp: files obey them too.)
 inline constexpr std::uint64_t kMaxAnimats = 100'000;
 inline constexpr std::uint64_t kMaxExperimentTrials = 100'000;
 inline constexpr std::uint64_t kMaxAnimatTrials = 10'000'000;  ///< animats x trials

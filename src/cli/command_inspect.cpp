@@ -75,7 +75,7 @@ std::vector<HypothesisId> live_ids(const Agent& agent) {
 Contents read_contents(const std::string& file) {
   Contents c;
   try {
-    const std::string image = read_file(file);
+    const std::string image = read_frame_file(file);
     c.bytes = image.size();
     c.replay = image.compare(0, 8, kReplayMagic) == 0;
     if (c.replay) {
@@ -113,6 +113,15 @@ void print_text(const std::string& file, const Contents& c) {
   std::printf("world:           %s (hash %s)\nworld params:    %s\nseed:            %llu\n",
               c.run.world_file.c_str(), hex(h.world_hash).c_str(),
               params.empty() ? "(none)" : params.c_str(), static_cast<unsigned long long>(c.run.seed));
+  // The run's settings, which resume (and a replay) go on with, checked when the file is read.
+  const RunConfig& run = c.run;
+  std::printf("run:             %llu trials, at most %llu steps each, goal %s",
+              static_cast<unsigned long long>(run.trials), static_cast<unsigned long long>(run.max_steps),
+              run.goal.empty() ? "(none)" : run.goal.c_str());
+  if (!run.goal.empty()) std::printf(" from trial %llu", static_cast<unsigned long long>(run.goal_from_trial));
+  if (run.checkpoint_every != 0)
+    std::printf(", a checkpoint every %llu steps", static_cast<unsigned long long>(run.checkpoint_every));
+  std::printf("\n");
   std::printf("payload:         %llu bytes, checksum %s\n",
               static_cast<unsigned long long>(h.payload_length), hex(h.payload_checksum).c_str());
   if (c.replay) std::printf("events:          %zu (%zu seeking checkpoints)\n", c.events, c.checkpoints);

@@ -78,7 +78,7 @@ struct RunCommand final : Command {
     auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
     if (!loop_.trajectory_path.empty()) check_trajectory(*world, run.world_file);
     const auto& info = world->info();
-    if (!run.goal.empty()) check_goal(info);
+    check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)
     Animat animat(world, params_, run.seed);
     if (!loop_.quiet) {
@@ -94,13 +94,8 @@ struct RunCommand final : Command {
 
  private:
   void check_goal(const WorldInfo& info) const {
-    const std::string& goal = loop_.run.goal;
-    if (goal == "end") return;
-    for (const std::string& part : split_sign_text(goal)) {
-      bool known = false;
-      for (const auto& t : info.tokens) known = known || t == part;
-      if (!known) throw UsageError("--goal: '" + part + "' is not a token of " + info.world_name);
-    }
+    if (const std::string why = check_run_goal(loop_.run, info.tokens, info.world_name); !why.empty())
+      throw UsageError("--" + why);
   }
 
   std::vector<std::string> world_params_;

@@ -30,6 +30,8 @@ Checkpoint decode_checkpoint(std::string_view image) {
   Checkpoint c;
   c.header = decode_frame(image, kCheckpointMagic, body);
   auto p = payload::decode<CheckpointPayload>(body, "checkpoint");
+  if (const std::string why = check_run_config(p.run); !why.empty())
+    throw FormatError("payload: run settings: " + why);
   c.run = std::move(p.run);
   c.animat = std::move(p.animat);
   return c;
@@ -37,7 +39,7 @@ Checkpoint decode_checkpoint(std::string_view image) {
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {
   try {
-    return decode_checkpoint(read_file(path));
+    return decode_checkpoint(read_frame_file(path, kCheckpointMagic));
   } catch (const FormatError& e) {
     throw FormatError(path.string() + ": " + e.what());
   }
@@ -72,6 +74,8 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
   if (world->info().name != c.header.plugin_name)
     throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " +
                       world->info().name);
+  if (const std::string why = check_run_goal(c.run, world->info().tokens, world->info().world_name); !why.empty())
+    throw FormatError("payload: run settings: " + why);
   std::unique_ptr<Animat> animat;
   try {
     animat = std::make_unique<Animat>(world, c.animat.agent.params, c.animat.seed);

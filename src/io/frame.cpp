@@ -95,11 +95,16 @@ std::string encode_frame(FrameHeader h, std::string_view payload) {
   return out;
 }
 
-FrameHeader decode_frame(std::string_view image, std::string_view magic, std::string_view& payload) {
+namespace {
+
+// The header of `image` (the whole file, or at least its first kMaxHeader bytes): magic
+// (`magic`, or either when empty), version, length, checksum and fields, checked in that order.
+FrameHeader decode_header(std::string_view image, std::string_view magic) {
   if (image.size() < 16) throw FormatError("size: " + std::to_string(image.size()) +
                                            " bytes is too short for a header");
   FrameHeader h;
   h.magic = std::string(image.substr(0, 8));
+  if (magic.empty() && (h.magic == kCheckpointMagic || h.magic == kReplayMagic)) magic = h.magic;
   if (h.magic != magic) {
     const bool other = h.magic == kCheckpointMagic || h.magic == kReplayMagic;
     throw FormatError(std::string("magic: ") +
@@ -147,14 +152,50 @@ FrameHeader decode_frame(std::string_view image, std::string_view magic, std::st
   h.payload_length = r.get(8, "payload length");
   h.payload_checksum = r.get(8, "payload checksum");
   if (r.pos + 8 != h.header_length) throw FormatError("header: header length does not match its fields");
+  return h;
+}
+
+// "size: the file has N bytes, its header says M" unless it has exactly the header's bytes.
+void check_size(const FrameHeader& h, std::uint64_t size) {
   const std::uint64_t expected = std::uint64_t(h.header_length) + h.payload_length;
-  if (image.size() != expected)
-    throw FormatError("size: the file has " + std::to_string(image.size()) + " bytes, its header says " +
-                      std::to_string(expected) + (image.size() < expected ? " (truncated)" : ""));
+  if (size != expected)
+    throw FormatError("size: the file has " + std::to_string(size) + " bytes, its header says " +
+                      std::to_string(expected) + (size < expected ? " (truncated)" : ""));
+}
+
+}  // namespace
+
+FrameHeader decode_frame(std::string_view image, std::string_view magic, std::string_view& payload) {
+  FrameHeader h = decode_header(image, magic);
+  check_size(h, image.size());
   payload = image.substr(h.header_length);
   if (fnv1a(payload) != h.payload_checksum)
     throw FormatError("checksum: the payload checksum does not match (the payload is corrupt)");
   return h;
+}
+
+std::string read_frame_file(const std::filesystem::path& path, std::string_view magic, std::uint64_t max_bytes) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FormatError("no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw FormatError("not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError("cannot read");
+  // The header first (the whole file when it is shorter): nothing more is read of a file that
+  // is not a checkpoint or replay, or whose size is not the one its header gives.
+  std::string bytes(kMaxHeader, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  const FrameHeader h = decode_header(bytes, magic);
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw FormatError("cannot read: " + ec.message());
+  check_size(h, size);
+  if (size > max_bytes) throw FormatError("file is larger than " + std::to_string(max_bytes) + " bytes");
+  const std::size_t start = bytes.size();
+  bytes.resize(size);
+  if (!in.read(bytes.data() + start, static_cast<std::streamsize>(size - start)) ||
+      in.peek() != std::ifstream::traits_type::eof())
+    throw FormatError("cannot read (it changed while being read?)");
+  return bytes;
 }
 
 }  // namespace srse

@@ -65,5 +65,12 @@ FrameHeader decode_frame(std::string_view image, std::string_view magic, std::st
 
 /// Reads a whole file (at most `max_bytes`); throws FormatError.
 std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes = 1ull << 32);
+/// Reads a checkpoint or replay file in two stages: its first bytes, whose header is checked
+/// (the magic, `magic` or either when empty, then the version, the length, the checksum and the
+/// fields), then, once the file's size is the header's length plus the payload length it gives
+/// and at most `max_bytes`, the rest. A file that is not one is refused having read at most the
+/// longest header (246 bytes). Throws FormatError; the image is then checked by decode_frame.
+std::string read_frame_file(const std::filesystem::path& path, std::string_view magic = {},
+                            std::uint64_t max_bytes = 1ull << 32);
 
 }  // namespace srse

@@ -345,6 +345,8 @@ ReplayData decode_replay(std::string_view image, FrameHeader* header) {
   std::string_view body;
   FrameHeader h = decode_frame(image, kReplayMagic, body);
   ReplayData d = payload::decode<ReplayData>(body, "replay");
+  if (const std::string why = check_run_config(d.run); !why.empty())
+    throw FormatError("payload: run settings: " + why);
   if (header) *header = std::move(h);
   return d;
 }
@@ -377,7 +379,7 @@ std::unique_ptr<ReplayPlayer> ReplayPlayer::open(const std::filesystem::path& pa
                                                  const std::filesystem::path& world_override) {
   try {
     FrameHeader h;
-    ReplayData d = decode_replay(read_file(path), &h);
+    ReplayData d = decode_replay(read_frame_file(path, kReplayMagic), &h);
     return std::make_unique<ReplayPlayer>(std::move(d), std::move(h), world_override);
   } catch (const FormatError& e) {
     throw FormatError(path.string() + ": " + e.what());

@@ -33,6 +33,21 @@ SRSE_FIELDS(RunConfig, "run") {
   v("checkpoint_every", s.checkpoint_every), v("checkpoint_path", s.checkpoint_path);
 }
 
+/// The largest counts a run may have, from the command line or a file (srse-run(1),
+/// srse-files(5)): large enough for any experiment, small enough that a typo or a forged file
+/// is an error, not a run that never ends.
+inline constexpr std::uint64_t kMaxTrials = 1'000'000'000;
+inline constexpr std::uint64_t kMaxStepsPerTrial = 1'000'000'000;
+
+/// Why `run` is not a run srse would start from its command line ("trials: must be in
+/// 1..1000000000, got 9223372036854775808"), or empty: checked on every file loaded, before it
+/// runs.
+std::string check_run_config(const RunConfig& run);
+/// Why the goal of `run` names no sign of the world `world_name` whose tokens are `tokens`
+/// ("goal: 'x' is not a token of NAME"), or empty ('end' and no goal are always fine).
+std::string check_run_goal(const RunConfig& run, const std::vector<std::string>& tokens,
+                           const std::string& world_name);
+
 /// The protocol of trial `trial` (1-based) of `run`: rewarded from goal_from_trial on when the
 /// run has a goal, which is asserted at the trial's start.
 inline TrialSpec trial_spec(const RunConfig& run, std::uint64_t trial) {

@@ -36,7 +36,7 @@ std::unique_ptr<Session> Session::recorded(const std::filesystem::path& srr,
   auto s = std::unique_ptr<Session>(new Session());
   try {
     s->viewed_ = srr;
-    s->data_ = decode_replay(read_file(srr), &s->header_);
+    s->data_ = decode_replay(read_frame_file(srr, kReplayMagic), &s->header_);
   } catch (const FormatError& e) {
     throw FormatError(srr.string() + ": " + e.what());
   }
