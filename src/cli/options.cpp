@@ -164,7 +164,12 @@ bool parse_options(const std::string& command, const std::string& usage,
   all.add(visible).add(hidden);
   po::variables_map vm;
   try {
-    const auto parsed = po::command_line_parser(args).options(all).positional(positional).run();
+    // Boost's default style guesses an abbreviated long option (--trial for --trials): off, so
+    // that every option means exactly what it names, on the command line and in sweep specs
+    // (whose options reach srse experiment through here), and option_given() agrees with it.
+    const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+    const auto parsed =
+        po::command_line_parser(args).options(all).positional(positional).style(style).run();
     reject_negative_unsigned(all, parsed);
     po::store(parsed, vm);
     if (vm.count("help")) {
