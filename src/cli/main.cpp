@@ -1,4 +1,5 @@
 // srse — the command-line entry point: dispatches on the first word to a subcommand.
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -81,6 +82,21 @@ int run_command(const srse::cli::Subcommand& sub, const std::vector<std::string>
 
 int main(int argc, char** argv) {
   srse::install_signal_cleanup();
+  // A closed standard output is said at once, not after the work; and no file srse opens may
+  // become descriptor 1 or 2 and receive what is printed (a closed stderr gets /dev/null).
+  if (::fcntl(1, F_GETFD) < 0) {
+    std::fprintf(stderr, "srse: standard output: %s (it is closed)\n", std::strerror(EBADF));
+    return 1;
+  }
+  while (::fcntl(2, F_GETFD) < 0) {  // a closed standard input or error: /dev/null in its place
+    const int fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+    if (fd < 0) break;
+    if (fd > 2) {
+      ::close(fd);
+      break;
+    }
+    ::fcntl(fd, F_SETFD, 0);
+  }
   if (argc < 2) {
     usage(stderr);
     return 2;

@@ -83,7 +83,12 @@ void check_run_options(RunConfig& run, const std::vector<std::string>& params,
                        const std::vector<std::string>& args) {
   require_range("trials", run.trials, 1, kMaxTrials);
   require_range("max-steps", run.max_steps, 1, kMaxStepsPerTrial);
-  if (run.goal_from_trial < 1) throw UsageError("--goal-from-trial: must be at least 1");
+  if (option_given(args, "goal-from-trial")) {  // else it is its default, 1
+    if (run.goal.empty()) throw UsageError("--goal-from-trial: needs --goal (without a goal no trial is rewarded)");
+    if (run.goal_from_trial < 1 || run.goal_from_trial > run.trials)
+      throw UsageError("--goal-from-trial: must be in 1.." + std::to_string(run.trials) + " (--trials), got " +
+                       std::to_string(run.goal_from_trial));
+  }
   require_nonempty(args, "goal", run.goal);
   require_nonempty(args, "plugin", run.plugin);
   run.world_params = world_params(params);

@@ -127,11 +127,13 @@ std::string results_table(const ExperimentResult& r) {
                     protocol_name(r.config.protocol));
       out += "  day";
     } else {
-      out += format("%s animats (%u per group, reward protocol %s), mean steps per trial [%% on "
-                    "the shortest route, %llu steps]\n",
-                    agent_name(r.config.agents[a]), r.config.animats,
-                    protocol_name(r.config.protocol),
-                    static_cast<unsigned long long>(r.shortest_route));
+      // A route of 0 steps is one the search did not find (the end unreachable, or places that
+      // look alike): no share of animats can be said to take it.
+      out += format("%s animats (%u per group, reward protocol %s), mean steps per trial ",
+                    agent_name(r.config.agents[a]), r.config.animats, protocol_name(r.config.protocol));
+      out += r.shortest_route > 0 ? format("[%% on the shortest route, %llu steps]\n",
+                                           static_cast<unsigned long long>(r.shortest_route))
+                                  : std::string("(the shortest route is unknown)\n");
       out += "trial";
     }
     for (const Group& g : r.config.groups)
@@ -145,8 +147,9 @@ std::string results_table(const ExperimentResult& r) {
         const char* mark = group.goal_asserted(t + 1, r.config.protocol) ? "*"
                            : group.rewarded(t + 1)                       ? "o"
                                                                          : " ";
-        out += errors ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
-                      : format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal);
+        out += errors                  ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
+               : r.shortest_route > 0 ? format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal)
+                                      : format(" %12.1f%s      ", s.mean, mark);
         if (r.has_seconds) out += format(" %9.2fs", s.seconds.mean);
       }
       out += "\n";

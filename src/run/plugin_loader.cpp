@@ -76,8 +76,13 @@ bool toolchain_compatible(std::string_view plugin, std::string_view host) {
 
 std::shared_ptr<Plugin> Plugin::load(const fs::path& file) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
-    throw PluginError(plugin_label(file) + ": no such file");
+  const fs::file_status status = fs::status(file, ec);
+  if (!fs::exists(status)) throw PluginError(plugin_label(file) + ": no such file");
+  if (!fs::is_regular_file(status))  // a device or a FIFO is never opened: it could block or never end
+    throw PluginError(plugin_label(file) + ": not a regular file (" +
+                      (fs::is_directory(status) ? "a directory" : fs::is_fifo(status) ? "a FIFO"
+                       : fs::is_character_file(status) ? "a character device"
+                       : fs::is_block_file(status) ? "a block device" : "a socket") + ")");
   check_elf_file(file);
 
   auto lib = std::make_shared<boost::dll::shared_library>();

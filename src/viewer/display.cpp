@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <charconv>
 #include <sstream>
 #include <stdexcept>
 
@@ -120,7 +121,12 @@ std::string run_script(Viewer& viewer, const std::string& script, int width, int
       continue;
     }
     if (word.rfind("tick:", 0) == 0) {
-      for (int i = std::stoi(word.substr(5)); i > 0; --i) viewer.handle_key(kKeyTick);
+      int ticks = 0;  // digits only, and a bound: "tick:x" said only "stoi", "tick:-1" nothing
+      const char* end = word.data() + word.size();
+      const auto [at, ec] = std::from_chars(word.data() + 5, end, ticks);
+      if (word.size() == 5 || ec != std::errc() || at != end || ticks < 0 || ticks > 1000000)
+        throw std::invalid_argument("'" + word + "': expected tick:N, N ticks from 0 to 1000000");
+      for (int i = ticks; i > 0; --i) viewer.handle_key(kKeyTick);
       continue;
     }
     const int key = parse_key(word);
