@@ -131,6 +131,20 @@ foreach item : ['1', '2', '3', '4', '5', '6', '7', '8', '9', '10', '11']
        depends : [srse_exe, rewrite_header] + world_plugins + bad_plugins, timeout : 120)
 endforeach
 
+# The third round of hardening (tests/test_hardening3.sh ITEM): items 1-11, item 5 once per
+# subcommand, and the property tests of every script srse writes (gnuplot, Slurm).
+hardening3_items = ['1', '2', '3', '4', '6', '7', '8', '9', '10', '11', 'gnuplot', 'slurm']
+foreach sub : ['run', 'worlds', 'experiment', 'resume', 'replay', 'inspect', 'view', 'check-plugin',
+               'sweep', 'merge']
+  hardening3_items += '5-' + sub
+endforeach
+foreach item : hardening3_items
+  test('hardening3-' + item, find_program('bash'),
+       args : [files('test_hardening3.sh'), item, srse_exe.full_path(), meson.project_source_root(),
+               meson.project_build_root()],
+       depends : [srse_exe, rewrite_header, metric_plugin] + world_plugins, timeout : 120)
+endforeach
+
 test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
                                            meson.project_source_root()],
      depends : [srse_exe] + world_plugins, timeout : 120, is_parallel : false)
