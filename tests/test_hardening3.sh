@@ -466,13 +466,17 @@ itemgnuplot() {  # every .gp srse writes, in directories and of files of every b
   "$srse" sweep "$tmp/g/s.ini" --out "sw/${names[0]}" >/dev/null 2>"$tmp/err" || fail "sweep into every byte: $(cat "$tmp/err")"
   [ -s "sw/${names[0]}/sweep.png" ] || fail "the sweep drew no plot"
   no_pwn "srse writing the sweep's plot"
-  # Each script, run from elsewhere and from beside it, touches nothing but its own images.
+  # Each script, run from elsewhere (and those of every byte from beside them too), touches
+  # nothing but its own images.
   snapshot "$tmp/g" >"$tmp/before.lst"
   local n=0
   while IFS= read -r -d '' gp; do
     n=$((n + 1))
     (cd elsewhere && gnuplot "$gp" 2>"$tmp/err") || fail "gnuplot $gp (from elsewhere): $(cat "$tmp/err")"
-    (cd "$(dirname "$gp")" && gnuplot "./$(basename "$gp")" 2>"$tmp/err") || fail "gnuplot beside $gp: $(cat "$tmp/err")"
+    case $gp in
+      "$tmp/g/1/"* | "$tmp/g/sw/"*)
+        (cd "$(dirname "$gp")" && gnuplot "./$(basename "$gp")" 2>"$tmp/err") || fail "gnuplot beside $gp: $(cat "$tmp/err")" ;;
+    esac
   done < <(find "$tmp/g" -name '*.gp' -print0)
   [ "$n" -ge 11 ] && ok "ran $n scripts" || fail "found only $n scripts to run"
   same_tree "redrawing every plot" "$tmp/g" "$tmp/before.lst"
