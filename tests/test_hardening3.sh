@@ -149,7 +149,8 @@ item4() {  # the points' scratch directory: private, made anew, followed through
   [ "$(cat shared/.sweep-points.*/latent-learning.csv 2>/dev/null)" = other ] ||
     fail "the shard used or removed another shard's scratch directory"
   [ -s shared/sweep-shard-0-of-2.csv ] || fail "the shard wrote no file"
-  [ "$(ls -A out | grep -c '^\.sweep-points')" -eq 1 ] || fail "a scratch directory was left: $(ls -A out)"
+  [ "$(ls -A out | grep -c '^\.sweep-points')" -eq 1 ] && [ -L out/.sweep-points.* ] ||
+    fail "the planted link is not the one .sweep-points entry left (a scratch left, or the link removed): $(ls -A out)"
 }
 
 item5() {  # $1: a subcommand; an abbreviated long option is refused, never guessed
