@@ -65,6 +65,7 @@ endforeach
 unit_tests = {
   'rng' : ['test_rng.cpp'],
   'model' : ['test_model.cpp'],
+  'next_decision' : ['test_next_decision.cpp'],
   'dpm' : ['test_dpm.cpp'],
   'maze' : ['test_maze.cpp', '../plugins/grid_maze/grid_maze.cpp'],
   'loader' : ['test_loader.cpp'],

@@ -204,18 +204,19 @@ void Agent::create_hypotheses(Step n) {
   }
 }
 
-Decision Agent::decide(std::optional<ResponseId> operator_command,
-                       std::span<const ResponseId> available) {
-  if (!in_step_) throw std::logic_error("decide: no perception to respond to");
-  // Both are checked before anything changes.
+void Agent::check_choice(const char* who, std::optional<ResponseId> operator_command,
+                         std::span<const ResponseId> available) const {
+  const std::string w = who;
+  if (!in_step_) throw std::logic_error(w + ": no perception to respond to");
   if (operator_command && *operator_command >= response_cost_.size())
-    throw std::out_of_range("decide: operator response out of range");
+    throw std::out_of_range(w + ": operator response out of range");
   for (ResponseId r : available)
-    if (r >= response_cost_.size()) throw std::out_of_range("decide: available response out of range");
+    if (r >= response_cost_.size()) throw std::out_of_range(w + ": available response out of range");
+}
+
+Decision Agent::select_response(std::optional<ResponseId> operator_command,
+                                std::span<const ResponseId> available, Rng& rng) const {
   const Step n = step_ - 1;
-  // The map is kept up to date at every decision, whoever chooses the response, so that it (and
-  // the VLPB levels it records) is a function of the run alone; with no goal it is discarded.
-  rebuild_dpm_if_needed();
   Decision d;
   if (operator_command) {
     d.response = *operator_command;
@@ -243,9 +244,20 @@ Decision Agent::decide(std::optional<ResponseId> operator_command,
   }
   if (d.response == kNone) {
     // Default exploration draws among the available responses only (the world's mask).
-    d.response = uniform_among(rng_, available, static_cast<std::uint32_t>(response_cost_.size()));
+    d.response = uniform_among(rng, available, static_cast<std::uint32_t>(response_cost_.size()));
     d.mode = Mode::kExploring;
   }
+  return d;
+}
+
+Decision Agent::decide(std::optional<ResponseId> operator_command,
+                       std::span<const ResponseId> available) {
+  check_choice("decide", operator_command, available);  // before anything changes
+  const Step n = step_ - 1;
+  // The map is kept up to date at every decision, whoever chooses the response, so that it (and
+  // the VLPB levels it records) is a function of the run alone; with no goal it is discarded.
+  rebuild_dpm_if_needed();
+  const Decision d = select_response(operator_command, available, rng_);
 
   // Every hypothesis whose s1 is active and whose r1 is being performed predicts its s2.
   predicted_now_.clear();
@@ -271,6 +283,13 @@ Decision Agent::decide(std::optional<ResponseId> operator_command,
   if (params_.max_hypotheses > 0) note_valenced_arcs();
   in_step_ = false;
   return d;
+}
+
+Decision Agent::next_decision(std::optional<ResponseId> operator_command,
+                              std::span<const ResponseId> available) const {
+  check_choice("next_decision", operator_command, available);
+  Rng copy = rng_;  // the draw decide() would make, on a copy: the run's own draws are untouched
+  return select_response(operator_command, available, copy);
 }
 
 SignId Agent::make_sign(std::vector<TokenId> items) {

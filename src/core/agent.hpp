@@ -160,6 +160,12 @@ class Agent {
   /// range.
   Decision decide(std::optional<ResponseId> operator_command = std::nullopt,
                   std::span<const ResponseId> available = {});
+  /// The decision decide(operator_command, available) would return now, without taking it:
+  /// nothing changes (an exploration draw is made on a copy of the generator, so the run's
+  /// draws are the same whether this is asked or not). Between perceive() and decide() it is
+  /// exactly what decide() will choose and why; the viewer shows it.
+  Decision next_decision(std::optional<ResponseId> operator_command = std::nullopt,
+                         std::span<const ResponseId> available = {}) const;
 
   // --- goals and rules -----------------------------------------------------------------------
   void assert_goal(SignId sign, double priority, bool rewarded = false);
@@ -261,6 +267,13 @@ class Agent {
 
  private:
   void grow_per_sign();
+  /// decide()'s checks of its arguments (`who` names the caller in the exception).
+  void check_choice(const char* who, std::optional<ResponseId> operator_command,
+                    std::span<const ResponseId> available) const;
+  /// decide()'s choice of the response (operator > rule > valenced > exploration, drawing
+  /// from `rng`); changes nothing else.
+  Decision select_response(std::optional<ResponseId> operator_command,
+                           std::span<const ResponseId> available, Rng& rng) const;
   void validate_predictions(Step n);
   void create_hypotheses(Step n);
   void rebuild_dpm_if_needed();
