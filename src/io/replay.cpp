@@ -281,7 +281,11 @@ void close_recording(ReplayData& data, std::uint64_t at, const Animat& animat) {
 
 std::string check_event(const ReplayData& data, std::size_t index, const Animat& animat,
                         const Decision& decision) {
-  const ReplayEvent& e = data.events.at(index);
+  return check_event(data, data.events.at(index), index, animat, decision);
+}
+
+std::string check_event(const ReplayData& data, const ReplayEvent& e, std::size_t index,
+                        const Animat& animat, const Decision& decision) {
   if (rng_mark(animat.agent().rng().raw_state()) != e.rng_mark) return "the RNG";
   if (e.kind == EventKind::kStep && decision.response != e.response) return "the response";
   const std::uint64_t at = index + 1;

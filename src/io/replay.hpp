@@ -129,6 +129,10 @@ void stamp_event(ReplayEvent& e, const Animat& animat, const Decision& decision)
 /// at a seek point "the agent", "the world" or "the trial protocol" (its stored state).
 std::string check_event(const ReplayData& data, std::size_t index, const Animat& animat,
                         const Decision& decision);
+/// The same for `event`, event `index` of a recording whose events are kept elsewhere (the
+/// viewer's compact timeline): `data` gives its seek points.
+std::string check_event(const ReplayData& data, const ReplayEvent& event, std::size_t index,
+                        const Animat& animat, const Decision& decision);
 
 /// Decodes a replay image; throws FormatError naming what failed. `header` receives the frame.
 ReplayData decode_replay(std::string_view image, FrameHeader* header = nullptr);
