@@ -99,10 +99,13 @@ struct ReplayCommand final : Command {
         if (!quiet_ && !verify_) print_trial_line(player->animat().trial_result(), management);
       }
     }
-    std::printf("%s %zu events (%llu steps, %llu trial%s): every hash matches; final state hash "
+    // The step it ends at is numbered as srse view numbers steps: the newest perception's.
+    const std::uint64_t perceptions = player->animat().agent().step();
+    const std::string to = perceptions == 0 ? "" : ", to step " + std::to_string(perceptions - 1);
+    std::printf("%s %zu events (%llu steps, %llu trial%s%s): every hash matches; final state hash "
                 "%016llx\n",
                 verify_ ? "verified" : "replayed", n, static_cast<unsigned long long>(steps),
-                static_cast<unsigned long long>(trials), trials == 1 ? "" : "s",
+                static_cast<unsigned long long>(trials), trials == 1 ? "" : "s", to.c_str(),
                 static_cast<unsigned long long>(player->animat().state_hash()));
     return 0;
   }
