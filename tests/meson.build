@@ -105,6 +105,14 @@ viewer_path_exe = executable('test_viewer_path', 'test_viewer_path.cpp',
 test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
      workdir : meson.project_source_root())
 
+# The viewer's Session below the screen: a long run's memory, stepping back through the cache of
+# recent states, discarding the future, and that viewing leaves the run as it is.
+view_session_exe = executable('test_view_session', 'test_view_session.cpp',
+  cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
+  dependencies : [viewer_dep, run_dep, io_dep, cereal_dep])
+test('view-session', view_session_exe, depends : world_plugins, timeout : 300,
+     workdir : meson.project_source_root())
+
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root(), meson.current_build_dir()],
      depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins, timeout : 120)

@@ -26,7 +26,8 @@ using namespace srse;
 namespace {
 
 // The first row of the path panel as drawn at 100x30: {sign, response} of the robot's link, or
-// {"(no goal)"} / {"(no path from here)"} when the panel has no path to show.
+// {"(no goal)"} / {"(no path from here)"} when the panel has no path to show (the reason it
+// gives left out).
 std::vector<std::string> drawn_first_link(const viewer::Viewer& v) {
   Canvas screen(100, 30);
   v.draw(screen);
@@ -37,7 +38,8 @@ std::vector<std::string> drawn_first_link(const viewer::Viewer& v) {
   REQUIRE(right != std::string::npos);
   auto inside = [&](int y) { return screen.row_text(y).substr(left + 1, right - left - 1); };
   const std::string first = inside(2);
-  if (first.rfind("(", 0) == 0) return {first.substr(0, first.find(')') + 1)};
+  // "(no goal)", or "(no path from here: <why>)" (which may go on over several lines).
+  if (first.rfind("(", 0) == 0) return {first.substr(0, first.find_first_of(":)")) + ")"};
   std::istringstream row(inside(3));
   std::string sign, response;
   row >> sign >> response;

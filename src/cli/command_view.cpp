@@ -73,12 +73,16 @@ struct ViewCommand final : Command {
   }
 
  private:
+  // The KEYS section of srse-view(1): the command table, then the prompt table (the same rows
+  // as the help screen).
   static int print_key_table() {
     for (const auto& c : viewer::command_table()) {
       std::string keys = viewer::key_name(c.key);
       if (c.alt_key != viewer::kKeyNone) keys += ", " + viewer::key_name(c.alt_key);
       std::printf(".TP\n.B %s\n%s (%s).\n", keys.c_str(), c.help, c.name);
     }
+    for (const auto& p : viewer::prompt_table())
+      std::printf(".TP\n.B %s \\(em %s\n%s.\n", p.opened_by, p.text, p.answer);
     return 0;
   }
 

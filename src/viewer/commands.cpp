@@ -9,7 +9,7 @@ const std::vector<CommandInfo>& command_table() {
       {CommandId::kRunPause, 'r', kKeyNone, "run", "run / pause"},
       {CommandId::kFaster, '+', kKeyNone, "faster", "run faster"},
       {CommandId::kSlower, '-', kKeyNone, "slower", "run slower"},
-      {CommandId::kJump, 'g', kKeyNone, "jump", "jump to an agent step (N) or an event (eN)"},
+      {CommandId::kJump, 'g', kKeyNone, "jump", "jump to a step (N) or an event (eN)"},
       {CommandId::kNextTrial, 'n', kKeyNone, "next-trial", "run to the end of the trial"},
       {CommandId::kTogglePanelMap, 'M', kKeyNone, "map", "show / hide the world map"},
       {CommandId::kTogglePanelTraces, 'T', kKeyNone, "traces", "show / hide the traces"},
@@ -22,6 +22,8 @@ const std::vector<CommandInfo>& command_table() {
       {CommandId::kScrollDown, kKeyDown, 'j', "down", "scroll the hypotheses down"},
       {CommandId::kPageUp, kKeyPageUp, kKeyNone, "page-up", "scroll up a page"},
       {CommandId::kPageDown, kKeyPageDown, kKeyNone, "page-down", "scroll down a page"},
+      {CommandId::kFirst, kKeyHome, kKeyNone, "first", "go to the first row"},
+      {CommandId::kLast, kKeyEnd, kKeyNone, "last", "go to the last row"},
       {CommandId::kSort, 's', kKeyNone, "sort", "sort hypotheses by Cm / activations / creation"},
       {CommandId::kFilter, '/', kKeyNone, "filter", "filter hypotheses by a sign (empty: all)"},
       {CommandId::kClassFilter, 'C', kKeyNone, "class",
@@ -32,7 +34,8 @@ const std::vector<CommandInfo>& command_table() {
       {CommandId::kRemoveGoal, 'x', kKeyNone, "remove-goal", "remove the top goal"},
       {CommandId::kWriteReplay, 'w', kKeyNone, "write-replay", "write the session as a replay"},
       {CommandId::kWriteCheckpoint, 'c', kKeyNone, "checkpoint", "write a checkpoint"},
-      {CommandId::kHelp, '?', kKeyNone, "help", "show / hide this help"},
+      {CommandId::kRedraw, kKeyRedraw, kKeyNone, "redraw", "redraw the whole screen"},
+      {CommandId::kHelp, '?', kKeyF1, "help", "show / hide this help"},
       {CommandId::kQuit, 'q', kKeyNone, "quit", "quit"},
   };
   return table;
@@ -44,31 +47,62 @@ const CommandInfo* command_for(int key) {
   return nullptr;
 }
 
+namespace {
+
+struct Named {
+  int key;
+  const char* name;
+};
+constexpr Named kNamed[] = {
+    {' ', "space"},          {kKeyUp, "up"},         {kKeyDown, "down"},     {kKeyLeft, "left"},
+    {kKeyRight, "right"},    {kKeyPageUp, "pgup"},   {kKeyPageDown, "pgdn"}, {kKeyHome, "home"},
+    {kKeyEnd, "end"},        {kKeyEnter, "enter"},   {kKeyEscape, "esc"},    {kKeyBackspace, "backspace"},
+    {kKeyTab, "tab"},        {kKeyDelete, "delete"}, {kKeyInsert, "insert"}, {kKeyRedraw, "^L"},
+    {kKeyOther, "other-key"},
+};
+
+}  // namespace
+
 std::string key_name(int key) {
-  switch (key) {
-    case ' ': return "space";
-    case kKeyUp: return "up";
-    case kKeyDown: return "down";
-    case kKeyLeft: return "left";
-    case kKeyRight: return "right";
-    case kKeyPageUp: return "pgup";
-    case kKeyPageDown: return "pgdn";
-    case kKeyEnter: return "enter";
-    case kKeyEscape: return "esc";
-    case kKeyBackspace: return "backspace";
-    default: break;
-  }
+  for (const Named& n : kNamed)
+    if (n.key == key) return n.name;
+  if (key >= kKeyF1 && key <= kKeyF12) return "f" + std::to_string(key - kKeyF1 + 1);
   if (key > 32 && key < 127) return std::string(1, static_cast<char>(key));
   return "?";
 }
 
 int parse_key(const std::string& name) {
-  for (int k : {int(' '), int(kKeyUp), int(kKeyDown), int(kKeyLeft), int(kKeyRight),
-                int(kKeyPageUp), int(kKeyPageDown), int(kKeyEnter), int(kKeyEscape),
-                int(kKeyBackspace)})
+  for (const Named& n : kNamed)
+    if (name == n.name) return n.key;
+  for (int k = kKeyF1; k <= kKeyF12; ++k)
     if (key_name(k) == name) return k;
   if (name.size() == 1 && name[0] > 32 && name[0] < 127) return name[0];
   return kKeyNone;
+}
+
+const std::vector<PromptInfo>& prompt_table() {
+  static const std::vector<PromptInfo> table = {
+      {PromptId::kJump, "g", "jump to step N (or event eN):",
+       "digits, or e and digits; enter jumps, esc cancels"},
+      {PromptId::kFilter, "/", "filter by sign:", "text; enter filters (empty: all), esc cancels"},
+      {PromptId::kReplayFile, "w", "write replay to (session.srr):",
+       "a file name; enter writes (empty: session.srr), esc cancels"},
+      {PromptId::kCheckpointFile, "c", "write checkpoint to (session.srck):",
+       "a file name; enter writes (empty: session.srck), esc cancels"},
+      {PromptId::kGoal, "G", "assert a goal, priority P (+/-):",
+       "type to search the known signs, up and down choose, + and - change the priority, "
+       "enter asserts, esc cancels"},
+      {PromptId::kDiscard, "1-9 G x", "discard the events after this one?",
+       "asked when acting live before the newest event, with how many would go: y discards "
+       "them and acts, any other key keeps them and does nothing"},
+  };
+  return table;
+}
+
+const PromptInfo& prompt_info(PromptId id) {
+  for (const auto& p : prompt_table())
+    if (p.id == id) return p;
+  return prompt_table().front();
 }
 
 }  // namespace srse::viewer

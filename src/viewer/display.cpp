@@ -16,7 +16,13 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int sig) { g_stop = sig; }
 
+// Every curses code becomes one of the viewer's own (viewer/commands.hpp): printable
+// characters are themselves, each key the viewer names has its code, and any other key is
+// kKeyOther, so that no code of the terminal library can reach a command by equalling one of
+// the viewer's (F1 was taken for backspace, Home for page-down).
 int map_key(int ch) {
+  if (ch >= 32 && ch < 127) return ch;
+  if (ch >= KEY_F(1) && ch <= KEY_F(12)) return kKeyF1 + (ch - KEY_F(1));
   switch (ch) {
     case KEY_UP: return kKeyUp;
     case KEY_DOWN: return kKeyDown;
@@ -24,11 +30,17 @@ int map_key(int ch) {
     case KEY_RIGHT: return kKeyRight;
     case KEY_PPAGE: return kKeyPageUp;
     case KEY_NPAGE: return kKeyPageDown;
+    case KEY_HOME: return kKeyHome;
+    case KEY_END: return kKeyEnd;
     case KEY_ENTER: case '\n': case '\r': return kKeyEnter;
     case 27: return kKeyEscape;
     case KEY_BACKSPACE: case 127: case 8: return kKeyBackspace;
+    case '\t': return kKeyTab;
+    case KEY_DC: return kKeyDelete;
+    case KEY_IC: return kKeyInsert;
+    case 12: return kKeyRedraw;  // Ctrl-L
     case KEY_RESIZE: return kKeyResize;
-    default: return ch;
+    default: return kKeyOther;
   }
 }
 
@@ -101,7 +113,9 @@ int run_on_terminal(Viewer& viewer) {
       viewer.tick();
       continue;
     }
-    if (viewer.handle_key(map_key(ch)).quit) break;
+    const HandleResult r = viewer.handle_key(map_key(ch));
+    if (r.quit) break;
+    if (r.clear) clearok(curscr, TRUE);  // the next refresh repaints every cell
   }
   return static_cast<int>(g_stop);
 }

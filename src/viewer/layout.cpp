@@ -11,6 +11,13 @@ std::string elide(const std::string& s, int width) {
   return s.substr(0, width - 1) + kElided;
 }
 
+std::string elide_middle(const std::string& s, int width) {
+  if (width <= 0) return "";
+  if (static_cast<int>(s.size()) <= width) return s;
+  const std::size_t tail = static_cast<std::size_t>(width - 1) / 2, head = static_cast<std::size_t>(width - 1) - tail;
+  return s.substr(0, head) + kElided + s.substr(s.size() - tail);
+}
+
 bool Table::joined(std::size_t c, const std::vector<int>& widths) const {
   return columns_[c].tight && c > 0 && widths[c - 1] > 0;  // the column it goes on from is shown
 }
@@ -37,8 +44,7 @@ void Table::fit(int width) {
     for (std::size_t c = 0; c < n; ++c) {
       const Column& col = columns_[c];
       w[c] = static_cast<int>((use_short && !col.short_header.empty() ? col.short_header : col.header).size());
-      for (const auto& r : rows_)
-        if (c < r.size()) w[c] = std::max(w[c], static_cast<int>(r[c].size()));
+      for (const auto& r : rows_) w[c] = std::max(w[c], static_cast<int>(cell(r, c).size()));
       w[c] = std::max(w[c], 1);
     }
     return w;
@@ -55,6 +61,7 @@ void Table::fit(int width) {
     return sum;
   };
   short_ = false;
+  abbreviate_ = false;
   width_ = natural(false);
   if (total(width_) <= width) return;
   short_ = true;
@@ -66,6 +73,14 @@ void Table::fit(int width) {
         worst = c;
     if (worst == n) break;
     width_[worst] = 0;
+  }
+  // Abbreviate (a response name by its shortest unique prefix) before cutting any text.
+  if (total(width_) > width && !abbreviations_.empty()) {
+    const std::vector<int> before = width_;
+    abbreviate_ = true;
+    width_ = natural(true);
+    for (std::size_t c = 0; c < n; ++c)
+      if (before[c] == 0) width_[c] = 0;
   }
   // Shorten the text columns, the widest first, down to their minimum.
   for (int excess = total(width_) - width; excess > 0; --excess) {
@@ -79,27 +94,36 @@ void Table::fit(int width) {
   }
 }
 
-std::string Table::line(const std::vector<std::string>& cells) const {
+std::string Table::line(const std::vector<std::string>& cells, bool header) const {
   std::string out;
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     const int w = width_[c];
     if (w == 0) continue;
     if (!out.empty() && !joined(c, width_)) out += separator_;
-    const std::string cell = elide(c < cells.size() ? cells[c] : "", w);
-    const std::string pad(w - cell.size(), ' ');
-    out += columns_[c].right ? pad + cell : cell + pad;
+    const std::string text = header ? cells[c] : cell(cells, c);
+    const std::string shown = columns_[c].min_width > 0 && !header ? elide_middle(text, w) : elide(text, w);
+    const std::string pad(w - shown.size(), ' ');
+    out += columns_[c].right ? pad + shown : shown + pad;
   }
   out.erase(out.find_last_not_of(' ') + 1);
   return out;
+}
+
+std::string Table::cell(const std::vector<std::string>& cells, std::size_t c) const {
+  if (c >= cells.size()) return "";
+  if (abbreviate_ && columns_[c].abbreviated)
+    for (const auto& [full, abbreviation] : abbreviations_)
+      if (cells[c] == full) return abbreviation;
+  return cells[c];
 }
 
 std::string Table::header() const {
   std::vector<std::string> cells;
   for (const Column& c : columns_)
     cells.push_back(short_ && !c.short_header.empty() ? c.short_header : c.header);
-  return line(cells);
+  return line(cells, true);
 }
 
-std::string Table::row(std::size_t i) const { return line(rows_[i]); }
+std::string Table::row(std::size_t i) const { return line(rows_[i], false); }
 
 }  // namespace srse::viewer

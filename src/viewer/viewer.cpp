@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "viewer/layout.hpp"
@@ -19,7 +21,9 @@ void text(Canvas& s, int x, int y, const std::string& str, CellStyle style = Cel
   for (int i = 0; i < static_cast<int>(shown.size()); ++i) s.put(x + i, y, shown[i], style);
 }
 
-void box(Canvas& s, Rect r, const std::string& title) {
+// A frame with its title on the top line; `reserve` cells at the title line's right end are
+// kept clear for a mark drawn there ("^", " ^ more ").
+void box(Canvas& s, Rect r, const std::string& title, int reserve = 0) {
   if (r.w < 2 || r.h < 2) return;
   for (int i = 1; i < r.w - 1; ++i) {
     s.put(r.x + i, r.y, '-', CellStyle::kPlain);
@@ -31,7 +35,7 @@ void box(Canvas& s, Rect r, const std::string& title) {
   }
   for (int cx : {r.x, r.x + r.w - 1})
     for (int cy : {r.y, r.y + r.h - 1}) s.put(cx, cy, '+', CellStyle::kPlain);
-  text(s, r.x + 2, r.y, " " + title + " ", CellStyle::kText, r.w - 4);
+  text(s, r.x + 2, r.y, " " + title + " ", CellStyle::kText, r.w - 4 - reserve);
 }
 
 // Blanks `r`: the screen before drawing, and what an overlay or a line of its own covers.
@@ -68,6 +72,24 @@ const std::string& response_name(const Animat& a, ResponseId r) {
   static const std::string none = "-";
   const auto& rs = a.world().info().responses;
   return r < rs.size() ? rs[r].name : none;
+}
+
+// Each response name's shortest prefix that no other response name begins with ("turn-about":
+// "t"), for tables too narrow for the names: they are abbreviated before any sign is cut.
+std::vector<std::pair<std::string, std::string>> response_abbreviations(const Animat& a) {
+  const auto& rs = a.world().info().responses;
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const ResponseInfo& r : rs) {
+    std::size_t k = 1;
+    for (; k < r.name.size(); ++k) {
+      bool unique = true;
+      for (const ResponseInfo& other : rs)
+        unique = unique && (&other == &r || other.name.compare(0, k, r.name, 0, k) != 0);
+      if (unique) break;
+    }
+    out.emplace_back(r.name, r.name.substr(0, k));
+  }
+  return out;
 }
 
 // A table row about hypothesis `h`: `before`, its s1 r1 s2 as three cells (so that its signs
@@ -136,10 +158,36 @@ int scroll_step(CommandId id, int page) {
 
 bool is_scroll(CommandId id) { return scroll_step(id, 1) != 0; }
 
+// "step 1733", or "the start" before the first perception (Session::step's numbering).
+std::string step_text(const Session& s) {
+  const auto n = s.step();
+  return n ? fmt("step %llu", static_cast<unsigned long long>(*n)) : "the start";
+}
+
+// "1-4": the digits that take a world's n responses (at most nine).
+std::string digit_range(std::size_t n) { return n <= 1 ? "1" : fmt("1-%zu", std::min<std::size_t>(n, 9)); }
+
+// "2 (E)": a response as its digit (when it has one) and its name.
+std::string response_label(const Animat& a, ResponseId r) {
+  return r < 9 ? fmt("%u (%s)", r + 1, response_name(a, r).c_str()) : response_name(a, r);
+}
+
+// "1 N, 2 E, 4 W": responses as the digits that take them and their names.
+std::string responses_text(const Animat& a, const std::vector<ResponseId>& rs) {
+  std::string out;
+  for (ResponseId r : rs)
+    out += (out.empty() ? "" : ", ") + (r < 9 ? std::to_string(r + 1) + " " : "") + response_name(a, r);
+  return out.empty() ? "none" : out;
+}
+
 constexpr const char* kDefaultReplay = "session.srr";
 constexpr const char* kDefaultCheckpoint = "session.srck";
 
 }  // namespace
+
+Viewer::Viewer(Session& session) : session_(session) {
+  if (session_.message().empty()) session_.set_message(session_.origin());
+}
 
 int Viewer::tick_delay_ms() const { return 200; }
 
@@ -192,44 +240,55 @@ std::vector<HypothesisId> Viewer::browser_rows() const {
   return rows;
 }
 
-void Viewer::jump(const std::string& to) {  // "N": the agent's step N; "eN": event N
+void Viewer::jump(const std::string& to) {  // "N": step N; "eN": event N
   const bool event = !to.empty() && to[0] == 'e';
   const std::optional<std::uint64_t> n = parse_number(event ? to.substr(1) : to);
   if (!n) {
     session_.set_message("g: expected a step number N or an event eN, not '" + to + "'");
     return;
   }
-  if (!event) {
-    running_ = false;
-    seeking_ = *n;
-    seek_some();  // a short seek is done at once
-    return;
-  }
-  session_.seek(*n);
-  if (*n > session_.size())
-    session_.set_message(fmt("g: there are %zu events; this is the last", session_.size()));
+  start_seek({event, *n, 'g'});
+}
+
+// Every seek goes a chunk of events at a time: the first at once (a short seek is done before
+// the screen is drawn again), the rest a chunk a tick, so that any key can cancel it.
+void Viewer::start_seek(Seek to) {
+  running_ = false;
+  seeking_ = to;
+  seek_some();
 }
 
 void Viewer::seek_some() {
-  if (!session_.seek_step(*seeking_, kSeekChunk)) return;
-  const Step at = session_.animat().agent().step();
-  if (at < *seeking_)
-    session_.set_message(fmt("g: stopped at step %llu: ", static_cast<unsigned long long>(at)) +
-                         session_.message());
+  const Seek to = *seeking_;
+  const bool done = to.event ? session_.seek_to(to.to, kSeekChunk) : session_.seek_step(to.to, kSeekChunk);
+  if (!done) return;
   seeking_.reset();
+  if (to.event) {
+    if (to.to > session_.size()) session_.set_message(fmt("g: there are %zu events; this is the last", session_.size()));
+    return;
+  }
+  if (const auto at = session_.step(); !at || *at < to.to)
+    session_.set_message("g: stopped at " + step_text(session_) + ": " + session_.message());
+}
+
+// Where a seek has got to: "step 1200" (a g N), "event 1200" (a g eN or a b).
+std::string Viewer::seek_progress() const {
+  return seeking_->event ? fmt("event %zu", session_.position()) : step_text(session_);
 }
 
 void Viewer::finish_prompt() {
   overlay_ = Layer::kNone;
   try {
     switch (prompt_for_) {
-      case PromptFor::kJump: jump(prompt_); break;
-      case PromptFor::kFilter:
+      case PromptId::kJump: jump(prompt_); break;
+      case PromptId::kFilter:
         filter_ = prompt_;
         scroll_ = 0;
         break;
-      case PromptFor::kReplayFile:
-      case PromptFor::kCheckpointFile: write_session_file(); break;
+      case PromptId::kReplayFile:
+      case PromptId::kCheckpointFile: write_session_file(); break;
+      case PromptId::kGoal:
+      case PromptId::kDiscard: break;  // not typed prompts
     }
   } catch (const std::exception& e) {
     session_.set_message(std::string("error: ") + e.what());
@@ -238,7 +297,7 @@ void Viewer::finish_prompt() {
 }
 
 void Viewer::write_session_file() {
-  const bool replay = prompt_for_ == PromptFor::kReplayFile;
+  const bool replay = prompt_for_ == PromptId::kReplayFile;
   const std::string file = !prompt_.empty() ? prompt_ : replay ? kDefaultReplay : kDefaultCheckpoint;
   if (replay) session_.write_replay(file);
   else session_.write_checkpoint(file);
@@ -256,9 +315,8 @@ HandleResult Viewer::handle_key(int key) {
     return {};
   }
   if (seeking_ && key != 'q') {  // any key cancels a seek (q quits)
-    session_.set_message(fmt("g: cancelled at step %llu (of %llu)",
-                             static_cast<unsigned long long>(session_.animat().agent().step()),
-                             static_cast<unsigned long long>(*seeking_)));
+    session_.set_message(fmt("%c: cancelled at ", seeking_->key) + seek_progress() +
+                         fmt(" (of %llu)", static_cast<unsigned long long>(seeking_->to)));
     seeking_.reset();
     return {};
   }
@@ -266,18 +324,22 @@ HandleResult Viewer::handle_key(int key) {
     case Layer::kHelp: return help_key(key);
     case Layer::kPrompt: return prompt_key(key);
     case Layer::kGoalChooser: return chooser_key(key);
+    case Layer::kConfirm: return confirm_key(key);
     case Layer::kNone: break;
   }
   return command_key(key);
 }
 
-HandleResult Viewer::help_key(int key) {  // the scrolling keys scroll it; any other key closes it
+// The scrolling keys scroll it, Ctrl-L redraws it; any other key closes it.
+HandleResult Viewer::help_key(int key) {
   HandleResult r;
   const CommandInfo* c = command_for(key);
-  if (c != nullptr && is_scroll(c->id)) {
-    const HelpView v = help_view(width_, height_);
-    help_scroll_ = std::clamp(help_scroll_ + scroll_step(c->id, v.page), 0,
-                              std::max(int(v.lines.size()) - v.page, 0));
+  if (c != nullptr && (is_scroll(c->id) || c->id == CommandId::kFirst || c->id == CommandId::kLast)) {
+    scroll_help(*c);
+    return r;
+  }
+  if (c != nullptr && c->id == CommandId::kRedraw) {
+    r.clear = true;
     return r;
   }
   overlay_ = Layer::kNone;
@@ -285,11 +347,20 @@ HandleResult Viewer::help_key(int key) {  // the scrolling keys scroll it; any o
   return r;
 }
 
+void Viewer::scroll_help(const CommandInfo& c) {
+  const HelpView v = help_view(width_, height_);
+  const int end = std::max(int(v.lines.size()) - v.page, 0);
+  help_scroll_ = c.id == CommandId::kFirst ? 0
+                 : c.id == CommandId::kLast ? end
+                                            : std::clamp(help_scroll_ + scroll_step(c.id, v.page), 0, end);
+}
+
+// Text, backspace, enter and esc; any other key (a function key, an arrow) does nothing here.
 HandleResult Viewer::prompt_key(int key) {
   if (key == kKeyEnter) finish_prompt();
   else if (key == kKeyEscape) overlay_ = Layer::kNone, prompt_.clear();
   else if (key == kKeyBackspace) { if (!prompt_.empty()) prompt_.pop_back(); }
-  else if (key == ' ' || (key > 32 && key < 127)) prompt_ += static_cast<char>(key);
+  else if (key >= 32 && key < 127) prompt_ += static_cast<char>(key);
   return {};
 }
 
@@ -309,12 +380,39 @@ HandleResult Viewer::chooser_key(int key) {
   return {};
 }
 
+// y acts, discarding the events after the position; any other key keeps them and does nothing.
+HandleResult Viewer::confirm_key(int key) {
+  overlay_ = Layer::kNone;
+  std::function<void()> act = std::move(pending_);
+  pending_ = nullptr;
+  if (key == 'y') act();
+  else
+    session_.set_message(fmt("kept the %zu events after event %zu: nothing done", session_.future(),
+                             session_.position()));
+  return {};
+}
+
+void Viewer::act_or_ask(const std::string& what, std::function<void()> act) {
+  const std::size_t future = session_.future();
+  if (future == 0) {
+    act();
+    return;
+  }
+  confirm_ = fmt("%s discards the %zu event%s after event %zu: y discards, any other key keeps them",
+                 what.c_str(), future, future == 1 ? "" : "s", session_.position());
+  pending_ = std::move(act);
+  overlay_ = Layer::kConfirm;
+}
+
 void Viewer::choose_goal(const std::vector<SignId>& signs) {
   overlay_ = Layer::kNone;
-  if (chooser_index_ >= 0 && chooser_index_ < int(signs.size()))
-    session_.assert_goal(session_.animat().agent().signs().sign_name(signs[chooser_index_]),
-                         chooser_priority_);
-  else session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
+  if (chooser_index_ < 0 || chooser_index_ >= int(signs.size())) {
+    session_.set_message("G: no known sign contains '" + chooser_filter_ + "'");
+    return;
+  }
+  const std::string sign = session_.animat().agent().signs().sign_name(signs[chooser_index_]);
+  const double priority = chooser_priority_;
+  act_or_ask("G (" + sign + ")", [this, sign, priority] { session_.assert_goal(sign, priority); });
 }
 
 HandleResult Viewer::command_key(int key) {
@@ -324,11 +422,15 @@ HandleResult Viewer::command_key(int key) {
     r.quit = true;
     return r;
   }
+  if (c != nullptr && c->id == CommandId::kRedraw) {  // the screen again, messages and all
+    r.clear = true;
+    return r;
+  }
   session_.set_message("");  // a key's message is about that key: the last one's goes
   if (key >= '1' && key <= '9') operator_key(key);  // digits 1..9 take the responses 0..8
   else if (c != nullptr) run_command(*c);
-  else if (key_name(key) == "?") session_.set_message("unknown key (? for help)");
   else if (key > 32 && key < 127) session_.set_message("unknown key '" + key_name(key) + "' (? for help)");
+  else if (key == kKeyOther) session_.set_message("that key does nothing here (? for help)");
   else session_.set_message(key_name(key) + " does nothing here (? for help)");
   return r;
 }
@@ -339,11 +441,14 @@ void Viewer::say(int key, const std::string& why) { session_.set_message(key_nam
 void Viewer::run_command(const CommandInfo& c) {
   switch (c.id) {
     case CommandId::kStepForward: session_.forward(); break;
-    case CommandId::kStepBack: session_.back(); break;
+    case CommandId::kStepBack:
+      if (session_.position() == 0) session_.back();  // says there is nothing before the start
+      else start_seek({true, session_.position() - 1, 'b'});
+      break;
     case CommandId::kRunPause: run_pause(c); break;
     case CommandId::kFaster:
     case CommandId::kSlower: change_speed(c); break;
-    case CommandId::kJump: open_prompt(PromptFor::kJump); break;
+    case CommandId::kJump: open_prompt(PromptId::kJump); break;
     case CommandId::kNextTrial: session_.next_trial(); break;
     case CommandId::kTogglePanelMap:
     case CommandId::kTogglePanelGoals:
@@ -354,23 +459,26 @@ void Viewer::run_command(const CommandInfo& c) {
     case CommandId::kScrollUp:
     case CommandId::kScrollDown:
     case CommandId::kPageUp:
-    case CommandId::kPageDown: scroll_browser(c); break;
+    case CommandId::kPageDown:
+    case CommandId::kFirst:
+    case CommandId::kLast: scroll_browser(c); break;
     case CommandId::kSort:
       sort_ = sort_ == SortBy::kCm ? SortBy::kActivations
                                    : sort_ == SortBy::kActivations ? SortBy::kCreated : SortBy::kCm;
       scroll_ = 0;
       break;
-    case CommandId::kFilter: open_prompt(PromptFor::kFilter, filter_); break;
+    case CommandId::kFilter: open_prompt(PromptId::kFilter, filter_); break;
     case CommandId::kClassFilter: cycle_class_filter(); break;
     case CommandId::kOperator:
     case CommandId::kAssertGoal:
     case CommandId::kRemoveGoal: operator_command(c); break;
-    case CommandId::kWriteReplay: open_prompt(PromptFor::kReplayFile); break;
-    case CommandId::kWriteCheckpoint: open_prompt(PromptFor::kCheckpointFile); break;
+    case CommandId::kWriteReplay: open_prompt(PromptId::kReplayFile); break;
+    case CommandId::kWriteCheckpoint: open_prompt(PromptId::kCheckpointFile); break;
     case CommandId::kHelp:
       overlay_ = Layer::kHelp;
       help_scroll_ = 0;
       break;
+    case CommandId::kRedraw:  // handled by command_key
     case CommandId::kQuit: break;
   }
 }
@@ -389,7 +497,7 @@ void Viewer::change_speed(const CommandInfo& c) {
 }
 
 // A prompt opens empty but for the filter, which opens on the filter in force to be edited.
-void Viewer::open_prompt(PromptFor what, const std::string& text) {
+void Viewer::open_prompt(PromptId what, const std::string& text) {
   overlay_ = Layer::kPrompt;
   prompt_for_ = what;
   prompt_ = text;
@@ -419,7 +527,7 @@ void Viewer::toggle_panel(const CommandInfo& c) {
 
 void Viewer::scroll_browser(const CommandInfo& c) {
   const int page = browser_page();
-  const int by = scroll_step(c.id, page);
+  const int by = c.id == CommandId::kFirst ? -(1 << 30) : c.id == CommandId::kLast ? 1 << 30 : scroll_step(c.id, page);
   // Kept within the list, so that scrolling back always moves at once.
   const int end = std::max(0, int(browser_rows().size()) - page);
   const int to = std::clamp(scroll_ + by, 0, end);
@@ -455,17 +563,33 @@ void Viewer::operator_command(const CommandInfo& c) {
     chooser_index_ = 0;
     chooser_priority_ = 1.0;
   } else if (const Goal* g = session_.animat().agent().goals().top()) {  // kRemoveGoal
-    session_.remove_goal(session_.animat().agent().signs().sign_name(g->sign));
+    const std::string sign = session_.animat().agent().signs().sign_name(g->sign);
+    act_or_ask("x (remove " + sign + ")", [this, sign] { session_.remove_goal(sign); });
   } else {
     say(c.key, "there is no goal to remove");
   }
 }
 
+// A digit takes that response, if the world has it and has it available now (its mask).
 void Viewer::operator_key(int key) {
-  if (!session_.is_live()) say(key, kRecordedIsFixed);
-  else if (session_.control() != Control::kOperator)
-    say(key, "the model has control: press o to take it, then 1-9 choose a response");
-  else session_.operator_step(static_cast<ResponseId>(key - '1'));
+  const Animat& a = session_.animat();
+  const std::size_t n = a.world().info().responses.size();
+  const auto r = static_cast<ResponseId>(key - '1');
+  if (!session_.is_live()) {
+    say(key, kRecordedIsFixed);
+  } else if (session_.control() != Control::kOperator) {
+    say(key, fmt("the model has control: press o to take it, then %s choose a response", digit_range(n).c_str()));
+  } else if (r >= n) {
+    session_.operator_step(r);  // says the world has no such response
+  } else if (const Next next = session_.next(); next.what != Next::What::kStep) {
+    session_.operator_step(r);  // no response now: the trial protocol's next event
+  } else if (!next.error.empty()) {
+    say(key, "the world cannot say which responses are available: " + next.error);
+  } else if (!std::binary_search(next.available.begin(), next.available.end(), r)) {
+    say(key, response_label(a, r) + " is not available here; available: " + responses_text(a, next.available));
+  } else {
+    act_or_ask(response_label(a, r), [this, r] { session_.operator_step(r); });
+  }
 }
 
 // --- layout and drawing ---------------------------------------------------------------------
@@ -515,6 +639,54 @@ std::pair<int, int> map_extent(const World& world, int size) {
 int viewport(int size, int room, int robot) {
   if (size <= room || robot < 0) return 0;
   return std::clamp(robot - room / 2, 0, size - room);
+}
+
+// ... with the robot at `sixths` sixths of the room instead of the middle.
+int placed(int size, int room, int robot, int sixths) {
+  if (size <= room || robot < 0) return 0;
+  return std::clamp(robot - room * sixths / 6, 0, size - room);
+}
+
+// Where a drawing has the robot, the next steps of the valenced path (the path cells nearest
+// the robot) and the goal.
+struct MapMarks {
+  std::pair<int, int> robot{-1, -1};
+  std::vector<std::pair<int, int>> next_steps, goal;
+};
+constexpr std::size_t kNextSteps = 6;
+
+MapMarks map_marks(const Canvas& full, int w, int h) {
+  MapMarks m;
+  std::vector<std::pair<int, int>> path;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const CellStyle st = full.at(i, j).style;
+      if (st == CellStyle::kRobot && m.robot.first < 0) m.robot = {i, j};
+      if (st == CellStyle::kPath) path.emplace_back(i, j);
+      if (st == CellStyle::kGoal) m.goal.emplace_back(i, j);
+    }
+  const auto far = [&](std::pair<int, int> p) {
+    return std::max(std::abs(p.first - m.robot.first), std::abs(p.second - m.robot.second));
+  };
+  std::stable_sort(path.begin(), path.end(), [&](auto p, auto q) { return far(p) < far(q); });
+  path.resize(std::min(path.size(), kNextSteps));
+  m.next_steps = std::move(path);
+  return m;
+}
+
+// How well the window `r` of the drawing `shown` (drawn for that window) shows the marks of
+// the whole drawing `full`: a mark counts where the window holds it as the whole drawing has
+// it, not covered by the world's own panel. The robot first, then the next steps, then the goal.
+long window_score(const Canvas& full, const Canvas& shown, const MapMarks& m, Rect r) {
+  const auto seen = [&](std::pair<int, int> p) {
+    const auto [x, y] = p;
+    if (x < r.x || x >= r.x + r.w || y < r.y || y >= r.y + r.h) return false;
+    return shown.at(x, y).ch == full.at(x, y).ch && shown.at(x, y).style == full.at(x, y).style;
+  };
+  long score = m.robot.first >= 0 && seen(m.robot) ? 10000 : 0;
+  for (const auto& p : m.next_steps) score += seen(p) ? 100 : 0;
+  for (const auto& p : m.goal) score += seen(p) ? 1 : 0;
+  return score;
 }
 
 CellStyle plain(std::size_t) { return CellStyle::kText; }
@@ -568,39 +740,51 @@ int Viewer::world_canvas_size() const {
 
 int Viewer::browser_page() const { return std::max(layout(width_, height_).browser.h - 3, 1); }
 
-void Viewer::draw_map(Canvas& s, Rect r) const {
+void Viewer::draw_map(Canvas& s, Rect r, const Ahead& ahead) const {
   const Animat& a = session_.animat();
-  box(s, r, "world: " + a.world().info().world_name);
   Canvas full(world_canvas_size(), world_canvas_size());
   srse::Overlay ov;
   const Agent& agent = a.agent();
   if (const Goal* g = agent.goals().top())
     for (TokenId t : agent.signs().items(g->sign))
       if (a.world_token(t) != kNone) ov.goal_tokens.push_back(a.world_token(t));
-  for (const ValencedArc& link : agent.valenced_path())
+  for (const ValencedArc& link : ahead.path)
     for (TokenId t : agent.signs().items(link.sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
   a.world().render(full, ov);
-  // A map larger than its panel follows the robot.
   const auto [map_w, map_h] = drawn_extent(full);
-  int robot_x = -1, robot_y = -1;
-  for (int j = 0; j < map_h && robot_x < 0; ++j)
-    for (int i = 0; i < map_w; ++i)
-      if (full.at(i, j).style == CellStyle::kRobot) {
-        robot_x = i, robot_y = j;
-        break;
-      }
   const int iw = r.w - 2, ih = r.h - 2;
-  const int ox = viewport(map_w, iw, robot_x), oy = viewport(map_h, ih, robot_y);
-  if (map_w > iw || map_h > ih) {  // a window of the drawing: the world may keep a panel in it
-    ov.view_x = ox, ov.view_y = oy, ov.view_w = std::min(iw, map_w), ov.view_h = std::min(ih, map_h);
-    full = Canvas(full.width(), full.height());
-    a.world().render(full, ov);
+  int ox = 0, oy = 0;
+  if (map_w > iw || map_h > ih) {
+    // A map larger than its panel shows a window of the drawing, in which the world may keep a
+    // panel of its own (the robot's sensors). Of the windows that put the robot at 1/6 ... 5/6
+    // of the panel each way, the one that shows the robot and most of the next steps of its
+    // path (the path cells nearest it), then of the goal, uncovered; ties: the most centred.
+    const MapMarks marks = map_marks(full, map_w, map_h);
+    const auto window = [&](int x, int y) {
+      srse::Overlay w = ov;
+      w.view_x = x, w.view_y = y, w.view_w = std::min(iw, map_w), w.view_h = std::min(ih, map_h);
+      Canvas c(full.width(), full.height());
+      a.world().render(c, w);
+      return c;
+    };
+    const int cx = viewport(map_w, iw, marks.robot.first), cy = viewport(map_h, ih, marks.robot.second);
+    long best = std::numeric_limits<long>::min();
+    for (int fy = 1; fy <= 5; ++fy)
+      for (int fx = 1; fx <= 5; ++fx) {
+        const int x = placed(map_w, iw, marks.robot.first, fx), y = placed(map_h, ih, marks.robot.second, fy);
+        if ((map_w <= iw && fx != 1) || (map_h <= ih && fy != 1)) continue;  // one window that way
+        const long score = window_score(full, window(x, y), marks, {x, y, iw, ih}) * 1000 -
+                           std::abs(x - cx) - std::abs(y - cy);
+        if (score > best) best = score, ox = x, oy = y;
+      }
+    full = window(ox, oy);
   }
+  // The frame marks the sides with more map beyond them; the title keeps clear of the marks.
+  box(s, r, "world: " + a.world().info().world_name, oy > 0 ? 2 : 0);
   for (int j = 0; j < ih && oy + j < full.height(); ++j)
     for (int i = 0; i < iw && ox + i < full.width(); ++i)
       if (const Cell& c = full.at(ox + i, oy + j); c.ch != ' ') s.put(r.x + 1 + i, r.y + 1 + j, c.ch, c.style);
-  // The frame marks the sides with more map beyond them.
   if (ox > 0) s.put(r.x, r.y + r.h / 2, '<', CellStyle::kText);
   if (ox + iw < map_w) s.put(r.x + r.w - 1, r.y + r.h / 2, '>', CellStyle::kText);
   if (oy > 0) s.put(r.x + r.w - 3, r.y, '^', CellStyle::kText);
@@ -611,8 +795,9 @@ void Viewer::draw_traces(Canvas& s, Rect r) const {
   box(s, r, "traces");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  Table t({{.header = "step", .right = true}, {.header = "response", .short_header = "r"},
+  Table t({{.header = "step", .right = true}, {.header = "response", .short_header = "r", .abbreviated = true},
            {.header = "signs", .min_width = 4}});
+  t.set_abbreviations(response_abbreviations(an));
   for (std::size_t i = 0; i < a.trace().size(); ++i) {  // newest first
     const TraceEntry& e = a.trace().back(i);
     std::string signs;
@@ -622,7 +807,110 @@ void Viewer::draw_traces(Canvas& s, Rect r) const {
   put_table(s, t, r.x + 1, r.y + 1, r.w - 2, r.h - 2, true, plain);
 }
 
-void Viewer::draw_predictions(Canvas& s, Rect r) const {
+namespace {
+
+// What the animat does next, in two parts: the response (or the event) and why.
+std::pair<std::string, std::string> next_text(const Session& session, const Next& n,
+                                              const std::vector<ValencedArc>& path) {
+  const Animat& an = session.animat();
+  const Agent& a = an.agent();
+  switch (n.what) {
+    case Next::What::kNothing: return {"next: nothing", session.blocked()};
+    case Next::What::kBeginTrial:
+      return {fmt("next: trial %llu begins", static_cast<unsigned long long>(an.trials_done() + 1)), ""};
+    case Next::What::kEndTrial:
+      return {"next: the trial ends", an.world().done() ? "the end is reached" : "its step cap is reached"};
+    case Next::What::kGoalEvent:
+      return {std::string("next: ") + (n.event.kind == EventKind::kAssertGoal ? "goal " : "goal removed: ") + n.event.sign,
+              "as recorded"};
+    case Next::What::kStep: break;
+  }
+  if (!n.error.empty()) return {"next: ?", "the world cannot say: " + n.error};
+  const Decision& d = n.decision;
+  if (d.response == kNone) return {"next: the operator's", "available: " + responses_text(an, n.available)};
+  const std::string head = "next: " + response_name(an, d.response) + " (" + mode_name(d.mode) + ")";
+  const std::size_t all = an.world().info().responses.size();
+  switch (d.mode) {
+    case Mode::kExploring: {
+      std::string why = n.available.empty() || n.available.size() == all
+                            ? fmt("a draw among all %zu responses", all)
+                            : fmt("a draw among the %zu available: ", n.available.size()) + responses_text(an, n.available);
+      if (!path.empty()) why += "; no hypothesis names the path's next response";
+      return {head, why};
+    }
+    case Mode::kValenced: {
+      const bool active = std::binary_search(a.active_signs().begin(), a.active_signs().end(), d.via_sign);
+      const std::string sign = d.via_sign == kNone ? "?" : a.signs().sign_name(d.via_sign);
+      std::string why = active ? fmt("the path's arc %u from ", d.via_arc) + sign
+                               : fmt("keeping the course of arc %u from ", d.via_arc) + sign;
+      if (!path.empty() && path.front().arc == d.via_arc) why += fmt(", Pv %.3f", path.front().pv);
+      return {head, why};
+    }
+    case Mode::kRule: return {head, "a behaviour rule for a sign active now"};
+    case Mode::kOperator: return {head, "the operator's, as recorded"};
+  }
+  return {head, ""};
+}
+
+// Why there is a goal but no valenced path from here (srse-model(7), RESPONSE SELECTION): no
+// hypothesis leads to the goal, or those that do start from no sign active here, or the arcs
+// from here are not available now, or the map is still being built.
+std::string no_path_reason(const Animat& an, const Next& next) {
+  const Agent& a = an.agent();
+  const Goal* top = a.goals().top();
+  if (top == nullptr) return "(no goal)";
+  const SignTable& signs = a.signs();
+  const std::string goal = signs.sign_name(top->sign);
+  const auto& active = a.active_signs();
+  if (std::binary_search(active.begin(), active.end(), top->sign))
+    return goal + " is active here: the goal is met at the next perception";
+  // The signs from which hypotheses with Cm > 0 lead to the goal, found backwards from it.
+  std::vector<char> leads(signs.size(), 0);
+  std::vector<SignId> open = {top->sign};
+  std::size_t count = 0;
+  while (!open.empty()) {
+    const SignId s2 = open.back();
+    open.pop_back();
+    for (const InArc& in : a.hypotheses().predicting(s2))
+      if (in.s1 < leads.size() && !leads[in.s1] && a.hypotheses()[in.id].cm > 0.0) {
+        leads[in.s1] = 1;
+        ++count;
+        open.push_back(in.s1);
+      }
+  }
+  if (count == 0) return "no hypothesis leads to " + goal + " yet";
+  std::string here;
+  bool reached = false;
+  for (SignId s : active) {
+    here += (here.empty() ? "" : " ") + signs.sign_name(s);
+    reached = reached || leads[s];
+  }
+  if (!reached)
+    return fmt("hypotheses lead to %s from %zu sign%s, none active here (%s)", goal.c_str(), count,
+               count == 1 ? "" : "s", here.c_str());
+  if (a.params().dpm_budget > 0 && !a.dpm().complete())
+    return "the map to " + goal + " is still being built (--dpm-budget)";
+  if (!next.available.empty() && next.available.size() < an.world().info().responses.size())
+    return "the arcs from here to " + goal + " take responses not available now (available: " +
+           responses_text(an, next.available) + ")";
+  return "no arc from here to " + goal + " is on the map";
+}
+
+// The status line's mode: how the next response is chosen, or what comes instead of one.
+std::string mode_label(const Session& session, const Next& n) {
+  switch (n.what) {
+    case Next::What::kStep: return n.error.empty() ? mode_name(n.decision.mode) : "world error";
+    case Next::What::kEndTrial: return "trial over";
+    case Next::What::kBeginTrial: return "between trials";
+    case Next::What::kGoalEvent: return "goal event";
+    case Next::What::kNothing: break;
+  }
+  return session.is_live() ? "run over" : "recording over";
+}
+
+}  // namespace
+
+void Viewer::draw_predictions(Canvas& s, Rect r, const Ahead& ahead) const {
   box(s, r, "predictions");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
@@ -631,8 +919,10 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   auto line = [&](const std::string& str) {
     if (y < end) text(s, x, y++, str, CellStyle::kText, w);
   };
-  const Column sign{.min_width = 3}, resp{};
+  const auto abbreviations = response_abbreviations(an);
+  const Column sign{.min_width = 3}, resp{.abbreviated = true};
   Table due({{}, sign, resp, sign, {.right = true, .drop = 1}, {.right = true, .tight = true}});
+  due.set_abbreviations(abbreviations);
   for (const auto& c : a.corroborations())
     due.add_row(hypothesis_row(an, c.hypothesis, {c.success ? "ok" : "no"},
                                {fmt("%.2f>", c.cm_before), fmt("%.2f", c.cm_after)}));
@@ -642,14 +932,8 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   y += put_table(s, due, x, y, w, end - y, false, [&](std::size_t i) {
     return a.corroborations()[i].success ? CellStyle::kText : CellStyle::kGoal;
   });
-  Table made({sign, resp, sign, {.right = true}});
-  for (HypothesisId id : a.predictions())
-    made.add_row(hypothesis_row(an, id, {}, {fmt("@%llu", static_cast<unsigned long long>(a.step() - 1 + a.hypotheses()[id].delay))}));
-  line("made at this step:");
-  if (made.rows() == 0) line("  (none)");
-  y += put_table(s, made, x, y, w, end - y, false, plain);
   if (!a.created().empty()) line(fmt("created: %zu new", a.created().size()));
-  // Hypothesis management at this step (paper §2.3): the competitors made, with the hypothesis
+  // This step's hypothesis management (paper §2.3): the competitors made, with the hypothesis
   // each was differentiated from and the tokens its s1 adds; the hypotheses removed.
   // (A competitor is its parent with tokens added to s1: "44 from 30 +a@-1".)
   if (!a.differentiated().empty()) {
@@ -662,6 +946,7 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
   }
   for (const bool evicted : {false, true}) {
     Table gone({{.right = true}, sign, resp, sign, {.right = true}});
+    gone.set_abbreviations(abbreviations);
     for (const Removal& rm : a.removed())
       if (rm.evicted == evicted)
         gone.add_row(
@@ -670,20 +955,42 @@ void Viewer::draw_predictions(Canvas& s, Rect r) const {
     line(evicted ? "evicted (the cap), Cm:" : "discarded (at chance), Cm:");
     y += put_table(s, gone, x, y, w, end - y, false, [](std::size_t) { return CellStyle::kGoal; });
   }
+  // Then what the animat does from this step (Agent::next_decision): the response and why,
+  // and the predictions that response makes, with the step each is due at.
+  const Next& next = ahead.next;
+  const auto [head, why] = next_text(session_, next, ahead.path);
+  line(head);
+  if (!why.empty())
+    for (const std::string& part : wrap(why, w - 2)) line("  " + part);
+  if (next.what == Next::What::kStep && next.decision.response != kNone) {
+    Table made({sign, resp, sign, {.right = true}});
+    made.set_abbreviations(abbreviations);
+    const Step n = a.step() - 1;  // the step the response follows
+    for (HypothesisId id : next.predictions)
+      made.add_row(hypothesis_row(an, id, {}, {fmt("@%llu", static_cast<unsigned long long>(n + a.hypotheses()[id].delay))}));
+    line("it predicts:");
+    if (made.rows() == 0) line("  (nothing)");
+    y += put_table(s, made, x, y, w, end - y, false, plain);
+  }
 }
 
-void Viewer::draw_path(Canvas& s, Rect r) const {
+void Viewer::draw_path(Canvas& s, Rect r, const Ahead& ahead) const {
   box(s, r, "valenced path");
   const Animat& an = session_.animat();
   const Agent& a = an.agent();
-  const auto path = a.valenced_path();
+  const auto& path = ahead.path;
   if (path.empty()) {
-    text(s, r.x + 1, r.y + 1, a.goals().empty() ? "(no goal)" : "(no path from here)", CellStyle::kText, r.w - 2);
+    const std::string why = no_path_reason(an, ahead.next);
+    const std::string said = a.goals().empty() ? why : "(no path from here: " + why + ")";
+    int y = r.y + 1;
+    for (const std::string& part : wrap(said, r.w - 2))
+      if (y < r.y + r.h - 1) text(s, r.x + 1, y++, part, CellStyle::kText, r.w - 2);
     return;
   }
-  Table t({{.header = "sign", .min_width = 4}, {.header = "resp", .short_header = "r"},
+  Table t({{.header = "sign", .min_width = 4}, {.header = "resp", .short_header = "r", .abbreviated = true},
            {.header = "Ce", .right = true, .drop = 1}, {.header = "Pv", .right = true},
            {.header = "level", .short_header = "lv", .right = true, .drop = 2}});
+  t.set_abbreviations(response_abbreviations(an));
   for (const ValencedArc& link : path) {
     std::string resp = "goal", ce;
     if (link.arc != kNone && a.hypotheses().alive(link.arc)) {
@@ -737,7 +1044,7 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
   // hypothesis listed has a parent (one made by differentiation).
   const bool parents = std::any_of(rows.begin(), rows.end(), [&](HypothesisId h) { return has_parent(a, h); });
   std::vector<Column> columns = {
-      {.header = "id", .right = true, .drop = 3}, {.header = "s1", .min_width = 4}, {.header = "r"},
+      {.header = "id", .right = true, .drop = 3}, {.header = "s1", .min_width = 4}, {.header = "r", .abbreviated = true},
       {.header = "s2", .min_width = 4}, {.header = "Cm", .right = true}, {.header = "class", .drop = 2},
       {.header = "act", .right = true, .drop = 5}, {.header = "succ", .right = true, .drop = 6},
       {.header = "t", .right = true, .drop = 8}, {.header = "made", .right = true, .drop = 9}};
@@ -745,6 +1052,7 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
     columns.insert(columns.end(), {{.header = "parent", .short_header = "par", .right = true, .drop = 4},
                                    {.header = "adds", .drop = 7, .min_width = 4}});
   Table t(std::move(columns));
+  t.set_abbreviations(response_abbreviations(an));
   for (int i = first; i < last; ++i) {
     const Hypothesis& h = a.hypotheses()[rows[i]];
     std::vector<std::string> after = {fmt("%.3f", h.cm), class_name(a.classify(rows[i])),
@@ -758,25 +1066,25 @@ void Viewer::draw_browser(Canvas& s, Rect r) const {
 
 void Viewer::draw_title(Canvas& s) const {
   const WorldInfo& info = session_.animat().world().info();
-  text(s, 0, 0,
-       " " + fields({{.header = "srse view"},
-                     {.header = info.world_name + " (" + info.name + " " + info.version + ")",
+  // A file viewed is named first: "replay valenced.srr", "checkpoint run.srck".
+  std::vector<Column> f = {{.header = "srse view"}};
+  if (const auto& file = session_.viewed(); !file.empty())
+    f.push_back({.header = (session_.is_live() ? "checkpoint " : "replay ") + file.filename().string(),
+                 .short_header = file.filename().string(), .min_width = 8});
+  f.insert(f.end(), {{.header = info.world_name + " (" + info.name + " " + info.version + ")",
                       .short_header = info.world_name, .min_width = 8},
-                     {.header = "? help  q quit"}},
-                    s.width() - 1, "  "),
-       CellStyle::kText, s.width());
+                     {.header = "? help  q quit"}});
+  text(s, 0, 0, " " + fields(f, s.width() - 1, "  "), CellStyle::kText, s.width());
 }
 
-void Viewer::draw_status(Canvas& s) const {
+void Viewer::draw_status(Canvas& s, const Ahead& ahead) const {
   const Animat& a = session_.animat();
   const int y = s.height() - 1;
-  std::string mode = "exploring";
-  if (session_.control() == Control::kOperator) mode = "operator";
-  else if (const ReplayEvent* e = session_.last_event(); e && e->kind == EventKind::kStep)
-    mode = mode_name(session_.last_decision().mode);
-  else if (!a.agent().goals().empty()) mode = "valenced";
+  const std::string mode = session_.control() == Control::kOperator && session_.is_live()
+                               ? "operator" : mode_label(session_, ahead.next);
+  const auto step = session_.step();
   std::vector<Column> f = {
-      {.header = fmt("step %llu", static_cast<unsigned long long>(a.agent().step()))},
+      {.header = step ? fmt("step %llu", static_cast<unsigned long long>(*step)) : "step -"},
       {.header = fmt("trial %llu", static_cast<unsigned long long>(a.trials_done() + (a.in_trial() ? 1 : 0)))},
       {.header = mode},
       {.header = fmt("hypotheses %zu", a.agent().hypotheses().size()),
@@ -798,8 +1106,7 @@ void Viewer::draw_status(Canvas& s) const {
   fill(s, {0, y, s.width(), 1}, CellStyle::kText);
   text(s, 0, y, " " + fields(f, s.width() - 1, " | "), CellStyle::kText, s.width());
   const std::string message =
-      seeking_ ? fmt("seeking step %llu of %llu -- any key cancels",
-                     static_cast<unsigned long long>(a.agent().step()), static_cast<unsigned long long>(*seeking_))
+      seeking_ ? "seeking " + seek_progress() + fmt(" of %llu -- any key cancels", static_cast<unsigned long long>(seeking_->to))
                : session_.message();
   if (!message.empty() && s.height() > 2) text(s, 1, y - 1, message, CellStyle::kGoal, s.width() - 2);
 }
@@ -815,12 +1122,21 @@ HelpView Viewer::help_view(int width, int height) const {
       v.lines.push_back(i == 0 ? fmt("%-*s %-*s %s", kKeys, keys.c_str(), kName, name.c_str(), parts[i].c_str())
                                : std::string(kKeys + kName + 2, ' ') + parts[i]);
   };
+  // What is viewed, first, when it is a file.
+  if (const std::string origin = session_.origin(); !origin.empty()) {
+    for (const std::string& part : wrap(origin, w - 4)) v.lines.push_back(part);
+    v.lines.emplace_back();
+  }
   for (const auto& c : command_table())
     add(key_name(c.key) + (c.alt_key != kKeyNone ? " " + key_name(c.alt_key) : ""), c.name, c.help);
   std::string responses;
   const auto& rs = session_.animat().world().info().responses;
   for (std::size_t i = 0; i < rs.size() && i < 9; ++i) responses += fmt(" %zu=%s", i + 1, rs[i].name.c_str());
-  add("1-9", "respond", "as the operator, take a response:" + responses);
+  add(digit_range(rs.size()), "respond", "as the operator, take an available response:" + responses);
+  // The prompts, from their table: what each asks and the keys it takes.
+  v.lines.emplace_back();
+  v.lines.emplace_back("prompts:");
+  for (const auto& p : prompt_table()) add(p.opened_by, "prompt", std::string(p.text) + " " + p.answer);
   // It covers the title and reaches down to the status line.
   const int h = std::min(height - 1, int(v.lines.size()) + 2);
   v.box = {(width - w) / 2, 0, w, h};
@@ -834,12 +1150,14 @@ void Viewer::draw_help(Canvas& s) const {
   fill(s, r, CellStyle::kText);
   const int lines = int(v.lines.size());
   const int first = std::clamp(help_scroll_, 0, std::max(lines - v.page, 0));
-  box(s, r, lines > v.page ? "help: up/down, pgup/pgdn scroll; other keys close" : "help (any key closes)");
+  constexpr const char* kMore[] = {" ^ more ", " v more "};
+  box(s, r, lines > v.page ? "help: up/down, pgup/pgdn, home/end scroll; other keys close" : "help (any key closes)",
+      first > 0 ? 10 : 0);
   for (int i = 0; i < v.page && first + i < lines; ++i)
     text(s, r.x + 2, r.y + 1 + i, v.lines[first + i], CellStyle::kText, r.w - 4);
   // Where there is more, the frame says so.
-  if (first > 0) text(s, r.x + r.w - 11, r.y, " ^ more ");
-  if (first + v.page < lines) text(s, r.x + r.w - 11, r.y + r.h - 1, " v more ");
+  if (first > 0) text(s, r.x + r.w - 11, r.y, kMore[0]);
+  if (first + v.page < lines) text(s, r.x + r.w - 11, r.y + r.h - 1, kMore[1]);
 }
 
 void Viewer::draw_chooser(Canvas& s) const {
@@ -864,30 +1182,31 @@ void Viewer::draw(Canvas& s) const {
                       kMinWidth, kMinHeight), CellStyle::kText, s.width());
     return;
   }
+  const Ahead ahead{session_.next(), session_.animat().agent().valenced_path()};
   draw_title(s);
   const Layout l = layout(s.width(), s.height());
-  if (l.map.w > 0) draw_map(s, l.map);
+  if (l.map.w > 0) draw_map(s, l.map, ahead);
   if (l.goals.w > 0) draw_goals(s, l.goals);
   if (l.traces.w > 0) draw_traces(s, l.traces);
-  if (l.predictions.w > 0) draw_predictions(s, l.predictions);
-  if (l.path.w > 0) draw_path(s, l.path);
+  if (l.predictions.w > 0) draw_predictions(s, l.predictions, ahead);
+  if (l.path.w > 0) draw_path(s, l.path, ahead);
   draw_browser(s, l.browser);
-  draw_status(s);
+  draw_status(s, ahead);
   if (overlay_ == Layer::kHelp) draw_help(s);
   if (overlay_ == Layer::kGoalChooser) draw_chooser(s);
-  if (overlay_ == Layer::kPrompt) draw_prompt(s);
+  if (overlay_ == Layer::kPrompt || overlay_ == Layer::kConfirm) draw_prompt(s);
 }
 
+// The line above the status: a prompt being answered (its end, where the typing is, when it
+// is long), or the question before discarding events.
 void Viewer::draw_prompt(Canvas& s) const {
-  const std::string what = prompt_for_ == PromptFor::kJump ? "jump to step N (or event eN): "
-                           : prompt_for_ == PromptFor::kFilter ? "filter by sign: "
-                           : prompt_for_ == PromptFor::kReplayFile
-                               ? std::string("write replay to (") + kDefaultReplay + "): "
-                               : std::string("write checkpoint to (") + kDefaultCheckpoint + "): ";
   fill(s, {0, s.height() - 2, s.width(), 1}, CellStyle::kText);
-  // A long answer shows its end, where the typing is.
-  const std::string line = what + prompt_ + "_";
   const int room = s.width() - 2;
+  if (overlay_ == Layer::kConfirm) {
+    text(s, 1, s.height() - 2, confirm_, CellStyle::kGoal, room);
+    return;
+  }
+  const std::string line = std::string(prompt_info(prompt_for_).text) + " " + prompt_ + "_";
   text(s, 1, s.height() - 2,
        int(line.size()) <= room ? line : std::string(1, kElided) + line.substr(line.size() - room + 1));
 }

@@ -5,6 +5,7 @@
 // the session.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,7 +18,7 @@ namespace srse::viewer {
 
 inline constexpr int kMinWidth = 80, kMinHeight = 24;
 inline constexpr int kMaxSpeed = 1024;  // events per tick
-inline constexpr std::size_t kSeekChunk = 1000;  // events per tick of a long g
+inline constexpr std::size_t kSeekChunk = 1000;  // events re-applied per tick of a long seek
 
 /// A panel's place on the screen; w == 0: not shown.
 struct Rect {
@@ -36,12 +37,14 @@ struct HelpView {
 
 struct HandleResult {
   bool redraw = true;
+  bool clear = false;  ///< repaint every cell (Ctrl-L), not only those that changed
   bool quit = false;
 };
 
 class Viewer {
  public:
-  explicit Viewer(Session& session) : session_(session) {}
+  /// The message line starts by saying what a viewed file is (Session::origin).
+  explicit Viewer(Session& session);
   /// The screen size the keys act on (a page of scrolling); draw() takes its canvas's size.
   void resize(int width, int height) { width_ = width, height_ = height; }
   HandleResult handle_key(int key);
@@ -49,37 +52,50 @@ class Viewer {
   void tick();
   void draw(Canvas& screen) const;
   bool running() const { return running_; }
-  /// A g on its way (a tick takes it kSeekChunk events further; any key but q cancels it).
+  /// A seek on its way, a g or a b (a tick takes it kSeekChunk events further; any key but q
+  /// cancels it).
   bool seeking() const { return seeking_.has_value(); }
   int tick_delay_ms() const;
 
  private:
-  enum class Layer { kNone, kHelp, kPrompt, kGoalChooser };
-  enum class PromptFor { kJump, kFilter, kReplayFile, kCheckpointFile };
+  enum class Layer { kNone, kHelp, kPrompt, kGoalChooser, kConfirm };
   enum class SortBy { kCm, kActivations, kCreated };
+  /// Where a seek is going: a step (g N) or an event position (g eN, b).
+  struct Seek {
+    bool event = false;
+    std::uint64_t to = 0;
+    int key = 'g';  // the key that started it, which its messages name
+  };
 
   // Keys: one handler per overlay, then the command table (one function per kind of command).
   HandleResult help_key(int key);
   HandleResult prompt_key(int key);
   HandleResult chooser_key(int key);
+  HandleResult confirm_key(int key);
   HandleResult command_key(int key);
   void run_command(const CommandInfo& c);
   void run_pause(const CommandInfo& c);
   void change_speed(const CommandInfo& c);
-  void open_prompt(PromptFor what, const std::string& text = "");
+  void open_prompt(PromptId what, const std::string& text = "");
   bool& panel_shown(CommandId toggle);
   void toggle_panel(const CommandInfo& c);
   void scroll_browser(const CommandInfo& c);
+  void scroll_help(const CommandInfo& c);
   void cycle_class_filter();
   void operator_command(const CommandInfo& c);
   void operator_key(int key);
+  /// Runs `act` (an operator action) now, or, before the newest event of a live run, asks
+  /// first: `what` names the action in the question.
+  void act_or_ask(const std::string& what, std::function<void()> act);
   void choose_goal(const std::vector<SignId>& signs);
   void finish_prompt();
   void write_session_file();
   /// The message "<key>: <why>", for a key that cannot do its job now.
   void say(int key, const std::string& why);
   void jump(const std::string& to);
+  void start_seek(Seek to);
   void seek_some();
+  std::string seek_progress() const;
   std::vector<SignId> chooser_signs() const;
   std::vector<HypothesisId> browser_rows() const;
 
@@ -87,14 +103,19 @@ class Viewer {
   int browser_page() const;  // hypotheses shown at the current size
   int world_canvas_size() const;  // the side of the canvas the world's map is drawn into, found once
   HelpView help_view(int width, int height) const;
+  /// What a drawing shows of the animat's next move, found once per drawing.
+  struct Ahead {
+    Next next;
+    std::vector<ValencedArc> path;
+  };
   void draw_title(Canvas& s) const;
-  void draw_map(Canvas& s, Rect r) const;
+  void draw_map(Canvas& s, Rect r, const Ahead& ahead) const;
   void draw_traces(Canvas& s, Rect r) const;
-  void draw_predictions(Canvas& s, Rect r) const;
-  void draw_path(Canvas& s, Rect r) const;
+  void draw_predictions(Canvas& s, Rect r, const Ahead& ahead) const;
+  void draw_path(Canvas& s, Rect r, const Ahead& ahead) const;
   void draw_goals(Canvas& s, Rect r) const;
   void draw_browser(Canvas& s, Rect r) const;
-  void draw_status(Canvas& s) const;
+  void draw_status(Canvas& s, const Ahead& ahead) const;
   void draw_help(Canvas& s) const;
   void draw_chooser(Canvas& s) const;
   void draw_prompt(Canvas& s) const;
@@ -102,7 +123,7 @@ class Viewer {
   Session& session_;
   int width_ = 100, height_ = 30;
   bool running_ = false;
-  std::optional<Step> seeking_;  // the agent step a g is on its way to
+  std::optional<Seek> seeking_;
   int speed_ = 1;  // events per tick
   bool show_map_ = true, show_traces_ = true, show_predictions_ = true, show_path_ = true,
        show_goals_ = true, big_browser_ = false;
@@ -113,11 +134,13 @@ class Viewer {
   int help_scroll_ = 0;  // first help line shown
   mutable int canvas_size_ = 0;  // world_canvas_size(), 0 until first asked
   Layer overlay_ = Layer::kNone;
-  PromptFor prompt_for_ = PromptFor::kJump;
+  PromptId prompt_for_ = PromptId::kJump;
   std::string prompt_;
   std::string chooser_filter_;
   int chooser_index_ = 0;
   double chooser_priority_ = 1.0;
+  std::string confirm_;                 // kConfirm: the question
+  std::function<void()> pending_;       // kConfirm: the action it is about
 };
 
 }  // namespace srse::viewer
