@@ -19,6 +19,13 @@ bench_management_exe = executable('srse-bench-management', 'bench_management.cpp
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
 benchmark('management', bench_management_exe, depends : world_plugins, timeout : 1800)
+# The viewer's back step on a long run (issue 21, item 15): ms per `b` after `g 55000` on the
+# aliased T-maze, the screen drawn after each press.
+bench_view_exe = executable('srse-bench-view', 'bench_view.cpp',
+  dependencies : [viewer_dep, benchmark_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+benchmark('view', bench_view_exe, depends : world_plugins, timeout : 1800)
 # The soak (bench/soak.cpp): 10^7 steps on a generated 256×256 maze (seconds in a release build), or with
 # --aliased on an aliased world with differentiation and a cap. Built here but registered nowhere: run
 # build-release/bench/srse-soak by hand.
