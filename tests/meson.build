@@ -154,9 +154,11 @@ foreach item : hardening3_items
        depends : [srse_exe, rewrite_header, metric_plugin] + world_plugins, timeout : 120)
 endforeach
 
+# About 20 s in a plain build, a minute and a half under ASan on a loaded machine: the bound is
+# for a hung viewer, not a speed (every tmux check waits for a state).
 test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
                                            meson.project_source_root()],
-     depends : [srse_exe] + world_plugins, timeout : 120, is_parallel : false)
+     depends : [srse_exe] + world_plugins, timeout : 300, is_parallel : false)
 
 # The plugin SDK: only the ABI symbols exported, the toolchain fingerprint checked, and the
 # out-of-tree example (examples/corridor-world) built from a staged install with pkg-config

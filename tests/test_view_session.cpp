@@ -42,6 +42,18 @@ void operator delete(void* p) noexcept {
 void operator delete[](void* p) noexcept { operator delete(p); }
 void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
+// The nothrow forms too (std::stable_sort's buffer): every form that frees with the delete
+// above must allocate with the new above (a sanitizer checks that they match).
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  try {
+    return operator new(n);
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { operator delete(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { operator delete(p); }
 
 namespace srse {
 namespace {
@@ -88,7 +100,7 @@ std::vector<std::uint64_t> forward_hashes(viewer::Session& s, std::size_t events
 
 TEST_CASE("stepping back and seeking through the kept states lands on the state running forward reached") {
   RunConfig run;
-  run.world_file = (test::source_dir() / "worlds" / "tolman-honzik-14-aliased.tmaze").string();
+  run.world_file = (test::source_dir() / "worlds" / "aliased-corridors.maze").string();
   run.seed = 3;
   run.trials = 1000;
   Params params;
