@@ -206,12 +206,13 @@ void Agent::create_hypotheses(Step n) {
 
 void Agent::check_choice(const char* who, std::optional<ResponseId> operator_command,
                          std::span<const ResponseId> available) const {
-  const std::string w = who;
-  if (!in_step_) throw std::logic_error(w + ": no perception to respond to");
+  // The message is built only when there is one: this runs at every step.
+  if (!in_step_) throw std::logic_error(std::string(who) + ": no perception to respond to");
   if (operator_command && *operator_command >= response_cost_.size())
-    throw std::out_of_range(w + ": operator response out of range");
+    throw std::out_of_range(std::string(who) + ": operator response out of range");
   for (ResponseId r : available)
-    if (r >= response_cost_.size()) throw std::out_of_range(w + ": available response out of range");
+    if (r >= response_cost_.size())
+      throw std::out_of_range(std::string(who) + ": available response out of range");
 }
 
 Decision Agent::select_response(std::optional<ResponseId> operator_command,
