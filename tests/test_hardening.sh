@@ -386,7 +386,9 @@ item9() {  # the viewer (its keys, layout and seeks are in tests/test_view.sh): 
   printf 'g type:100 enter space space b\n' >"$tmp/g2.keys"
   "$srse" view "$tmp/c.world" --plugin "$build/tests/bad_throws_in_act.so" --keys "$tmp/g2.keys" >"$tmp/screen" 2>"$tmp/err" \
     || fail "stepping after a plugin failure: $(cat "$tmp/err")"
-  grep -q " step 2 | " "$tmp/screen" || fail "after the failure the viewer cannot step back: $(tail -1 "$tmp/screen")"
+  # The viewer numbers steps as the model does (srse-view(1), DESCRIPTION): the act() of agent step 3
+  # failed at the viewer's step 2, and one step back is step 1.
+  grep -q " step 1 | .* | event 2/3 " "$tmp/screen" || fail "after the failure the viewer cannot step back: $(tail -1 "$tmp/screen")"
 }
 
 item10() {  # the documentation agrees with the behaviour
