@@ -16,7 +16,7 @@ bad_plugins = []
 foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
                'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty',
                'version_differs', 'counters_twice', 'pose_outside', 'time_backwards',
-               'wall_inverted']
+               'wall_inverted', 'abi_zero', 'abi1_no_version', 'abi1_untold']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
@@ -29,6 +29,13 @@ bad_plugins += shared_module('bad_cxx11_abi', 'plugins/abi_mismatch.cpp',
   name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
   link_args : world_plugin_link_args, link_depends : world_plugin_map,
   include_directories : public_inc, build_by_default : true)
+
+# ABI 1's grid-maze (tests/plugins/compat/abi1) against its own headers but with the copy-on-write
+# std::string: ABI 1 exports no toolchain fingerprint, so the loader reads it from the library's
+# symbols and refuses it (tests/test_compat.sh).
+bad_plugins += shared_module('bad_abi1_cxx11', 'plugins/compat/abi1/grid_maze.cpp', 'plugins/compat/abi1/maze_file.cpp',
+  cpp_args : ['-D_GLIBCXX_USE_CXX11_ABI=0'], name_prefix : '', gnu_symbol_visibility : 'hidden',
+  include_directories : include_directories('plugins/compat/abi1/old-sdk/include'), build_by_default : true)
 
 # A plugin whose info().tokens declares one name twice, which the host refuses (test_world_open).
 dup_tokens_plugin = shared_module('dup_tokens', 'plugins/dup_tokens.cpp',
@@ -61,6 +68,10 @@ foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignore
     include_directories : public_inc, dependencies : [boost_fs_dep],
     build_by_default : true)
 endforeach
+
+# Plugins of every earlier ABI, verbatim, built against today's headers and against their own
+# (tests/plugins/compat, tests/test_compat.sh).
+subdir('plugins/compat')
 
 unit_tests = {
   'rng' : ['test_rng.cpp'],
@@ -186,3 +197,9 @@ sweep_grid_exe = executable('test_sweep_grid', 'test_sweep.cpp',
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [io_dep])
 test('sweep-grid', sweep_grid_exe, timeout : 120)
+
+# Plugins of every earlier ABI, built against today's headers and their own: listed, checked and
+# run by today's srse (tests/test_compat.sh, srse-plugin(7) COMPATIBILITY).
+test('compat', find_program('bash'),
+     args : [files('test_compat.sh'), srse_exe.full_path(), meson.project_source_root(), meson.project_build_root()],
+     depends : [srse_exe] + compat_plugins + bad_plugins, timeout : 300)

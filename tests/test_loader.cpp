@@ -38,8 +38,10 @@ std::string load_error(const fs::path& file) {
 TEST_CASE("loader errors: each names the plugin and the failure") {
   using Catch::Matchers::Contains;
   const std::string mismatch = "ABI mismatch: plugin has " + std::to_string(kWorldAbi + 1000) +
-                               ", srse needs " + std::to_string(kWorldAbi);
-  CHECK(mismatch == "ABI mismatch: plugin has 1005, srse needs 5");  // ABI 5: geometry(), poses()
+                               ", srse loads 1 to " + std::to_string(kWorldAbi) +
+                               " (the plugin was built for a newer srse)";
+  // ABI 6: every ABI since the first loads (srse-plugin(7), COMPATIBILITY).
+  CHECK(mismatch == "ABI mismatch: plugin has 1006, srse loads 1 to 6 (the plugin was built for a newer srse)");
   const std::string toolchain = "toolchain mismatch: plugin built with " +
                                 std::string(SRSE_WORLD_TOOLCHAIN).replace(
                                     std::string(SRSE_WORLD_TOOLCHAIN).find("cxx11-abi=1"), 11,
@@ -53,6 +55,11 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
       {test::source_dir() / "tests" / "plugins" / "not_a_library.so", "not a shared library"},
       {bad("bad_no_abi"), "no srse_world_abi symbol"},
       {bad("bad_abi_mismatch"), mismatch},
+      {bad("bad_abi_zero"), "ABI mismatch: plugin has 0, srse loads 1 to 6"},
+      // ABI 1 did not require a version; a plugin without one is refused by name.
+      {bad("bad_abi1_no_version"), "no srse_world_version symbol (define the ABI symbols with SRSE_WORLD_PLUGIN)"},
+      // Nor a fingerprint: one read from symbols that tell nothing is refused.
+      {bad("bad_abi1_untold"), "toolchain mismatch: plugin built with stdlib=unknown compiler=gcc-"},
       {bad("bad_no_factory"), "factory srse_create_world missing"},
       {bad("bad_throws"), "plugin bad-throws: refusing to create a world"},
       {bad("bad_throws_int"), "plugin bad-throws-int: threw an unknown exception"},

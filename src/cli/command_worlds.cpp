@@ -27,7 +27,7 @@ struct WorldsCommand final : Command {
       try {
         auto plugin = Plugin::load(file);
         std::printf("%-16s %-10s abi %u  %s\n", plugin->name().c_str(),
-                    plugin->version().c_str(), kWorldAbi, file.c_str());
+                    plugin->version().c_str(), plugin->abi(), file.c_str());
       } catch (const PluginError& e) {
         ++bad;
         std::fprintf(stderr, "srse: %s\n", e.what());

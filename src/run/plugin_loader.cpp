@@ -17,6 +17,7 @@
 
 #include <boost/dll/shared_library.hpp>
 
+#include "run/world_compat.hpp"
 #include "srse/types.hpp"
 
 #ifndef SRSE_BUILD_PLUGIN_DIR
@@ -99,25 +100,51 @@ std::shared_ptr<Plugin> Plugin::load(const fs::path& file) {
     }
     throw PluginError(plugin_label(file) + ": cannot be loaded: " + why);
   }
-  // The ABI number first: nothing else in the library is trusted before it matches.
+  // The ABI number first: nothing else in the library is trusted before it is one this srse
+  // knows the layout of.
   if (!lib->has("srse_world_abi"))
     throw PluginError(plugin_label(file) + ": no srse_world_abi symbol (not an srse world plugin)");
   const std::uint32_t abi = lib->get<const std::uint32_t>("srse_world_abi");
-  if (abi != kWorldAbi)
-    throw PluginError(plugin_label(file) + ": ABI mismatch: plugin has " + std::to_string(abi) +
-                      ", srse needs " + std::to_string(kWorldAbi));
-  // Then the toolchain: std::string and exceptions must mean the same on both sides.
-  const std::string toolchain = exported_string(*lib, file, "srse_world_toolchain", 256);
+  if (abi < compat::kOldestWorldAbi || abi > kWorldAbi)
+    throw PluginError(plugin_label(file) + ": ABI mismatch: plugin has " + std::to_string(abi) + ", srse loads " +
+                      std::to_string(compat::kOldestWorldAbi) + " to " + std::to_string(kWorldAbi) +
+                      (abi > kWorldAbi ? " (the plugin was built for a newer srse)" : ""));
+  // Then the toolchain: std::string and exceptions must mean the same on both sides. ABI 1 and 2
+  // export no fingerprint; it is read from the library's symbols.
+  const std::string exported = abi >= 3 ? exported_string(*lib, file, "srse_world_toolchain", 256) : "";
+  const std::string toolchain = compat::effective_toolchain(abi, exported, file);
   if (!toolchain_compatible(toolchain, SRSE_WORLD_TOOLCHAIN))
     throw PluginError(plugin_label(file) + ": toolchain mismatch: plugin built with " + toolchain +
+                      (abi >= 3 ? std::string()
+                       : toolchain.find("cxx11-abi=") == std::string::npos && toolchain.find("libstdc++") != std::string::npos
+                           ? " (read from its symbols, which do not tell which std::string it uses: ABI " +
+                                 std::to_string(abi) + " exports no fingerprint; rebuild it)"
+                           : " (read from its symbols: ABI " + std::to_string(abi) + " exports no fingerprint)") +
                       ", srse with " + SRSE_WORLD_TOOLCHAIN);
   auto plugin = std::shared_ptr<Plugin>(new Plugin());
   plugin->version_ = exported_string(*lib, file, "srse_world_version", 64);
   if (!lib->has("srse_create_world"))
     throw PluginError(plugin_label(file) + ": factory srse_create_world missing");
+  // ABI 1 and 2 defined it with BOOST_DLL_ALIAS: a `const void*` holding the factory's address,
+  // the same 8 bytes as ABI 3's `WorldFactory* const`.
   plugin->factory_ = lib->get<WorldFactory* const>("srse_create_world");
   if (plugin->factory_ == nullptr)
     throw PluginError(plugin_label(file) + ": factory srse_create_world is a null pointer");
+  plugin->abi_ = abi;
+  if (abi >= 6 && lib->has("srse_world_parameters")) {
+    plugin->declares_parameters_ = true;
+    try {
+      ParamsFunction* const spec = lib->get<ParamsFunction* const>("srse_world_parameters");
+      if (spec == nullptr) throw std::runtime_error("srse_world_parameters is a null pointer");
+      const ParamSpec& declared = spec();
+      plugin->parameters_ = declared.params();
+      plugin->parameters_problem_ = declared.problem();
+    } catch (const std::exception& e) {
+      plugin->parameters_problem_ = std::string("srse_world_parameters() threw: ") + e.what();
+    } catch (...) {
+      plugin->parameters_problem_ = "srse_world_parameters() threw an unknown exception";
+    }
+  }
   plugin->path_ = file;
   plugin->name_ = name_of(file);
   plugin->toolchain_ = toolchain;
@@ -134,7 +161,7 @@ std::shared_ptr<World> Plugin::create(const WorldConfig& config) const {
   auto holder = std::make_shared<Holder>();
   holder->lib = lib_;
   try {
-    holder->world = factory_(config);
+    holder->world = compat::create_world(abi_, factory_, config);
   } catch (const std::exception& e) {
     // Plugins may name themselves already ("grid-maze: ..."); do not say it twice.
     const std::string what = e.what();

@@ -2,9 +2,10 @@
 //
 // A plugin is a shared module exporting the ABI symbols of srse/world.hpp. The loader checks that
 // the file is an ELF shared object, loads it with rtld_now | rtld_local, checks the ABI number
-// before touching anything else, then the toolchain fingerprint, then reads the version and the
-// factory. Every World it
-// creates holds the library, so the code cannot be unloaded while a world object lives.
+// before touching anything else (any ABI from compat::kOldestWorldAbi to kWorldAbi), then the
+// toolchain fingerprint, then reads the version, the factory and the declared parameters. Every
+// World it creates holds the library, so the code cannot be unloaded while a world object lives;
+// a world of an earlier ABI is called through an adapter (run/world_compat.hpp).
 //
 // Search order for a plugin named NAME (file NAME with '-' → '_' plus ".so"):
 //   each directory of $SRSE_PLUGIN_PATH (':'-separated); the build tree's plugin directory and
@@ -20,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "srse/params.hpp"
 #include "srse/world.hpp"
 
 namespace boost::dll {
@@ -37,7 +39,7 @@ class PluginError : public std::runtime_error {
 class Plugin {
  public:
   /// Loads the plugin at `file`. Throws PluginError: no such file, not a shared library, an ABI
-  /// symbol missing, ABI mismatch, toolchain mismatch.
+  /// symbol missing, an ABI this srse does not load, toolchain mismatch.
   static std::shared_ptr<Plugin> load(const std::filesystem::path& file);
 
   /// Creates a world; the world keeps this plugin's library loaded. A plugin that throws is
@@ -50,8 +52,19 @@ class Plugin {
   const std::string& name() const { return name_; }
   /// The exported srse_world_version.
   const std::string& version() const { return version_; }
-  /// The exported srse_world_toolchain (SRSE_WORLD_TOOLCHAIN when the plugin was built).
+  /// The toolchain fingerprint the plugin was checked with: its srse_world_toolchain (or, for ABI
+  /// 1 and 2, which export none, the one read from its symbols; compat::effective_toolchain).
   const std::string& toolchain() const { return toolchain_; }
+  /// The ABI the plugin was built for (its srse_world_abi).
+  std::uint32_t abi() const { return abi_; }
+  /// The parameters it declares (srse_world_parameters, srse/params.hpp); empty when it declares
+  /// none, as every plugin before ABI 6 does.
+  const std::vector<ParamInfo>& parameters() const { return parameters_; }
+  /// Whether it exports srse_world_parameters.
+  bool declares_parameters() const { return declares_parameters_; }
+  /// Why its declared parameters are wrong (ParamSpec::problem, or what their function threw),
+  /// or "".
+  const std::string& parameters_problem() const { return parameters_problem_; }
 
  private:
   Plugin() = default;
@@ -59,6 +72,10 @@ class Plugin {
   std::string name_;
   std::string version_;
   std::string toolchain_;
+  std::uint32_t abi_ = 0;
+  std::vector<ParamInfo> parameters_;
+  bool declares_parameters_ = false;
+  std::string parameters_problem_;
   std::shared_ptr<boost::dll::shared_library> lib_;
   WorldFactory* factory_ = nullptr;
 };

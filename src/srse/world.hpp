@@ -1,45 +1,37 @@
 // srse/world.hpp — the world plugin ABI (srse-plugin(7)).
 //
-// A world plugin is a shared module that exports exactly these four symbols (the ABI symbols):
-//   extern "C" const std::uint32_t srse_world_abi;          (must equal kWorldAbi)
+// A world plugin is a shared module that exports these symbols (the ABI symbols):
+//   extern "C" const std::uint32_t srse_world_abi;          (kWorldAbi when it was built)
 //   extern "C" const char srse_world_toolchain[];          (SRSE_WORLD_TOOLCHAIN, checked next)
 //   extern "C" const char srse_world_version[];            (the plugin's version)
 //   extern "C" srse::WorldFactory* const srse_create_world;  (the factory)
-// Use SRSE_WORLD_PLUGIN(factory, "1.0.0") once in the plugin to define all four, and fill
+// and, optionally, the parameters it declares (SRSE_WORLD_PARAMETERS, <srse/params.hpp>).
+// Use SRSE_WORLD_PLUGIN(factory, "1.0.0") once in the plugin to define the four, and fill
 // WorldInfo::version from srse_world_version, so the version is written once. The host checks
 // the ABI number before it touches anything else, then the toolchain fingerprint, loads with
 // rtld_now | rtld_local, and keeps the library loaded while any World object from it lives.
 // Building with `pkg-config --cflags --libs srse-world` hides every other symbol.
 //
-// The interface is small and entirely pure virtual: a plugin author implements every function;
-// nothing defaults to "not implemented".
+// Compatibility (srse-plugin(7), COMPATIBILITY): a plugin built for any ABI from 1 on loads, and
+// its source builds unchanged against this header. The core of World, the nine functions of
+// ABI 1, is pure virtual and frozen. Everything added since is optional: legal_responses()
+// (ABI 2), counters() (ABI 4), geometry() and poses() (ABI 5) are virtual functions with the
+// host's default, in the places of the vtable their ABI gave them; and from ABI 6 on, every new
+// capability is a separately named and versioned interface that a world offers through
+// capability() (CAPABILITIES below), so World itself never changes again. The host calls a
+// plugin of an earlier ABI through an adapter that knows that ABI's vtable (src/run/world_compat).
 //
-// ABI 2 (from 1) added legal_responses(): the responses available now, an action mask like
-// Gymnasium's or OpenSpiel's legal actions. A world with no notion of availability lists every
-// response, and then behaves exactly as an ABI-1 world did. Acting on a response that is in range
-// but not available is defined (the world does what it documents; act() does not throw).
-//
-// ABI 3 (from 2) added the toolchain fingerprint, made srse_world_version required and the
-// factory a plain exported pointer (no Boost in this header), and gave World and WorldError
-// default visibility. The World interface itself is unchanged.
-//
-// ABI 4 (from 3) added counters(): named counts of the current trial that the agent does not
-// perceive (Gymnasium's `info`), such as the errors (entries into culs) of Tolman and Honzik's
-// maze. It is pure virtual like every other function: a world with nothing to count clears the
-// vector, one line, and the compiler tells every plugin author that the function exists.
-//
-// ABI 5 (from 4) added geometry() and poses(): a world whose robot moves in the plane (the
-// ir-robot world) describes its map in metres and reports where the robot was at every
-// integration tick, for `srse run --trajectory` and its plot. A world with no such geometry
-// (grid-maze, tmaze) leaves Geometry empty and clears the poses: two lines. Overlay gained the
-// window of the drawing the viewer shows (view_x, view_y, view_w, view_h), so that a world can
-// keep a panel of its own in view; a world that draws no such panel ignores it.
+// History. ABI 2 added legal_responses() (between act and done); ABI 3 the toolchain fingerprint,
+// the factory as a plain pointer (no Boost in this header), default visibility of World and
+// WorldError; ABI 4 counters() (after done); ABI 5 geometry() and poses() (after render) and
+// Overlay's view window; ABI 6 made those four non-pure and appended capability().
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -78,9 +70,10 @@
 
 namespace srse {
 
-/// Bumped whenever anything in this header changes layout or meaning, or the exported symbols
-/// change (srse-plugin(7), COMPATIBILITY).
-inline constexpr std::uint32_t kWorldAbi = 5;
+/// The ABI this header declares. It was bumped whenever World's virtual functions, a type's
+/// layout or an ABI symbol changed (1 to 6); from ABI 6 on, World and the types below are frozen
+/// and new capabilities do not bump it (srse-plugin(7), COMPATIBILITY).
+inline constexpr std::uint32_t kWorldAbi = 6;
 
 struct ResponseInfo {
   std::string name;   ///< e.g. "N"
@@ -176,6 +169,12 @@ class SRSE_WORLD_EXPORT WorldError : public std::runtime_error {
 };
 
 /// A world's mutable state plus its immutable description. Not copyable; one per animat.
+///
+/// The nine pure virtual functions are ABI 1's, the frozen core every world implements. The
+/// other virtual functions are optional: each has the host's default, which is exactly what a
+/// world of an ABI without it did. The order of the virtual functions is the vtable of ABI 5 and
+/// 6 and never changes: nothing is inserted, removed or reordered, and nothing is appended
+/// either — a new capability is an interface offered through capability().
 class SRSE_WORLD_EXPORT World {
  public:
   virtual ~World() = default;
@@ -188,22 +187,28 @@ class SRSE_WORLD_EXPORT World {
   /// A response in range that legal_responses() does not list must not throw: the world does
   /// what it documents for it (grid-maze: the robot stays where it is).
   virtual void act(std::uint32_t response) = 0;
-  /// Replaces the contents of `responses` with the responses available now: ascending, unique,
-  /// each < info().responses.size(), and not empty while !done(). A function of the state alone
-  /// (the same after load() of a save(), and for two worlds in the same state). A world with no
-  /// notion of availability lists every response (0 .. n-1), and then behaves exactly as an
-  /// ABI-1 world did. The host's default exploration draws only among these; see srse-plugin(7).
-  virtual void legal_responses(std::vector<std::uint32_t>& responses) const = 0;
+  /// Optional (ABI 2): replaces the contents of `responses` with the responses available now:
+  /// ascending, unique, each < info().responses.size(), and not empty while !done(). A function
+  /// of the state alone (the same after load() of a save(), and for two worlds in the same
+  /// state). The default, a world with no notion of availability, lists every response
+  /// (0 .. n-1). The host's default exploration draws only among these; see srse-plugin(7).
+  virtual void legal_responses(std::vector<std::uint32_t>& responses) const {
+    responses.clear();
+    const auto n = static_cast<std::uint32_t>(info().responses.size());
+    for (std::uint32_t r = 0; r < n; ++r) responses.push_back(r);
+  }
   /// True once the trial is over (the robot is at the end location).
   virtual bool done() const = 0;
-  /// Replaces the contents of `counters` with the world's named counts of the current trial:
-  /// measures of the robot's behaviour that the agent does not perceive, such as "errors"
-  /// (entries into culs; srse experiment tolman-honzik reads it at the end of every trial).
-  /// Names are non-empty, unique and without control characters, and a world always lists the
-  /// same names in the same order. Values are a function of the state alone (the same after
-  /// load() of a save()); reset(seed) sets them to the start of a trial (for a count, 0). Does
-  /// not throw. A world with nothing to count clears the vector.
-  virtual void counters(std::vector<std::pair<std::string, std::uint64_t>>& counters) const = 0;
+  /// Optional (ABI 4): replaces the contents of `counters` with the world's named counts of the
+  /// current trial: measures of the robot's behaviour that the agent does not perceive, such as
+  /// "errors" (entries into culs; srse experiment tolman-honzik reads it at the end of every
+  /// trial). Names are non-empty, unique and without control characters, and a world always
+  /// lists the same names in the same order. Values are a function of the state alone (the same
+  /// after load() of a save()); reset(seed) sets them to the start of a trial (for a count, 0).
+  /// Does not throw. The default, a world with nothing to count, clears the vector.
+  virtual void counters(std::vector<std::pair<std::string, std::uint64_t>>& counters) const {
+    counters.clear();
+  }
   /// The full mutable state as bytes, and back. load() throws WorldError on bad bytes and then
   /// leaves the state unchanged.
   virtual std::vector<std::uint8_t> save() const = 0;
@@ -212,15 +217,87 @@ class SRSE_WORLD_EXPORT World {
   virtual std::uint64_t state_hash() const = 0;
   /// Draws the world, the robot and the overlay into the canvas (the viewer's map panel).
   virtual void render(Canvas& canvas, const Overlay& overlay) const = 0;
-  /// Replaces `geometry` with the world's map in metres (ABI 5); a world without metric geometry
-  /// assigns Geometry{}. The same on every call. Does not throw.
-  virtual void geometry(Geometry& geometry) const = 0;
-  /// Replaces the contents of `poses` with where the robot was since the last reset(), act() or
-  /// load() (ABI 5): after reset() or load(), the one pose it is at; after act(), one pose per
-  /// integration tick of that response, oldest first, the last where it stopped. t never
-  /// decreases within a trial, and every pose lies in the geometry's extent. A world without
-  /// metric geometry clears the vector. Does not throw.
-  virtual void poses(std::vector<Pose>& poses) const = 0;
+  /// Optional (ABI 5): replaces `geometry` with the world's map in metres. The same on every
+  /// call. Does not throw. The default, a world without metric geometry, assigns Geometry{}.
+  virtual void geometry(Geometry& geometry) const { geometry = Geometry{}; }
+  /// Optional (ABI 5): replaces the contents of `poses` with where the robot was since the last
+  /// reset(), act() or load(): after reset() or load(), the one pose it is at; after act(), one
+  /// pose per integration tick of that response, oldest first, the last where it stopped. t
+  /// never decreases within a trial, and every pose lies in the geometry's extent. Does not
+  /// throw. The default, a world without metric geometry, clears the vector.
+  virtual void poses(std::vector<Pose>& poses) const { poses.clear(); }
+  /// Optional (ABI 6): the capability interface named `name` (a capability's kName, e.g.
+  /// TrueState::kName) if this world offers it, else nullptr; see CAPABILITIES below. A query:
+  /// it changes nothing, and gives the same answer for the life of the object. Implement it
+  /// with srse::offer. The default offers nothing.
+  virtual void* capability(std::string_view name) {
+    (void)name;
+    return nullptr;
+  }
+};
+
+// ---- Capabilities (srse-plugin(7), CAPABILITIES) -------------------------------------------
+//
+// A capability is an interface a world may offer beside World: an abstract class with a
+// static constexpr std::string_view kName that carries its version ("srse.true-state/1"), whose
+// virtual functions never change once released. A new version of a capability is a new
+// interface with a new name; a world may offer the old beside it. A world that does not offer
+// one gets the host's documented default for it. The world derives from the interface and
+// answers capability() with srse::offer:
+//
+//   class Maze final : public srse::World, public srse::TrueState {
+//     void* capability(std::string_view name) override { return srse::offer<srse::TrueState>(this, name); }
+//     ...
+//   };
+//
+// The host asks with srse::find_capability<srse::TrueState>(world), nullptr when absent.
+
+/// The capability `name` of `world` if it is one of `Capabilities`, each of which `world`
+/// derives from; nullptr otherwise.
+template <class... Capabilities, class Self>
+void* offer(Self* world, std::string_view name) {
+  void* found = nullptr;
+  (void)((name == Capabilities::kName && (found = static_cast<Capabilities*>(world)) != nullptr) || ...);
+  return found;
+}
+
+/// The capability C of a world (C::kName), or nullptr if the world does not offer it.
+template <class C>
+C* find_capability(World& world) {
+  return static_cast<C*>(world.capability(C::kName));
+}
+template <class C>
+const C* find_capability(const World& world) {
+  return static_cast<const C*>(const_cast<World&>(world).capability(C::kName));  // a query
+}
+
+/// The true state (capability "srse.true-state/1"): what the world's state is, for analysis
+/// only — the agent never sees it. Experiments search the shortest route through the world's
+/// states by it, and count which route an animat took, on worlds whose perception is aliased
+/// (several states, one observation); a host may enumerate the world's states from the start
+/// with save(), load(), act() and key() (srse-plugin(7), TRUE STATE). Every function is a
+/// function of the state alone (the same after load() of a save(), and for two worlds in the
+/// same state), const, and does not throw.
+class SRSE_WORLD_EXPORT TrueState {
+ public:
+  static constexpr std::string_view kName = "srse.true-state/1";
+  /// Replaces the contents of `key` with the key of the state: two states with equal keys give
+  /// the same observation, mask and done(), and each response takes both to states with equal
+  /// keys — except for what the world draws from its own random stream, which the key leaves
+  /// out (sensor noise, a slip), and counts that decide nothing of that (steps, errors, time),
+  /// which it leaves out too. Not empty.
+  virtual void key(std::vector<std::uint8_t>& key) const = 0;
+  /// Replaces the contents of `names` with the names of the routes of the world (the labels of
+  /// its world file), in a fixed order, the same in every state; empty for a world without
+  /// routes. Names are non-empty, unique and without control characters.
+  virtual void route_names(std::vector<std::string>& names) const = 0;
+  /// The route the state lies on: an index into route_names(), or kNoRoute (0xffffffff) where
+  /// it lies on none (the start, a shared alley, the end).
+  virtual std::uint32_t route() const = 0;
+  static constexpr std::uint32_t kNoRoute = 0xffffffffu;
+
+ protected:
+  ~TrueState() = default;
 };
 
 using WorldFactory = std::unique_ptr<World>(const WorldConfig&);

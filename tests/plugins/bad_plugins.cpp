@@ -19,7 +19,8 @@ namespace {
 
 #if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
     defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS) || defined(BAD_COUNTERS_TWICE) || \
-    defined(BAD_POSE_OUTSIDE) || defined(BAD_TIME_BACKWARDS) || defined(BAD_WALL_INVERTED)
+    defined(BAD_POSE_OUTSIDE) || defined(BAD_TIME_BACKWARDS) || defined(BAD_WALL_INVERTED) || \
+    defined(BAD_ABI1_NO_VERSION)
 #define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
 // response: act() throws, observe() reports a token the world never declared, or
@@ -34,6 +35,8 @@ class BadCorridor final : public srse::World {
     info_.name = "bad-corridor";
 #if defined(BAD_VERSION_DIFFERS)
     info_.version = "0.0.2";
+#elif defined(BAD_ABI1_NO_VERSION)
+    info_.version = "0.0.1";  // it exports none
 #else
     info_.version = srse_world_version;
 #endif
@@ -63,7 +66,7 @@ class BadCorridor final : public srse::World {
 #endif
   }
   void act(std::uint32_t r) override {
-    if (r > 1) throw srse::WorldError("no such response");
+    if (r > 1) throw srse::WorldError(std::string("no such response"));  // refers to std::string
     ++acts_;
 #if defined(BAD_THROWS_IN_ACT)
     if (acts_ == 3) throw srse::WorldError("the robot fell over");
@@ -133,6 +136,19 @@ class BadCorridor final : public srse::World {
 extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
 #elif defined(BAD_ABI_MISMATCH)
 extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi + 1000;
+extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
+#elif defined(BAD_ABI_ZERO)
+extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = 0;
+extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
+#elif defined(BAD_ABI1_NO_VERSION)
+// ABI 1 did not require srse_world_version; a plugin that defined its factory by hand without it
+// is refused (srse-plugin(7), COMPATIBILITY). Its symbols tell its toolchain, as ABI 1's must.
+extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = 1;
+extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
+#elif defined(BAD_ABI1_UNTOLD)
+// An ABI-1 plugin whose symbols do not tell which std::string it was built with.
+extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = 1;
+extern "C" SRSE_WORLD_EXPORT const char srse_world_version[] = "0.0.1";
 extern "C" SRSE_WORLD_EXPORT ::srse::WorldFactory* const srse_create_world = &create_world;
 #elif defined(BAD_NO_FACTORY)
 extern "C" SRSE_WORLD_EXPORT const std::uint32_t srse_world_abi = ::srse::kWorldAbi;

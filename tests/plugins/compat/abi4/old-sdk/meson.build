@@ -1,0 +1,5 @@
+# The counting test plugin against ABI 4's headers and version script.
+compat_plugins += shared_module('counting', '../counting_plugin.cpp',
+  name_prefix : '', gnu_symbol_visibility : 'inlineshidden', include_directories : include_directories('include'),
+  link_args : ['-Wl,--version-script=' + (meson.current_source_dir() / 'world-plugin.map'), '-Wl,--exclude-libs,ALL'],
+  link_depends : files('world-plugin.map'), build_by_default : true)
