@@ -68,6 +68,12 @@ subdir('src/viewer')
 subdir('src/cli')
 subdir('man')
 subdir('tests')
+# Each plugin's own tests, beside it (plugins/NAME/tests/), built like the others of tests/.
+foreach dir : world_plugin_dirs
+  if import('fs').is_file('plugins' / dir / 'tests' / 'meson.build')
+    subdir('plugins' / dir / 'tests')
+  endif
+endforeach
 benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))
 if benchmark_dep.found()
   subdir('bench')
@@ -80,6 +86,9 @@ sdk_headers = [
   'src/srse/types.hpp',
   'src/srse/rng.hpp',
   'src/srse/world_file.hpp',
+  'src/srse/params.hpp',
+  'src/srse/grid_file.hpp',
+  'src/srse/saved_bytes.hpp',
   version_hpp,
 ]
 install_headers(sdk_headers, subdir : 'srse')
@@ -97,7 +106,7 @@ pkg.generate(
   name : 'srse-world',
   filebase : 'srse-world',
   description : 'Build srse world plugins: <srse/world.hpp>, <srse/types.hpp>, <srse/rng.hpp>, ' +
-                '<srse/world_file.hpp> ' +
+                '<srse/world_file.hpp>, <srse/params.hpp>, <srse/grid_file.hpp>, <srse/saved_bytes.hpp> ' +
                 '(C++20; rng.hpp also needs pcg_random.hpp from libpcg-cpp-dev, which has no .pc)',
   url : 'man:srse-plugin(7)',
   # Hidden visibility and the version script: a plugin exports the ABI symbols only. No fused

@@ -10,6 +10,9 @@ plugin_kwargs = {
   'install_dir' : plugin_install_dir,
 }
 world_plugins = []
-subdir('grid_maze')
-subdir('tmaze')
-subdir('ir_robot')
+# Each folder holds one plugin, its header, and its own tests in tests/ (subdir'ed from the
+# top-level meson.build once the test helpers exist), with conformance.params there.
+world_plugin_dirs = ['grid_maze', 'tmaze', 'ir_robot']
+foreach dir : world_plugin_dirs
+  subdir(dir)
+endforeach

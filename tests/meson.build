@@ -78,7 +78,6 @@ unit_tests = {
   'model' : ['test_model.cpp'],
   'next_decision' : ['test_next_decision.cpp'],
   'dpm' : ['test_dpm.cpp'],
-  'maze' : ['test_maze.cpp', '../plugins/grid_maze/grid_maze.cpp'],
   'loader' : ['test_loader.cpp'],
   'conformance' : ['test_conformance.cpp'],
   'determinism' : ['test_determinism.cpp'],
@@ -94,19 +93,25 @@ unit_tests = {
   'world_file' : ['test_world_file.cpp'],
   'world_open' : ['test_world_open.cpp'],
   'world_calls' : ['test_world_calls.cpp'],
-  'tmaze' : ['test_tmaze.cpp', '../plugins/tmaze/tmaze.cpp'],
-  'ir_robot' : ['test_ir_robot.cpp', '../plugins/ir_robot/ir_robot.cpp'],
   'ir_robot_latent' : ['test_ir_robot_latent.cpp'],
 }
+# What every unit test is built and run with; a plugin's own tests (plugins/NAME/tests/meson.build,
+# subdir'ed from the top-level meson.build after this file) use the same.
+unit_test_kwargs = {
+  'cpp_args' : test_args,
+  'link_with' : catch_main,
+  'dependencies' : [check_dep, run_dep, io_dep, cereal_dep, json_dep],
+}
+unit_test_inc = [public_inc, include_directories('.')]
+# Shipped replays name their world file relative to the source root.
+unit_test_run_kwargs = {
+  'depends' : world_plugins + bad_plugins + [dup_tokens_plugin, counting_plugin, metric_plugin, srse_exe],
+  'timeout' : 300,
+  'workdir' : meson.project_source_root(),
+}
 foreach name, sources : unit_tests
-  exe = executable('test_' + name, sources,
-    cpp_args : test_args,
-    include_directories : [public_inc, include_directories('../plugins/grid_maze', '../plugins/tmaze', '../plugins/ir_robot')],
-    link_with : [catch_main, grid_maze_parser, tmaze_parser],
-    dependencies : [check_dep, run_dep, io_dep, cereal_dep, json_dep])
-  # Shipped replays name their world file relative to the source root.
-  test(name, exe, depends : world_plugins + bad_plugins + [dup_tokens_plugin, counting_plugin, metric_plugin, srse_exe], timeout : 300,
-       workdir : meson.project_source_root())
+  exe = executable('test_' + name, sources, include_directories : unit_test_inc, kwargs : unit_test_kwargs)
+  test(name, exe, kwargs : unit_test_run_kwargs)
 endforeach
 
 # The viewer's drawn path against the agent's choice: the one unit test that draws screens.

@@ -11,23 +11,26 @@ build=$4
 
 abi_symbols="srse_create_world srse_world_abi srse_world_toolchain srse_world_version"
 
-# exports_only_abi FILE: its defined dynamic symbols are exactly the ABI symbols.
+# exports_only_abi FILE [srse_world_parameters]: its defined dynamic symbols are exactly the ABI
+# symbols, and srse_world_parameters when it is named (a plugin that declares its parameters).
 exports_only_abi() {
-  local got
+  local got want
   got=$(nm -D --defined-only "$1" | awk '{print $NF}' | sort | tr '\n' ' ')
-  if [ "$got" = "$abi_symbols " ]; then
-    ok "$1 exports the $(echo $abi_symbols | wc -w) ABI symbols only"
+  want=$(echo $abi_symbols ${2:-} | tr ' ' '\n' | sort | tr '\n' ' ')
+  if [ "$got" = "$want" ]; then
+    ok "$1 exports the $(echo $want | wc -w) ABI symbols only"
   else
-    fail "$1 exports $(echo $got | wc -w) symbols, not the ABI symbols only: $got"
+    fail "$1 exports $(echo $got | wc -w) symbols, not the ABI symbols only ($want): $got"
   fi
 }
 
 symbols() {  # every in-tree plugin (plugins/ and the conforming test plugins)
   local n=0
-  for so in $(find "$build/plugins" -name '*.so' | sort) "$build/tests/bad_cxx11_abi.so"; do
-    exports_only_abi "$so"
+  for so in $(find "$build/plugins" -name '*.so' | sort); do
+    exports_only_abi "$so" srse_world_parameters  # every in-tree plugin declares its parameters
     n=$((n + 1))
   done
+  exports_only_abi "$build/tests/bad_cxx11_abi.so"
   [ "$n" -ge 2 ] || fail "found only $n plugins under $build/plugins"
 }
 

@@ -2,29 +2,19 @@
 #include "grid_maze.hpp"
 
 #include <array>
-#include <cstring>
 #include <map>
 #include <string_view>
 #include <utility>
 
+#include <srse/saved_bytes.hpp>
+
 namespace srse {
 namespace {
 
-constexpr std::array<char, 4> kMagic = {'G', 'M', 'Z', '1'};
+constexpr std::string_view kMagic = "GMZ1";
 constexpr std::array<const char*, 4> kResponseNames = {"N", "E", "S", "W"};
 constexpr std::array<int, 4> kDeltaRow = {-1, 0, 1, 0};
 constexpr std::array<int, 4> kDeltaCol = {0, 1, 0, -1};
-
-// Saved bytes are little-endian whatever the host, so a checkpoint moves between machines.
-void put_le(std::vector<std::uint8_t>& out, std::uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-
-std::uint64_t get_le(const std::vector<std::uint8_t>& in, std::size_t at, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v |= std::uint64_t{in[at + static_cast<std::size_t>(i)]} << (8 * i);
-  return v;
-}
 
 [[noreturn]] void fail(const std::string& reason) {
   throw WorldError(std::string(GridMazeWorld::kPluginName) + ": " + reason);
@@ -32,32 +22,67 @@ std::uint64_t get_le(const std::vector<std::uint8_t>& in, std::size_t at, int by
 
 }  // namespace
 
+namespace maze {
+
+const ParamSpec& parameters() {
+  static const ParamSpec spec(GridMazeWorld::kPluginName, {
+      choice_param("mask", {"walls", "none"}, "none",
+                   "the responses available: walls, the moves that do not run into a wall or off the grid; "
+                   "none, all four (the file's 'mask:' line, else none)",
+                   ParamInfo::kBoth),
+      choice_param("perception", {"place", "walls"}, "place",
+                   "what the robot perceives on a cell: place, its location (loc:ROW,COL); walls, which of "
+                   "its sides are walls (walls:N-S-, aliased) (the file's 'perception:' line, else place)",
+                   ParamInfo::kBoth),
+  });
+  return spec;
+}
+
+Mask mask_of(const ParamValues& v) { return v.text("mask") == "walls" ? Mask::kWalls : Mask::kNone; }
+Perception perception_of(const ParamValues& v) {
+  return v.text("perception") == "walls" ? Perception::kWalls : Perception::kPlace;
+}
+
+namespace {
+
+GridFormat format() {
+  GridFormat f;
+  f.plugins = {GridMazeWorld::kPluginName};
+  f.max_bytes = kMaxFileBytes;
+  return f;
+}
+
+// The settings a file's header gave.
+MazeFile with_settings(MazeFile m) {
+  m.mask = mask_of(m.values);
+  m.perception = perception_of(m.values);
+  return m;
+}
+
+}  // namespace
+
+MazeFile parse_maze(std::string_view text, const std::string& filename) {
+  MazeFile m;
+  m.values = parameters().defaults();
+  static_cast<GridFile&>(m) = parse_grid_file(text, filename, format(), parameters(), m.values);
+  return with_settings(std::move(m));
+}
+
+MazeFile load_maze(const std::string& path) { return parse_maze(read_world_text(path, kMaxFileBytes), path); }
+
+}  // namespace maze
+
 GridMazeWorld::GridMazeWorld(const WorldConfig& config)
     : GridMazeWorld(maze::load_maze(config.world_file), config) {}
 
 GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
-    : maze_(std::move(maze)),
-      seed_(config.seed),
-      mask_(maze_.mask),
-      perception_(maze_.perception) {
-  // Two parameters, mask and perception; a misspelt key must not silently run the wrong
-  // experiment.
-  bool mask_given = false, perception_given = false;
-  for (const auto& [key, value] : config.params) {
-    if (key != "mask" && key != "perception") fail("unknown parameter '" + key + "'");
-    bool& given = key == "mask" ? mask_given : perception_given;
-    if (given) fail("parameter '" + key + "' given twice");
-    given = true;
-    if (key == "mask") {
-      const auto mask = maze::parse_mask(value);
-      if (!mask) fail("parameter mask: '" + value + "' is not walls or none");
-      mask_ = *mask;
-    } else {
-      const auto perception = maze::parse_perception(value);
-      if (!perception) fail("parameter perception: '" + value + "' is not place or walls");
-      perception_ = *perception;
-    }
-  }
+    : maze_(std::move(maze)), seed_(config.seed) {
+  // The file's header set the values; a parameter overrides it, and a misspelt key must not
+  // silently run the wrong experiment.
+  ParamValues values = maze_.values;
+  maze::parameters().read_params(values, config.params);
+  mask_ = maze::mask_of(values);
+  perception_ = maze::perception_of(values);
 
   info_.name = kPluginName;
   info_.version = srse_world_version;  // SRSE_WORLD_PLUGIN below: the version, written once
@@ -148,35 +173,28 @@ void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const
 }
 
 std::vector<std::uint8_t> GridMazeWorld::save() const {
-  std::vector<std::uint8_t> out(kMagic.begin(), kMagic.end());
-  out.reserve(kSavedSize);
-  put_le(out, static_cast<std::uint32_t>(row_), 4);
-  put_le(out, static_cast<std::uint32_t>(col_), 4);
-  put_le(out, steps_, 8);
-  return out;
+  return ByteWriter(kMagic).u32(static_cast<std::uint32_t>(row_)).u32(static_cast<std::uint32_t>(col_)).u64(steps_).bytes();
 }
 
 void GridMazeWorld::load(const std::vector<std::uint8_t>& bytes) {
   // Everything is checked before anything is assigned: a rejected image leaves the world as it
   // was (srse-plugin(7), load()).
-  if (bytes.size() != kSavedSize) {
-    fail("saved state has " + std::to_string(bytes.size()) + " bytes, expected " +
-         std::to_string(kSavedSize));
-  }
-  if (std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0) {
-    fail("saved state does not start with the magic 'GMZ1'");
-  }
-  const std::uint64_t row = get_le(bytes, 4, 4);
-  const std::uint64_t col = get_le(bytes, 8, 4);
-  if (row >= static_cast<std::uint64_t>(maze_.rows) ||
-      col >= static_cast<std::uint64_t>(maze_.cols) ||
-      !maze_.is_open(static_cast<int>(row), static_cast<int>(col))) {
-    fail("saved state puts the robot at row " + std::to_string(row) + ", column " +
-         std::to_string(col) + ", which is not an open cell of maze '" + maze_.name + "'");
-  }
+  ByteReader in(bytes, std::string(kPluginName) + ": saved state");
+  in.size(kSavedSize);
+  in.magic(kMagic);
+  const std::uint32_t row = in.u32(), col = in.u32();
+  const std::uint64_t steps = in.u64();
+  if (row >= std::uint32_t(maze_.rows) || col >= std::uint32_t(maze_.cols) ||
+      !maze_.is_open(static_cast<int>(row), static_cast<int>(col)))
+    in.fail("puts the robot at row " + std::to_string(row) + ", column " + std::to_string(col) +
+            ", which is not an open cell of maze '" + maze_.name + "'");
   row_ = static_cast<int>(row);
   col_ = static_cast<int>(col);
-  steps_ = get_le(bytes, 12, 8);
+  steps_ = steps;
+}
+
+void GridMazeWorld::key(std::vector<std::uint8_t>& key) const {
+  key = ByteWriter().u32(static_cast<std::uint32_t>(row_)).u32(static_cast<std::uint32_t>(col_)).bytes();
 }
 
 std::uint64_t GridMazeWorld::state_hash() const {
@@ -220,3 +238,4 @@ std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
 }  // namespace srse
 
 SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.2.0")
+SRSE_WORLD_PARAMETERS(srse::maze::parameters)

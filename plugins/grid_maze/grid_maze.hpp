@@ -28,12 +28,14 @@
 // Acting on an unlisted response is what it always was: the robot stays where it is, and the
 // step counts. The setting is configuration, not state: it is neither saved nor hashed.
 //
-// Parameters (WorldConfig::params): `mask=walls|none` and `perception=place|walls`, which
-// override the file's `mask:` and `perception:` header lines. A bad value is rejected with
-// `grid-maze: parameter mask: 'X' is not walls or none` (`... perception: 'X' is not place or
-// walls`), a repeated key with `grid-maze: parameter 'KEY' given twice`, and any other key with
-// `grid-maze: unknown parameter 'KEY'`. The world has no randomness; the seed is kept only so
-// the world behaves like every other plugin.
+// Parameters (maze::parameters(), the SDK's srse/params.hpp): `mask=walls|none` and
+// `perception=place|walls`, each also a header line of the file, which the parameter overrides.
+// The spec refuses a bad value (`grid-maze: parameter mask: 'X' is not walls or none`), a
+// repeated key and any other key with the SDK's standard messages. The world has no
+// randomness; the seed is kept only so the world behaves like every other plugin.
+//
+// True state (the capability srse::TrueState): the key is the robot's cell (row and column as
+// u32 little-endian), whatever it perceives there; no routes.
 //
 // The latent-learning maze, worlds/latent-33.maze (33 locations; 9 steps from S to G up the
 // middle, 13 by the right arm, 17 by the left arm; the three share the alley into G; its header
@@ -62,17 +64,57 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include <srse/grid_file.hpp>
+#include <srse/params.hpp>
 #include <srse/types.hpp>
 #include <srse/world.hpp>
 
-#include "maze_file.hpp"
-
 namespace srse {
 
-class GridMazeWorld : public World {
+namespace maze {
+
+/// The `.maze` format (srse-maze(5)) as grid-maze reads it: srse/grid_file.hpp's grid, with the
+/// header keys of its parameters. What breaks it is a WorldError `file:line:col: reason`.
+inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;  // 1 MiB
+
+/// Which responses the world lists as available (World::legal_responses): every one (kNone), or
+/// only those that do not move into a wall or off the grid (kWalls).
+enum class Mask { kNone, kWalls };
+
+/// What the robot perceives on a cell (World::observe): its location (kPlace, one token per cell),
+/// or which of its four sides are walls (kWalls, one token per wall configuration; `end` on the
+/// end location).
+enum class Perception { kPlace, kWalls };
+
+/// grid-maze's parameters: mask and perception, each also a header key of its files.
+const ParamSpec& parameters();
+
+/// A maze file: the grid, and the parameter values its header lines set.
+struct MazeFile : GridFile {
+  ParamValues values;                          ///< of parameters(), as the header sets them
+  Mask mask = Mask::kNone;                     ///< the `mask` header, kNone when absent
+  Perception perception = Perception::kPlace;  ///< the `perception` header, kPlace when absent
+};
+
+/// The mask and the perception a set of values of parameters() says.
+Mask mask_of(const ParamValues& values);
+Perception perception_of(const ParamValues& values);
+
+/// Parses the text of a maze file. `filename` is used only in error messages. Throws
+/// srse::WorldError (`filename:line:col: reason`) if the text breaks a rule of the format.
+MazeFile parse_maze(std::string_view text, const std::string& filename);
+
+/// Reads and parses the file at `path`. A file that cannot be opened or read throws
+/// srse::WorldError `path: cannot open: <strerror text>`; parse errors as parse_maze.
+MazeFile load_maze(const std::string& path);
+
+}  // namespace maze
+
+class GridMazeWorld : public World, public TrueState {
  public:
   static constexpr const char* kPluginName = "grid-maze";
   /// Response indices, in the order of info().responses.
@@ -99,12 +141,6 @@ class GridMazeWorld : public World {
   /// Under mask walls, the directions whose cell is open (all four on a cell with none); under
   /// mask none, all four.
   void legal_responses(std::vector<std::uint32_t>& responses) const override;
-  /// None: a grid maze has no culs or other counted events (srse-plugin(7), counters()).
-  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
-  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
-  void counters(std::vector<std::pair<std::string, std::uint64_t>>& counters) const override {
-    counters.clear();
-  }
   std::vector<std::uint8_t> save() const override;
   /// Rejects (WorldError, state unchanged) bytes of the wrong size or magic, or a robot cell
   /// outside the grid or on a wall.
@@ -116,6 +152,11 @@ class GridMazeWorld : public World {
   /// token (under walls perception a token has all the cells of its configuration), and '@' on
   /// the robot last. Token indices out of range are ignored; so are cells outside the canvas.
   void render(Canvas& canvas, const Overlay& overlay) const override;
+  void* capability(std::string_view name) override { return offer<TrueState>(this, name); }
+  /// TrueState: the robot's cell; no routes.
+  void key(std::vector<std::uint8_t>& key) const override;
+  void route_names(std::vector<std::string>& names) const override { names.clear(); }
+  std::uint32_t route() const override { return kNoRoute; }
 
   const maze::MazeFile& maze() const { return maze_; }
   int robot_row() const { return row_; }

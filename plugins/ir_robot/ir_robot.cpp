@@ -3,19 +3,17 @@
 #include "ir_robot.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
-#include <optional>
 #include <string_view>
 #include <utility>
+
+#include <srse/saved_bytes.hpp>
 
 namespace srse {
 namespace {
 
-constexpr std::array<char, 4> kMagic = {'I', 'R', 'B', '1'};
 constexpr std::array<const char*, 4> kResponseNames = {"N", "E", "S", "W"};
 constexpr std::array<const char*, 4> kSectorNames = {"N", "E", "S", "W"};
 constexpr std::array<const char*, 3> kLevelNames = {"near", "far", "none"};
@@ -36,25 +34,6 @@ constexpr double kBrakeShare = 0.8;      // of kMaxAccel, planned for braking
 
 [[noreturn]] void fail(const std::string& reason) {
   throw WorldError(std::string(IrRobotWorld::kPluginName) + ": " + reason);
-}
-
-void put_le(std::vector<std::uint8_t>& out, std::uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-std::uint64_t get_le(const std::vector<std::uint8_t>& in, std::size_t at, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v |= std::uint64_t{in[at + static_cast<std::size_t>(i)]} << (8 * i);
-  return v;
-}
-std::uint64_t bits_of(double d) {
-  std::uint64_t b;
-  std::memcpy(&b, &d, sizeof b);
-  return b;
-}
-double double_of(std::uint64_t b) {
-  double d;
-  std::memcpy(&d, &b, sizeof d);
-  return d;
 }
 
 double clamp_abs(double v, double limit) { return std::clamp(v, -limit, limit); }
@@ -94,25 +73,6 @@ const SensorDirections& sensor_directions() {
   return d;
 }
 
-// A parameter value as a finite double in [lo, hi].
-double parse_number(const std::string& key, const std::string& value, double lo, double hi,
-                    const char* range) {
-  double v = 0;
-  const char* end = value.data() + value.size();
-  const auto [p, ec] = std::from_chars(value.data(), end, v);
-  if (ec != std::errc{} || p != end || !std::isfinite(v))
-    fail("parameter " + key + ": '" + value + "' is not a number");
-  if (v < lo || v > hi)
-    fail("parameter " + key + ": " + value + " is outside " + range);
-  return v;
-}
-
-bool parse_on_off(const std::string& key, const std::string& value) {
-  if (value == "on") return true;
-  if (value == "off") return false;
-  fail("parameter " + key + ": '" + value + "' is not on or off");
-}
-
 }  // namespace
 
 void cos_sin_deg(double degrees, double& c, double& s) {
@@ -148,49 +108,52 @@ void cos_sin_deg(double degrees, double& c, double& s) {
   }
 }
 
-IrRobotWorld::IrRobotWorld(const WorldConfig& config)
-    : IrRobotWorld(maze::load_maze(config.world_file), config) {}
+const ParamSpec& IrRobotWorld::parameters() {
+  static const ParamSpec spec(kPluginName, {
+      real_param("cell_size", 0.6, 1.5, "m", "1", "the side of a maze cell"),
+      real_param("dt", 0.01, 0.2, "s", "0.1", "the integration tick, a whole number of milliseconds"),
+      real_param("noise", 0, 0.05, "m", "0", "the IR readings' uniform noise, drawn from the world's stream"),
+      on_off_param("place", "", "place tokens loc:ROW,COL (default on, off for a file that says 'perception: walls')"),
+      on_off_param("ir", "", "the IR sector tokens ir:D:near|far|none (default on exactly when place is off)"),
+      choice_param("mask", {"walls", "none"}, "walls",
+                   "the responses available: walls, the directions the IR reads open; none, all four "
+                   "(the file's 'mask:' line, else walls)",
+                   ParamInfo::kBoth),
+      choice_param("perception", {"place", "walls"}, "place",
+                   "the file's 'perception:' line (srse-maze(5)): walls makes place off by default", ParamInfo::kHeader),
+  });
+  return spec;
+}
 
-IrRobotWorld::IrRobotWorld(maze::MazeFile maze, const WorldConfig& config) : maze_(std::move(maze)) {
-  // The file's `mask:` line, if it has one, else the IR mask; a parameter overrides both.
-  bool mask_in_file = false;
-  for (const auto& [key, value] : maze_.header) mask_in_file = mask_in_file || key == "mask";
-  mask_ = !mask_in_file || maze_.mask == maze::Mask::kWalls;
+IrRobotWorld::Maze IrRobotWorld::parse_maze(std::string_view text, const std::string& filename) {
+  GridFormat format;
+  format.plugins = {"grid-maze"};  // it reads grid-maze's files (srse-robot(7))
+  Maze m;
+  m.values = parameters().defaults();
+  static_cast<GridFile&>(m) = parse_grid_file(text, filename, format, parameters(), m.values);
+  return m;
+}
+
+IrRobotWorld::IrRobotWorld(const WorldConfig& config)
+    : IrRobotWorld(parse_maze(read_world_text(config.world_file), config.world_file), config) {}
+
+IrRobotWorld::IrRobotWorld(Maze maze, const WorldConfig& config) : maze_(std::move(maze)) {
+  ParamValues values = maze_.values;  // the file's mask: and perception: lines
+  parameters().read_params(values, config.params);
+  cell_ = values.real("cell_size");
+  const double dt = values.real("dt");
+  const double ms = std::floor(dt * 1000.0 + 0.5);
+  if (std::fabs(dt * 1000.0 - ms) > 1e-9) fail("parameter dt: " + values.text("dt") + " is not a whole number of milliseconds");
+  dt_ms_ = static_cast<std::uint32_t>(ms);
+  noise_ = values.real("noise");
+  mask_ = values.text("mask") == "walls";
   // A file that says `perception: walls` means its places are not to be recognised: by default
   // the robot has no place tokens there (and so perceives by IR); `place=` overrides it.
-  place_ = maze_.perception == maze::Perception::kPlace;
-  std::vector<std::string> seen;
-  std::optional<bool> ir_given;
-  for (const auto& [key, value] : config.params) {
-    if (std::find(kParameters.begin(), kParameters.end(), key) == kParameters.end())
-      fail("unknown parameter '" + key + "'");
-    if (std::find(seen.begin(), seen.end(), key) != seen.end())
-      fail("parameter '" + key + "' given twice");
-    seen.push_back(key);
-    if (key == "cell_size") {
-      cell_ = parse_number(key, value, 0.6, 1.5, "[0.6, 1.5] m");
-    } else if (key == "dt") {
-      const double dt = parse_number(key, value, 0.01, 0.2, "[0.01, 0.2] s");
-      const double ms = std::floor(dt * 1000.0 + 0.5);
-      if (std::fabs(dt * 1000.0 - ms) > 1e-9)
-        fail("parameter dt: " + value + " is not a whole number of milliseconds");
-      dt_ms_ = static_cast<std::uint32_t>(ms);
-    } else if (key == "noise") {
-      noise_ = parse_number(key, value, 0.0, 0.05, "[0, 0.05] m");
-    } else if (key == "place") {
-      place_ = parse_on_off(key, value);
-    } else if (key == "ir") {
-      ir_given = parse_on_off(key, value);
-    } else {
-      const auto m = maze::parse_mask(value);
-      if (!m) fail("parameter mask: '" + value + "' is not walls or none");
-      mask_ = *m == maze::Mask::kWalls;
-    }
-  }
+  place_ = values.given("place") ? values.on("place") : values.text("perception") == "place";
   dt_ = dt_ms_ / 1000.0;
   // The IR tokens are perceived by default only without place recognition (srse-robot(7),
   // TOKENS: with both, location-independent IR signs enter the policy map).
-  ir_ = ir_given.value_or(!place_);
+  ir_ = values.given("ir") ? values.on("ir") : !place_;
   if (!place_ && !ir_) fail("parameters place=off and ir=off leave the robot nothing to perceive of where it is");
 
   info_.name = kPluginName;
@@ -456,47 +419,34 @@ void IrRobotWorld::counters(std::vector<std::pair<std::string, std::uint64_t>>& 
 }
 
 std::vector<std::uint8_t> IrRobotWorld::save() const {
-  std::vector<std::uint8_t> out(kMagic.begin(), kMagic.end());
-  out.reserve(kSavedSize);
-  put_le(out, rng_.raw_state(), 8);
-  put_le(out, rng_.raw_increment(), 8);
-  for (const double d : {x_, y_, heading_, v_, omega_}) put_le(out, bits_of(d), 8);
-  put_le(out, ticks_, 8);
-  put_le(out, bumps_, 8);
-  put_le(out, responses_, 8);
-  out.push_back(bumped_ ? 1 : 0);
-  for (const double r : readings_) put_le(out, bits_of(r), 8);
-  return out;
+  ByteWriter out("IRB1");
+  out.u64(rng_.raw_state()).u64(rng_.raw_increment());
+  for (const double d : {x_, y_, heading_, v_, omega_}) out.f64(d);
+  out.u64(ticks_).u64(bumps_).u64(responses_).u8(bumped_ ? 1 : 0);
+  for (const double r : readings_) out.f64(r);
+  return std::move(out).bytes();
 }
 
 void IrRobotWorld::load(const std::vector<std::uint8_t>& bytes) {
-  if (bytes.size() != kSavedSize)
-    fail("saved state has " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(kSavedSize));
-  if (std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0)
-    fail("saved state does not start with the magic 'IRB1'");
-  std::size_t at = 4;
-  const auto u64 = [&] {
-    const std::uint64_t v = get_le(bytes, at, 8);
-    at += 8;
-    return v;
-  };
-  const std::uint64_t state = u64(), inc = u64();
-  const double x = double_of(u64()), y = double_of(u64()), h = double_of(u64());
-  const double v = double_of(u64()), w = double_of(u64());
-  const std::uint64_t ticks = u64(), bumps = u64(), responses = u64();
-  const std::uint8_t flag = bytes[at++];
+  ByteReader in(bytes, std::string(kPluginName) + ": saved state");
+  in.size(kSavedSize);
+  in.magic("IRB1");
+  const std::uint64_t state = in.u64(), inc = in.u64();
+  const double x = in.f64(), y = in.f64(), h = in.f64(), v = in.f64(), w = in.f64();
+  const std::uint64_t ticks = in.u64(), bumps = in.u64(), responses = in.u64();
+  const std::uint8_t flag = in.u8();
   std::array<double, kSensors> readings{};
-  for (double& r : readings) r = double_of(u64());
+  for (double& r : readings) r = in.f64();
   // Everything is checked before anything is assigned.
   if (!(x > 0.0 && x < geometry_.width && y > 0.0 && y < geometry_.height) || !(clearance_at(x, y) >= 0.0))
-    fail("saved state puts the robot where the disc overlaps a wall or leaves the map of maze '" + maze_.name + "'");
+    in.fail("puts the robot where the disc overlaps a wall or leaves the map of maze '" + maze_.name + "'");
   if (!(h >= 0.0 && h < 360.0) || !(std::fabs(v) <= kMaxSpeed) || !(std::fabs(w) <= kMaxTurn))
-    fail("saved state has a heading outside [0, 360) or a speed above the robot's limits");
-  if (flag > 1) fail("saved state has a bump flag that is neither 0 nor 1");
+    in.fail("has a heading outside [0, 360) or a speed above the robot's limits");
+  if (flag > 1) in.fail("has a bump flag that is neither 0 nor 1");
   for (const double r : readings)
-    if (!(r >= 0.0 && r <= kRange)) fail("saved state has an IR reading outside [0, 0.6] m");
+    if (!(r >= 0.0 && r <= kRange)) in.fail("has an IR reading outside [0, 0.6] m");
   if (ticks > (std::uint64_t{1} << 53) || bumps > responses)
-    fail("saved state has more bumps than responses, or an impossible tick count");
+    in.fail("has more bumps than responses, or an impossible tick count");
   rng_.set_raw(state, inc);
   x_ = x, y_ = y, heading_ = h, v_ = v, omega_ = w;
   ticks_ = ticks, bumps_ = bumps, responses_ = responses;
@@ -505,6 +455,13 @@ void IrRobotWorld::load(const std::vector<std::uint8_t>& bytes) {
   poses_.clear();
   tick_log_.clear();
   record_pose();
+}
+
+void IrRobotWorld::key(std::vector<std::uint8_t>& key) const {
+  ByteWriter out;
+  for (const double d : {x_, y_, heading_, v_, omega_}) out.f64(d);
+  out.u8(bumped_ ? 1 : 0);
+  key = std::move(out).bytes();
 }
 
 std::uint64_t IrRobotWorld::state_hash() const {
@@ -627,3 +584,4 @@ std::unique_ptr<World> create_ir_robot(const WorldConfig& config) {
 }  // namespace srse
 
 SRSE_WORLD_PLUGIN(srse::create_ir_robot, "1.1.0")
+SRSE_WORLD_PARAMETERS(srse::IrRobotWorld::parameters)

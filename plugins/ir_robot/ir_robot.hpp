@@ -1,6 +1,7 @@
 // ir_robot/ir_robot.hpp — the ir-robot world plugin (plugin name "ir-robot"), srse-robot(7).
 //
-// A Nomad 200-like robot in the maze of a `.maze` file (grid_maze/maze_file.hpp, srse-maze(5)):
+// A Nomad 200-like robot in the maze of a `.maze` file (read with the SDK's srse/grid_file.hpp, as
+// grid-maze reads it; srse-maze(5)):
 // the '#' cells are walls, squares of `cell_size` metres. The robot is a disc of radius 0.225 m
 // with a synchro-drive (it translates along its heading and turns in place; translation
 // <= 0.61 m/s, rotation <= 60 deg/s, accelerations <= 0.5 m/s^2 and 120 deg/s^2), 16 infrared
@@ -19,6 +20,12 @@
 // (place=off only) `end`, perceived on the end cell. See srse-robot(7) for the thresholds.
 // place defaults to on, or to off for a file whose header says `perception: walls`.
 //
+// Parameters (parameters(), srse/params.hpp; srse-robot(7) PARAMETERS): cell_size, dt, noise,
+// place, ir and mask (also the file's `mask:` line, else walls); the file's `perception:` line
+// is read too. True state (srse::TrueState): the key is the pose and the bump flag (x, y,
+// heading, v, omega as bit patterns), not the IR readings, whose noise is drawn from the world's
+// stream, nor the counts; no routes.
+//
 // Exact reproducibility: the loop uses only + - * / and sqrt. The heading is kept in degrees;
 // its unit vector comes from a Taylor polynomial on the angle reduced to [-45, 45] degrees, and
 // the sensors' directions from constants built with sqrt alone (k * 22.5 degrees).
@@ -32,23 +39,30 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include <srse/grid_file.hpp>
+#include <srse/params.hpp>
 #include <srse/rng.hpp>
 #include <srse/types.hpp>
 #include <srse/world.hpp>
 
-#include "maze_file.hpp"
-
 namespace srse {
 
-class IrRobotWorld : public World {
+class IrRobotWorld : public World, public TrueState {
  public:
   static constexpr const char* kPluginName = "ir-robot";
   static constexpr std::uint32_t kNorth = 0, kEast = 1, kSouth = 2, kWest = 3;
   static constexpr int kSensors = 16;
-  /// Every parameter key (WorldConfig::params), as srse-robot(7) lists them.
-  static constexpr std::array<const char*, 6> kParameters = {"cell_size", "dt", "noise", "place", "ir", "mask"};
+  /// Every parameter (WorldConfig::params and the file's header keys), as srse-robot(7) lists them.
+  static const ParamSpec& parameters();
+  /// A `.maze` file as ir-robot reads it: the grid, and the values its header lines set.
+  struct Maze : GridFile {
+    ParamValues values;  ///< of parameters()
+  };
+  /// Parses the text of a `.maze` file (WorldError `file:line:col: reason`).
+  static Maze parse_maze(std::string_view text, const std::string& filename);
   // The Nomad 200-like base (srse-robot(7), MODEL).
   static constexpr double kRadius = 0.225;         ///< m
   static constexpr double kMaxSpeed = 0.61;        ///< m/s
@@ -67,7 +81,7 @@ class IrRobotWorld : public World {
   };
 
   explicit IrRobotWorld(const WorldConfig& config);
-  IrRobotWorld(maze::MazeFile maze, const WorldConfig& config);
+  IrRobotWorld(Maze maze, const WorldConfig& config);
 
   const WorldInfo& info() const override { return info_; }
   void reset(std::uint64_t seed) override;
@@ -82,9 +96,13 @@ class IrRobotWorld : public World {
   void render(Canvas& canvas, const Overlay& overlay) const override;
   void geometry(Geometry& geometry) const override { geometry = geometry_; }
   void poses(std::vector<Pose>& poses) const override { poses = poses_; }
+  void* capability(std::string_view name) override { return offer<TrueState>(this, name); }
+  void key(std::vector<std::uint8_t>& key) const override;
+  void route_names(std::vector<std::string>& names) const override { names.clear(); }
+  std::uint32_t route() const override { return kNoRoute; }
 
   // For tests and the benchmark.
-  const maze::MazeFile& maze() const { return maze_; }
+  const Maze& maze() const { return maze_; }
   double cell_size() const { return cell_; }
   double dt() const { return dt_; }
   double x() const { return x_; }
@@ -118,7 +136,7 @@ class IrRobotWorld : public World {
   int sensor_towards(std::uint32_t direction) const;
   std::uint32_t sector_level(std::uint32_t direction) const;  // 0 near, 1 far, 2 none
 
-  maze::MazeFile maze_;
+  Maze maze_;
   WorldInfo info_;
   Geometry geometry_;
   std::vector<std::uint32_t> token_of_cell_;

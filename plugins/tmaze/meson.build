@@ -1,5 +1,2 @@
-# The .tmaze parser and layout are a static library so that tests/test_tmaze.cpp can use them
-# without loading the plugin.
-tmaze_parser = static_library('tmaze_parser', 'tmaze_file.cpp',
-  include_directories : public_inc, pic : true, gnu_symbol_visibility : 'inlineshidden')
-world_plugins += shared_module('tmaze', 'tmaze.cpp', link_with : tmaze_parser, kwargs : plugin_kwargs)
+# The tmaze world (tmaze.hpp, srse-tmaze(5)): the `.tmaze` format and its layout in tmaze_file.cpp.
+world_plugins += shared_module('tmaze', 'tmaze.cpp', 'tmaze_file.cpp', kwargs : plugin_kwargs)

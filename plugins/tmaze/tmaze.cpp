@@ -3,7 +3,10 @@
 
 #include <array>
 #include <deque>
+#include <string_view>
 #include <utility>
+
+#include <srse/saved_bytes.hpp>
 
 namespace srse {
 namespace {
@@ -12,7 +15,7 @@ using tmaze::Kind;
 using tmaze::Place;
 
 constexpr std::array<const char*, 4> kResponseNames = {"forward", "left", "right", "turn-about"};
-constexpr char kMagic[4] = {'T', 'M', 'Z', '1'};
+constexpr std::string_view kMagic = "TMZ1";
 constexpr char kHeadingLetter[] = "NESW";
 constexpr char kRobotGlyph[] = "^>v<";
 constexpr int kDx[] = {0, 1, 0, -1};
@@ -31,13 +34,6 @@ constexpr std::array<const char*, kAliasedCount> kAliasedNames = {
   throw WorldError(std::string(TMazeWorld::kPluginName) + ": " + reason);
 }
 
-// The little-endian integer of `bytes` bytes at `at` (saved state is little-endian everywhere).
-std::uint64_t read_le(const std::vector<std::uint8_t>& in, std::size_t at, std::size_t bytes) {
-  std::uint64_t v = 0;
-  for (std::size_t i = bytes; i-- > 0;) v = (v << 8) | in[at + i];
-  return v;
-}
-
 bool is_cul(Kind k) { return k == Kind::kCul || k == Kind::kCulEnd; }
 
 }  // namespace
@@ -46,16 +42,11 @@ TMazeWorld::TMazeWorld(const WorldConfig& config) : TMazeWorld(tmaze::load_tmaze
 
 TMazeWorld::TMazeWorld(tmaze::TMazeFile file, const WorldConfig& config)
     : file_(std::move(file)), perception_(file_.perception), seed_(config.seed) {
-  // One parameter, perception; a misspelt key must not silently run another experiment.
-  bool given = false;
-  for (const auto& [key, value] : config.params) {
-    if (key != "perception") fail("unknown parameter '" + key + "'");
-    if (given) fail("parameter 'perception' given twice");
-    const auto p = tmaze::parse_perception(value);
-    if (!p) fail("parameter perception: '" + value + "' is not distinct or aliased");
-    perception_ = *p;
-    given = true;
-  }
+  // One parameter, perception, over the file's line; a misspelt key must not silently run
+  // another experiment.
+  ParamValues values = file_.values;
+  tmaze::parameters().read_params(values, config.params);
+  perception_ = *tmaze::parse_perception(values.text("perception"));
   info_.name = kPluginName;
   info_.version = srse_world_version;  // SRSE_WORLD_PLUGIN below: the version, written once
   info_.world_name = file_.name;
@@ -189,36 +180,35 @@ void TMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
 }
 
 std::vector<std::uint8_t> TMazeWorld::save() const {
-  std::vector<std::uint8_t> out(std::begin(kMagic), std::end(kMagic));
-  out.reserve(kSavedSize);
-  const auto put = [&](std::uint64_t v, int bytes) {
-    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-  };
-  put(static_cast<std::uint32_t>(place_), 4);
-  put(static_cast<std::uint32_t>(heading_), 4);
-  put(steps_, 8);
-  put(cul_entries_, 8);
-  return out;
+  return ByteWriter(kMagic)
+      .u32(static_cast<std::uint32_t>(place_))
+      .u32(static_cast<std::uint32_t>(heading_))
+      .u64(steps_)
+      .u64(cul_entries_)
+      .bytes();
 }
 
 void TMazeWorld::load(const std::vector<std::uint8_t>& bytes) {
   // Everything is checked before anything is assigned: a refused image leaves the state as it was.
-  if (bytes.size() != kSavedSize)
-    fail("saved state has " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(kSavedSize));
-  if (!std::equal(std::begin(kMagic), std::end(kMagic), bytes.begin()))
-    fail("saved state does not start with the magic 'TMZ1'");
-  const std::uint64_t place = read_le(bytes, 4, 4), heading = read_le(bytes, 8, 4);
-  const std::uint64_t steps = read_le(bytes, 12, 8), entries = read_le(bytes, 20, 8);
+  ByteReader in(bytes, std::string(kPluginName) + ": saved state");
+  in.size(kSavedSize);
+  in.magic(kMagic);
+  const std::uint32_t place = in.u32(), heading = in.u32();
+  const std::uint64_t steps = in.u64(), entries = in.u64();
   if (place >= layout().places.size() || heading >= 4 ||
       place_token(static_cast<int>(place), static_cast<int>(heading)) == kNone)
-    fail("saved state puts the animal at place " + std::to_string(place) + " heading " + std::to_string(heading) +
-         ", where it cannot be in maze '" + file_.name + "'");
+    in.fail("puts the animal at place " + std::to_string(place) + " heading " + std::to_string(heading) +
+            ", where it cannot be in maze '" + file_.name + "'");
   if (entries > steps)
-    fail("saved state counts " + std::to_string(entries) + " cul entries in " + std::to_string(steps) + " steps");
+    in.fail("counts " + std::to_string(entries) + " cul entries in " + std::to_string(steps) + " steps");
   place_ = static_cast<int>(place);
   heading_ = static_cast<int>(heading);
   steps_ = steps;
   cul_entries_ = entries;
+}
+
+void TMazeWorld::key(std::vector<std::uint8_t>& key) const {
+  key = ByteWriter().u32(static_cast<std::uint32_t>(place_)).u32(static_cast<std::uint32_t>(heading_)).bytes();
 }
 
 std::uint64_t TMazeWorld::state_hash() const {
@@ -291,3 +281,4 @@ std::unique_ptr<World> create_tmaze(const WorldConfig& config) { return std::mak
 }  // namespace srse
 
 SRSE_WORLD_PLUGIN(srse::create_tmaze, "1.0.0")
+SRSE_WORLD_PARAMETERS(srse::tmaze::parameters)

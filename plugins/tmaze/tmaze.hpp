@@ -23,9 +23,12 @@
 //   aliased   place kind `alley` | `junction` | `cul-end`, `door` where a door is on one of the
 //             place's passages, and the senses `open-`/`blocked-` `ahead`, `left`, `right`
 //             (open exactly when that response is available); `end` alone at the end
-// Parameters: `perception=distinct|aliased`; a bad value, a repeated key or any other key is
-// refused with one line (`tmaze: parameter perception: 'x' is not distinct or aliased`, `tmaze:
-// parameter 'perception' given twice`, `tmaze: unknown parameter 'KEY'`). No randomness.
+// Parameters (tmaze::parameters(), the SDK's srse/params.hpp): `perception=distinct|aliased`, over
+// the file's line; a bad value, a repeated key or any other key is refused with the standard
+// messages (`tmaze: parameter perception: 'x' is not distinct or aliased`, `tmaze: parameter
+// 'perception' given twice`, `tmaze: unknown parameter 'KEY'`). No randomness. True state
+// (srse::TrueState): the key is the place and heading (u32 each, little-endian); no routes (the
+// maze has one way to the end).
 //
 // Errors (Tolman and Honzik's measure): cul_entries() counts the steps of this trial that took
 // the animal from a junction into its cul's first place; reset() zeroes it. It is part of the
@@ -38,6 +41,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <srse/types.hpp>
@@ -47,7 +51,7 @@
 
 namespace srse {
 
-class TMazeWorld : public World {
+class TMazeWorld : public World, public TrueState {
  public:
   static constexpr const char* kPluginName = "tmaze";
   static constexpr std::uint32_t kForward = 0, kLeft = 1, kRight = 2, kTurnAbout = 3;
@@ -63,8 +67,6 @@ class TMazeWorld : public World {
   bool done() const override { return place_ == layout().end; }
   /// errors: entries into culs in this trial (srse-tmaze(5), ERRORS), what `srse experiment
   /// tolman-honzik` reports; steps: responses since the last reset.
-  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
-  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{"errors", cul_entries_}, {"steps", steps_}};
   }
@@ -76,6 +78,10 @@ class TMazeWorld : public World {
   /// an east-west passage) or '-', 'S' the start, 'G' the end; then '*' on the places of path
   /// tokens, 'g' on goal tokens, and the animal as '^', '>', 'v' or '<' by its heading.
   void render(Canvas& canvas, const Overlay& overlay) const override;
+  void* capability(std::string_view name) override { return offer<TrueState>(this, name); }
+  void key(std::vector<std::uint8_t>& key) const override;
+  void route_names(std::vector<std::string>& names) const override { names.clear(); }
+  std::uint32_t route() const override { return kNoRoute; }
 
   // Not part of the ABI: for tests and the Tolman-Honzik experiment.
   /// Entries into a cul in this trial (the errors of Tolman and Honzik; srse-tmaze(5)).

@@ -2,10 +2,7 @@
 #include "tmaze_file.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <fstream>
-#include <iterator>
-#include <system_error>
+#include <cstdint>
 
 #include <srse/world.hpp>
 #include <srse/world_file.hpp>
@@ -13,38 +10,11 @@
 namespace srse::tmaze {
 namespace {
 
-const std::vector<std::string> kAllowedKeys = {"name",        "plugin",    "description", "perception",
-                                               "start-alley", "end-alley", "stem",        "arm",
-                                               "cul",         "door"};
 constexpr std::string_view kPluginName = "tmaze";
-
-// The lowest value of a length key: a stem may be empty, an arm or a cul has a place.
-int min_length(std::string_view key) { return (key == "arm" || key == "cul") ? 1 : 0; }
-
-// A whole number in [lo, kMaxLength], or nullopt.
-std::optional<int> parse_length(std::string_view text, int lo) {
-  if (text.empty() || text.size() > 2) return std::nullopt;
-  int v = 0;
-  for (char c : text) {
-    if (c < '0' || c > '9') return std::nullopt;
-    v = v * 10 + (c - '0');
-  }
-  if (v < lo || v > kMaxLength) return std::nullopt;
-  return v;
-}
-
-std::string length_rule(std::string_view key, std::string_view value) {
-  return std::string(key) + " must be a whole number from " + std::to_string(min_length(key)) +
-         " to " + std::to_string(kMaxLength) + ", not '" + std::string(value) + "'";
-}
-
-std::string door_rule(std::string_view value) {
-  return "door must be 'junction', 'arm-end' or 'none', not '" + std::string(value) + "'";
-}
 
 class TMazeParser {
  public:
-  explicit TMazeParser(const WorldFileReader& reader) : reader_(reader) {}
+  explicit TMazeParser(const WorldFileReader& reader) : reader_(reader) { file_.values = parameters().defaults(); }
   void read_header_line(const HeaderLine& h);
   void read_line(std::string_view line, int line_no);
   TMazeFile finish();
@@ -52,38 +22,37 @@ class TMazeParser {
  private:
   void read_field(Unit& unit, std::string_view field, int line_no, int col, std::vector<std::string>& seen);
   void check_drawing(const Unit& unit);
+  void take_header();
   [[noreturn]] void fail(int line, int col, const std::string& reason) const { reader_.fail(line, col, reason); }
 
   const WorldFileReader& reader_;
   TMazeFile file_;
   Unit defaults_;
+  bool header_taken_ = false;
 };
 
+// Keys, duplicates and control characters were checked by the reader, the parameters' values by
+// their declaration (parameters()).
 void TMazeParser::read_header_line(const HeaderLine& h) {
-  const std::string& v = h.value;
-  if (h.key == "name") {
-    if (v.empty()) reader_.fail_value(h, "empty value for header key 'name'");
-    file_.name = v;
-  } else if (h.key == "plugin") {
-    if (v != kPluginName) reader_.fail_value(h, "plugin must be 'tmaze', not '" + v + "'");
-  } else if (h.key == "perception") {
-    const auto p = parse_perception(v);
-    if (!p) reader_.fail_value(h, "perception must be 'distinct' or 'aliased', not '" + v + "'");
-    file_.perception = *p;
-  } else if (h.key == "door") {
-    const auto d = parse_door(v);
-    if (!d) reader_.fail_value(h, door_rule(v));
-    defaults_.door = *d;
-  } else if (h.key != "description") {  // a length: start-alley, end-alley, stem, arm, cul
-    const auto n = parse_length(v, min_length(h.key));
-    if (!n) reader_.fail_value(h, length_rule(h.key, v));
-    if (h.key == "start-alley") file_.start_alley = *n;
-    if (h.key == "end-alley") file_.end_alley = *n;
-    if (h.key == "stem") defaults_.stem = *n;
-    if (h.key == "arm") defaults_.arm = *n;
-    if (h.key == "cul") defaults_.cul = *n;
-  }
-  file_.header.emplace_back(h.key, v);
+  if (h.key == "name" && h.value.empty()) reader_.fail_value(h, "empty value for header key 'name'");
+  if (h.key == "name") file_.name = h.value;
+  if (h.key == "plugin" && h.value != kPluginName) reader_.fail_value(h, "plugin must be 'tmaze', not '" + h.value + "'");
+  parameters().read_header(file_.values, h, reader_);
+  file_.header.emplace_back(h.key, h.value);
+}
+
+// The header is over: its values become the defaults of every unit.
+void TMazeParser::take_header() {
+  if (header_taken_) return;
+  header_taken_ = true;
+  const ParamValues& v = file_.values;
+  file_.perception = v.text("perception") == "aliased" ? Perception::kAliased : Perception::kDistinct;
+  file_.start_alley = static_cast<int>(v.integer("start-alley"));
+  file_.end_alley = static_cast<int>(v.integer("end-alley"));
+  defaults_.stem = static_cast<int>(v.integer("stem"));
+  defaults_.arm = static_cast<int>(v.integer("arm"));
+  defaults_.cul = static_cast<int>(v.integer("cul"));
+  defaults_.door = *parse_door(v.text("door"));
 }
 
 void TMazeParser::read_field(Unit& unit, std::string_view field, int line_no, int col,
@@ -99,15 +68,16 @@ void TMazeParser::read_field(Unit& unit, std::string_view field, int line_no, in
     fail(line_no, col, "unit field '" + key + "' given twice");
   seen.push_back(key);
   const int value_col = col + static_cast<int>(eq) + 1;
+  // A unit's field takes the values its header key does, with the same message.
+  if (const std::string why = params::header_problem(*parameters().find(key), value); !why.empty())
+    fail(line_no, value_col, why);
   if (key == "door") {
-    const auto d = parse_door(value);
-    if (!d) fail(line_no, value_col, door_rule(value));
-    unit.door = *d;
+    unit.door = *parse_door(value);
     return;
   }
-  const auto n = parse_length(value, min_length(key));
-  if (!n) fail(line_no, value_col, length_rule(key, value));
-  (key == "stem" ? unit.stem : key == "arm" ? unit.arm : unit.cul) = *n;
+  std::int64_t n = 0;
+  params::parse_integer(value, n);
+  (key == "stem" ? unit.stem : key == "arm" ? unit.arm : unit.cul) = static_cast<int>(n);
 }
 
 void TMazeParser::read_line(std::string_view line, int line_no) {
@@ -120,6 +90,7 @@ void TMazeParser::read_line(std::string_view line, int line_no) {
     if (c < 0x20 || c >= 0x7f)
       fail(line_no, static_cast<int>(i) + 1, "unexpected character " + world_file::describe_char(c) + " in a unit line");
   }
+  take_header();
   if (static_cast<int>(file_.units.size()) >= kMaxUnits)
     fail(line_no, 1, "more than " + std::to_string(kMaxUnits) + " units");
   Unit unit = defaults_;
@@ -159,6 +130,7 @@ void TMazeParser::check_drawing(const Unit& unit) {
 }
 
 TMazeFile TMazeParser::finish() {
+  take_header();
   if (!reader_.has_content()) fail(1, 1, "empty file");
   if (file_.name.empty()) fail(1, 1, "missing 'name' header");
   if (file_.units.empty()) fail(1, 1, "the file has no units (one line per T unit: L or R)");
@@ -175,6 +147,24 @@ TMazeFile TMazeParser::finish() {
 }
 
 }  // namespace
+
+const ParamSpec& parameters() {
+  static const ParamSpec spec(std::string(kPluginName), {
+      choice_param("perception", {"distinct", "aliased"}, "distinct",
+                   "what the animal perceives: distinct, a token per place and heading; aliased, the kind of "
+                   "place and what is open (the file's 'perception:' line, else distinct)",
+                   ParamInfo::kBoth),
+      integer_param("start-alley", 0, kMaxLength, "0", "alley places before unit 1", ParamInfo::kHeader),
+      integer_param("end-alley", 0, kMaxLength, "0", "alley places before the end", ParamInfo::kHeader),
+      integer_param("stem", 0, kMaxLength, "1", "each unit's stem, unless its line says", ParamInfo::kHeader),
+      integer_param("arm", 1, kMaxLength, "1", "each unit's open arm, unless its line says", ParamInfo::kHeader),
+      integer_param("cul", 1, kMaxLength, "1", "each unit's cul, the end included, unless its line says",
+                    ParamInfo::kHeader),
+      choice_param("door", {"junction", "arm-end", "none"}, "junction",
+                   "where each unit's one-way door is, unless its line says", ParamInfo::kHeader),
+  });
+  return spec;
+}
 
 std::optional<Perception> parse_perception(std::string_view text) {
   if (text == "distinct") return Perception::kDistinct;
@@ -252,8 +242,11 @@ Layout build_layout(int start_alley, const std::vector<Unit>& units, int end_all
 
 TMazeFile parse_tmaze(std::string_view text, const std::string& filename) {
   try {
-    if (text.size() > kMaxFileBytes) throw WorldFileError(filename, 1, 1, "file is larger than 1 MiB");
-    WorldFileReader reader(text, filename, kAllowedKeys);
+    if (text.size() > kMaxFileBytes)
+      throw WorldFileError(filename, 1, 1, "file is larger than " + size_text(kMaxFileBytes));
+    std::vector<std::string> keys = {"name", "plugin", "description"};
+    for (const auto& k : parameters().header_keys()) keys.push_back(k);
+    WorldFileReader reader(text, filename, std::move(keys));
     TMazeParser parser(reader);
     while (const HeaderLine* h = reader.next_header()) parser.read_header_line(*h);
     for (std::string_view line; reader.next_line(line);) parser.read_line(line, reader.line_number());
@@ -263,19 +256,6 @@ TMazeFile parse_tmaze(std::string_view text, const std::string& filename) {
   }
 }
 
-TMazeFile load_tmaze(const std::string& path) {
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  std::string text;
-  if (in) {
-    // At most one byte past the limit: enough to refuse a large file without reading it all.
-    text.resize(kMaxFileBytes + 1);
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
-  }
-  if (!in && !in.eof())  // a missing file, or a directory (which opens, then fails to read)
-    throw WorldError(path + ": cannot open: " + std::system_category().message(errno != 0 ? errno : EIO));
-  return parse_tmaze(text, path);
-}
+TMazeFile load_tmaze(const std::string& path) { return parse_tmaze(read_world_text(path, kMaxFileBytes), path); }
 
 }  // namespace srse::tmaze

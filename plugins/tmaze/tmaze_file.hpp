@@ -23,8 +23,9 @@
 // at most once, overriding the header's value for that unit. Blank lines may come anywhere.
 // Every failure is a WorldError whose what() is one line `file:line:col: reason` (1-based), at
 // the first offending character: header keys, tabs and control characters are checked by the
-// reader; values, unit lines, at most kMaxUnits units, at least one, a drawing of at most
-// kMaxDrawing x kMaxDrawing cells (reported at the unit that makes it larger) are checked here.
+// reader; the header's values by their declaration (parameters(), the SDK's srse/params.hpp),
+// which a unit's fields share; unit lines, at most kMaxUnits units, at least one, a drawing of
+// at most kMaxDrawing x kMaxDrawing cells (reported at the unit that makes it larger) here.
 #pragma once
 
 #include <array>
@@ -34,6 +35,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <srse/params.hpp>
 
 namespace srse::tmaze {
 
@@ -47,6 +50,10 @@ enum class Side { kLeft, kRight };
 /// the open arm's last place and what follows the unit, or nowhere.
 enum class Door { kJunction, kArmEnd, kNone };
 enum class Perception { kDistinct, kAliased };
+
+/// tmaze's parameters: perception (a --param and a header key) and the header keys start-alley,
+/// end-alley, stem, arm, cul and door.
+const ParamSpec& parameters();
 
 std::optional<Perception> parse_perception(std::string_view text);
 std::optional<Door> parse_door(std::string_view text);
@@ -97,6 +104,7 @@ struct Layout {
 struct TMazeFile {
   std::string name;
   std::vector<std::pair<std::string, std::string>> header;  ///< all header lines, file order
+  ParamValues values;                                       ///< of parameters(), as the header sets them
   Perception perception = Perception::kDistinct;  ///< the `perception` header, distinct if absent
   int start_alley = 0, end_alley = 0;
   std::vector<Unit> units;

@@ -1,5 +1,5 @@
-// srse/world_file.hpp — reading the `key: value` header of a world file (srse-plugin(7), WORLD
-// FILES). Header-only; it needs nothing but the C++ standard library.
+// srse/world_file.hpp — reading a world file and its `key: value` header (srse-plugin(7), WORLD
+// FILES). Header-only; it needs nothing but the C++ standard library and world.hpp.
 //
 // A world file, as grid-maze's .maze files and the other world files of srse are laid out:
 //
@@ -23,12 +23,19 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cerrno>
 #include <cstddef>
+#include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <system_error>
 #include <vector>
+
+#include <srse/world.hpp>
 
 namespace srse {
 
@@ -220,5 +227,40 @@ class WorldFileReader {
   std::string_view held_;  // the line that ended the header, returned first by next_line()
   bool held_valid_ = false;
 };
+
+/// "1 MiB", "64 KiB" or "1000 bytes": a size limit for a message.
+inline std::string size_text(std::size_t bytes) {
+  if (bytes >= (std::size_t{1} << 20) && bytes % (std::size_t{1} << 20) == 0)
+    return std::to_string(bytes >> 20) + " MiB";
+  if (bytes >= 1024 && bytes % 1024 == 0) return std::to_string(bytes >> 10) + " KiB";
+  return std::to_string(bytes) + " bytes";
+}
+
+/// The text of the world file at `path` (WorldConfig::world_file: read it by name, once; it may
+/// be /proc/self/fd/N). Throws WorldError "path: cannot open: <reason>" when it cannot be read
+/// (no such file, a directory) and "path:1:1: file is larger than 1 MiB" when it has more than
+/// `max_bytes`; nothing past max_bytes + 1 is read.
+inline std::string read_world_text(const std::string& path, std::size_t max_bytes = std::size_t{1} << 20) {
+  const auto cannot_open = [&](int err) {
+    throw WorldError(path + ": cannot open: " + std::system_category().message(err));
+  };
+  errno = 0;
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) cannot_open(errno);
+  std::string text;
+  std::array<char, 65536> buffer;
+  while (text.size() <= max_bytes) {
+    errno = 0;
+    const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), file.get());
+    text.append(buffer.data(), n);
+    if (n < buffer.size()) {
+      // A directory opens on Linux and fails here with EISDIR.
+      if (std::ferror(file.get())) cannot_open(errno != 0 ? errno : EIO);
+      break;
+    }
+  }
+  if (text.size() > max_bytes) throw WorldError(WorldFileError(path, 1, 1, "file is larger than " + size_text(max_bytes)).what());
+  return text;
+}
 
 }  // namespace srse

@@ -9,7 +9,8 @@
 //                            the grid-maze plugin that is loaded) and then decoded and restored, so
 //                            hostile content reaches the Cereal layer, Agent::from_state and
 //                            Animat::restore.
-//   FUZZ_MAZE                the input is the text of a .maze file: srse::maze::parse_maze.
+//   FUZZ_MAZE                the input is the text of a .maze file: srse::parse_grid_file (the
+//                            SDK's reader, as grid-maze and ir-robot call it).
 //   FUZZ_REPLAY              the input is a replay image (.srr): srse::decode_replay.
 //   FUZZ_REPLAY_PAYLOAD      the input is a raw replay payload, framed with valid checksums like
 //                            FUZZ_CHECKPOINT_PAYLOAD; a replay that decodes is then opened in a
@@ -44,7 +45,7 @@
 #endif
 
 #if defined(FUZZ_MAZE)
-#include "maze_file.hpp"
+#include "srse/grid_file.hpp"
 #include "srse/world.hpp"
 #endif
 
@@ -149,7 +150,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   load_checkpoint(srse::encode_frame(header, as_view(data, size)), kWorldFile);
 #elif defined(FUZZ_MAZE)
   try {
-    const auto m = srse::maze::parse_maze(as_view(data, size), "fuzz.maze");
+    srse::GridFormat format;  // grid-maze's: its plugin name, its header keys, and labels
+    format.plugins = {"grid-maze"};
+    format.keys = {"mask", "perception"};
+    format.labels = "123";
+    const auto m = srse::parse_grid_file(as_view(data, size), "fuzz.maze", format);
     (void)m;
   } catch (const srse::WorldError&) {
   }

@@ -1,11 +1,11 @@
-# Fuzz targets for the checkpoint, replay and maze loaders (fuzz_targets.cpp).
+# Fuzz targets for the checkpoint and replay loaders and the SDK's grid file reader (fuzz_targets.cpp).
 #
 # Always: one regression runner per target (regression_main.cpp, no libFuzzer), registered as the
 # test fuzz-regression-TARGET, which feeds it every seed in corpus/TARGET and every past crash in
 # regressions/TARGET. With -Dfuzzers=true and clang: the libFuzzer executables fuzz-TARGET
 # (alias target `fuzzers`, which also builds the world plugins). scripts/fuzz sets up build-fuzz
 # (ASan + UBSan, coverage via -fsanitize=fuzzer-no-link on everything) and runs them.
-fuzz_deps = [run_dep, io_dep, cereal_dep, grid_maze_parser_dep]
+fuzz_deps = [run_dep, io_dep, cereal_dep]
 fuzz_inc = [public_inc, gen_inc]
 
 fuzz_targets = {

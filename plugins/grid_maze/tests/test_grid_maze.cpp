@@ -13,7 +13,6 @@
 #include <srse/world.hpp>
 
 #include "grid_maze.hpp"
-#include "maze_file.hpp"
 
 #ifndef SRSE_SOURCE_DIR
 #error "SRSE_SOURCE_DIR must be defined as the source root, as a string literal"
@@ -127,8 +126,8 @@ TEST_CASE("latent-33.maze: 33 locations, S at the bottom, G at the top", "[maze]
   const MazeFile m = srse::maze::load_maze(kLatentPath);
   CHECK(m.name == "latent-33");
   REQUIRE(m.header.size() >= 2);
-  CHECK(m.header[0] == std::pair<std::string, std::string>{"name", "latent-33"});
-  CHECK(m.header[1] == std::pair<std::string, std::string>{"plugin", "grid-maze"});
+  CHECK((m.header[0].key == "name" && m.header[0].value == "latent-33"));
+  CHECK((m.header[1].key == "plugin" && m.header[1].value == "grid-maze"));
   CHECK(m.open_cells.size() == 33);
   CHECK(m.mask == srse::maze::Mask::kWalls);  // the robot senses its walls (§3.2)
   CHECK(m.start_row == m.rows - 2);  // the bottom row of the maze
@@ -280,7 +279,7 @@ TEST_CASE("parse_maze accepts what the format allows", "[maze]") {
         "t.maze");
     CHECK(m.name == "two words");
     REQUIRE(m.header.size() == 3);
-    CHECK(m.header[1] == std::pair<std::string, std::string>{"description", "a: b"});
+    CHECK((m.header[1].key == "description" && m.header[1].value == "a: b"));
     CHECK(m.rows == 2);
     CHECK(m.start_row == 0);
     CHECK(m.end_row == 1);
@@ -574,7 +573,7 @@ TEST_CASE("grid-maze: the mask header line, and the parameter that overrides it"
   const std::string text = "name: m\nmask: walls\n#####\n#S.G#\n#####\n";
   const MazeFile m = srse::maze::parse_maze(text, "t.maze");
   CHECK(m.mask == srse::maze::Mask::kWalls);
-  CHECK(m.header.back() == std::pair<std::string, std::string>{"mask", "walls"});
+  CHECK((m.header.back().key == "mask" && m.header.back().value == "walls"));
   CHECK(legal(GridMazeWorld(m, srse::WorldConfig{})) == std::vector<std::uint32_t>{GridMazeWorld::kEast});
   srse::WorldConfig none;
   none.params = {{"mask", "none"}};
@@ -662,7 +661,7 @@ TEST_CASE("parse_maze: the perception header", "[maze][perception]") {
         srse::maze::Perception::kPlace);
   const MazeFile walls = srse::maze::parse_maze("name: a\nperception:  walls \nSG\n", "t.maze");
   CHECK(walls.perception == srse::maze::Perception::kWalls);
-  CHECK(walls.header.back() == std::pair<std::string, std::string>{"perception", "walls"});
+  CHECK((walls.header.back().key == "perception" && walls.header.back().value == "walls"));
   const std::pair<std::string, std::string> bad[] = {
       {"name: a\nperception: wall\nSG\n", "t.maze:2:13: perception must be 'place' or 'walls', not 'wall'"},
       {"name: a\nperception:   Walls\nSG\n",

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "ir_robot.hpp"
-#include "maze_file.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -30,11 +29,11 @@ IrRobotWorld latent_robot(std::uint64_t seed = 1, Params params = {}) {
 }
 
 // A straight north-south corridor of 12 cells.
-maze::MazeFile corridor() {
+IrRobotWorld::Maze corridor() {
   std::string text = "name: corridor\n###\n#G#\n";
   for (int i = 0; i < 10; ++i) text += "#.#\n";
   text += "#S#\n###\n";
-  return maze::parse_maze(text, "corridor.maze");
+  return IrRobotWorld::parse_maze(text, "corridor.maze");
 }
 
 // The disc's distance into the nearest wall box of the world's own geometry (ABI 5), computed
@@ -220,7 +219,7 @@ TEST_CASE("ir-robot: each open response ends at the next cell's centre (1 mm; 5 
 TEST_CASE("ir-robot: the IR mask at every cell centre is grid-maze's wall mask") {
   // grid-maze's mask walls (grid_maze.hpp): the directions whose neighbouring cell is open.
   IrRobotWorld w = latent_robot();
-  const maze::MazeFile& m = w.maze();
+  const IrRobotWorld::Maze& m = w.maze();
   std::vector<std::uint32_t> a, b;
   for (const auto& [r, c] : m.open_cells) {
     for (double h : {0.0, 90.0, 180.0, 270.0}) {
@@ -283,7 +282,7 @@ TEST_CASE("ir-robot: a file that says perception: walls has no place tokens unle
   const auto robot = [](const std::string& header, Params params) {
     WorldConfig c;
     c.params = std::move(params);
-    return IrRobotWorld(maze::parse_maze("name: m\n" + header + "#####\n#S.G#\n#####\n", "m.maze"), c);
+    return IrRobotWorld(IrRobotWorld::parse_maze("name: m\n" + header + "#####\n#S.G#\n#####\n", "m.maze"), c);
   };
   CHECK(has_loc(robot("", {})));
   CHECK(has_loc(robot("perception: place\n", {})));
@@ -421,9 +420,10 @@ TEST_CASE("ir-robot: srse-robot(7) documents every parameter, token family and c
   std::ifstream in(test::source_dir() / "man" / "srse-robot.7");
   REQUIRE(in);
   const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* key : IrRobotWorld::kParameters) {
-    INFO("parameter " << key);
-    const std::string k = key;
+  for (const auto& p : IrRobotWorld::parameters().params()) {
+    if (!(p.where & srse::ParamInfo::kParam)) continue;  // the file's perception: line, srse-maze(5)
+    INFO("parameter " << p.name);
+    const std::string& k = p.name;
     CHECK((page.find("\n.BI " + k + "=") != std::string::npos || page.find("\n.BR " + k + "=") != std::string::npos));
   }
   IrRobotWorld w = latent_robot(1, {{"ir", "on"}});
