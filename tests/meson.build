@@ -16,7 +16,8 @@ bad_plugins = []
 foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', 'null_world',
                'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty',
                'version_differs', 'counters_twice', 'pose_outside', 'time_backwards',
-               'wall_inverted', 'abi_zero', 'abi1_no_version', 'abi1_untold']
+               'wall_inverted', 'abi_zero', 'abi1_no_version', 'abi1_untold',
+               'true_state']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'inlineshidden',
@@ -60,7 +61,8 @@ broken_plugins = []
 foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignores_params',
                   'observe_unsorted', 'done_elsewhere', 'mask_unsorted', 'out_of_range_act',
                   'reset_keeps_position', 'load_skips_rng', 'load_partial', 'shared_rng',
-                  'render_throws', 'render_by_size', 'counters_unreset', 'stale_poses']
+                  'render_throws', 'render_by_size', 'counters_unreset', 'stale_poses',
+                  'reset_after_many', 'choice_refused', 'choice_breaks', 'true_state_partial']
   broken_plugins += shared_module('broken_' + broken, 'plugins/broken_plugins.cpp',
     cpp_args : ['-DBROKEN_' + broken.to_upper(),
                 '-DBROKEN_NAME="broken-@0@"'.format(broken.replace('_', '-'))],
@@ -91,6 +93,8 @@ unit_tests = {
   'differentiation' : ['test_differentiation.cpp'],
   'inspect' : ['test_inspect.cpp'],
   'world_file' : ['test_world_file.cpp'],
+  'sdk_helpers' : ['test_sdk_helpers.cpp'],
+  'true_state' : ['test_true_state.cpp'],
   'world_open' : ['test_world_open.cpp'],
   'world_calls' : ['test_world_calls.cpp'],
   'ir_robot_latent' : ['test_ir_robot_latent.cpp'],
@@ -105,7 +109,7 @@ unit_test_kwargs = {
 unit_test_inc = [public_inc, include_directories('.')]
 # Shipped replays name their world file relative to the source root.
 unit_test_run_kwargs = {
-  'depends' : world_plugins + bad_plugins + [dup_tokens_plugin, counting_plugin, metric_plugin, srse_exe],
+  'depends' : world_plugins + bad_plugins + compat_plugins + [dup_tokens_plugin, counting_plugin, metric_plugin, srse_exe],
   'timeout' : 300,
   'workdir' : meson.project_source_root(),
 }

@@ -45,8 +45,10 @@ check() {
   fi
 }
 
-# Every in-tree plugin, with each shipped world file that names it (or is a .maze), with no
-# parameters and, for grid-maze, with each mask and each perception, for tmaze, aliased.
+# Every in-tree plugin with the first shipped world file it reads: its properties hold, and the
+# declared parameters it lists are its own. The whole matrix (every file, every declared choice,
+# the sets of plugins/NAME/tests/conformance.params) is tests/test_conformance.cpp's; here the
+# command's output, so ir-robot, the slow one, skips the choices (--no-choices).
 "$srse" worlds >"$tmp/worlds" || fail "srse worlds"
 checked=0
 while read -r name _ _ _ so; do
@@ -56,21 +58,25 @@ while read -r name _ _ _ so; do
     # ir-robot reads the grid maze's files (srse-robot(7)).
     [ "$name" = ir-robot ] && [ "${world##*.}" = maze ] && wp=ir-robot
     [ "$wp" = "$name" ] || continue
-    params=("")
-    [ "$name" = grid-maze ] && params=("" "--param mask=none" "--param mask=walls"
-                                       "--param perception=walls" "--param perception=place --param mask=none")
-    [ "$name" = tmaze ] && params=("" "--param perception=aliased")
-    [ "$name" = ir-robot ] && params=("" "--param place=off" "--param ir=on --param noise=0.02"
-                                      "--param mask=none --param noise=0.05"
-                                      "--param cell_size=0.6 --param dt=0.05 --param place=off")
-    for p in "${params[@]}"; do
-      # shellcheck disable=SC2086
-      expect 0 "" -- "$srse" check-plugin "$so" --world "$world" $p && check "$tmp/out" ""
-      checked=$((checked + 1))
-    done
+    opts=()
+    [ "$name" = ir-robot ] && opts=(--no-choices)
+    expect 0 "" -- "$srse" check-plugin "$so" --world "$world" "${opts[@]}" && check "$tmp/out" ""
+    checked=$((checked + 1))
+    if [ "$name" = ir-robot ]; then
+      grep -qF "declared choices: not run (--no-choices)" "$tmp/out" || fail "check-plugin --no-choices ran the choices"
+    else
+      grep -qE "^ok    declared choices: the other [0-9]+ properties hold with each of [a-z]" "$tmp/out" ||
+        fail "check-plugin did not try $name's declared choices: $(grep 'declared choices' "$tmp/out")"
+    fi
+    grep -qE "^ok    parameters declared: [1-9][0-9]* declared \(" "$tmp/out" ||
+      fail "check-plugin did not read $name's declared parameters: $(grep 'parameters declared' "$tmp/out")"
+    break
   done
 done <"$tmp/worlds"
-[ "$checked" -ge 16 ] || fail "only $checked in-tree plugin and world pairs were checked"
+[ "$checked" -eq 3 ] || fail "only $checked in-tree plugins were checked"
+grep -qF "declared choices: the other 18 properties hold with each of mask=walls, mask=none, perception=place, perception=walls" \
+  <("$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" --world "$src/worlds/latent-33.maze") ||
+  fail "check-plugin does not list the grid maze's choices it tried"
 # The test plugin that counts errors (counters(), ABI 4) passes too, its counters checked.
 expect 0 "" -- "$srse" check-plugin "$build/tests/counting.so" --world "$src/tests/counting-6.world" && check "$tmp/out" ""
 grep -qF "counters consistent: 2 counter(s) {errors=0,steps=0}" "$tmp/out" ||
@@ -107,6 +113,10 @@ render_throws:render never throws
 render_by_size:render independent of canvas size
 counters_unreset:counters consistent
 stale_poses:geometry consistent
+reset_after_many:reset independence
+choice_refused:parameters declared
+choice_breaks:declared choices
+true_state_partial:true state consistent
 EOF
 )
 while IFS=: read -r plugin property; do
@@ -142,7 +152,7 @@ expect 1 "not a regular file" -- "$srse" check-plugin "$build/plugins/grid_maze/
 expect 1 "plugin grid-maze: unknown parameter 'size'" -- "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so" \
   --world "$src/worlds/latent-33.maze" --param size=3
 expect 1 "(no --world was given)" -- "$srse" check-plugin "$build/plugins/grid_maze/grid_maze.so"
-expect 1 "parameter length: must be in 3..64" -- "$srse" check-plugin "$build/tests/broken_control.so" --param length=2
+expect 1 "parameter length: 2 is outside [3, 64]" -- "$srse" check-plugin "$build/tests/broken_control.so" --param length=2
 [ -s "$tmp/out" ] && fail "unusable input: properties were printed: $(cat "$tmp/out")"
 # A relative path without a directory is the file in the current directory, not a library
 # searched for elsewhere.

@@ -1,11 +1,15 @@
 // The generic conformance suite (src/check/conformance.hpp, the one `srse check-plugin` runs)
-// against every world plugin in the build tree, with every shipped world file it reads and each
-// parameter set of kExtraParams: every property must hold. What the properties are is
+// against every world plugin in the build tree, with every shipped world file it reads: with no
+// parameters (on the first of its files also with each declared choice, the property "declared
+// choices") and with each parameter set of the plugin's plugins/NAME/tests/conformance.params
+// (on the first file): every property must hold. What the properties are is
 // srse-check-plugin(1); the suite's own failures on broken plugins are tests/test_check_plugin.sh.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -45,17 +49,32 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
   return out;
 }
 
-// World parameters the conformance test also runs each of a plugin's worlds with, besides none:
-// a plugin with options lists here the ones that change its behaviour (srse-plugin(7)).
-const std::map<std::string, std::vector<std::vector<std::pair<std::string, std::string>>>>
-    kExtraParams = {
-        // The mask on each file; each perception on each file, whatever its header says.
-        {"grid-maze", {{{"mask", "walls"}}, {{"perception", "walls"}}, {{"perception", "place"}}}},
-        // Each perception on each file, whatever its header says.
-        {"tmaze", {{{"perception", "aliased"}}, {{"perception", "distinct"}}}},
-        // Without place recognition; places with IR and noise; no mask (walls bumped into).
-        {"ir-robot", {{{"place", "off"}}, {{"ir", "on"}, {"noise", "0.02"}}, {{"mask", "none"}}}},
-};
+using Params = std::vector<std::pair<std::string, std::string>>;
+
+// The parameter sets of plugins/DIR/tests/conformance.params, DIR the plugin's folder (the one
+// its .so is built in): one set a line, KEY=VALUE separated by spaces, '#' comments.
+std::vector<Params> extra_params(const fs::path& so) {
+  std::vector<Params> sets;
+  std::ifstream in(test::source_dir() / "plugins" / so.parent_path().filename() / "tests" / "conformance.params");
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    Params set;
+    std::istringstream words(line);
+    for (std::string kv; words >> kv;) {
+      const auto eq = kv.find('=');
+      REQUIRE(eq != std::string::npos);
+      set.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    sets.push_back(std::move(set));
+  }
+  return sets;
+}
+
+std::string describe(const Params& params) {
+  std::string s;
+  for (const auto& [k, v] : params) s += (s.empty() ? "" : " ") + k + "=" + v;
+  return s.empty() ? "no parameters" : s;
+}
 
 }  // namespace
 
@@ -65,19 +84,19 @@ TEST_CASE("every plugin in the build tree conforms to the world ABI") {
   for (const auto& [so, worlds] : plugins) {
     INFO("plugin " << so);
     REQUIRE_FALSE(worlds.empty());  // a plugin ships at least one world file to test with
-    auto plugin = Plugin::load(so);
-    std::vector<std::vector<std::pair<std::string, std::string>>> param_sets{{}};
-    if (auto it = kExtraParams.find(plugin->name()); it != kExtraParams.end())
-      param_sets.insert(param_sets.end(), it->second.begin(), it->second.end());
-    for (const auto& file : worlds) {
-      for (const auto& params : param_sets) {
-        INFO("world " << file << ", " << params.size() << " parameter(s)"
-                      << (params.empty() ? "" : ": " + params[0].first + "=" + params[0].second));
+    const auto extras = extra_params(so);
+    for (std::size_t f = 0; f < worlds.size(); ++f) {
+      // The first file with every declared choice and every extra set; the others as they are.
+      std::vector<Params> sets{{}};
+      if (f == 0) sets.insert(sets.end(), extras.begin(), extras.end());
+      for (const auto& params : sets) {
+        INFO("world " << worlds[f] << ", " << describe(params));
         check::Target target;
         target.plugin_file = so;
-        target.world_file = file.string();
+        target.world_file = worlds[f].string();
         target.params = params;
         target.seed = 5;
+        target.each_choice = f == 0 && params.empty();
         const auto outcomes = check::Checker(target).run();
         REQUIRE(outcomes.size() == check::properties().size());
         for (const auto& o : outcomes) {

@@ -28,11 +28,11 @@ const ParamSpec& parameters() {
   static const ParamSpec spec(GridMazeWorld::kPluginName, {
       choice_param("mask", {"walls", "none"}, "none",
                    "the responses available: walls, the moves that do not run into a wall or off the grid; "
-                   "none, all four (the file's 'mask:' line, else none)",
+                   "none, all four",
                    ParamInfo::kBoth),
       choice_param("perception", {"place", "walls"}, "place",
                    "what the robot perceives on a cell: place, its location (loc:ROW,COL); walls, which of "
-                   "its sides are walls (walls:N-S-, aliased) (the file's 'perception:' line, else place)",
+                   "its sides are walls (walls:N-S-, aliased)",
                    ParamInfo::kBoth),
   });
   return spec;

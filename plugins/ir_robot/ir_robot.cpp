@@ -116,8 +116,7 @@ const ParamSpec& IrRobotWorld::parameters() {
       on_off_param("place", "", "place tokens loc:ROW,COL (default on, off for a file that says 'perception: walls')"),
       on_off_param("ir", "", "the IR sector tokens ir:D:near|far|none (default on exactly when place is off)"),
       choice_param("mask", {"walls", "none"}, "walls",
-                   "the responses available: walls, the directions the IR reads open; none, all four "
-                   "(the file's 'mask:' line, else walls)",
+                   "the responses available: walls, the directions the IR reads open; none, all four",
                    ParamInfo::kBoth),
       choice_param("perception", {"place", "walls"}, "place",
                    "the file's 'perception:' line (srse-maze(5)): walls makes place off by default", ParamInfo::kHeader),

@@ -22,9 +22,10 @@
 //
 // Parameters (parameters(), srse/params.hpp; srse-robot(7) PARAMETERS): cell_size, dt, noise,
 // place, ir and mask (also the file's `mask:` line, else walls); the file's `perception:` line
-// is read too. True state (srse::TrueState): the key is the pose and the bump flag (x, y,
-// heading, v, omega as bit patterns), not the IR readings, whose noise is drawn from the world's
-// stream, nor the counts; no routes.
+// is read too. True state (srse::TrueState), offered without noise only: the key is the pose and
+// the bump flag (x, y, heading, v, omega as bit patterns; the IR readings follow from them), not
+// the counts; no routes. With noise the readings are drawn from the world's stream, so no key of
+// the state can say what the robot perceives, and the world offers none.
 //
 // Exact reproducibility: the loop uses only + - * / and sqrt. The heading is kept in degrees;
 // its unit vector comes from a Taylor polynomial on the angle reduced to [-45, 45] degrees, and
@@ -96,7 +97,9 @@ class IrRobotWorld : public World, public TrueState {
   void render(Canvas& canvas, const Overlay& overlay) const override;
   void geometry(Geometry& geometry) const override { geometry = geometry_; }
   void poses(std::vector<Pose>& poses) const override { poses = poses_; }
-  void* capability(std::string_view name) override { return offer<TrueState>(this, name); }
+  /// TrueState only without noise: with it, what the robot perceives is drawn from the world's
+  /// stream, and no key of the pose can say what it perceives.
+  void* capability(std::string_view name) override { return noise_ == 0.0 ? offer<TrueState>(this, name) : nullptr; }
   void key(std::vector<std::uint8_t>& key) const override;
   void route_names(std::vector<std::string>& names) const override { names.clear(); }
   std::uint32_t route() const override { return kNoRoute; }

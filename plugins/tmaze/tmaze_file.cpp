@@ -152,7 +152,7 @@ const ParamSpec& parameters() {
   static const ParamSpec spec(std::string(kPluginName), {
       choice_param("perception", {"distinct", "aliased"}, "distinct",
                    "what the animal perceives: distinct, a token per place and heading; aliased, the kind of "
-                   "place and what is open (the file's 'perception:' line, else distinct)",
+                   "place and what is open",
                    ParamInfo::kBoth),
       integer_param("start-alley", 0, kMaxLength, "0", "alley places before unit 1", ParamInfo::kHeader),
       integer_param("end-alley", 0, kMaxLength, "0", "alley places before the end", ParamInfo::kHeader),

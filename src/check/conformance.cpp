@@ -7,13 +7,15 @@
 #include <algorithm>
 #include <barrier>
 #include <cmath>
-#include <exception>
 #include <cstring>
+#include <exception>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "run/world_calls.hpp"
+#include "srse/params.hpp"
 #include "srse/rng.hpp"
 #include "srse/types.hpp"
 #include "srse/world.hpp"
@@ -57,6 +59,7 @@ class Probe {
  public:
   explicit Probe(std::shared_ptr<World> world) : world_(std::move(world)) {
     info_ = guard("info()", [&] { return world_->info(); });
+    truth_ = guard("capability()", [&] { return find_capability<TrueState>(*world_); });
   }
   /// The info() the world had when it was made.
   const WorldInfo& info() const { return info_; }
@@ -96,6 +99,24 @@ class Probe {
     return p;
   }
   WorldInfo info_now() const { return guard("info()", [&] { return world_->info(); }); }
+  /// Whether the world offers the true state (srse::TrueState).
+  bool has_truth() const { return truth_ != nullptr; }
+  /// TrueState::key() into `k` as handed in (which it must replace), or nothing when the world
+  /// does not offer it.
+  Bytes key(Bytes k = {}) const {
+    if (truth_ == nullptr) return {};
+    guard("key()", [&] { truth_->key(k); });
+    return k;
+  }
+  std::uint32_t route() const {
+    return truth_ == nullptr ? TrueState::kNoRoute : guard("route()", [&] { return truth_->route(); });
+  }
+  std::vector<std::string> route_names() const {
+    std::vector<std::string> names{"\x01sentinel"};
+    if (truth_ == nullptr) return {};
+    guard("route_names()", [&] { truth_->route_names(names); });
+    return names;
+  }
 
   template <class F>
   static auto guard(const std::string& call, F&& f) -> decltype(f()) {
@@ -113,17 +134,29 @@ class Probe {
  private:
   std::shared_ptr<World> world_;
   WorldInfo info_;
+  const TrueState* truth_ = nullptr;
 };
 
 // What a world shows after a call: compared between worlds that must be in the same state.
+// The true state's key and route are part of it when the world offers them.
 struct Snapshot {
   std::uint64_t hash = 0;
   Ids observation, mask;
   bool done = false;
+  Bytes key;
+  std::uint32_t route = TrueState::kNoRoute;
   bool operator==(const Snapshot&) const = default;
 };
 
-Snapshot snapshot(const Probe& w) { return {w.hash(), w.observe(), w.legal(), w.done()}; }
+Snapshot snapshot(const Probe& w) { return {w.hash(), w.observe(), w.legal(), w.done(), w.key(), w.route()}; }
+
+// "{0a,ff,...}" (at most 12 bytes), for a reason line.
+std::string hex(const Bytes& b) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s = "{";
+  for (std::size_t i = 0; i < b.size() && i < 12; ++i) s += std::string(i ? "," : "") + kHex[b[i] >> 4] + kHex[b[i] & 15];
+  return s + (b.size() > 12 ? ",...}" : "}");
+}
 
 // Why two snapshots differ, for a reason line.
 std::string difference(const Snapshot& got, const Snapshot& want) {
@@ -131,6 +164,9 @@ std::string difference(const Snapshot& got, const Snapshot& want) {
   if (got.observation != want.observation)
     return "observation " + list(got.observation) + ", not " + list(want.observation);
   if (got.mask != want.mask) return "legal_responses " + list(got.mask) + ", not " + list(want.mask);
+  if (got.key != want.key) return "the true state's key " + hex(got.key) + ", not " + hex(want.key);
+  if (got.route != want.route)
+    return "the true state's route " + std::to_string(got.route) + ", not " + std::to_string(want.route);
   return std::string("done() ") + (got.done ? "true" : "false") + ", not " + (want.done ? "true" : "false");
 }
 
@@ -217,6 +253,8 @@ void expect_world_error(const std::string& what, F&& f) {
 struct Context {
   const Plugin& plugin;
   const Target& target;
+  /// The properties that failed before this one in the same run (for "declared choices").
+  const std::vector<std::string>* failed = nullptr;
 
   WorldConfig config(std::vector<std::pair<std::string, std::string>> params) const {
     WorldConfig c;
@@ -572,6 +610,142 @@ std::string geometry_consistent(const Context& cx) {
          std::to_string(states) + " states, " + std::to_string(compared) + " loads giving the one current pose";
 }
 
+// A name of a route or a counter: non-empty, no control character. Returns why not, or "".
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "an empty name";
+  for (const char ch : name)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) return "a name with a control character";
+  return "";
+}
+
+std::string true_state_consistent(const Context& cx) {
+  Probe w = cx.make();
+  Probe twin = cx.make();
+  if (!w.has_truth()) return "no true state (the world does not offer srse.true-state/1)";
+  const std::vector<std::string> names = w.route_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "\x01sentinel") throw Failed("route_names() did not replace the vector's contents (it appended to it)");
+    if (auto why = name_problem(names[i]); !why.empty()) throw Failed("route_names() lists " + why);
+    for (std::size_t j = 0; j < i; ++j)
+      if (names[j] == names[i]) throw Failed("route_names() lists '" + names[i] + "' twice");
+  }
+  // What a state of each key shows: states with one key must show the same.
+  struct Shown {
+    Ids observation, mask;
+    bool done;
+    std::uint32_t route;
+    bool operator==(const Shown&) const = default;
+  };
+  std::map<Bytes, Shown> seen;
+  std::size_t states = 0, compared = 0, on_route = 0;
+  walk(cx, w, kEpisodes, kSteps, [&](Probe& p, int) {
+    const Bytes key = p.key();
+    if (key.empty()) throw Failed("key() is empty");
+    if (p.key(Bytes{0x5a, 0xa5, 0x5a}) != key) throw Failed("key() did not replace the vector's contents (it appended to it)");
+    if (p.key() != key) throw Failed("two key() calls in a row differ");
+    const std::uint32_t route = p.route();
+    if (route != TrueState::kNoRoute && route >= names.size())
+      throw Failed("route() is " + std::to_string(route) + ", but route_names() lists " + std::to_string(names.size()));
+    on_route += route != TrueState::kNoRoute;
+    if (states % 97 == 0) {
+      if (p.route_names() != names) throw Failed("route_names() changed after " + std::to_string(states) + " states");
+      twin.load(p.save());
+      if (twin.key() != key || twin.route() != route)
+        throw Failed("key() or route() is " + hex(key) + "/" + std::to_string(route) + " in one world and " + hex(twin.key()) +
+                     "/" + std::to_string(twin.route()) + " in another loaded with its save()");
+      ++compared;
+    }
+    const Shown shown{p.observe(), p.legal(), p.done(), route};
+    const auto [it, fresh] = seen.emplace(key, shown);
+    if (!fresh && !(it->second == shown)) {
+      const Shown& a = it->second;
+      const std::string why = a.observation != shown.observation ? "observation " + list(a.observation) + " and " + list(shown.observation)
+                              : a.mask != shown.mask ? "legal_responses " + list(a.mask) + " and " + list(shown.mask)
+                              : a.done != shown.done ? std::string("done() false and true")
+                                                     : "route " + std::to_string(a.route) + " and " + std::to_string(shown.route);
+      throw Failed("two states with the key " + hex(key) + " show " + why + " (a key identifies the state)");
+    }
+    ++states;
+  });
+  return std::to_string(seen.size()) + " keys at " + std::to_string(states) + " states, each showing one observation, mask, done() and route; " +
+         std::to_string(names.size()) + " route(s), " + std::to_string(on_route) + " states on one; " + std::to_string(compared) +
+         " compared with a loaded twin";
+}
+
+// "name=value" pairs without the key `name`.
+std::vector<std::pair<std::string, std::string>> without(std::vector<std::pair<std::string, std::string>> params,
+                                                         const std::string& name) {
+  std::erase_if(params, [&](const auto& kv) { return kv.first == name; });
+  return params;
+}
+
+// What the factory says to `params`: "" when it makes a world, else its message.
+std::string refusal(const Context& cx, const std::vector<std::pair<std::string, std::string>>& params) {
+  try {
+    (void)cx.plugin.create(cx.config(params));
+    return "";
+  } catch (const std::exception& e) {
+    return one_line(e.what());
+  } catch (...) {
+    return "an unknown exception";
+  }
+}
+
+// The values of a declared parameter to try, each alone: every choice; a range's ends (and the
+// default); for text, its default.
+std::vector<std::string> values_to_try(const ParamInfo& p) {
+  if (p.type == ParamInfo::Type::kChoice) return p.choices;
+  std::vector<std::string> out;
+  if (p.type != ParamInfo::Type::kText) out = {params::number_text(p.min), params::number_text(p.max)};
+  if (!p.default_value.empty()) out.push_back(p.default_value);
+  return out;
+}
+
+// Values of a declared parameter that must be refused: not a choice; not a number; past a range.
+std::vector<std::string> values_to_refuse(const ParamInfo& p) {
+  if (p.type == ParamInfo::Type::kChoice) return {"srse-check-not-a-choice"};
+  if (p.type == ParamInfo::Type::kText) return {};
+  return {"srse-check-not-a-number", params::number_text(p.max + (p.max - p.min) + 1), params::number_text(p.min - 1)};
+}
+
+// Whether `p`=`v` is accepted together with some choice of another declared parameter: a value
+// the world file's header makes impossible alone (ir-robot's ir=off where the file turns place
+// off) is still a value the world supports.
+bool accepted_with_another(const Context& cx, const ParamInfo& p, const std::string& v) {
+  for (const ParamInfo& q : cx.plugin.parameters()) {
+    if (&q == &p || q.type != ParamInfo::Type::kChoice || !(q.where & ParamInfo::kParam)) continue;
+    for (const std::string& c : q.choices)
+      if (refusal(cx, {{p.name, v}, {q.name, c}}).empty()) return true;
+  }
+  return false;
+}
+
+std::string parameters_declared(const Context& cx) {
+  if (!cx.plugin.declares_parameters()) return "the plugin declares no parameters (it exports no srse_world_parameters)";
+  if (!cx.plugin.parameters_problem().empty()) throw Failed("srse_world_parameters(): " + cx.plugin.parameters_problem());
+  std::string listed;
+  std::size_t tried = 0, refused = 0, declared = 0;
+  for (const ParamInfo& p : cx.plugin.parameters()) {
+    if (!(p.where & ParamInfo::kParam)) continue;  // a header key: the world file's business
+    ++declared;
+    listed += (listed.empty() ? "" : ", ") + p.name;
+    for (const std::string& v : values_to_try(p)) {
+      if (const std::string why = refusal(cx, {{p.name, v}}); !why.empty() && !accepted_with_another(cx, p, v))
+        throw Failed("the declared value " + p.name + "=" + v + " was refused, alone and with each other declared choice: " + why);
+      ++tried;
+    }
+    for (const std::string& v : values_to_refuse(p)) {
+      const std::string why = refusal(cx, {{p.name, v}});
+      if (why.empty()) throw Failed("a world was made with " + p.name + "=" + v + ", which its declaration does not allow");
+      if (why.find(p.name) == std::string::npos)
+        throw Failed(p.name + "=" + v + " was refused with '" + why + "', which does not name it");
+      ++refused;
+    }
+  }
+  return std::to_string(declared) + " declared (" + (listed.empty() ? "none as --param" : listed) + "): " + std::to_string(tried) +
+         " declared values accepted, each alone, and " + std::to_string(refused) + " bad ones refused, naming the key";
+}
+
 std::string out_of_range_rejected(const Context& cx) {
   Probe w = cx.make();
   w.reset(cx.seed(1));
@@ -580,6 +754,58 @@ std::string out_of_range_rejected(const Context& cx) {
                        [&] { w.raw().act(r); });
   return "act(" + std::to_string(w.responses()) + "), act(" + std::to_string(w.responses() + 1) +
          ") and act(4294967295) throw WorldError";
+}
+
+// One world through a long random history: kResets resets, and between them random responses,
+// saves, and loads of states saved earlier by it or by another world; after each reset(seed) its
+// state (hash, bytes, observation, mask, true state) must be a new world's after reset(seed), and
+// every 25th the next 100 random responses too. A reset that depends on how many resets, steps or
+// loads came before fails here, at any depth below kResets.
+std::string reset_after_long_history(const Context& cx) {
+  constexpr int kResets = 500, kAfter = 100;
+  Probe used = cx.make(), other = cx.make();
+  Rng rng(cx.seed(250), 4);
+  std::vector<Bytes> pool;  // states saved along the way, by `used` and `other`
+  std::uint64_t responses = 0, loads = 0;
+  auto random_steps = [&](Probe& p, std::uint32_t n) {
+    for (std::uint32_t s = 0; s < n && !p.done(); ++s, ++responses) p.act(uniform_below(rng, p.responses()));
+  };
+  other.reset(cx.seed(251));
+  for (int i = 0; i < kResets; ++i) {
+    switch (uniform_below(rng, 4)) {
+      case 0: break;  // reset twice in a row
+      case 1: random_steps(used, uniform_below(rng, 40)); break;
+      case 2:
+        random_steps(used, uniform_below(rng, 20));
+        if (pool.size() < 16) pool.push_back(used.save());
+        else pool[uniform_below(rng, 16)] = used.save();
+        break;
+      default:
+        random_steps(other, uniform_below(rng, 20));
+        if (other.done()) other.reset(cx.seed(252 + i));
+        pool.push_back(other.save());
+        used.load(pool[uniform_below(rng, static_cast<std::uint32_t>(pool.size()))]);
+        ++loads;
+        random_steps(used, uniform_below(rng, 10));
+        break;
+    }
+    // The world under test first, then a new one: each runs its whole sequence alone.
+    const std::uint64_t seed = cx.seed(10000 + i);
+    used.reset(seed);
+    const Snapshot got = snapshot(used);
+    const Bytes bytes = used.save();
+    const bool follow = i % 25 == 24;
+    const auto got_after = follow ? continuation(used, Rng(seed, 2), kAfter) : std::vector<Snapshot>{};
+    Probe fresh = cx.make();
+    fresh.reset(seed);
+    const std::string what = "reset(" + std::to_string(seed) + ") number " + std::to_string(i + 1) + " of a long random history (" +
+                             std::to_string(responses) + " responses and " + std::to_string(loads) + " loads before it)";
+    same_state(got, snapshot(fresh), what);
+    if (bytes != fresh.save()) throw Failed(what + ": save() gives other bytes than a new world's");
+    if (follow) same_continuation(got_after, continuation(fresh, Rng(seed, 2), kAfter), what);
+  }
+  return std::to_string(kResets) + " resets in one world among " + std::to_string(responses) + " random responses and " +
+         std::to_string(loads) + " loads match a new world's";
 }
 
 std::string reset_independence(const Context& cx) {
@@ -613,8 +839,9 @@ std::string reset_independence(const Context& cx) {
     used.load(mid);
     expect(used, "after load()");
   }
+  const std::string history = reset_after_long_history(cx);
   return std::to_string(checks) + " resets after other histories match a new world's, and " +
-         std::to_string(kAfter) + " random responses after each";
+         std::to_string(kAfter) + " random responses after each; " + history;
 }
 
 std::string save_load_round_trip(const Context& cx) {
@@ -831,6 +1058,8 @@ struct Entry {
   std::string (*check)(const Context&);
 };
 
+std::string declared_choices(const Context& cx);
+
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = {
       {{"info stable",
@@ -845,6 +1074,10 @@ const std::vector<Entry>& entries() {
         "the world is made with the given --param pairs, and refuses an unknown key, alone and before or after "
         "the given ones, and a given key twice, with a message that names it"},
        parameters_passed_through},
+      {{"parameters declared",
+        "the parameters the plugin declares (srse_world_parameters) are well formed, every declared choice, "
+        "range end and default is accepted alone, and a value outside each is refused with a message that names it"},
+       parameters_declared},
       {{"observe sorted/unique/in range",
         "in 20 random trials of up to 2000 responses, every observation is sorted, without duplicates, below "
         "the number of tokens, replaces what the vector held, and is the same when asked twice"},
@@ -869,11 +1102,18 @@ const std::vector<Entry>& entries() {
         "extent and no earlier than the one before in the trial; after load() of a save() it lists the one "
         "pose the saved world was at"},
        geometry_consistent},
+      {{"true state consistent",
+        "where the world offers its true state (srse.true-state/1), in 20 random trials key() is not empty, "
+        "replaces what it was handed and is the same when asked twice and in another world loaded with the "
+        "same state; states with one key show one observation, mask, done() and route; route_names() are "
+        "unique, non-empty, the same in every state, and route() indexes them"},
+       true_state_consistent},
       {{"out-of-range response rejected", "act() of a response the world does not declare throws WorldError"},
        out_of_range_rejected},
       {{"reset independence",
-        "reset(seed) gives the same state (hash, bytes, observation, mask) and the same next 300 random steps "
-        "whatever came before: a new world, a used one, reset twice, after load()"},
+        "reset(seed) gives the same state (hash, bytes, observation, mask, true state) and the same next 300 "
+        "random steps whatever came before: a new world, a used one, reset twice, after load(); and in one world "
+        "through 500 resets among random responses, saves and loads, every reset matches a new world's"},
        reset_independence},
       {{"save/load round trip",
         "at 200 random states, save() loaded into a new, a new and reset, or a used world gives the same hash, "
@@ -895,8 +1135,65 @@ const std::vector<Entry>& entries() {
         "a 256 x 256 canvas has exactly one robot cell, every smaller canvas holds the same cells, and 80 x 24 "
         "is not blank"},
        render_size_independent},
+      {{"declared choices",
+        "every property above but 'parameters declared' holds again with each choice of each declared parameter "
+        "(the others as given); a combination the world refuses with the given parameters is listed"},
+       declared_choices},
   };
   return table;
+}
+
+std::string declared_choices(const Context& cx) {
+  if (!cx.target.each_choice) return "not run (--no-choices)";
+  std::vector<std::pair<std::string, std::string>> choices;
+  for (const ParamInfo& p : cx.plugin.parameters()) {
+    if (p.type != ParamInfo::Type::kChoice || !(p.where & ParamInfo::kParam)) continue;
+    for (const std::string& c : p.choices)
+      if (std::find(cx.target.params.begin(), cx.target.params.end(), std::pair(p.name, c)) == cx.target.params.end())
+        choices.emplace_back(p.name, c);
+  }
+  if (choices.empty())
+    return cx.plugin.parameters().empty() ? "no declared parameter to try (the plugin declares none)"
+                                          : "no declared choice other than the given ones";
+  std::string ran, refused;
+  std::size_t properties = 0;
+  for (const auto& [name, value] : choices) {
+    Target t = cx.target;
+    t.params = without(t.params, name);
+    t.params.emplace_back(name, value);
+    t.each_choice = false;
+    const Context with{cx.plugin, t};
+    if (const std::string why = refusal(with, t.params); !why.empty()) {
+      refused += (refused.empty() ? "" : ", ") + name + "=" + value + " (" + why + ")";
+      continue;
+    }
+    properties = 0;
+    for (const Entry& e : entries()) {
+      if (e.check == declared_choices || e.check == parameters_declared) continue;
+      // A property that fails as given is reported as such, not again with each choice.
+      if (cx.failed != nullptr &&
+          std::find(cx.failed->begin(), cx.failed->end(), e.property.name) != cx.failed->end())
+        continue;
+      const std::string what = "with " + name + "=" + value + ": " + std::string(e.property.name) + ": ";
+      try {
+        (void)e.check(with);
+      } catch (const Failed& f) {
+        throw Failed(what + f.what());
+      } catch (const std::exception& x) {
+        throw Failed(what + one_line(x.what()));
+      } catch (...) {
+        throw Failed(what + "an unknown exception");
+      }
+      ++properties;
+    }
+    ran += (ran.empty() ? "" : ", ") + name + "=" + value;
+  }
+  std::string out = ran.empty() ? std::string("no declared choice could be tried")
+                                : "the other " + std::to_string(properties) + " properties " +
+                                      (cx.failed != nullptr && !cx.failed->empty() ? "that hold as given " : "") +
+                                      "hold with each of " + ran;
+  if (!refused.empty()) out += "; refused with the given parameters: " + refused;
+  return out;
 }
 
 }  // namespace
@@ -922,7 +1219,8 @@ Checker::Checker(Target target) : target_(std::move(target)) {
 }
 
 std::vector<Outcome> Checker::run(const std::function<void(const Outcome&)>& each) const {
-  const Context cx{*plugin_, target_};
+  std::vector<std::string> failed;
+  const Context cx{*plugin_, target_, &failed};
   std::vector<Outcome> out;
   for (const auto& e : entries()) {
     Outcome o;
@@ -937,6 +1235,7 @@ std::vector<Outcome> Checker::run(const std::function<void(const Outcome&)>& eac
     } catch (...) {
       o.detail = "an unknown exception";
     }
+    if (!o.held) failed.push_back(o.name);
     if (each) each(o);
     out.push_back(std::move(o));
   }

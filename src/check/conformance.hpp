@@ -31,6 +31,9 @@ struct Target {
   std::string world_file;  ///< may be empty, for a world that reads no file
   std::vector<std::pair<std::string, std::string>> params;
   std::uint64_t seed = 1;
+  /// Whether the property "declared choices" runs the others again with each choice of each
+  /// declared parameter (srse-check-plugin(1)); off, it is held without running them.
+  bool each_choice = true;
 };
 
 /// One property of the suite: its name (as printed, no ':' in it) and what it means.

@@ -32,7 +32,9 @@ struct CheckPluginCommand final : Command {
         ("world", po::value(&target_.world_file), "the world file every world is made from")
         ("param", po::value(&params_)->composing(), "world parameter key=value (repeatable)")
         ("seed", po::value(&target_.seed)->default_value(target_.seed),
-         "seed of the check's random choices and WorldConfig::seed");
+         "seed of the check's random choices and WorldConfig::seed")
+        ("no-choices", po::bool_switch(&no_choices_),
+         "do not run the properties again with each declared choice ('declared choices' holds, not run)");
     std::string file;
     if (!parse_with_file("check-plugin", "FILE.so", o, file, args)) {
       std::cout << "\nProperties checked, in order:\n";
@@ -43,6 +45,7 @@ struct CheckPluginCommand final : Command {
     require_nonempty(args, "world", target_.world_file);
     target_.plugin_file = file;
     target_.params = world_params(params_);
+    target_.each_choice = !no_choices_;
     return true;
   }
 
@@ -76,6 +79,7 @@ struct CheckPluginCommand final : Command {
  private:
   check::Target target_;
   std::vector<std::string> params_;
+  bool no_choices_ = false;
 };
 
 }  // namespace

@@ -71,13 +71,25 @@ std::vector<Group> vlpb_groups() {
 namespace {
 
 // Fewest responses from the start to the end, by breadth-first search over the world's
-// dynamics (save/load to branch); states are told apart by their observations.
+// dynamics (save/load to branch). States are told apart by the true state's key where the world
+// offers one (srse::TrueState, analysis only), else by their observations (srse-plugin(7), The
+// shortest-route search).
 std::uint64_t shortest_route(World& world) {
+  const WorldCalls calls(world);
+  const bool by_key = calls.has_true_state();
+  std::vector<std::uint32_t> obs;
+  // A state's identity as bytes: its key, or its observation's tokens.
+  const auto identity = [&] {
+    std::vector<std::uint8_t> id;
+    if (by_key) return calls.true_state_key(id, 0), id;
+    world.observe(obs);
+    for (const std::uint32_t t : obs)
+      for (int b = 0; b < 4; ++b) id.push_back(static_cast<std::uint8_t>(t >> (8 * b)));
+    return id;
+  };
   world.reset(0);
   if (world.done()) return 0;
-  std::vector<std::uint32_t> obs;
-  world.observe(obs);
-  std::set<std::vector<std::uint32_t>> seen{obs};
+  std::set<std::vector<std::uint8_t>> seen{identity()};
   std::deque<std::pair<std::vector<std::uint8_t>, std::uint64_t>> frontier;
   frontier.emplace_back(world.save(), 0);
   const auto responses = static_cast<std::uint32_t>(world.info().responses.size());
@@ -88,8 +100,7 @@ std::uint64_t shortest_route(World& world) {
       world.load(state);
       world.act(r);
       if (world.done()) return depth + 1;
-      world.observe(obs);
-      if (seen.insert(obs).second) frontier.emplace_back(world.save(), depth + 1);
+      if (seen.insert(identity()).second) frontier.emplace_back(world.save(), depth + 1);
     }
   }
   return 0;  // unreachable or too large to search

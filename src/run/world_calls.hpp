@@ -156,6 +156,26 @@ class WorldCalls {
       last_t = p.t;
     }
   }
+  /// Whether the world offers its true state (srse::TrueState, capability srse.true-state/1).
+  bool has_true_state() const { return truth() != nullptr; }
+  /// TrueState::key() into `key`, then the contract: not empty. Only for a world that offers it.
+  void true_state_key(std::vector<std::uint8_t>& key, std::uint64_t step) const {
+    call("key()", step, [&] { truth()->key(key); });
+    if (key.empty()) throw error(step, "key() reported an empty key (a true state's key is not empty)");
+  }
+  /// TrueState::route(), then the contract: an index into route_names() or kNoRoute. Only for a
+  /// world that offers it.
+  std::uint32_t true_state_route(std::uint64_t step) const {
+    const std::uint32_t r = call("route()", step, [&] { return truth()->route(); });
+    if (r == TrueState::kNoRoute) return r;
+    std::vector<std::string> names;
+    call("route_names()", step, [&] { truth()->route_names(names); });
+    if (r >= names.size())
+      throw error(step, "route() reported route " + std::to_string(r) + ", but route_names() lists " +
+                            std::to_string(names.size()));
+    return r;
+  }
+
   /// The value of the counter `name` now (through counters() and its checks); nullopt if the
   /// world reports none by that name.
   std::optional<std::uint64_t> counter(const std::string& name, std::uint64_t step) const {
@@ -186,6 +206,9 @@ class WorldCalls {
                               std::to_string(ids[i]) +
                               " out of order or twice (they must be sorted and unique)");
     }
+  }
+  const TrueState* truth() const {
+    return call("capability()", 0, [&] { return find_capability<TrueState>(std::as_const(world_)); });
   }
   PluginError error(std::uint64_t step, const std::string& why) const {
     return PluginError("plugin " + world_.info().name + ": agent step " + std::to_string(step) +

@@ -282,10 +282,12 @@ class SRSE_WORLD_EXPORT TrueState {
  public:
   static constexpr std::string_view kName = "srse.true-state/1";
   /// Replaces the contents of `key` with the key of the state: two states with equal keys give
-  /// the same observation, mask and done(), and each response takes both to states with equal
-  /// keys — except for what the world draws from its own random stream, which the key leaves
-  /// out (sensor noise, a slip), and counts that decide nothing of that (steps, errors, time),
-  /// which it leaves out too. Not empty.
+  /// the same observation, mask, done() and route(), and a response takes both to states with
+  /// equal keys. The key leaves out counts that decide none of that (steps, errors, time). A
+  /// world that draws from its random stream leaves the stream out too: a response then takes
+  /// two states of one key to states whose keys are drawn alike; a world whose observation is
+  /// itself a draw (sensor noise) cannot meet the contract and does not offer the capability.
+  /// Not empty.
   virtual void key(std::vector<std::uint8_t>& key) const = 0;
   /// Replaces the contents of `names` with the names of the routes of the world (the labels of
   /// its world file), in a fixed order, the same in every state; empty for a world without

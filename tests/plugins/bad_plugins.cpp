@@ -20,7 +20,7 @@ namespace {
 #if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
     defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS) || defined(BAD_COUNTERS_TWICE) || \
     defined(BAD_POSE_OUTSIDE) || defined(BAD_TIME_BACKWARDS) || defined(BAD_WALL_INVERTED) || \
-    defined(BAD_ABI1_NO_VERSION)
+    defined(BAD_ABI1_NO_VERSION) || defined(BAD_TRUE_STATE)
 #define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
 // response: act() throws, observe() reports a token the world never declared, or
@@ -28,8 +28,10 @@ namespace {
 // is not the version it exports, or counters() names a counter twice. The BAD_POSE_* and
 // BAD_TIME_* ones have metric geometry (a 3 m by 1 m map, a pose per response at t = acts
 // seconds) and on the third response report a pose outside the map or earlier than the one
-// before; BAD_WALL_INVERTED's map has a wall with x0 > x1.
-class BadCorridor final : public srse::World {
+// before; BAD_WALL_INVERTED's map has a wall with x0 > x1. BAD_TRUE_STATE offers a true state
+// (srse::TrueState) whose route() is out of range after two responses, and whose key() is empty
+// after three.
+class BadCorridor final : public srse::World, public srse::TrueState {
  public:
   BadCorridor() {
     info_.name = "bad-corridor";
@@ -109,6 +111,15 @@ class BadCorridor final : public srse::World {
     at_ = b[0], acts_ = b[1];
   }
   std::uint64_t state_hash() const override { return at_ * 31u + acts_; }
+#if defined(BAD_TRUE_STATE)
+  void* capability(std::string_view name) override { return srse::offer<srse::TrueState>(this, name); }
+#endif
+  void key(std::vector<std::uint8_t>& key) const override {
+    key.clear();
+    if (acts_ < 3) key = {static_cast<std::uint8_t>(at_), static_cast<std::uint8_t>(acts_)};
+  }
+  void route_names(std::vector<std::string>& names) const override { names = {"the corridor"}; }
+  std::uint32_t route() const override { return acts_ >= 2 ? 4 : 0; }
   void render(srse::Canvas& c, const srse::Overlay&) const override {
     for (int x = 0; x < 3; ++x) c.put(x, 0, std::uint32_t(x) == at_ ? '@' : '.', srse::CellStyle::kOpen);
   }

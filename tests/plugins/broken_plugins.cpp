@@ -5,17 +5,21 @@
 //
 // The world: a slippery corridor of `length` cells (parameter length=3..64, default 6), c0 the
 // start and the last cell the end. Responses L and R move one cell (the walls stop it), W waits
-// (cost 0.5); a move slips with probability 1/4 (the robot stays and the token `slip` shows),
-// drawn from the world's own pcg32, which is part of the state. L is unavailable on c0 (acting
-// on it there: the robot stays). Its one counter, `steps`, counts the responses of the trial.
-// It has no metric geometry, except BROKEN_STALE_POSES's corridor of 1 m cells.
+// (cost 0.5); with slip=on (the default) a move slips with probability 1/4 (the robot stays and
+// the token `slip` shows), drawn from the world's own pcg32, which is part of the state. L is
+// unavailable on c0 (acting on it there: the robot stays). Its one counter, `steps`, counts the
+// responses of the trial. Its parameters are declared (srse/params.hpp); its true state
+// (srse::TrueState) is the cell and the slip flag, on the route "corridor" between the start and
+// the end. It has no metric geometry, except BROKEN_STALE_POSES's corridor of 1 m cells.
 #include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "srse/params.hpp"
 #include "srse/rng.hpp"
+#include "srse/saved_bytes.hpp"
 #include "srse/types.hpp"
 #include "srse/world.hpp"
 
@@ -38,24 +42,32 @@ constexpr std::size_t kSavedSize = 4 + 8 * kFields;
 Rng g_shared;
 #endif
 
-class Corridor final : public srse::World {
+[[maybe_unused]] const srse::ParamSpec& parameters() {
+  static const srse::ParamSpec spec(BROKEN_NAME, {
+      srse::integer_param("length", 3, 64, "6", "the corridor's cells"),
+#if defined(BROKEN_CHOICE_REFUSED)
+      srse::choice_param("slip", {"on", "off", "sometimes"}, "on", "whether a move slips one time in four"),
+#else
+      srse::on_off_param("slip", "on", "whether a move slips one time in four"),
+#endif
+  });
+  return spec;
+}
+
+class Corridor final : public srse::World, public srse::TrueState {
  public:
   explicit Corridor(const srse::WorldConfig& config) {
-    bool length_given = false;
-    for (const auto& [key, value] : config.params) {
-      if (key == "length") {
-#if !defined(BROKEN_IGNORES_PARAMS)
-        if (length_given) fail("parameter 'length' given twice");
+#if defined(BROKEN_IGNORES_PARAMS)
+    for (const auto& [key, value] : config.params)  // any other key, or a key twice, is ignored
+      if (key == "length") length_ = static_cast<std::uint32_t>(std::stoul(value));
+#else
+    const srse::ParamValues values = parameters().parse(config.params);
+    length_ = static_cast<std::uint32_t>(values.integer("length"));
+    slips_ = values.on("slip");
+#if defined(BROKEN_CHOICE_REFUSED)
+    if (values.text("slip") == "sometimes") fail("slip=sometimes is not supported");  // though declared
 #endif
-        length_given = true;
-        length_ = static_cast<std::uint32_t>(std::stoul(value));
-        if (length_ < 3 || length_ > 64) fail("parameter length: must be in 3..64");
-      } else {
-#if !defined(BROKEN_IGNORES_PARAMS)
-        fail("unknown parameter '" + key + "'");
 #endif
-      }
-    }
     info_.name = BROKEN_NAME;
     info_.version = srse_world_version;
     info_.world_name = "corridor";
@@ -81,7 +93,9 @@ class Corridor final : public srse::World {
   const srse::WorldInfo& info() const override { return info_; }
 
   void reset(std::uint64_t seed) override {
-#if !defined(BROKEN_RESET_KEEPS_POSITION)
+#if defined(BROKEN_RESET_AFTER_MANY)
+    if (++resets_ <= 300) pos_ = 0;  // from the 301st reset of the object on, it keeps the cell
+#elif !defined(BROKEN_RESET_KEEPS_POSITION)
     pos_ = 0;
 #endif
     steps_ = 0;
@@ -183,13 +197,28 @@ class Corridor final : public srse::World {
     return h.value();
   }
 
+  void* capability(std::string_view name) override { return srse::offer<srse::TrueState>(this, name); }
+  void key(std::vector<std::uint8_t>& key) const override {
+#if defined(BROKEN_TRUE_STATE_PARTIAL)
+    key = srse::ByteWriter().u32(pos_).bytes();  // without the slip flag, which the robot perceives
+#else
+    key = srse::ByteWriter().u32(pos_).boolean(slipped_).bytes();
+#endif
+  }
+  void route_names(std::vector<std::string>& names) const override { names = {"corridor"}; }
+  std::uint32_t route() const override { return pos_ > 0 && pos_ + 1 < length_ ? 0 : kNoRoute; }
+
   // One row: a wall, the cells, a wall; 'G' the end, '*' path and 'g' goal tokens, '@' the robot.
   void render(srse::Canvas& c, const srse::Overlay& overlay) const override {
     int x0 = 0;
 #if defined(BROKEN_RENDER_BY_SIZE)
-    x0 = (c.width() - static_cast<int>(length_) - 2) / 2;  // centred: depends on the canvas
-    if (x0 < 0) x0 = 0;
+    const bool centred = true;
+#elif defined(BROKEN_CHOICE_BREAKS)
+    const bool centred = !slips_;  // only with slip=off, which the default does not show
+#else
+    const bool centred = false;
 #endif
+    if (centred) x0 = std::max(0, (c.width() - static_cast<int>(length_) - 2) / 2);  // depends on the canvas
     c.put(x0, 0, '#', srse::CellStyle::kWall);
     c.put(x0 + static_cast<int>(length_) + 1, 0, '#', srse::CellStyle::kWall);
     for (std::uint32_t i = 0; i < length_; ++i)
@@ -211,7 +240,7 @@ class Corridor final : public srse::World {
  private:
   void move(std::uint32_t r) {
     if (r == 2) return;
-    if (srse::uniform_below(rng(), 4) == 0) {
+    if (slips_ && srse::uniform_below(rng(), 4) == 0) {
       slipped_ = true;
       return;
     }
@@ -235,6 +264,8 @@ class Corridor final : public srse::World {
   std::uint32_t pos_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t lifetime_steps_ = 0;  // BROKEN_COUNTERS_UNRESET's counter, in no other variant
+  std::uint64_t resets_ = 0;          // BROKEN_RESET_AFTER_MANY's count, in no other variant
+  bool slips_ = true;
   bool slipped_ = false;
   std::vector<srse::Pose> poses_;  // BROKEN_STALE_POSES: since the last reset() or act()
 };
@@ -246,3 +277,6 @@ std::unique_ptr<srse::World> create_corridor(const srse::WorldConfig& config) {
 }  // namespace
 
 SRSE_WORLD_PLUGIN(create_corridor, "0.0.1")
+#if !defined(BROKEN_IGNORES_PARAMS)
+SRSE_WORLD_PARAMETERS(parameters)
+#endif
