@@ -71,7 +71,7 @@ example() {  # install srse into a staging directory, build the example against 
   ninja -C "$ex" >"$tmp/ninja.log" 2>&1 || { fail "building the example: $(tail -20 "$tmp/ninja.log")"; return; }
   ok "the example builds against the staged install with PKG_CONFIG_PATH only"
   grep -qF -- "$src/src" "$ex/build.ninja" && fail "the example's build uses the source tree's headers"
-  exports_only_abi "$ex/corridor.so"
+  exports_only_abi "$ex/corridor.so" srse_world_parameters
   local lines
   lines=$(wc -l <"$src/examples/corridor-world/corridor.cpp")
   [ "$lines" -lt 100 ] && ok "corridor.cpp has $lines lines" || fail "corridor.cpp has $lines lines (< 100)"
@@ -84,16 +84,27 @@ example() {  # install srse into a staging directory, build the example against 
   # The installed srse runs it, found by name through SRSE_PLUGIN_PATH.
   local world=$src/examples/corridor-world/corridor-6.world
   SRSE_PLUGIN_PATH=$ex expect 0 "" -- "$bin" run "$world" --trials 4 --goal end --goal-from-trial 3
-  grep -q '^# srse run corridor-6 (corridor 1.0.0)' "$tmp/out" || fail "srse run: unexpected header: $(head -1 "$tmp/out")"
+  grep -q '^# srse run corridor-6 (corridor 1.1.0)' "$tmp/out" || fail "srse run: unexpected header: $(head -1 "$tmp/out")"
   grep -q '^mean steps per trial' "$tmp/out" || fail "srse run: no summary: $(cat "$tmp/out")"
   SRSE_PLUGIN_PATH=$ex expect 0 "" -- "$bin" worlds
   local abi
   abi=$(sed -n 's/^inline constexpr std::uint32_t kWorldAbi = \([0-9]*\);$/\1/p' "$src/src/srse/world.hpp")
-  grep -q "^corridor  *1.0.0  *abi $abi " "$tmp/out" || fail "srse worlds does not list corridor 1.0.0: $(cat "$tmp/out")"
+  grep -q "^corridor  *1.1.0  *abi $abi " "$tmp/out" || fail "srse worlds does not list corridor 1.1.0: $(cat "$tmp/out")"
   # The installed srse check-plugin passes it: every property holds.
   expect 0 "" -- "$bin" check-plugin "$ex/corridor.so" --world "$world"
-  grep -q '^corridor 1.0.0: all [0-9]* properties hold$' "$tmp/out" ||
+  grep -q '^corridor 1.1.0: all [0-9]* properties hold$' "$tmp/out" ||
     fail "check-plugin on the example: $(tail -3 "$tmp/out")"
+  # The example as it was shipped before ABI 6 (ecd4358, kept verbatim in tests/plugins/compat/abi5)
+  # builds the same way, unchanged, and passes check-plugin: an outside plugin keeps building.
+  local old=$tmp/example-abi5
+  PKG_CONFIG_PATH=$(dirname "$pc") meson setup "$old" "$src/tests/plugins/compat/abi5/corridor-world" >"$tmp/setup5.log" 2>&1 ||
+    { fail "meson setup of the ABI 5 example: $(tail -5 "$tmp/setup5.log")"; return; }
+  ninja -C "$old" >"$tmp/ninja5.log" 2>&1 || { fail "building the ABI 5 example: $(tail -20 "$tmp/ninja5.log")"; return; }
+  ok "the example of ABI 5 builds against the staged install with PKG_CONFIG_PATH only"
+  expect 0 "" -- "$bin" check-plugin "$old/corridor.so" --world "$src/tests/plugins/compat/abi5/corridor-world/corridor-6.world"
+  grep -q '^corridor 1.0.0: all [0-9]* properties hold$' "$tmp/out" ||
+    fail "check-plugin on the ABI 5 example: $(tail -3 "$tmp/out")"
+  SRSE_PLUGIN_PATH=$old expect 0 "" -- "$bin" run "$src/tests/plugins/compat/abi5/corridor-world/corridor-6.world" --trials 3
   # The installed srse finds the default experiment world in its own share/ directory.
   (cd "$tmp" && SRSE_PLUGIN_PATH=$plugins expect 0 "" -- "$bin" experiment latent-learning \
      --animats 1 --trials 2 --reward-trial 2 --no-plot --out "$tmp/results") || fails=$((fails + 1))

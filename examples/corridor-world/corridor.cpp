@@ -1,43 +1,44 @@
 // corridor.cpp: a complete srse world plugin built out of tree (srse-plugin(7), EXAMPLES).
 // A corridor of cells 0 .. n-1, tokens pos:0 .. pos:n-1, responses L and R of cost 1; the robot
 // starts at cell 0 and the trial ends at cell n-1. The world file says `length: N`.
-#include <charconv>
-#include <fstream>
-#include <iterator>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include <srse/params.hpp>
+#include <srse/saved_bytes.hpp>
 #include <srse/types.hpp>
 #include <srse/world.hpp>
 #include <srse/world_file.hpp>
 
 namespace {
 
-class Corridor final : public srse::World {
+// Declared once: the SDK reads the header line with its messages, and srse lists it.
+const srse::ParamSpec& parameters() {
+  static const srse::ParamSpec spec("corridor", {srse::integer_param(
+      "length", 2, 1000, "", "the corridor's cells (the file's 'length:' line)", srse::ParamInfo::kHeader)});
+  return spec;
+}
+
+class Corridor final : public srse::World, public srse::TrueState {
  public:
   explicit Corridor(const srse::WorldConfig& config) {
-    for (const auto& [key, value] : config.params)
-      throw srse::WorldError("corridor: unknown parameter '" + key + "'");
-    std::ifstream in(config.world_file, std::ios::binary);
-    if (!in) throw srse::WorldError("corridor: " + config.world_file + ": cannot open");
-    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    srse::ParamValues values = parameters().defaults();
+    const std::string text = srse::read_world_text(config.world_file);
     // The SDK's header reader: `key: value` lines, `;` comments, file:line:col errors.
     srse::WorldFileReader file(text, config.world_file, {"plugin", "length"});
-    while (file.next_header() != nullptr) {
-    }
-    const srse::HeaderLine* h = file.find("length");
-    if (h == nullptr) file.fail(1, 1, "missing 'length' header");
-    int length = 0;
-    const char* end = h->value.data() + h->value.size();
-    if (std::from_chars(h->value.data(), end, length).ptr != end || length < 2 || length > 1000)
-      file.fail_value(*h, "length must be a number in 2..1000, not '" + h->value + "'");
+    while (const srse::HeaderLine* h = file.next_header()) parameters().read_header(values, *h, file);
+    if (!values.given("length")) file.fail(1, 1, "missing 'length' header");
+    parameters().read_params(values, config.params);  // it has no --param: any is refused
+    const auto length = static_cast<std::uint32_t>(values.integer("length"));
     info_.name = "corridor";              // the plugin name: the file is corridor.so
     info_.version = srse_world_version;   // written once, in SRSE_WORLD_PLUGIN below
     info_.world_name = "corridor-" + std::to_string(length);
-    for (int i = 0; i < length; ++i) info_.tokens.push_back("pos:" + std::to_string(i));
+    for (std::uint32_t i = 0; i < length; ++i) info_.tokens.push_back("pos:" + std::to_string(i));
     info_.responses = {{"L", 1.0}, {"R", 1.0}};
-    info_.end_token = static_cast<std::uint32_t>(length - 1);
+    info_.end_token = length - 1;
   }
 
   const srse::WorldInfo& info() const override { return info_; }
@@ -49,23 +50,16 @@ class Corridor final : public srse::World {
     if (r == 0 && pos_ > 0) --pos_;
     if (r == 1 && pos_ < info_.end_token) ++pos_;
   }
-  // No notion of availability: both responses, always (L at cell 0 stays there).
-  void legal_responses(std::vector<std::uint32_t>& responses) const override {
-    responses = {0, 1};
-  }
   bool done() const override { return pos_ == info_.end_token; }
-  // Nothing to count (a T-maze would report "errors", its entries into culs).
-  void geometry(srse::Geometry& g) const override { g = srse::Geometry{}; }
-  void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
-  void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
-  std::vector<std::uint8_t> save() const override {  // 4 bytes, little-endian
-    return {std::uint8_t(pos_), std::uint8_t(pos_ >> 8), std::uint8_t(pos_ >> 16),
-            std::uint8_t(pos_ >> 24)};
-  }
+  // The optional functions keep the host's defaults: both responses always available (L at cell
+  // 0 stays there), nothing counted, no metric geometry.
+  std::vector<std::uint8_t> save() const override { return srse::ByteWriter("COR1").u32(pos_).bytes(); }
   void load(const std::vector<std::uint8_t>& b) override {
-    if (b.size() != 4) throw srse::WorldError("corridor: saved state must be 4 bytes");
-    const std::uint32_t p = b[0] | b[1] << 8 | b[2] << 16 | std::uint32_t{b[3]} << 24;
-    if (p > info_.end_token) throw srse::WorldError("corridor: saved position out of range");
+    srse::ByteReader in(b, "corridor: saved state");
+    in.size(8);
+    in.magic("COR1");
+    const std::uint32_t p = in.u32();
+    if (p > info_.end_token) in.fail("puts the robot past the end");
     pos_ = p;  // only after every check: a rejected state changes nothing
   }
   std::uint64_t state_hash() const override {
@@ -84,6 +78,11 @@ class Corridor final : public srse::World {
       if (t <= info_.end_token) canvas.put(int(t), 0, 'g', CellStyle::kGoal);
     canvas.put(int(pos_), 0, '@', CellStyle::kRobot);
   }
+  // A capability: the true state, for analysis (the cell; no routes).
+  void* capability(std::string_view name) override { return srse::offer<srse::TrueState>(this, name); }
+  void key(std::vector<std::uint8_t>& key) const override { key = srse::ByteWriter().u32(pos_).bytes(); }
+  void route_names(std::vector<std::string>& names) const override { names.clear(); }
+  std::uint32_t route() const override { return kNoRoute; }
 
  private:
   srse::WorldInfo info_;
@@ -96,4 +95,5 @@ std::unique_ptr<srse::World> create_corridor(const srse::WorldConfig& config) {
 
 }  // namespace
 
-SRSE_WORLD_PLUGIN(create_corridor, "1.0.0")
+SRSE_WORLD_PLUGIN(create_corridor, "1.1.0")
+SRSE_WORLD_PARAMETERS(parameters)

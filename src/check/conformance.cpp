@@ -1146,15 +1146,17 @@ const std::vector<Entry>& entries() {
 std::string declared_choices(const Context& cx) {
   if (!cx.target.each_choice) return "not run (--no-choices)";
   std::vector<std::pair<std::string, std::string>> choices;
+  bool declared = false;
   for (const ParamInfo& p : cx.plugin.parameters()) {
     if (p.type != ParamInfo::Type::kChoice || !(p.where & ParamInfo::kParam)) continue;
+    declared = true;
     for (const std::string& c : p.choices)
       if (std::find(cx.target.params.begin(), cx.target.params.end(), std::pair(p.name, c)) == cx.target.params.end())
         choices.emplace_back(p.name, c);
   }
   if (choices.empty())
-    return cx.plugin.parameters().empty() ? "no declared parameter to try (the plugin declares none)"
-                                          : "no declared choice other than the given ones";
+    return declared ? "no declared choice other than the given ones"
+                    : "no choice to try (the plugin declares no --param with choices)";
   std::string ran, refused;
   std::size_t properties = 0;
   for (const auto& [name, value] : choices) {
