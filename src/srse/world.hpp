@@ -19,7 +19,7 @@
 // host's default, in the places of the vtable their ABI gave them; and from ABI 6 on, every new
 // capability is a separately named and versioned interface that a world offers through
 // capability() (CAPABILITIES below), so World itself never changes again. The host calls a
-// plugin of an earlier ABI through an adapter that knows that ABI's vtable (src/run/world_compat).
+// plugin of an earlier ABI through an adapter that knows that ABI's vtable.
 //
 // History. ABI 2 added legal_responses() (between act and done); ABI 3 the toolchain fingerprint,
 // the factory as a plain pointer (no Boost in this header), default visibility of World and
