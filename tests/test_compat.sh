@@ -81,5 +81,54 @@ expect 1 "plugin $cow: toolchain mismatch: plugin built with stdlib=libstdc++ cx
 grep -qF "(read from its symbols: ABI 1 exports no fingerprint), srse with stdlib=libstdc++ cxx11-abi=1" "$tmp/err" ||
   fail "the refusal does not say where the fingerprint came from: $(cat "$tmp/err")"
 
+# The kept files are the history's, byte for byte (tests/plugins/compat/README), where the
+# history is at hand.
+if git -C "$src" cat-file -e ecd4358 2>/dev/null; then
+  before=$fails
+  while read -r rev path kept; do
+    git -C "$src" show "$rev:$path" | cmp -s - "$compat/$kept" || fail "$kept is not $path of $rev, verbatim"
+  done <<'EOF'
+c1c1add plugins/grid_maze/grid_maze.cpp abi1/grid_maze.cpp
+c1c1add plugins/grid_maze/grid_maze.hpp abi1/grid_maze.hpp
+c1c1add plugins/grid_maze/maze_file.cpp abi1/maze_file.cpp
+c1c1add plugins/grid_maze/maze_file.hpp abi1/maze_file.hpp
+c1c1add worlds/latent-33.maze abi1/latent-33.maze
+c1c1add src/srse/world.hpp abi1/old-sdk/include/srse/world.hpp
+c1c1add src/srse/types.hpp abi1/old-sdk/include/srse/types.hpp
+5b80215 plugins/grid_maze/grid_maze.cpp abi2/grid_maze.cpp
+5b80215 plugins/grid_maze/grid_maze.hpp abi2/grid_maze.hpp
+5b80215 plugins/grid_maze/maze_file.cpp abi2/maze_file.cpp
+5b80215 plugins/grid_maze/maze_file.hpp abi2/maze_file.hpp
+5b80215 worlds/latent-33.maze abi2/latent-33.maze
+5b80215 src/srse/world.hpp abi2/old-sdk/include/srse/world.hpp
+5b80215 src/srse/types.hpp abi2/old-sdk/include/srse/types.hpp
+05fa791 examples/corridor-world/corridor.cpp abi3/corridor.cpp
+05fa791 examples/corridor-world/corridor-6.world abi3/corridor-6.world
+05fa791 src/srse/world.hpp abi3/old-sdk/include/srse/world.hpp
+05fa791 src/srse/types.hpp abi3/old-sdk/include/srse/types.hpp
+05fa791 src/srse/world_file.hpp abi3/old-sdk/include/srse/world_file.hpp
+05fa791 src/srse/world-plugin.map abi3/old-sdk/world-plugin.map
+e905229 tests/plugins/counting_plugin.cpp abi4/counting_plugin.cpp
+e905229 tests/counting-6.world abi4/counting-6.world
+e905229 src/srse/world.hpp abi4/old-sdk/include/srse/world.hpp
+e905229 src/srse/types.hpp abi4/old-sdk/include/srse/types.hpp
+e905229 src/srse/world_file.hpp abi4/old-sdk/include/srse/world_file.hpp
+e905229 src/srse/world-plugin.map abi4/old-sdk/world-plugin.map
+ecd4358 tests/plugins/metric_plugin.cpp abi5/metric_plugin.cpp
+ecd4358 tests/plugins/saved_text.hpp abi5/saved_text.hpp
+ecd4358 tests/metric-4.world abi5/metric-4.world
+ecd4358 examples/corridor-world/corridor.cpp abi5/corridor-world/corridor.cpp
+ecd4358 examples/corridor-world/corridor-6.world abi5/corridor-world/corridor-6.world
+ecd4358 examples/corridor-world/meson.build abi5/corridor-world/meson.build
+ecd4358 src/srse/world.hpp abi5/old-sdk/include/srse/world.hpp
+ecd4358 src/srse/types.hpp abi5/old-sdk/include/srse/types.hpp
+ecd4358 src/srse/world_file.hpp abi5/old-sdk/include/srse/world_file.hpp
+ecd4358 src/srse/world-plugin.map abi5/old-sdk/world-plugin.map
+EOF
+  [ "$fails" -eq "$before" ] && ok "the kept plugins and headers are the history's, verbatim"
+else
+  ok "not a git checkout with the history: the kept files' provenance is not checked"
+fi
+
 echo "compat: $fails failure(s)"
 [ "$fails" -eq 0 ]
