@@ -399,9 +399,10 @@ item11() {  # messages: one line, what and why
   expect 2 "--goal-from-trial: must be in 1..3 (--trials), got 99999999999" -- \
     "$srse" run "$maze" --trials 3 --goal end --goal-from-trial 99999999999
   expect 2 "--goal-from-trial: needs --goal" -- "$srse" run "$maze" --trials 3 --goal-from-trial 2
-  # No shortest route known (places that look alike): said so, not "0 steps".
-  expect 0 "" -- "$srse" experiment latent-learning --world "$src/worlds/aliased-corridors.maze" --animats 1 \
-    --trials 2 --reward-trial 2 --no-plot --out ac
+  # No shortest route known (places that look alike, and no true state to tell them apart:
+  # the robot with noisy IR offers none, srse-robot(7)): said so, not "0 steps".
+  expect 0 "" -- "$srse" experiment latent-learning --world "$src/worlds/aliased-corridors.maze" --plugin ir-robot \
+    --param place=off --param noise=0.05 --animats 1 --trials 2 --reward-trial 2 --max-steps 200 --no-plot --out ac
   head -1 "$tmp/out" | grep -q "mean steps per trial (the shortest route is unknown)$" ||
     fail "aliased world: $(head -1 "$tmp/out")"
   grep -q "0 steps\]\|%\]" "$tmp/out" && fail "a share of the shortest route is printed: $(head -3 "$tmp/out")"
