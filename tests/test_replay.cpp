@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
+#include <iterator>
 #include <string>
 
 #include "io/replay.hpp"
@@ -15,9 +17,10 @@ using namespace srse;
 
 namespace {
 
-// Records `trials` trials of seed `seed` (goal from trial `goal_from`), in memory.
+// Records `trials` trials of seed `seed` (goal from trial `goal_from`), in memory or, given a
+// `file`, streamed to it; returns the image.
 std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_from,
-                   std::uint64_t seek_budget = kSeekBytesPerEvent) {
+                   std::uint64_t seek_budget = kSeekBytesPerEvent, const std::string& file = "") {
   RunConfig run;
   run.world_file = test::latent_maze().string();
   run.plugin = "grid-maze";
@@ -26,7 +29,8 @@ std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_
   run.goal = "end";
   run.goal_from_trial = goal_from;
   Animat animat(test::open_latent(seed), Params{}, seed);
-  ReplayRecorder rec(run, animat, seek_budget);
+  ReplayRecorder rec = file.empty() ? ReplayRecorder(run, animat, seek_budget)
+                                     : ReplayRecorder(run, animat, file, seek_budget);
   for (std::uint64_t t = 1; t <= trials; ++t) {
     ReplayEvent begin;
     begin.kind = EventKind::kBeginTrial;
@@ -48,7 +52,9 @@ std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_
   goal.sign = "loc:10,1";
   goal.priority = 2.0;
   rec.apply(animat, goal);
-  return rec.image(animat);
+  if (file.empty()) return rec.image(animat);
+  rec.write(animat);
+  return read_file(file);
 }
 
 // The "final state hash: H" that srse run prints last.
@@ -251,6 +257,35 @@ TEST_CASE("the replay image is stable: decode, encode gives the same bytes") {
   std::string flipped = image;
   flipped[flipped.size() / 2] ^= 4;
   CHECK_THROWS_WITH(decode_replay(flipped), Catch::Matchers::StartsWith("checksum:"));
+}
+
+TEST_CASE("a recording streamed to a file is the image recorded in memory, byte for byte") {
+  const test::PrivateDir dir;
+  const std::string file = dir.path + "/streamed.srr";
+  // 40 trials: about 10,000 events, so the events and the seek points cross the stream's
+  // chunks several times; and a short one, within the first chunk.
+  for (const auto& [trials, goal_from] : {std::pair<std::uint64_t, std::uint64_t>{40, 30}, {1, 1}}) {
+    INFO(trials << " trials");
+    const std::string streamed = record(9, trials, goal_from, 64, file);
+    CHECK(streamed == record(9, trials, goal_from, 64));
+    CHECK_FALSE(verify_image(streamed).has_value());
+  }
+  CHECK(std::distance(std::filesystem::directory_iterator(dir.path), {}) == 1);  // no temporaries
+  {
+    // A recording never written leaves the file as it was, and nothing beside it.
+    RunConfig run;
+    run.world_file = test::latent_maze().string();
+    run.plugin = "grid-maze";
+    Animat animat(test::open_latent(1), Params{}, 1);
+    const std::string before = read_file(file);
+    ReplayRecorder rec(run, animat, file);
+    ReplayEvent begin;
+    begin.kind = EventKind::kBeginTrial;
+    rec.apply(animat, begin);
+    for (int i = 0; i < 20000; ++i) rec.apply(animat, ReplayEvent{});
+    CHECK(read_file(file) == before);
+  }
+  CHECK(std::distance(std::filesystem::directory_iterator(dir.path), {}) == 1);
 }
 
 TEST_CASE("a replay of an older format is refused by name: re-record it") {

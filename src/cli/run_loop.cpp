@@ -63,11 +63,11 @@ class EventSink {
   EventSink(Animat& animat, const RunLoopOptions& o) : animat_(animat), o_(o) {
     // Resuming mid-trial: the recording starts here, from the state as it is.
     if (!o.record_path.empty() && animat.in_trial() && animat.trials_done() + 1 >= o.record_from_trial)
-      recorder_.emplace(o.run, animat, o.record_seek_budget);
+      recorder_.emplace(o.run, animat, o.record_path, o.record_seek_budget);
   }
   void begin_trial(std::uint64_t t) {
     if (!o_.record_path.empty() && !recorder_ && t >= o_.record_from_trial)
-      recorder_.emplace(o_.run, animat_, o_.record_seek_budget);
+      recorder_.emplace(o_.run, animat_, o_.record_path, o_.record_seek_budget);
     ReplayEvent e;
     e.kind = EventKind::kBeginTrial;
     e.spec = trial_spec(o_.run, t);
@@ -80,7 +80,7 @@ class EventSink {
   // Writes the replay, or says why there is none.
   void finish(bool stopped) {
     if (recorder_) {
-      recorder_->write(o_.record_path, animat_);
+      recorder_->write(animat_);
       std::printf("recorded %zu events to %s\n", recorder_->size(), o_.record_path.c_str());
     } else if (!o_.record_path.empty() && stopped) {
       std::fprintf(stderr, "srse: %s: nothing recorded: the run stopped before trial %llu began\n",

@@ -41,6 +41,45 @@ int write_all(int fd, std::string_view bytes) {
   return ::fsync(fd) != 0 ? errno : 0;
 }
 
+// pwrite()s all of `bytes` at `offset`; returns 0 or an errno.
+int write_all_at(int fd, std::uint64_t offset, std::string_view bytes) {
+  std::size_t off = 0;
+  while (off < bytes.size()) {
+    const ssize_t n = ::pwrite(fd, bytes.data() + off, bytes.size() - off, static_cast<off_t>(offset + off));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    off += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
+// pread()s up to `n` bytes at `offset` (fewer only at the end of the file).
+std::size_t read_at(int fd, const fs::path& path, std::uint64_t offset, char* out, std::size_t n) {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t k = ::pread(fd, out + got, n - got, static_cast<off_t>(offset + got));
+    if (k < 0 && errno == EINTR) continue;
+    if (k < 0) throw error(path, "cannot read back", errno);
+    if (k == 0) break;
+    got += static_cast<std::size_t>(k);
+  }
+  return got;
+}
+
+// Creates `name` for reading and writing: O_EXCL with O_NOFOLLOW, so that a stale file of that
+// name (a crashed srse with the same pid) is replaced, but a link planted there is never
+// followed. Returns the descriptor or -1 (errno set).
+int create_exclusive(const std::string& name, int flags) {
+  int fd = ::open(name.c_str(), flags | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == EEXIST) {
+    ::unlink(name.c_str());
+    fd = ::open(name.c_str(), flags | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  }
+  return fd;
+}
+
 }  // namespace
 
 fs::path output_target(const fs::path& path) {
@@ -64,19 +103,34 @@ fs::path output_target(const fs::path& path) {
 PendingFile::PendingFile(const fs::path& path) : path_(path), target_(output_target(path)) {
   tmp_ = target_.string() + ".tmp." + std::to_string(::getpid());
   guard_ = std::make_unique<CleanupGuard>(CleanupGuard::TemporaryFile{}, tmp_);
-  // O_EXCL with O_NOFOLLOW: a stale temporary (a crashed srse with the same pid) is replaced,
-  // but a link planted under the temporary's name is never followed.
-  int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0 && errno == EEXIST) {
-    ::unlink(tmp_.c_str());
-    fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  }
+  const int fd = create_exclusive(tmp_, O_WRONLY);
   if (fd < 0) throw error(path_, "cannot write", errno);
   ::close(fd);
 }
 
 PendingFile::~PendingFile() {
+  if (fd_ >= 0) ::close(fd_);
   if (!committed_) ::unlink(tmp_.c_str());
+}
+
+void PendingFile::append(std::string_view bytes) {
+  if (fd_ < 0) {
+    fd_ = ::open(tmp_.c_str(), O_RDWR | O_TRUNC | O_NOFOLLOW | O_CLOEXEC);
+    if (fd_ < 0) throw error(path_, "cannot write", errno);
+  }
+  if (const int err = write_all_at(fd_, size_, bytes); err != 0) throw error(path_, "write failed", err);
+  size_ += bytes.size();
+}
+
+void PendingFile::overwrite(std::uint64_t offset, std::string_view bytes) {
+  if (fd_ < 0 || offset > size_ || bytes.size() > size_ - offset)
+    throw std::logic_error("PendingFile::overwrite: beyond the bytes appended");
+  if (const int err = write_all_at(fd_, offset, bytes); err != 0) throw error(path_, "write failed", err);
+}
+
+std::size_t PendingFile::read(std::uint64_t offset, char* out, std::size_t n) const {
+  if (fd_ < 0) return 0;
+  return read_at(fd_, path_, offset, out, n);
 }
 
 void PendingFile::write(std::string_view bytes) {
@@ -89,16 +143,39 @@ void PendingFile::write(std::string_view bytes) {
 }
 
 void PendingFile::commit() {
-  const int fd = ::open(tmp_.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  const int fd = fd_ >= 0 ? fd_ : ::open(tmp_.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) throw error(path_, "cannot reopen the temporary file", errno);
+  fd_ = -1;
   const int err = ::fsync(fd) != 0 ? errno : 0;
-  ::close(fd);
+  const int close_err = ::close(fd) != 0 ? errno : 0;
   if (err != 0) throw error(path_, "fsync failed", err);
+  if (close_err != 0) throw error(path_, "close failed", close_err);
   // Checked again at the last moment: the node may have been replaced since the start.
   (void)output_target(path_);
   if (::rename(tmp_.c_str(), target_.c_str()) != 0) throw error(path_, "rename failed", errno);
   committed_ = true;
   fsync_directory_of(target_);  // the rename itself is durable only once the directory is
+}
+
+ScratchFile::ScratchFile(const fs::path& path) : path_(path) {
+  const std::string name = output_target(path).string() + ".scratch." + std::to_string(::getpid());
+  {
+    CleanupGuard guard(CleanupGuard::TemporaryFile{}, name);  // until the name is gone
+    fd_ = create_exclusive(name, O_RDWR);
+    if (fd_ < 0) throw error(path_, "cannot write", errno);
+    ::unlink(name.c_str());
+  }
+}
+
+ScratchFile::~ScratchFile() { ::close(fd_); }
+
+void ScratchFile::append(std::string_view bytes) {
+  if (const int err = write_all_at(fd_, size_, bytes); err != 0) throw error(path_, "write failed", err);
+  size_ += bytes.size();
+}
+
+std::size_t ScratchFile::read(std::uint64_t offset, char* out, std::size_t n) const {
+  return read_at(fd_, path_, offset, out, n);
 }
 
 void write_file_atomically(const fs::path& path, std::string_view bytes) {

@@ -3,6 +3,7 @@
 // before any work, so that srse never writes over something that is not its own file.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -32,6 +33,15 @@ class PendingFile {
 
   /// Writes (and fsyncs) `bytes` as the whole content of the temporary.
   void write(std::string_view bytes);
+  /// Streams instead: appends `bytes` to the temporary, which stays open until commit() (a
+  /// file too large to hold, written as it is made). Not mixed with write().
+  void append(std::string_view bytes);
+  /// Writes `bytes` over appended ones at `offset` (a length or checksum known only at the end).
+  void overwrite(std::uint64_t offset, std::string_view bytes);
+  /// Reads appended bytes back: up to `n` at `offset` into `out`; returns how many.
+  std::size_t read(std::uint64_t offset, char* out, std::size_t n) const;
+  /// Bytes appended so far.
+  std::uint64_t size() const { return size_; }
   /// The temporary's name, for a child process that writes the file itself (gnuplot).
   const std::string& temporary() const { return tmp_; }
   /// fsyncs the temporary (again, in case a child wrote it) and renames it over the target.
@@ -42,6 +52,27 @@ class PendingFile {
   std::string tmp_;
   std::unique_ptr<CleanupGuard> guard_;
   bool committed_ = false;
+  int fd_ = -1;  // open while streaming
+  std::uint64_t size_ = 0;
+};
+
+/// A file of bytes spooled to disk and read back, never renamed into place (a part of a
+/// streamed file that is made in parallel with what comes before it). It is created beside
+/// `path` and its name is removed at once, so nothing is left behind however srse ends.
+class ScratchFile {
+ public:
+  explicit ScratchFile(const std::filesystem::path& path);
+  ~ScratchFile();
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  void append(std::string_view bytes);
+  std::size_t read(std::uint64_t offset, char* out, std::size_t n) const;
+  std::uint64_t size() const { return size_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
 };
 
 /// Writes `bytes` to `path` atomically (a PendingFile written and committed at once).

@@ -78,6 +78,13 @@ std::uint64_t file_hash(const std::filesystem::path& path) {
 }
 
 std::string encode_frame(FrameHeader h, std::string_view payload) {
+  std::string out = encode_frame_header(std::move(h), payload.size(), fnv1a(payload));
+  out.append(payload);
+  return out;
+}
+
+std::string encode_frame_header(FrameHeader h, std::uint64_t payload_length,
+                                std::uint64_t payload_checksum) {
   std::string out(h.magic);
   put_u32(out, h.format_version);
   const std::size_t length_at = out.size();
@@ -86,12 +93,11 @@ std::string encode_frame(FrameHeader h, std::string_view payload) {
   put_str(out, h.plugin_name);
   put_str(out, h.plugin_version);
   put_u64(out, h.world_hash);
-  put_u64(out, payload.size());
-  put_u64(out, fnv1a(payload));
+  put_u64(out, payload_length);
+  put_u64(out, payload_checksum);
   const auto header_length = static_cast<std::uint32_t>(out.size() + 8);
   for (int i = 0; i < 4; ++i) out[length_at + i] = static_cast<char>(header_length >> (8 * i));
   put_u64(out, fnv1a(out));
-  out.append(payload);
   return out;
 }
 

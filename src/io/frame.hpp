@@ -58,6 +58,11 @@ std::uint64_t file_hash(const std::filesystem::path& path);
 
 /// Header + payload as one file image (fills length and checksum from `payload`).
 std::string encode_frame(FrameHeader header, std::string_view payload);
+/// The header alone, for a payload of `payload_length` bytes whose FNV-1a 64 is
+/// `payload_checksum` (a file streamed, whose header is written last). Its size does not
+/// depend on the two numbers.
+std::string encode_frame_header(FrameHeader header, std::uint64_t payload_length,
+                                std::uint64_t payload_checksum);
 /// Checks the frame of `image` (expecting `magic`) and returns the header; `payload` is set to
 /// the payload's bytes. Throws FormatError naming what failed (magic, version, header, size,
 /// checksum).

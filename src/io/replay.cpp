@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <bit>
 #include <iterator>
+#include <stdexcept>
 
 #include "io/atomic_file.hpp"
 #include "io/payload_codec.hpp"
+#include "srse/types.hpp"
 
 namespace srse {
 
@@ -258,13 +260,18 @@ SeekSchedule::SeekSchedule(const ReplayData& data)
   else schedule(0, data.initial_bytes.empty() ? payload::encode(data.initial).size() : data.initial_bytes.size());
 }
 
+SeekSchedule::SeekSchedule(std::uint64_t budget, std::uint64_t initial_bytes)
+    : budget_(budget == 0 ? kSeekBytesPerEvent : budget) {
+  schedule(0, initial_bytes);
+}
+
 void SeekSchedule::schedule(std::uint64_t at, std::uint64_t bytes) {
   // A seek point adds its encoded bytes to the file; the interval keeps that within the budget.
   next_ = at + std::max(kMinSeekInterval, (bytes + budget_ - 1) / budget_);
 }
 
 void SeekSchedule::after_event(ReplayData& data, std::uint64_t at, const Animat& animat) {
-  if (at < next_) return;
+  if (!due(at)) return;
   data.checkpoints.emplace_back(at, animat.snapshot());
   schedule(at, data.checkpoints.back().bytes.size());
 }
@@ -300,27 +307,55 @@ std::string check_event(const ReplayData& data, const ReplayEvent& e, std::size_
   return "";
 }
 
-std::string encode_replay(const ReplayData& data, FrameHeader header, std::string_view packed_events,
-                          std::uint64_t event_count) {
+namespace {
+
+// The payload is what load(ReplayData) reads: a Cereal portable-binary archive whose leading
+// fields (its class version, the run, the initial state and the seek budget) Cereal writes, and
+// whose rest (little-endian integers and raw bytes, which is all that archive writes for them)
+// is written here, so that a recorder can stream it.
+std::string payload_head(const RunConfig& run, std::string_view initial, std::uint64_t seek_budget) {
   std::ostringstream out(std::ios::binary);
   {
-    // What load(ReplayData) reads: its class version, then its fields.
     cereal::PortableBinaryOutputArchive ar(out, cereal::PortableBinaryOutputArchive::Options::LittleEndian());
-    ar(std::uint32_t(state_archive::kVersion), data.run);
-    const std::string initial = data.initial_bytes.empty() ? payload::encode(data.initial) : data.initial_bytes;
-    state_archive::save_bytes(ar, initial);
-    ar(data.seek_budget, event_count, std::uint64_t(packed_events.size()));
-    ar(cereal::binary_data(packed_events.data(), packed_events.size()));
-    ar(std::uint64_t(data.checkpoints.size()));
-    for (const SeekPoint& c : data.checkpoints) {
-      std::string delta = state_delta(initial, c.bytes);
-      const bool shorter = delta.size() < c.bytes.size();
-      ar(c.at, std::uint8_t(shorter ? 1 : 0));
-      state_archive::save_bytes(ar, shorter ? delta : c.bytes);
-    }
+    ar(std::uint32_t(state_archive::kVersion), run);
+    ar(std::uint64_t(initial.size()), cereal::binary_data(initial.data(), initial.size()));
+    ar(seek_budget);
   }
+  return std::move(out).str();
+}
+
+// Then the event count and the packed events' length; the events; the seek point count; and
+// per seek point its event count, its kind (1: a delta against the initial state, 0: whole)
+// and its bytes, whichever of the two is shorter.
+std::string event_counts(std::uint64_t count, std::uint64_t bytes) {
+  std::string out;
+  put(out, count, 8);
+  put(out, bytes, 8);
+  return out;
+}
+
+void put_seek_point(std::string& out, std::string_view initial, std::uint64_t at, std::string_view bytes) {
+  const std::string delta = state_delta(initial, bytes);
+  const bool shorter = delta.size() < bytes.size();
+  put(out, at, 8);
+  put(out, shorter ? 1 : 0, 1);
+  const std::string_view stored = shorter ? std::string_view(delta) : bytes;
+  put(out, stored.size(), 8);
+  out.append(stored);
+}
+
+}  // namespace
+
+std::string encode_replay(const ReplayData& data, FrameHeader header, std::string_view packed_events,
+                          std::uint64_t event_count) {
+  const std::string initial = data.initial_bytes.empty() ? payload::encode(data.initial) : data.initial_bytes;
+  std::string payload = payload_head(data.run, initial, data.seek_budget);
+  payload += event_counts(event_count, packed_events.size());
+  payload.append(packed_events);
+  put(payload, data.checkpoints.size(), 8);
+  for (const SeekPoint& c : data.checkpoints) put_seek_point(payload, initial, c.at, c.bytes);
   header.magic = std::string(kReplayMagic);
-  return encode_frame(header, std::move(out).str());
+  return encode_frame(header, payload);
 }
 
 std::string encode_replay(const ReplayData& data, FrameHeader header) {
@@ -355,28 +390,116 @@ ReplayData decode_replay(std::string_view image, FrameHeader* header) {
   return d;
 }
 
+struct ReplayRecorder::File {
+  PendingFile out;      // the replay's temporary: header, head, counts and events so far
+  ScratchFile seeks;    // the seek point records
+  std::uint64_t counts_at = 0;  // where the counts go
+  explicit File(const std::filesystem::path& path) : out(path), seeks(path) {}
+};
+
 ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_t seek_budget) {
-  data_.run = std::move(run);
-  begin_recording(data_, animat);
-  data_.seek_budget = seek_budget == 0 ? kSeekBytesPerEvent : seek_budget;
-  seeks_ = SeekSchedule(data_);
+  header_ = header_for(run, animat);
+  header_.magic = std::string(kReplayMagic);
+  initial_bytes_ = payload::encode(animat.snapshot());
+  if (seek_budget == 0) seek_budget = kSeekBytesPerEvent;
+  head_ = payload_head(run, initial_bytes_, seek_budget);
+  schedule_ = SeekSchedule(seek_budget, initial_bytes_.size());
 }
 
+ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, const std::filesystem::path& path,
+                               std::uint64_t seek_budget)
+    : ReplayRecorder(std::move(run), animat, seek_budget) {
+  file_ = std::make_unique<File>(path);
+  // The header and the counts are written again at the end; the header's size does not
+  // depend on what it says.
+  file_->out.append(encode_frame_header(header_, 0, 0));
+  file_->out.append(head_);
+  file_->counts_at = file_->out.size();
+  file_->out.append(event_counts(0, 0));
+  events_.reserve(kStreamChunk + 64);
+}
+
+ReplayRecorder::~ReplayRecorder() = default;
+
 Decision ReplayRecorder::apply(Animat& animat, ReplayEvent event) {
+  if (closed_) throw std::logic_error("ReplayRecorder::apply: the recording is closed");
   const Decision d = apply_event(animat, event);
   stamp_event(event, animat, d);
-  pack_event(packed_, event);
-  seeks_.after_event(data_, ++count_, animat);
+  const std::size_t before = events_.size();
+  pack_event(events_, event);
+  event_bytes_ += events_.size() - before;
+  ++count_;
+  if (schedule_.due(count_)) store_seek_point(animat);
+  if (file_ && events_.size() >= kStreamChunk) spill();
   return d;
 }
 
-std::string ReplayRecorder::image(const Animat& animat) {
-  close_recording(data_, count_, animat);
-  return encode_replay(data_, header_for(data_.run, animat), packed_, count_);
+void ReplayRecorder::store_seek_point(const Animat& animat) {
+  const std::string bytes = payload::encode(animat.snapshot());
+  put_seek_point(seeks_, initial_bytes_, count_, bytes);
+  ++seek_count_;
+  last_seek_ = count_;
+  schedule_.stored(count_, bytes.size());
 }
 
-void ReplayRecorder::write(const std::filesystem::path& path, const Animat& animat) {
-  write_file_atomically(path, image(animat));
+void ReplayRecorder::spill() {
+  file_->out.append(events_);
+  events_.clear();
+  file_->seeks.append(seeks_);
+  seeks_.clear();
+}
+
+void ReplayRecorder::close(const Animat& animat) {
+  if (closed_) throw std::logic_error("ReplayRecorder: the recording was already written");
+  closed_ = true;
+  // A completed recording ends with a seek point after its last event (close_recording()).
+  if (count_ > 0 && last_seek_ != count_) store_seek_point(animat);
+}
+
+std::string ReplayRecorder::image(const Animat& animat) {
+  if (file_) throw std::logic_error("ReplayRecorder::image: the recording is streamed to a file");
+  close(animat);
+  std::string payload = head_ + event_counts(count_, event_bytes_) + events_;
+  put(payload, seek_count_, 8);
+  payload += seeks_;
+  return encode_frame(header_, payload);
+}
+
+void ReplayRecorder::write(const Animat& animat) {
+  if (!file_) throw std::logic_error("ReplayRecorder::write: the recording is in memory");
+  close(animat);
+  spill();
+  File& f = *file_;
+  // The payload's checksum runs over the counts, which are known only now, and on over every
+  // event: the events are read back once (from the page cache, as they were just written).
+  StateHasher hash;
+  hash.bytes(head_.data(), head_.size());
+  const std::string counts = event_counts(count_, event_bytes_);
+  hash.bytes(counts.data(), counts.size());
+  std::string chunk(kStreamChunk, '\0');
+  const std::uint64_t events_at = f.counts_at + counts.size();
+  for (std::uint64_t done = 0; done < event_bytes_;) {
+    const std::size_t n = f.out.read(events_at + done, chunk.data(),
+                                     std::size_t(std::min<std::uint64_t>(chunk.size(), event_bytes_ - done)));
+    if (n == 0) throw std::runtime_error("replay: the events written are shorter than recorded");
+    hash.bytes(chunk.data(), n);
+    done += n;
+  }
+  std::string tail;
+  put(tail, seek_count_, 8);
+  hash.bytes(tail.data(), tail.size());
+  f.out.append(tail);
+  for (std::uint64_t done = 0; done < f.seeks.size();) {
+    const std::size_t n = f.seeks.read(done, chunk.data(), chunk.size());
+    if (n == 0) throw std::runtime_error("replay: the seek points written are shorter than recorded");
+    hash.bytes(chunk.data(), n);
+    f.out.append(std::string_view(chunk.data(), n));
+    done += n;
+  }
+  const std::uint64_t payload_length = f.out.size() - (f.counts_at - head_.size());
+  f.out.overwrite(f.counts_at, counts);
+  f.out.overwrite(0, encode_frame_header(header_, payload_length, hash.value()));
+  f.out.commit();
 }
 
 std::unique_ptr<ReplayPlayer> ReplayPlayer::open(const std::filesystem::path& path,

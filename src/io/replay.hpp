@@ -87,6 +87,8 @@ class SeekSchedule {
   SeekSchedule() = default;
   /// For `data` as it is (its last seek point, or its initial state, sets the next one).
   explicit SeekSchedule(const ReplayData& data);
+  /// For a recording that starts from a state of `initial_bytes` encoded bytes.
+  SeekSchedule(std::uint64_t budget, std::uint64_t initial_bytes);
   /// Call after applying the `events`th event of `data`'s recording to `animat`: stores a seek
   /// point when one is due.
   void after_event(ReplayData& data, std::uint64_t events, const Animat& animat);
@@ -95,6 +97,9 @@ class SeekSchedule {
   void restart(std::size_t position) { next_ = position + 1; }
   /// The number of events after which the next seek point is due.
   std::uint64_t next() const { return next_; }
+  /// Whether one is due after `events` events; if so, stored() says that it was, and its size.
+  bool due(std::uint64_t events) const { return events >= next_; }
+  void stored(std::uint64_t events, std::uint64_t bytes) { schedule(events, bytes); }
 
  private:
   void schedule(std::uint64_t at, std::uint64_t bytes);
@@ -138,25 +143,50 @@ std::string check_event(const ReplayData& data, const ReplayEvent& event, std::s
 ReplayData decode_replay(std::string_view image, FrameHeader* header = nullptr);
 
 /// Records a run as it happens: construct it with the animat's state at the start, call
-/// apply() for every input instead of calling the animat directly, then write().
+/// apply() for every input instead of calling the animat directly, then image() or write().
+///
+/// Recording to a file streams it: the events go to the file's temporary as they come (through
+/// a buffer of kStreamChunk bytes), the seek points, which the file stores after every event, to
+/// a scratch file beside it; write() appends those, fills in the counts, lengths and checksums
+/// (reading the events back once to checksum them) and renames the file into place. So the
+/// memory a recording takes does not grow with its events, and the file is byte for byte the
+/// one encode_replay() makes of the same recording.
 class ReplayRecorder {
  public:
-  /// `seek_budget`: bytes of stored state per event (the tests give more for denser seek points).
+  /// Bytes buffered before they are written.
+  static constexpr std::size_t kStreamChunk = 64 * 1024;
+  /// In memory, for image(). `seek_budget`: bytes of stored state per event (the tests give
+  /// more for denser seek points).
   ReplayRecorder(RunConfig run, const Animat& animat,
                  std::uint64_t seek_budget = kSeekBytesPerEvent);
+  /// Streamed to `path` (written and renamed into place by write(); removed if never written).
+  /// Throws std::runtime_error "<path>: <what>: <why>" when it cannot be written, here or later.
+  ReplayRecorder(RunConfig run, const Animat& animat, const std::filesystem::path& path,
+                 std::uint64_t seek_budget = kSeekBytesPerEvent);
+  ~ReplayRecorder();
   /// Applies `event` to `animat` (as a replay would) and records it with its marks.
   Decision apply(Animat& animat, ReplayEvent event);
   std::size_t size() const { return count_; }
-  /// The framed file image (closing the recording at `animat`, which must stand after the last
-  /// event), and the same written atomically.
+  /// Closes the recording at `animat`, which must stand after the last event, and returns the
+  /// framed file image (in memory) or completes the file (streamed). Either, once.
   std::string image(const Animat& animat);
-  void write(const std::filesystem::path& path, const Animat& animat);
+  void write(const Animat& animat);
 
  private:
-  ReplayData data_;  // all but the events, which are kept packed: a step is 5 bytes
-  std::string packed_;
-  std::uint64_t count_ = 0;
-  SeekSchedule seeks_;
+  struct File;
+  void close(const Animat& animat);
+  void store_seek_point(const Animat& animat);
+  void spill();
+
+  FrameHeader header_;
+  std::string initial_bytes_;  // the initial state's encoding, which seek points are deltas to
+  std::string head_;           // the payload's bytes before the event count
+  std::string events_;         // packed events not yet written (in memory: all of them)
+  std::string seeks_;          // seek point records not yet written, likewise
+  std::uint64_t count_ = 0, event_bytes_ = 0, seek_count_ = 0, last_seek_ = 0;
+  SeekSchedule schedule_;
+  std::unique_ptr<File> file_;  // streamed: the file's temporary and the seek points' scratch
+  bool closed_ = false;
 };
 
 /// Applies one replay input to an animat (the one place that knows what each input means).
