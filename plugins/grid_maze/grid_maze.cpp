@@ -160,16 +160,18 @@ void GridMazeWorld::act(std::uint32_t response) {
 bool GridMazeWorld::done() const { return row_ == maze_.end_row && col_ == maze_.end_col; }
 
 void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
-  const auto open = [&](std::uint32_t r) {
-    return maze_.is_open(row_ + kDeltaRow[r], col_ + kDeltaCol[r]);
-  };
+  // Asked at every step: each neighbour is looked at once.
+  std::array<bool, kResponseNames.size()> open{};
   bool any_open = false;
-  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r) any_open = any_open || open(r);
+  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r) {
+    open[r] = maze_.is_open(row_ + kDeltaRow[r], col_ + kDeltaCol[r]);
+    any_open = any_open || open[r];
+  }
   // On a cell with no open neighbour every move leaves the robot there: all are listed.
   const bool all = mask_ == maze::Mask::kNone || !any_open;
   responses.clear();
   for (std::uint32_t r = 0; r < kResponseNames.size(); ++r)
-    if (all || open(r)) responses.push_back(r);
+    if (all || open[r]) responses.push_back(r);
 }
 
 std::vector<std::uint8_t> GridMazeWorld::save() const {

@@ -25,6 +25,13 @@ Params checked(Params p) {
   if (auto why = p.validate(); !why.empty()) throw std::invalid_argument(why);
   return p;
 }
+
+// `to` = `from` for the few ids of one perception, into capacity `to` has kept: the step loop
+// copies three such lists, where vector's assignment costs more than the copy.
+void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
+  if (to.size() != from.size()) to.resize(from.size());
+  std::copy(from.begin(), from.end(), to.begin());
+}
 }  // namespace
 
 Agent::Agent(Params params, std::vector<double> response_cost, std::uint64_t seed)
@@ -58,8 +65,8 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
     explicit Perceiving(bool& f) : flag(f) { flag = true; }
     ~Perceiving() { flag = false; }
   } perceiving(perceiving_);
-  tokens_ = tokens;
-  std::sort(tokens_.begin(), tokens_.end());
+  copy_ids(tokens_, tokens);
+  if (!std::is_sorted(tokens_.begin(), tokens_.end())) std::sort(tokens_.begin(), tokens_.end());
   tokens_.erase(std::unique(tokens_.begin(), tokens_.end()), tokens_.end());
 
   // Novelty: every token seen for the first time makes its one-token sign (paper §2.3).
@@ -112,8 +119,8 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   }
 
   TraceEntry& entry = trace_.push(n);
-  entry.tokens = tokens_;
-  entry.signs = active_;
+  copy_ids(entry.tokens, tokens_);
+  copy_ids(entry.signs, active_);
   predicted_now_.clear();
   step_ = n + 1;
   in_step_ = true;
@@ -466,6 +473,7 @@ ResponseId Agent::course_response(const Hypothesis& course, std::uint32_t d) con
 }
 
 ValencedArc Agent::valenced_choice(std::span<const ResponseId> available) const {
+  if (goals_.top() == nullptr) return {};  // no goal, no map (and no map set aside, made per step)
   DynamicPolicyMap aside;
   const DynamicPolicyMap* map = next_dpm(aside);
   return map == nullptr ? ValencedArc{} : least_cost(*map, available);

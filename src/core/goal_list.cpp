@@ -32,6 +32,7 @@ bool GoalList::remove(SignId sign) {
 
 std::vector<SignId> GoalList::satisfy(const std::vector<SignId>& active) {
   std::vector<SignId> satisfied;
+  if (goals_.empty()) return satisfied;  // every exploratory step
   std::erase_if(goals_, [&](const Goal& g) {
     if (!std::binary_search(active.begin(), active.end(), g.sign)) return false;
     satisfied.push_back(g.sign);

@@ -108,7 +108,7 @@ void SignTable::activate(const std::vector<TokenId>& tokens, std::vector<SignId>
       if (++c.hits == c.items) active.push_back(s);
     }
   }
-  std::sort(active.begin(), active.end());
+  if (!std::is_sorted(active.begin(), active.end())) std::sort(active.begin(), active.end());
 }
 
 }  // namespace srse

@@ -194,18 +194,29 @@ class WorldCalls {
 
  private:
   // `ids` (reported by `what`, e.g. "observe() reported") must be below `count`, sorted, unique.
+  // This runs twice at every step: the test is inline, and the message is built out of line
+  // (its labels are C strings, so that nothing is built or allocated while the ids are fine).
   void check_ids(const std::vector<std::uint32_t>& ids, std::size_t count, std::uint64_t step,
-                 const std::string& what, const std::string& noun) const {
+                 const char* what, const char* noun) const {
+    std::uint64_t prev = 0;  // one below the least id allowed next, plus one
+    for (const std::uint32_t id : ids) {
+      if (id >= count || id < prev) [[unlikely]] ids_error(ids, count, step, what, noun);
+      prev = std::uint64_t{id} + 1;
+    }
+  }
+  [[noreturn]] void ids_error(const std::vector<std::uint32_t>& ids, std::size_t count,
+                              std::uint64_t step, const char* what, const char* noun) const {
     for (std::size_t i = 0; i < ids.size(); ++i) {
       if (ids[i] >= count)
-        throw error(step, what + " " + noun + " " + std::to_string(ids[i]) +
+        throw error(step, std::string(what) + " " + noun + " " + std::to_string(ids[i]) +
                               ", but the world declares " + std::to_string(count) + " " + noun +
                               "s");
       if (i > 0 && ids[i] <= ids[i - 1])
-        throw error(step, what + " " + noun + "s " + std::to_string(ids[i - 1]) + " and " +
-                              std::to_string(ids[i]) +
+        throw error(step, std::string(what) + " " + noun + "s " + std::to_string(ids[i - 1]) +
+                              " and " + std::to_string(ids[i]) +
                               " out of order or twice (they must be sorted and unique)");
     }
+    throw error(step, std::string(what) + " " + noun + "s that break the contract");  // unreachable
   }
   const TrueState* truth() const {
     return call("capability()", 0, [&] { return find_capability<TrueState>(std::as_const(world_)); });
