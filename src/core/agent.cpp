@@ -26,11 +26,12 @@ Params checked(Params p) {
   return p;
 }
 
-// `to` = `from` for the few ids of one perception, into capacity `to` has kept: the step loop
-// copies three such lists, where vector's assignment costs more than the copy.
+// `to` = `from` for the few ids of one perception, into the capacity `to` has kept: the step
+// loop copies three such lists, and for one to three ids vector's assignment (and the memmove
+// a copy loop becomes) costs several times the copy.
 void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
-  if (to.size() != from.size()) to.resize(from.size());
-  std::copy(from.begin(), from.end(), to.begin());
+  to.clear();
+  for (const std::uint32_t id : from) to.push_back(id);
 }
 }  // namespace
 
