@@ -71,10 +71,10 @@ class EventSink {
     ReplayEvent e;
     e.kind = EventKind::kBeginTrial;
     e.spec = trial_spec(o_.run, t);
-    apply(std::move(e));
+    apply(e);
   }
-  void apply(ReplayEvent e) {
-    if (recorder_) recorder_->apply(animat_, std::move(e));
+  void apply(const ReplayEvent& e) {
+    if (recorder_) recorder_->apply(animat_, e);
     else apply_event(animat_, e);
   }
   // Writes the replay, or says why there is none.
@@ -137,6 +137,7 @@ void check_trajectory(World& world, const std::string& world_file) {
 }
 
 int run_loop(Animat& animat, const RunLoopOptions& o) {
+  static const ReplayEvent kModelStep{};  // a step the model chooses: made once, not per step
   const RunConfig& run = o.run;
   EventSink events(animat, o);
   auto checkpoint = [&] {
@@ -156,11 +157,11 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
       const bool rewarded = animat.trial_spec().rewarded;
       ReplayEvent e;
       e.kind = EventKind::kEndTrial;
-      events.apply(std::move(e));
+      events.apply(e);
       stats.add(animat.trial_result(), rewarded);
       if (!o.quiet) print_trial_line(animat.trial_result(), animat.agent().params().keeps_statistics());
     } else {
-      events.apply(ReplayEvent{});
+      events.apply(kModelStep);
       if (trajectory) trajectory->add(animat);
       const Step step = animat.agent().step();
       if (run.checkpoint_every != 0 && step % run.checkpoint_every == 0) checkpoint();

@@ -39,20 +39,27 @@ void put_text(std::string& out, const std::string& s) {
 
 }  // namespace
 
-void pack_event(std::string& out, const ReplayEvent& e) {
-  if (e.kind == EventKind::kStep) {  // the common case, in one append: 5 bytes, at most 13
-    char b[13];
-    std::size_t n = 0;
-    b[n++] = static_cast<char>(EventKind::kStep);
-    for (std::uint32_t v : {e.operator_command, e.response}) {
-      std::uint32_t x = v + 1;
-      while (x >= 0x80) b[n++] = static_cast<char>((x & 0x7f) | 0x80), x >>= 7;
-      b[n++] = static_cast<char>(x);
-    }
-    for (int i = 0; i < 2; ++i) b[n++] = static_cast<char>(e.rng_mark >> (8 * i));
-    out.append(b, n);
-    return;
+namespace {
+
+// A step event, the common case, in one append: 5 bytes, at most 13.
+void pack_step(std::string& out, std::uint32_t operator_command, std::uint32_t response,
+               std::uint16_t mark) {
+  char b[13];
+  std::size_t n = 0;
+  b[n++] = static_cast<char>(EventKind::kStep);
+  for (std::uint32_t v : {operator_command, response}) {
+    std::uint32_t x = v + 1;
+    while (x >= 0x80) b[n++] = static_cast<char>((x & 0x7f) | 0x80), x >>= 7;
+    b[n++] = static_cast<char>(x);
   }
+  for (int i = 0; i < 2; ++i) b[n++] = static_cast<char>(mark >> (8 * i));
+  out.append(b, n);
+}
+
+}  // namespace
+
+void pack_event(std::string& out, const ReplayEvent& e) {
+  if (e.kind == EventKind::kStep) return pack_step(out, e.operator_command, e.response, e.rng_mark);
   put(out, static_cast<std::uint8_t>(e.kind), 1);
   switch (e.kind) {
     case EventKind::kBeginTrial:
@@ -421,12 +428,17 @@ ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, const std::f
 
 ReplayRecorder::~ReplayRecorder() = default;
 
-Decision ReplayRecorder::apply(Animat& animat, ReplayEvent event) {
+Decision ReplayRecorder::apply(Animat& animat, const ReplayEvent& event) {
   if (closed_) throw std::logic_error("ReplayRecorder::apply: the recording is closed");
   const Decision d = apply_event(animat, event);
-  stamp_event(event, animat, d);
   const std::size_t before = events_.size();
-  pack_event(events_, event);
+  if (event.kind == EventKind::kStep) {  // stamp_event() without a copy of the event
+    pack_step(events_, event.operator_command, d.response, rng_mark(animat.agent().rng().raw_state()));
+  } else {
+    ReplayEvent e = event;
+    stamp_event(e, animat, d);
+    pack_event(events_, e);
+  }
   event_bytes_ += events_.size() - before;
   ++count_;
   if (schedule_.due(count_)) store_seek_point(animat);

@@ -165,7 +165,7 @@ class ReplayRecorder {
                  std::uint64_t seek_budget = kSeekBytesPerEvent);
   ~ReplayRecorder();
   /// Applies `event` to `animat` (as a replay would) and records it with its marks.
-  Decision apply(Animat& animat, ReplayEvent event);
+  Decision apply(Animat& animat, const ReplayEvent& event);
   std::size_t size() const { return count_; }
   /// Closes the recording at `animat`, which must stand after the last event, and returns the
   /// framed file image (in memory) or completes the file (streamed). Either, once.
