@@ -18,7 +18,8 @@
 //       the incremental update after kPerPair arcs' Cm changed, with a full build's time.
 // After the runs, a summary prints issue 15's ratios side by side (the step at 10^6 over 10^3
 // hypotheses, scattered and clustered; the DPM build over Boost's Dijkstra at 10^6 arcs, when
-// both ran) and the bytes per hypothesis.
+// both ran), issue 25's (the exploring SRS/E step over the Q-learning step) and the bytes per
+// hypothesis.
 // Fixtures are built once per argument and cached, so that setup is never timed. Every random
 // choice comes from srse::Rng through srse::uniform_below / uniform_unit, so each run of the
 // program does exactly the same work. Not part of the test suite: `meson test --benchmark`.
@@ -566,7 +567,7 @@ void BM_DpmIncremental(benchmark::State& state) {
 }
 BENCHMARK(BM_DpmIncremental)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMicrosecond);
 
-// --- The summary: issue 15's ratios, side by side, from this run ---------------------------
+// --- The summary: issue 15's and 25's ratios, side by side, from this run ------------------
 
 /// "a / b = r×", or why it cannot be said (one of the two did not run).
 void print_ratio(const SummaryReporter& r, const char* what, const std::string& top,
@@ -577,18 +578,20 @@ void print_ratio(const SummaryReporter& r, const char* what, const std::string& 
     std::printf("  %-46s not in this run (needs %s and %s)\n", what, top.c_str(), bottom.c_str());
     return;
   }
-  std::printf("  %-46s %10.1f / %-10.1f %s = %5.2fx   (issue 15: %s)\n", what, a->cpu_ns / divisor,
+  std::printf("  %-46s %10.1f / %-10.1f %s = %5.2fx   (%s)\n", what, a->cpu_ns / divisor,
               b->cpu_ns / divisor, unit, a->cpu_ns / b->cpu_ns, target);
 }
 
 void print_summary(const SummaryReporter& r) {
   std::printf("\nSummary (CPU time per iteration, this run; see bench/bench_srse.cpp):\n");
   print_ratio(r, "step, 10^6 / 10^3 hypotheses, scattered", "BM_StepVsHypotheses/1000000",
-              "BM_StepVsHypotheses/1000", 1.0, "ns", "<= 1.5x");
+              "BM_StepVsHypotheses/1000", 1.0, "ns", "issue 15: <= 1.5x");
   print_ratio(r, "step, 10^6 / 10^3 hypotheses, clustered", "BM_StepVsHypotheses_Clustered/1000000",
-              "BM_StepVsHypotheses_Clustered/1000", 1.0, "ns", "<= 1.5x");
+              "BM_StepVsHypotheses_Clustered/1000", 1.0, "ns", "issue 15: <= 1.5x");
   print_ratio(r, "DPM build / Boost Dijkstra, 10^6 arcs", "BM_DpmBuild/1000000",
-              "BM_BoostDijkstra/1000000", 1e6, "ms", "<= 1.5x");
+              "BM_BoostDijkstra/1000000", 1e6, "ms", "issue 15: <= 1.5x");
+  print_ratio(r, "exploring SRS/E step / Q-learning step", "BM_SrseStep_Exploring", "BM_QStep", 1.0,
+              "ns", "issue 25: <= 2x");
   for (const char* name : {"BM_StepVsHypotheses/1000000", "BM_StepVsHypotheses_Clustered/1000000"}) {
     const Figure* f = r.find(name);
     if (f == nullptr) continue;
