@@ -398,10 +398,15 @@ ReplayData decode_replay(std::string_view image, FrameHeader* header) {
 }
 
 struct ReplayRecorder::File {
+  std::filesystem::path path;
   PendingFile out;      // the replay's temporary: header, head, counts and events so far
   ScratchFile seeks;    // the seek point records
   std::uint64_t counts_at = 0;  // where the counts go
-  explicit File(const std::filesystem::path& path) : out(path), seeks(path) {}
+  explicit File(const std::filesystem::path& p) : path(p), out(p), seeks(p) {}
+  [[noreturn]] void short_read(const char* what) const {
+    throw std::runtime_error(path.string() + ": cannot read back: the " + what +
+                             " written are shorter than recorded");
+  }
 };
 
 ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_t seek_budget) {
@@ -493,7 +498,7 @@ void ReplayRecorder::write(const Animat& animat) {
   for (std::uint64_t done = 0; done < event_bytes_;) {
     const std::size_t n = f.out.read(events_at + done, chunk.data(),
                                      std::size_t(std::min<std::uint64_t>(chunk.size(), event_bytes_ - done)));
-    if (n == 0) throw std::runtime_error("replay: the events written are shorter than recorded");
+    if (n == 0) f.short_read("events");
     hash.bytes(chunk.data(), n);
     done += n;
   }
@@ -503,7 +508,7 @@ void ReplayRecorder::write(const Animat& animat) {
   f.out.append(tail);
   for (std::uint64_t done = 0; done < f.seeks.size();) {
     const std::size_t n = f.seeks.read(done, chunk.data(), chunk.size());
-    if (n == 0) throw std::runtime_error("replay: the seek points written are shorter than recorded");
+    if (n == 0) f.short_read("seek points");
     hash.bytes(chunk.data(), n);
     f.out.append(std::string_view(chunk.data(), n));
     done += n;
