@@ -267,6 +267,7 @@ TEST_CASE("a recording streamed to a file is the image recorded in memory, byte 
   for (const auto& [trials, goal_from] : {std::pair<std::uint64_t, std::uint64_t>{40, 30}, {1, 1}}) {
     INFO(trials << " trials");
     const std::string streamed = record(9, trials, goal_from, 64, file);
+    // (record() in memory holds them all: its image is the check that they are the same bytes)
     CHECK(streamed == record(9, trials, goal_from, 64));
     CHECK_FALSE(verify_image(streamed).has_value());
   }
@@ -282,7 +283,9 @@ TEST_CASE("a recording streamed to a file is the image recorded in memory, byte 
     ReplayEvent begin;
     begin.kind = EventKind::kBeginTrial;
     rec.apply(animat, begin);
-    for (int i = 0; i < 20000; ++i) rec.apply(animat, ReplayEvent{});
+    for (int i = 0; i < 40000; ++i) rec.apply(animat, ReplayEvent{});
+    // 40,000 steps are 200,000 bytes of events; what is held stays within two chunks.
+    CHECK(rec.buffered() < 2 * ReplayRecorder::kStreamChunk);
     CHECK(read_file(file) == before);
   }
   CHECK(std::distance(std::filesystem::directory_iterator(dir.path), {}) == 1);

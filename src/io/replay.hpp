@@ -167,6 +167,9 @@ class ReplayRecorder {
   /// Applies `event` to `animat` (as a replay would) and records it with its marks.
   Decision apply(Animat& animat, const ReplayEvent& event);
   std::size_t size() const { return count_; }
+  /// Bytes recorded and not yet written: streamed, below about two kStreamChunk whatever the
+  /// length of the recording; in memory, everything.
+  std::size_t buffered() const { return events_.size() + seeks_.size(); }
   /// Closes the recording at `animat`, which must stand after the last event, and returns the
   /// framed file image (in memory) or completes the file (streamed). Either, once.
   std::string image(const Animat& animat);
