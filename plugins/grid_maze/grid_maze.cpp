@@ -34,6 +34,9 @@ const ParamSpec& parameters() {
                    "what the robot perceives on a cell: place, its location (loc:ROW,COL); walls, which of "
                    "its sides are walls (walls:N-S-, aliased)",
                    ParamInfo::kBoth),
+      text_param("block", "none",
+                 "the block of the file switched on: none, or the letter of a block-X line (A for block-a); "
+                 "invisible, it leaves the robot in place"),
   });
   return spec;
 }
@@ -49,6 +52,8 @@ GridFormat format() {
   GridFormat f;
   f.plugins = {GridMazeWorld::kPluginName};
   f.max_bytes = kMaxFileBytes;
+  f.routes = true;  // route labels 1..9 (srse-maze(5), ROUTES)
+  f.blocks = true;  // block-a..block-z (srse-maze(5), BLOCKS)
   return f;
 }
 
@@ -83,6 +88,7 @@ GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
   maze::parameters().read_params(values, config.params);
   mask_ = maze::mask_of(values);
   perception_ = maze::perception_of(values);
+  block_ = select_block(values.text("block"));
 
   info_.name = kPluginName;
   info_.version = srse_world_version;  // SRSE_WORLD_PLUGIN below: the version, written once
@@ -113,6 +119,18 @@ void GridMazeWorld::build_tokens() {
   }
   info_.end_token = token_at(maze_.end_row, maze_.end_col);
 }
+
+// The block the `block` parameter switches on: none, or one the file declares.
+std::optional<GridBlock> GridMazeWorld::select_block(const std::string& name) const {
+  if (name == "none") return std::nullopt;
+  if (const GridBlock* b = maze_.find_block(name)) return *b;
+  std::vector<std::string> names = {"none"};
+  for (const auto& b : maze_.blocks) names.push_back(b.name);
+  fail("parameter block: '" + name + "' is not " + params::or_list(names) +
+       (maze_.blocks.empty() ? " (" + maze_.name + " has no block-X lines)" : ""));
+}
+
+bool GridMazeWorld::barred(int row, int col) const { return block_ && block_->bars(row_, col_, row, col); }
 
 std::string GridMazeWorld::cell_token_name(int row, int col) const {
   if (perception_ == maze::Perception::kPlace)
@@ -150,7 +168,7 @@ void GridMazeWorld::act(std::uint32_t response) {
   }
   const int r = row_ + kDeltaRow[response];
   const int c = col_ + kDeltaCol[response];
-  if (maze_.is_open(r, c)) {
+  if (maze_.is_open(r, c) && !barred(r, c)) {
     row_ = r;
     col_ = c;
   }
@@ -228,9 +246,18 @@ void GridMazeWorld::render(Canvas& canvas, const Overlay& overlay) const {
       for (const auto& [r, c] : cells_of_token_[t]) canvas.put(c, r, ch, style);
     }
   };
+  render_block(canvas);
   mark(overlay.path_tokens, '*', CellStyle::kPath);
   mark(overlay.goal_tokens, 'g', CellStyle::kGoal);
   canvas.put(col_, row_, '@', CellStyle::kRobot);
+}
+
+// The block on, drawn on the second cell of each barrier: '=' across a move north or south,
+// '|' across one east or west (srse-maze(5), BLOCKS).
+void GridMazeWorld::render_block(Canvas& canvas) const {
+  if (!block_) return;
+  for (const GridBarrier& b : block_->barriers)
+    canvas.put(b.col1, b.row1, b.col0 == b.col1 ? '=' : '|', CellStyle::kWall);
 }
 
 std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
@@ -239,5 +266,5 @@ std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
 
 }  // namespace srse
 
-SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.2.0")
+SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.3.0")
 SRSE_WORLD_PARAMETERS(srse::maze::parameters)

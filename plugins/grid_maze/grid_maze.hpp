@@ -28,14 +28,23 @@
 // Acting on an unlisted response is what it always was: the robot stays where it is, and the
 // step counts. The setting is configuration, not state: it is neither saved nor hashed.
 //
+// Blocks (srse-maze(5), BLOCKS): a file may declare blocks A..Z (`block-a: 5,5 4,5`), each a
+// set of barriers between neighbouring open cells, and the `block` parameter switches one on.
+// A block is invisible, as a barrier a rat has not yet seen: the mask still lists the move, the
+// observation does not change, and the move leaves the robot where it is (a step, like a move
+// into a wall under mask none). Like the mask it is configuration, neither saved nor hashed.
+//
 // Parameters (maze::parameters(), the SDK's srse/params.hpp): `mask=walls|none` and
-// `perception=place|walls`, each also a header line of the file, which the parameter overrides.
-// The spec refuses a bad value (`grid-maze: parameter mask: 'X' is not walls or none`), a
-// repeated key and any other key with the SDK's standard messages. The world has no
+// `perception=place|walls`, each also a header line of the file, which the parameter overrides,
+// and `block=none|A|B|...` (a --param only). The spec refuses a bad value (`grid-maze:
+// parameter mask: 'X' is not walls or none`), a repeated key and any other key with the SDK's
+// standard messages; the world, a block the file does not declare. The world has no
 // randomness; the seed is kept only so the world behaves like every other plugin.
 //
 // True state (the capability srse::TrueState): the key is the robot's cell (row and column as
-// u32 little-endian), whatever it perceives there; no routes.
+// u32 little-endian), whatever it perceives there; the routes are the file's route labels, the
+// digits 1..9 in the grid (srse-maze(5), ROUTES), named path1..path9, and a cell's route is its
+// label's (none for '.', 'S' and 'G').
 //
 // The latent-learning maze, worlds/latent-33.maze (33 locations; 9 steps from S to G up the
 // middle, 13 by the right arm, 17 by the left arm; the three share the alley into G; its header
@@ -63,6 +72,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -153,10 +163,11 @@ class GridMazeWorld : public World, public TrueState {
   /// the robot last. Token indices out of range are ignored; so are cells outside the canvas.
   void render(Canvas& canvas, const Overlay& overlay) const override;
   void* capability(std::string_view name) override { return offer<TrueState>(this, name); }
-  /// TrueState: the robot's cell; no routes.
+  /// TrueState: the robot's cell; the routes are the file's route labels (path1..path9), and a
+  /// cell's route is its label's.
   void key(std::vector<std::uint8_t>& key) const override;
-  void route_names(std::vector<std::string>& names) const override { names.clear(); }
-  std::uint32_t route() const override { return kNoRoute; }
+  void route_names(std::vector<std::string>& names) const override { names = maze_.routes; }
+  std::uint32_t route() const override { return maze_.route_at(row_, col_); }
 
   const maze::MazeFile& maze() const { return maze_; }
   int robot_row() const { return row_; }
@@ -170,9 +181,15 @@ class GridMazeWorld : public World, public TrueState {
   maze::Perception perception() const { return perception_; }
   /// The token of an open cell, or kNone for walls and cells outside the grid.
   std::uint32_t token_at(int row, int col) const;
+  /// The block in force (the `block` parameter), or nullptr for none.
+  const GridBlock* block() const { return block_ ? &*block_ : nullptr; }
 
  private:
   void build_tokens();
+  std::optional<GridBlock> select_block(const std::string& name) const;
+  /// Whether the block in force bars the move from the robot's cell to (row, col).
+  bool barred(int row, int col) const;
+  void render_block(Canvas& canvas) const;
   /// The token name of open cell (row, col) under perception_.
   std::string cell_token_name(int row, int col) const;
 
@@ -185,6 +202,7 @@ class GridMazeWorld : public World, public TrueState {
   std::uint64_t seed_ = 0;
   maze::Mask mask_ = maze::Mask::kNone;
   maze::Perception perception_ = maze::Perception::kPlace;
+  std::optional<GridBlock> block_;
 };
 
 /// The plugin's factory (exported as `srse_create_world`): a GridMazeWorld from `config`.

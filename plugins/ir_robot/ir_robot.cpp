@@ -127,6 +127,8 @@ const ParamSpec& IrRobotWorld::parameters() {
 IrRobotWorld::Maze IrRobotWorld::parse_maze(std::string_view text, const std::string& filename) {
   GridFormat format;
   format.plugins = {"grid-maze"};  // it reads grid-maze's files (srse-robot(7))
+  format.routes = true;            // and their route labels and blocks, which it ignores
+  format.blocks = true;
   Maze m;
   m.values = parameters().defaults();
   static_cast<GridFile&>(m) = parse_grid_file(text, filename, format, parameters(), m.values);

@@ -82,6 +82,18 @@ inline bool is_key_char(char c) {
          c == '-';
 }
 
+/// Whether `key` is the allowed key `entry`: equal to it, or, for an entry that names a range
+/// of keys by their last character ("block-a..block-z"), one of them.
+inline bool key_matches(std::string_view entry, std::string_view key) {
+  const std::size_t dots = entry.find("..");
+  if (dots == std::string_view::npos) return entry == key;
+  const std::string_view first = entry.substr(0, dots), last = entry.substr(dots + 2);
+  if (first.empty() || first.size() != last.size() || key.size() != first.size()) return false;
+  const std::string_view stem = first.substr(0, first.size() - 1);
+  return key.substr(0, stem.size()) == stem && last.substr(0, stem.size()) == stem &&
+         key.back() >= first.back() && key.back() <= last.back();
+}
+
 /// The length of the key of a header line (`key:` at column 1), or 0 if `line` is not one.
 inline std::size_t header_key_length(std::string_view line) {
   std::size_t i = 0;
@@ -103,7 +115,8 @@ inline std::string describe_char(unsigned char c) {
 /// (next_line). `text` must outlive the reader.
 class WorldFileReader {
  public:
-  /// `file` is used only in messages. An empty `allowed_keys` allows every key. Throws
+  /// `file` is used only in messages. An empty `allowed_keys` allows every key; an entry
+  /// "block-a..block-z" allows each key of that range (world_file::key_matches). Throws
   /// WorldFileError at 1:1 if the text starts with a UTF-8 byte-order mark.
   WorldFileReader(std::string_view text, std::string file, std::vector<std::string> allowed_keys)
       : text_(text), file_(std::move(file)), allowed_(std::move(allowed_keys)) {
@@ -205,7 +218,8 @@ class WorldFileReader {
   }
 
   void check_key(const std::string& key) const {
-    if (!allowed_.empty() && std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
+    const auto allows = [&](const std::string& entry) { return world_file::key_matches(entry, key); };
+    if (!allowed_.empty() && std::none_of(allowed_.begin(), allowed_.end(), allows)) {
       std::string list;
       for (const auto& k : allowed_) list += (list.empty() ? "" : ", ") + k;
       fail(line_no_, 1, "unknown header key '" + key + "' (allowed: " + list + ")");

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -197,9 +198,9 @@ TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maz
       {"duplicate key", "name: a\n; c\nname: b\nSG\n",
        "t.maze:3:1: duplicate header key 'name' (first given on line 1)"},
       {"unknown key", "name: a\ncolour: red\nSG\n",
-       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask, perception)"},
+       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask, perception, block-a..block-z)"},
       {"keys are case-sensitive", "Name: a\nSG\n",
-       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask, perception)"},
+       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask, perception, block-a..block-z)"},
       {"another plugin's file", "name: a\nplugin: t-maze\nSG\n",
        "t.maze:2:9: plugin must be 'grid-maze', not 't-maze'"},
       {"bad mask", "name: a\nmask:  wall\nSG\n",
@@ -210,13 +211,13 @@ TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maz
       {"duplicate mask", "name: a\nmask: walls\nmask: none\nSG\n",
        "t.maze:3:1: duplicate header key 'mask' (first given on line 2)"},
       {"bad character", "name: a\n#####\n#S.x#\n#..G#\n",
-       "t.maze:3:4: unexpected character 'x' in the grid (expected '#', '.', 'S' or 'G')"},
+       "t.maze:3:4: unexpected character 'x' in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
       {"space in the grid", "name: a\nS G\n",
-       "t.maze:2:2: unexpected character ' ' in the grid (expected '#', '.', 'S' or 'G')"},
+       "t.maze:2:2: unexpected character ' ' in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
       {"control character in the grid", std::string("name: a\nS\x01G\n"),
-       "t.maze:2:2: unexpected character byte 0x01 in the grid (expected '#', '.', 'S' or 'G')"},
+       "t.maze:2:2: unexpected character byte 0x01 in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
       {"carriage return inside a line", "name: a\nS\r.G\n",
-       "t.maze:2:2: unexpected character byte 0x0D in the grid (expected '#', '.', 'S' or 'G')"},
+       "t.maze:2:2: unexpected character byte 0x0D in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
       {"control character in a header", std::string("name: a\x02z\nSG\n"),
        "t.maze:1:8: unexpected control character byte 0x02 in a header line"},
       {"tab in the grid", "name: a\n#S\t.G\n", "t.maze:2:3: tab characters are not allowed"},
@@ -248,7 +249,7 @@ TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maz
       {"larger than 1 MiB", std::string(srse::maze::kMaxFileBytes + 1, ';'),
        "t.maze:1:1: file is larger than 1 MiB"},
       {"indented comment is not a comment", "name: a\n ; c\nSG\n",
-       "t.maze:2:1: unexpected character ' ' in the grid (expected '#', '.', 'S' or 'G')"},
+       "t.maze:2:1: unexpected character ' ' in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
   };
   for (const auto& c : cases) {
     INFO("case: " << c.what);
@@ -313,7 +314,7 @@ TEST_CASE("grid-maze: info", "[maze][world]") {
   const auto world = srse::create_grid_maze(latent_config());
   const srse::WorldInfo& info = world->info();
   CHECK(info.name == "grid-maze");
-  CHECK(info.version == "1.2.0");
+  CHECK(info.version == "1.3.0");
   CHECK(info.world_name == "latent-33-v1");
   REQUIRE(info.tokens.size() == 33);
   CHECK(info.tokens.front() == "loc:1,1");
@@ -926,4 +927,190 @@ TEST_CASE("aliased-corridors.maze: 13 wall tokens; one tells no cell of the shor
   CHECK(depth_one == 6);
   CHECK(depth_two == 3);
   CHECK(deepest == 2);
+}
+
+// --------------------------------------------------------------------------------------------
+// Routes and blocks (srse-maze(5), ROUTES and BLOCKS): latent-33-detour.maze
+// --------------------------------------------------------------------------------------------
+
+namespace {
+
+const std::string kDetourPath = std::string(SRSE_SOURCE_DIR) + "/worlds/latent-33-detour.maze";
+
+GridMazeWorld detour_world(const std::string& block) {
+  srse::WorldConfig config;
+  config.world_file = kDetourPath;
+  if (!block.empty()) config.params = {{"block", block}};
+  return GridMazeWorld(config);
+}
+
+// The fewest moves from S to G in the world itself (its act(), blocks included), or -1.
+int moves_to_end(GridMazeWorld& w) {
+  std::set<Cell> seen;
+  std::deque<std::pair<std::vector<std::uint8_t>, int>> frontier;
+  w.reset(0);
+  frontier.emplace_back(w.save(), 0);
+  seen.insert({w.robot_row(), w.robot_col()});
+  while (!frontier.empty()) {
+    auto [state, depth] = frontier.front();
+    frontier.pop_front();
+    for (std::uint32_t r = 0; r < 4; ++r) {
+      w.load(state);
+      w.act(r);
+      if (w.done()) return depth + 1;
+      if (seen.insert({w.robot_row(), w.robot_col()}).second) frontier.emplace_back(w.save(), depth + 1);
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("latent-33-detour.maze: latent-33 cell for cell, its routes labelled, blocks A and B", "[maze][routes]") {
+  const MazeFile plain = srse::maze::load_maze(kLatentPath);
+  const MazeFile detour = srse::maze::load_maze(kDetourPath);
+  CHECK(detour.name == "latent-33-detour");
+  CHECK(detour.open_cells == plain.open_cells);
+  CHECK(detour.routes == std::vector<std::string>{"path1", "path2", "path3"});
+  REQUIRE(detour.blocks.size() == 2);
+  CHECK(detour.blocks[0].name == "A");
+  CHECK(detour.blocks[1].name == "B");
+  // The same world to the robot: the same tokens in the same order, the same end.
+  srse::WorldConfig a, b;
+  a.world_file = kLatentPath, b.world_file = kDetourPath;
+  const GridMazeWorld wa(a), wb(b);
+  CHECK(wa.info().tokens == wb.info().tokens);
+  CHECK(wa.info().end_token == wb.info().end_token);
+  CHECK(wb.mask() == srse::maze::Mask::kWalls);
+  // Path 1's own cells are column 5 rows 5-9; 4,5 (shared with path 2), the start and the end
+  // carry no route.
+  for (int r = 5; r <= 9; ++r) CHECK(detour.route_at(r, 5) == 0);
+  CHECK(detour.route_at(4, 5) == srse::GridFile::kNoRoute);
+  CHECK(detour.route_at(10, 5) == srse::GridFile::kNoRoute);
+  CHECK(detour.route_at(1, 5) == srse::GridFile::kNoRoute);
+  CHECK(detour.route_at(10, 6) == 1);
+  CHECK(detour.route_at(10, 4) == 2);
+}
+
+TEST_CASE("grid-maze: a block is invisible: offered, unseen, and the robot stays", "[maze][world][routes]") {
+  for (const char* block : {"A", "B"}) {
+    INFO("block " << block);
+    GridMazeWorld open = detour_world(""), blocked = detour_world(block);
+    const int stop_row = block == std::string("A") ? 5 : 4;  // the cell below the barrier
+    open.reset(0), blocked.reset(0);
+    for (int r = 10; r > stop_row; --r) open.act(GridMazeWorld::kNorth), blocked.act(GridMazeWorld::kNorth);
+    REQUIRE(blocked.robot_row() == stop_row);
+    // The mask offers the move into the barrier, and the robot sees what it saw without it.
+    CHECK(legal(blocked) == legal(open));
+    CHECK(std::find(legal(blocked).begin(), legal(blocked).end(), GridMazeWorld::kNorth) != legal(blocked).end());
+    CHECK(observed(blocked) == observed(open));
+    const std::uint64_t hash = blocked.state_hash();
+    blocked.act(GridMazeWorld::kNorth);
+    open.act(GridMazeWorld::kNorth);
+    CHECK(blocked.robot_row() == stop_row);  // it stays ...
+    CHECK(open.robot_row() == stop_row - 1);
+    CHECK(blocked.steps() == open.steps());  // ... and the move is a step
+    CHECK(blocked.state_hash() != hash);
+    CHECK(observed(blocked) == std::vector<std::uint32_t>{blocked.token_at(stop_row, 5)});
+    // From the other side the barrier bars the move back.
+    GridMazeWorld w = detour_world(block);
+    std::vector<std::uint8_t> bytes = w.save();
+    const std::uint32_t above = static_cast<std::uint32_t>(stop_row - 1);
+    for (int i = 0; i < 4; ++i) bytes[4 + i] = static_cast<std::uint8_t>(i == 0 ? above : 0);
+    for (int i = 0; i < 4; ++i) bytes[8 + i] = static_cast<std::uint8_t>(i == 0 ? 5 : 0);
+    w.load(bytes);
+    w.act(GridMazeWorld::kSouth);
+    CHECK(w.robot_row() == stop_row - 1);
+  }
+}
+
+TEST_CASE("grid-maze: the shortest route with each block: 9, 13 (path 2) and 17 (path 3)", "[maze][world][routes]") {
+  GridMazeWorld none = detour_world("none"), a = detour_world("A"), b = detour_world("B");
+  CHECK(moves_to_end(none) == 9);
+  CHECK(moves_to_end(a) == 13);
+  CHECK(moves_to_end(b) == 17);
+}
+
+TEST_CASE("grid-maze: the true state's routes are the file's labels", "[maze][world][routes]") {
+  GridMazeWorld w = detour_world("");
+  std::vector<std::string> names{"x"};
+  w.route_names(names);
+  CHECK(names == std::vector<std::string>{"path1", "path2", "path3"});
+  w.reset(0);
+  CHECK(w.route() == srse::TrueState::kNoRoute);  // the start
+  w.act(GridMazeWorld::kWest);
+  CHECK(w.route() == 2);  // path 3
+  w.act(GridMazeWorld::kEast), w.act(GridMazeWorld::kEast);
+  CHECK(w.route() == 1);  // path 2
+  // A maze without labels has no routes.
+  srse::WorldConfig config;
+  config.world_file = kLatentPath;
+  GridMazeWorld plain(config);
+  plain.route_names(names);
+  CHECK(names.empty());
+}
+
+TEST_CASE("grid-maze: the block is drawn, only while it is on", "[maze][world][routes]") {
+  for (const auto& [block, row, text] : {std::tuple{"none", 4, "#.###...##"}, std::tuple{"A", 4, "#.###=..##"},
+                                         std::tuple{"B", 3, "#....=####"}}) {
+    INFO("block " << block);
+    GridMazeWorld w = detour_world(block);
+    w.reset(0);
+    srse::Canvas canvas(10, 12);
+    w.render(canvas, srse::Overlay{});
+    CHECK(canvas.row_text(row) == text);
+    CHECK(canvas.row_text(5) == "#.###.#.##");  // labels are drawn as open cells
+  }
+}
+
+TEST_CASE("parse_maze: route labels and blocks, and their errors", "[maze][routes]") {
+  const std::string grid = "#####\n#S..#\n#.#.#\n#..G#\n#####\n";
+  const MazeFile m = srse::maze::parse_maze("name: r\nblock-c: 1,1 1,2  2,3 3,3\n#####\n#S12#\n#1#2#\n#..G#\n#####\n", "t.maze");
+  CHECK(m.routes == std::vector<std::string>{"path1", "path2"});
+  REQUIRE(m.blocks.size() == 1);
+  CHECK(m.blocks[0].name == "C");
+  CHECK(m.blocks[0].barriers.size() == 2);
+  CHECK(m.blocks[0].bars(1, 2, 1, 1));
+  CHECK(m.blocks[0].bars(3, 3, 2, 3));
+  CHECK_FALSE(m.blocks[0].bars(1, 2, 1, 3));
+  struct BadCase {
+    std::string text, message;
+  };
+  const std::vector<BadCase> cases = {
+      {"name: a\nblock-a: 1,1\n" + grid, "t.maze:2:10: block-a lists 1 cell(s): a block is pairs of neighbouring cells 'ROW,COL ROW,COL ...'"},
+      {"name: a\nblock-a:\n" + grid, "t.maze:2:9: block-a lists 0 cell(s): a block is pairs of neighbouring cells 'ROW,COL ROW,COL ...'"},
+      {"name: a\nblock-a: 1,1 x,2\n" + grid, "t.maze:2:14: 'x,2' is not a cell ROW,COL (0-based, as in loc:ROW,COL)"},
+      {"name: a\nblock-a: 1,1 0,1\n" + grid, "t.maze:2:10: block A: 0,1 is not an open cell of the grid"},
+      {"name: a\nblock-a: 1,1 1,3\n" + grid, "t.maze:2:10: block A: 1,1 and 1,3 are not neighbours (a barrier lies between "
+                                             "two cells side by side or one above the other)"},
+      {"name: a\nblock-b: 1,1 1,2 1,1 2,1\n" + grid, "t.maze:2:10: with block B on, the end location is not reachable from the start"},
+      {"name: a\nblock-a: 1,1 1,2\nblock-a: 1,1 2,1\n" + grid, "t.maze:3:1: duplicate header key 'block-a' (first given on line 2)"},
+      {"name: a\nblock-1: 1,1 1,2\n" + grid,
+       "t.maze:2:1: unknown header key 'block-1' (allowed: name, plugin, description, mask, perception, block-a..block-z)"},
+      {"name: a\n#S0G#\n", "t.maze:2:3: unexpected character '0' in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parse_error(c.text) == c.message);
+  }
+}
+
+TEST_CASE("grid-maze: the block parameter names a block of the file", "[maze][world][routes]") {
+  const auto error = [](const std::string& file, const std::string& block) {
+    srse::WorldConfig config;
+    config.world_file = file;
+    config.params = {{"block", block}};
+    try {
+      GridMazeWorld w(config);
+    } catch (const srse::WorldError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  CHECK(error(kDetourPath, "C") == "grid-maze: parameter block: 'C' is not none, A or B");
+  CHECK(error(kDetourPath, "a") == "grid-maze: parameter block: 'a' is not none, A or B");
+  CHECK(error(kLatentPath, "A") == "grid-maze: parameter block: 'A' is not none (latent-33 has no block-X lines)");
+  CHECK(error(kLatentPath, "none") == "(no error)");
+  CHECK(detour_world("B").block()->name == "B");
+  CHECK(detour_world("none").block() == nullptr);
 }
