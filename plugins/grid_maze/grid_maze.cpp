@@ -266,5 +266,5 @@ std::unique_ptr<World> create_grid_maze(const WorldConfig& config) {
 
 }  // namespace srse
 
-SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.3.0")
+SRSE_WORLD_PLUGIN(srse::create_grid_maze, "1.2.0")
 SRSE_WORLD_PARAMETERS(srse::maze::parameters)

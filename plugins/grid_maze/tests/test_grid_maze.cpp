@@ -314,7 +314,7 @@ TEST_CASE("grid-maze: info", "[maze][world]") {
   const auto world = srse::create_grid_maze(latent_config());
   const srse::WorldInfo& info = world->info();
   CHECK(info.name == "grid-maze");
-  CHECK(info.version == "1.3.0");
+  CHECK(info.version == "1.2.0");
   CHECK(info.world_name == "latent-33-v1");
   REQUIRE(info.tokens.size() == 33);
   CHECK(info.tokens.front() == "loc:1,1");
