@@ -96,7 +96,8 @@ sdk_data_dir = get_option('datadir') / 'srse'
 install_data(world_plugin_map, install_dir : sdk_data_dir)
 # Every world file of worlds/, so that the installed srse runs each experiment's default world
 # (tolman-honzik's .tmaze too) and the aliased worlds of doc/reproduction.md.
-install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze', 'worlds/aliased-corridors.maze',
+install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze', 'worlds/latent-33-detour.maze',
+             'worlds/aliased-corridors.maze',
              'worlds/tolman-honzik-14.tmaze', 'worlds/tolman-honzik-14-aliased.tmaze',
              install_dir : sdk_data_dir / 'worlds')
 # The ABI number, read from the header that defines it, so that the .pc can never disagree.

@@ -212,3 +212,11 @@ test('sweep-grid', sweep_grid_exe, timeout : 120)
 test('compat', find_program('bash'),
      args : [files('test_compat.sh'), srse_exe.full_path(), meson.project_source_root(), meson.project_build_root()],
      depends : [srse_exe] + compat_plugins + bad_plugins, timeout : 300)
+
+# Protocol files (srse-protocol(5)): the shipped experiments' designs, phases, refusals.
+test_protocol_exe = executable('test_protocol', 'test_protocol.cpp', include_directories : unit_test_inc,
+  kwargs : unit_test_kwargs)
+test('protocol', test_protocol_exe, kwargs : unit_test_run_kwargs, suite : 'quick')
+test('protocol-cli', find_program('bash'), args : [files('test_protocol.sh'), srse_exe.full_path(),
+                                                   meson.project_source_root()],
+     depends : [srse_exe] + world_plugins, suite : 'quick', timeout : 60)

@@ -33,6 +33,7 @@ ExperimentConfig config(const char* name, const char* world, bool differentiatio
   c.agents = {AgentKind::kSrse};
   const bool tmaze = std::string(name) == "tolman-honzik";
   c.groups = tmaze ? tolman_honzik_groups(11) : latent_learning_groups(11);
+  c.errors_per_day = tmaze;
   c.trials = tmaze ? 17 : 20;
   c.animats = 100;
   c.jobs = 2;

@@ -393,7 +393,7 @@ TEST_CASE("experiments pass the world's mask to every agent") {
   for (const AgentKind agent : {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ}) {
     ExperimentConfig none = latent_config({agent});
     none.trials = 3;
-    none.groups = {Group{"g", "never rewarded", 0, false}};
+    none.groups = {Group{"g", "never rewarded", {GroupPhase{}}}};
     none.world_params = {{"mask", "none"}};  // over latent-33.maze's `mask: walls`
     ExperimentConfig walls = none;
     walls.world_params = {{"mask", "walls"}};
@@ -420,6 +420,7 @@ ExperimentConfig tolman_honzik_config(std::vector<AgentKind> agents, unsigned jo
   c.name = "tolman-honzik";
   std::tie(c.world_file, c.plugin) = std::pair(counting_world(), counting_plugin());
   c.groups = tolman_honzik_groups(11);
+  c.errors_per_day = true;
   std::tie(c.animats, c.trials) = std::pair(6u, 17u);
   return c;
 }
@@ -512,7 +513,9 @@ TEST_CASE("tolman-honzik: the same errors for any number of jobs, and the groups
     for (std::size_t i = 0; i < c.animats; ++i)
       for (int t = 0; t < 11; ++t) CHECK(one.runs[a][1][i].errors[t] == one.runs[a][2][i].errors[t]);
   CHECK(one.config.groups[1].label == "no reward until day 11");
-  CHECK_FALSE(one.config.groups[2].rewarded(17));
+  CHECK_FALSE(trial_plan(one.schedules[2], 17).rewarded);
+  CHECK(trial_plan(one.schedules[1], 11).rewarded);
+  CHECK_FALSE(trial_plan(one.schedules[1], 10).rewarded);
 }
 
 TEST_CASE("tolman-honzik refuses a world without an errors counter; the others leave it empty") {
@@ -671,7 +674,7 @@ TEST_CASE("tolman-honzik results: errors per day in NAME.png, steps in NAME-step
   const test::PrivateDir tmp;  // write_results makes the directory inside it
   const auto files = write_results(r, fs::path(tmp.path) / "results");
   const fs::path dir = files.front().parent_path();
-  CHECK(files == results_files("tolman-honzik", dir, true));
+  CHECK(files == results_files("tolman-honzik", dir, true, false, true));
   const std::string table = results_table(r);
   CHECK((table.find("mean errors per day [mean steps]") != std::string::npos &&
          table.find("\n   17 ") != std::string::npos));
@@ -697,6 +700,7 @@ ExperimentConfig fourteen_unit_config(const char* world) {
   c.world_file = (test::source_dir() / "worlds" / world).string();
   c.agents = {AgentKind::kSrse, AgentKind::kQ};
   c.groups = tolman_honzik_groups(11);
+  c.errors_per_day = true;
   c.animats = 100;
   c.trials = 17;
   c.jobs = 2;

@@ -69,8 +69,8 @@ std::string read_sweep_file(const std::filesystem::path& path, std::uintmax_t ma
                             const std::string& what, const std::string& first = {},
                             const std::string& not_first = {});
 
-/// `srse experiment ARGS` parsed as the command parses them (throws UsageError), its default
-/// world file resolved (std::runtime_error when it is nowhere): what srse sweep checks of every
+/// `srse experiment ARGS` parsed as the command parses them (throws UsageError; ProtocolError
+/// for a bad protocol file), its protocol read and applied: what srse sweep checks of every
 /// point before any runs.
 ExperimentConfig parse_experiment(const std::vector<std::string>& args);
 

@@ -12,12 +12,16 @@
 #include "io/results.hpp"
 #include "run/experiment.hpp"
 #include "run/plugin_loader.hpp"
+#include "run/protocol.hpp"
 
 #ifndef SRSE_INSTALL_WORLD_DIR
 #define SRSE_INSTALL_WORLD_DIR ""
 #endif
 #ifndef SRSE_WORLD_DIR_FROM_BIN
 #define SRSE_WORLD_DIR_FROM_BIN ""
+#endif
+#ifndef SRSE_SOURCE_ROOT
+#define SRSE_SOURCE_ROOT ""
 #endif
 
 namespace srse::cli {
@@ -26,28 +30,73 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The default world file `worlds/NAME`: relative to the current directory (the source tree), else
-// the installed copy, beside this executable's prefix (an installed srse, also relocated or
-// staged) or in the configured datadir. Throws when none exists.
-std::string default_world_file(const std::string& relative) {
+// The directories of srse's data files (worlds/, experiments/) besides the current directory:
+// the source tree's for an srse run from its build tree; else beside this executable's prefix
+// (an installed srse, also relocated or staged), then the configured datadir.
+std::vector<fs::path> installed_data_dirs() {
   std::error_code ec;
-  if (fs::is_regular_file(relative, ec)) return relative;
   std::vector<fs::path> dirs;
+  if (running_from_build_tree()) return {fs::path(SRSE_SOURCE_ROOT)};
   if (const fs::path from_bin = SRSE_WORLD_DIR_FROM_BIN; !from_bin.empty() && !running_from_build_tree()) {
     const fs::path exe = fs::canonical("/proc/self/exe", ec);
-    if (!ec) dirs.push_back((exe.parent_path() / from_bin).lexically_normal());
+    if (!ec) dirs.push_back((exe.parent_path() / from_bin).lexically_normal().parent_path());
   }
-  if (const fs::path installed = SRSE_INSTALL_WORLD_DIR; !installed.empty()) dirs.push_back(installed);
+  if (const fs::path installed = SRSE_INSTALL_WORLD_DIR; !installed.empty()) dirs.push_back(installed.parent_path());
+  std::vector<fs::path> unique;  // each directory once: the two are the same in an install at its prefix
+  for (const auto& d : dirs)
+    if (std::find(unique.begin(), unique.end(), d) == unique.end()) unique.push_back(d);
+  return unique;
+}
+
+// The data file `relative` (worlds/NAME, experiments/NAME): relative to the current directory
+// (the source tree), else the installed copy. Empty when none exists; `where` then says where
+// it was looked for.
+fs::path find_data_file(const fs::path& relative, std::string* where = nullptr) {
+  std::error_code ec;
+  if (fs::is_regular_file(relative, ec)) return relative;
+  const std::vector<fs::path> dirs = installed_data_dirs();
+  for (const auto& dir : dirs)
+    if (const fs::path file = dir / relative; fs::is_regular_file(file, ec)) return file;
+  if (where != nullptr) {
+    *where = "not in the current directory";
+    for (const auto& dir : dirs) *where += " nor in " + (dir / relative.parent_path()).string();
+  }
+  return {};
+}
+
+// The shipped protocols, by name: experiments/*.protocol where srse finds them (the current
+// directory's first), sorted. This list is the one table of srse's built-in experiments.
+std::vector<std::string> shipped_experiments() {
+  std::vector<std::string> names;
+  std::vector<fs::path> dirs = {"experiments"};
+  for (const auto& d : installed_data_dirs()) dirs.push_back(d / "experiments");
   for (const auto& dir : dirs) {
-    const fs::path file = dir / fs::path(relative).filename();
-    if (fs::is_regular_file(file, ec)) return file.string();
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".protocol" && it->is_regular_file(ec))
+        names.push_back(it->path().stem().string());
+    if (!names.empty()) break;
   }
-  std::string where;  // each directory once: the two are the same in an install at its prefix
-  for (std::size_t i = 0; i < dirs.size(); ++i)
-    if (std::find(dirs.begin(), dirs.begin() + i, dirs[i]) == dirs.begin() + i)
-      where += (where.empty() ? "" : " nor in ") + dirs[i].string();
-  throw std::runtime_error("--world: " + relative + " (the default) is not in the current directory" +
-                           (where.empty() ? "" : " nor in " + where) + "; give --world FILE");
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return out.empty() ? "none is installed" : out;
+}
+
+// The protocol file of `experiment`: a path (it holds a '/' or ends in .protocol), else the
+// shipped experiments/NAME.protocol. Throws UsageError for a name that is neither.
+fs::path protocol_file(const std::string& experiment) {
+  if (experiment.find('/') != std::string::npos || fs::path(experiment).extension() == ".protocol")
+    return experiment;
+  if (fs::path file = find_data_file(fs::path("experiments") / (experiment + ".protocol")); !file.empty()) return file;
+  throw UsageError("unknown experiment '" + experiment + "' (" + listed(shipped_experiments()) +
+                   ", or a protocol file, srse-protocol(5))");
 }
 
 // A progress bar on stderr, only when stderr is a terminal.
@@ -73,51 +122,44 @@ struct ExperimentCommand final : Command {
   bool setup(const std::vector<std::string>& args) override {
     auto o = options();
     po::options_description hidden;
-    hidden.add_options()("experiment", po::value(&config_.name));
+    hidden.add_options()("experiment", po::value(&experiment_));
     po::positional_options_description pos;
     pos.add("experiment", 1);
-    if (!parse_options("experiment", "latent-learning|vlpb|tolman-honzik [options]", o, pos,
-                       hidden, args))
-      return false;
-    if (config_.name.empty())
-      throw UsageError("missing experiment (latent-learning, vlpb or tolman-honzik)");
-    const bool tolman_honzik = config_.name == "tolman-honzik";
-    if (config_.name != "latent-learning" && config_.name != "vlpb" && !tolman_honzik)
-      throw UsageError("unknown experiment '" + config_.name +
-                       "' (latent-learning, vlpb or tolman-honzik)");
-    // The defaults that depend on the experiment: tolman-honzik's 17 days in its T-maze.
-    if (!option_given(args, "trials")) config_.trials = tolman_honzik ? 17 : 20;
-    world_given_ = option_given(args, "world");
-    if (!world_given_)
-      config_.world_file = tolman_honzik ? "worlds/tolman-honzik-14.tmaze" : "worlds/latent-33.maze";
-    check_counts(args);
+    if (!parse_options("experiment", "NAME|FILE [options]", o, pos, hidden, args)) return false;
+    if (experiment_.empty())
+      throw UsageError("missing experiment (" + listed(shipped_experiments()) + ", or a protocol file)");
+    const fs::path file = protocol_file(experiment_);
+    const ProtocolSpec spec = parse_protocol_file(
+        read_sweep_file(file, kMaxProtocolBytes, "a protocol file"), file.string());
+    apply_protocol(spec, file, args);
+    check_counts(args, spec);
     check_model_options(config_.params);
     if (config_.params.vlpb)
       throw UsageError("--vlpb: each experiment sets VLPB per group (see srse experiment vlpb)");
-    check_baselines();
-    try {
-      config_.protocol = parse_protocol(protocol_);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--reward-protocol: ") + e.what());
+    check_baselines(args, spec);
+    if (option_given(args, "reward-protocol")) {
+      try {
+        config_.protocol = parse_protocol(protocol_);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--reward-protocol: ") + e.what());
+      }
     }
-    config_.world_params = world_params(params_);
-    config_.groups = config_.name == "vlpb" ? vlpb_groups()
-                     : tolman_honzik   ? tolman_honzik_groups(reward_trial_)
-                                       : latent_learning_groups(reward_trial_);
+    config_.groups = protocol_groups(spec, config_.trials, reward_trial_);
+    for (const Group& g : config_.groups) {
+      try {
+        (void)resolve_phases(config_, g);  // each phase's model parameters, before any run
+      } catch (const std::invalid_argument& e) {
+        throw ProtocolError(e.what());
+      }
+    }
     return true;
   }
 
-  /// The default world file, looked up (once) where srse finds it.
-  void resolve_world() {
-    if (!world_given_ && !world_resolved_) config_.world_file = default_world_file(config_.world_file);
-    world_resolved_ = true;
-  }
   const ExperimentConfig& config() const { return config_; }
 
   int run() override {
     // The outputs are checked before hours of work: the directory can be made and written, no
     // file there is a device or an input, a link there leads into a directory that takes files.
-    resolve_world();
     probe_output_directory(out_, "--out");
     if (!no_plot_) check_plotter();
     FileRoles roles;
@@ -125,7 +167,7 @@ struct ExperimentCommand final : Command {
     if (config_.plugin.find('/') != std::string::npos) roles.input("--plugin", config_.plugin);
     // Whether the world reports time_ms (and so gets a seconds plot) is known once it runs, and
     // --no-plot removes older plots: the files of every case are checked.
-    for (const auto& f : results_files(config_.name, out_, /*plot=*/true, /*seconds=*/true)) {
+    for (const auto& f : results_files(config_.name, out_, /*plot=*/true, /*seconds=*/true, config_.errors_per_day)) {
       check_existing_output(f, "--out");
       roles.output("--out", f);
     }
@@ -148,25 +190,28 @@ struct ExperimentCommand final : Command {
   po::options_description options() {
     auto o = command_options();
     o.add_options()
-      ("animats", po::value(&config_.animats)->default_value(config_.animats),
-       "animats per group")
+      ("animats", po::value(&config_.animats),
+       "animats per group (default: the protocol's, else 100)")
       ("trials", po::value(&config_.trials),
-       "trials per animat (default 20; tolman-honzik: 17, one a day)")
-      ("reward-trial", po::value(&reward_trial_)->default_value(reward_trial_),
-       "latent-learning, tolman-honzik: first rewarded trial (day) of group 2")
+       "trials per animat (default: the protocol's, else 20; tolman-honzik: 17, one a day)")
+      ("reward-trial", po::value(&cli_reward_trial_),
+       "the protocol's reward-trial (latent-learning, tolman-honzik: first rewarded trial, or "
+       "day, of group 2; default 11)")
       ("reward-protocol", po::value(&protocol_)->default_value(protocol_),
-       "when the goal is asserted: 'found' (reward found on arrival, goal from the next trial) "
-       "or 'asserted' (goal asserted at the start of each rewarded trial)")
-      ("agent", po::value(&agent_)->default_value(agent_), "srse, q, dyna-q or all")
+       "when the goal is asserted, in the phases that do not say: 'found' (reward found on "
+       "arrival, goal from the next trial) or 'asserted' (goal asserted at the start of each "
+       "rewarded trial)")
+      ("agent", po::value(&agent_),
+       "srse, q, dyna-q or all (default: the protocol's agents, else srse)")
       ("world", po::value(&config_.world_file),
-       "world file (default worlds/latent-33.maze; tolman-honzik: worlds/tolman-honzik-14.tmaze; "
-       "the default, if not in the current directory, from the installed worlds)")
-      ("plugin", po::value(&config_.plugin), "world plugin (default: from the world file)")
-      ("param", po::value(&params_)->composing(), "world parameter key=value (repeatable)")
-      ("seed", po::value(&config_.seed)->default_value(config_.seed),
-       "experiment seed; animat i uses mix_seed(seed, i) in every group")
-      ("max-steps", po::value(&config_.max_steps)->default_value(config_.max_steps),
-       "cap on steps per trial")
+       "world file (default: the protocol's world, relative to the protocol file)")
+      ("plugin", po::value(&config_.plugin), "world plugin (default: the protocol's, else from the world file)")
+      ("param", po::value(&params_)->composing(),
+       "world parameter key=value (repeatable), over the protocol's world.KEY")
+      ("seed", po::value(&config_.seed),
+       "experiment seed (default: the protocol's, else 1); animat i uses mix_seed(seed, i) in every group")
+      ("max-steps", po::value(&config_.max_steps),
+       "cap on steps per trial (default: the protocol's, else 10000)")
       ("out", po::value(&out_)->default_value(out_), "directory for the CSV and the plots")
       ("no-plot", po::bool_switch(&no_plot_), "write the CSV only (no gnuplot)")
       ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
@@ -182,7 +227,41 @@ struct ExperimentCommand final : Command {
     return o;
   }
 
-  void check_counts(const std::vector<std::string>& args) {
+  // The protocol's [experiment] values where the command line gives none (srse-protocol(5),
+  // PRECEDENCE); its world relative to its own directory.
+  void apply_protocol(const ProtocolSpec& spec, const fs::path& file, const std::vector<std::string>& args) {
+    config_.name = spec.name;
+    const auto fill = [&](const char* option, auto& value, const auto& from_file, auto fallback) {
+      if (!option_given(args, option)) value = from_file ? *from_file : fallback;
+    };
+    fill("trials", config_.trials, spec.trials, 20u);
+    fill("animats", config_.animats, spec.animats, 100u);
+    fill("seed", config_.seed, spec.seed, std::uint64_t{1});
+    fill("max-steps", config_.max_steps, spec.max_steps, std::uint64_t{10000});
+    config_.protocol = spec.reward.value_or(RewardProtocol::kFound);
+    config_.errors_per_day = spec.errors_per_day;
+    if (option_given(args, "reward-trial")) {
+      if (!spec.reward_trial)
+        throw UsageError("--reward-trial: " + spec.file + " names no reward-trial");
+      reward_trial_ = cli_reward_trial_;
+    } else {
+      reward_trial_ = spec.reward_trial;
+    }
+    if (!option_given(args, "world")) {
+      if (spec.world.empty()) throw ProtocolError(spec.file + ":1: no 'world = FILE' in [experiment], and no --world");
+      config_.world_file = (file.parent_path() / spec.world).lexically_normal().string();
+    }
+    if (!option_given(args, "plugin")) config_.plugin = spec.plugin;
+    config_.world_params = spec.world_params;
+    for (const auto& [key, value] : world_params(params_)) {  // --param over world.KEY, by key
+      auto at = std::find_if(config_.world_params.begin(), config_.world_params.end(),
+                             [&](const auto& kv) { return kv.first == key; });
+      if (at == config_.world_params.end()) config_.world_params.emplace_back(key, value);
+      else at->second = value;
+    }
+  }
+
+  void check_counts(const std::vector<std::string>& args, const ProtocolSpec& spec) {
     require_range("animats", config_.animats, 1, kMaxAnimats);
     require_range("trials", config_.trials, 1, kMaxExperimentTrials);
     if (std::uint64_t(config_.animats) * config_.trials > kMaxAnimatTrials)
@@ -195,21 +274,26 @@ struct ExperimentCommand final : Command {
     if (out_.empty()) throw UsageError("--out: must not be empty");
     require_nonempty(args, "world", config_.world_file);
     require_nonempty(args, "plugin", config_.plugin);
-    if (config_.name != "vlpb" && (reward_trial_ < 1 || reward_trial_ > config_.trials)) {
+    if (reward_trial_ && (*reward_trial_ < 1 || *reward_trial_ > config_.trials)) {
       const bool given = option_given(args, "reward-trial");
-      throw UsageError("--reward-trial: " + std::to_string(reward_trial_) +
-                       (given ? "" : " (its default)") + " must be in 1.." +
-                       std::to_string(config_.trials) + " (--trials)" +
-                       (given ? "" : "; give --reward-trial N"));
+      throw UsageError("--reward-trial: " + std::to_string(*reward_trial_) +
+                       (given ? "" : " (its default)") + " must be in 1.." + std::to_string(config_.trials) +
+                       " (--trials)" +
+                       (given ? "" : "; give --reward-trial N (the default is " + spec.file + ":" +
+                                         std::to_string(spec.reward_trial_line) + ")"));
     }
   }
 
-  void check_baselines() {
+  void check_baselines(const std::vector<std::string>& args, const ProtocolSpec& spec) {
     auto unit = [](double v) { return v >= 0.0 && v <= 1.0; };
     if (!unit(config_.q.alpha)) throw UsageError("--q-alpha: must be in [0, 1]");
     if (!unit(config_.q.gamma)) throw UsageError("--q-gamma: must be in [0, 1]");
     if (!unit(config_.q.epsilon)) throw UsageError("--q-epsilon: must be in [0, 1]");
     require_range("planning-steps", config_.q.planning_steps, 0, 100000);
+    if (!option_given(args, "agent")) {
+      config_.agents = spec.agents.value_or(std::vector<AgentKind>{AgentKind::kSrse});
+      return;
+    }
     if (agent_ == "all") {
       config_.agents = {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ};
       return;
@@ -221,14 +305,18 @@ struct ExperimentCommand final : Command {
     }
   }
 
+  /// The largest protocol file read.
+  static constexpr std::uintmax_t kMaxProtocolBytes = 1 << 20;
+
   std::vector<std::string> params_;
-  ExperimentConfig config_;  // --trials and --world default per experiment, in setup()
-  std::uint32_t reward_trial_ = 11;
+  std::string experiment_;   // NAME or FILE
+  ExperimentConfig config_;  // the protocol's values, then the command line's, in setup()
+  std::uint32_t cli_reward_trial_ = 11;
+  std::optional<std::uint32_t> reward_trial_;
   std::string agent_ = "srse";
   std::string protocol_ = "found";
   std::string out_ = "results";
   bool no_plot_ = false;
-  bool world_given_ = false, world_resolved_ = false;
 };
 
 }  // namespace
@@ -238,7 +326,6 @@ std::unique_ptr<Command> make_experiment_command() { return std::make_unique<Exp
 ExperimentConfig parse_experiment(const std::vector<std::string>& args) {
   ExperimentCommand command;
   if (!command.setup(args)) throw UsageError("the options ask for help, not a run");
-  command.resolve_world();
   return command.config();
 }
 

@@ -20,7 +20,7 @@ const std::vector<Subcommand>& subcommands() {
   static const std::vector<Subcommand> table = {
       {"run", "run one animat in a world for N trials", make_run_command},
       {"worlds", "list the world plugins found", make_worlds_command},
-      {"experiment", "run the paper's experiments: latent-learning, vlpb", make_experiment_command},
+      {"experiment", "run an experiment's protocol over groups of animats", make_experiment_command},
       {"resume", "continue a run from a checkpoint file", make_resume_command},
       {"replay", "re-execute a recorded run, or --verify it", make_replay_command},
       {"inspect", "show a checkpoint's or a replay's contents", make_inspect_command},

@@ -6,6 +6,7 @@ srse_exe = executable('srse',
   cpp_args : [
     '-DSRSE_INSTALL_WORLD_DIR="@0@"'.format(world_install_dir),
     '-DSRSE_WORLD_DIR_FROM_BIN="@0@"'.format(world_dir_from_bin),
+    '-DSRSE_SOURCE_ROOT="@0@"'.format(meson.project_source_root()),
   ],
   dependencies : [check_dep, run_dep, io_dep, viewer_dep, boost_po_dep, cereal_dep, json_dep],
   install : true)

@@ -47,6 +47,11 @@ Agent::Agent(Params params, std::vector<double> response_cost, std::uint64_t see
       throw std::invalid_argument("responses: every response cost must be finite and > 0");
 }
 
+void Agent::set_params(Params params) {
+  if (auto why = params_.change_problem(params); !why.empty()) throw std::invalid_argument(why);
+  params_ = checked(std::move(params));
+}
+
 void Agent::start_trial() {
   trace_.clear();
   for (auto& bucket : due_) bucket.clear();

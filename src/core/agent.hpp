@@ -167,6 +167,11 @@ class Agent {
   Decision next_decision(std::optional<ResponseId> operator_command = std::nullopt,
                          std::span<const ResponseId> available = {}) const;
 
+  /// Replaces the model's parameters, the state carrying on (a protocol's phase,
+  /// srse-protocol(5)). Throws std::invalid_argument, changing nothing, for parameters that
+  /// Params::validate or Params::change_problem refuses.
+  void set_params(Params params);
+
   // --- goals and rules -----------------------------------------------------------------------
   void assert_goal(SignId sign, double priority, bool rewarded = false);
   bool remove_goal(SignId sign);

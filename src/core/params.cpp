@@ -45,4 +45,13 @@ std::string Params::validate() const {
   return {};
 }
 
+std::string Params::change_problem(const Params& next) const {
+  const auto fixed = [](const char* option) { return std::string(option) + ": cannot change during a run"; };
+  if (next.trace_length != trace_length) return fixed("trace-length");
+  if (next.differentiation != differentiation) return fixed("differentiation");
+  if (next.max_hypotheses != max_hypotheses) return fixed("max-hypotheses");
+  if (next.dpm_budget != dpm_budget) return fixed("dpm-budget");
+  return {};
+}
+
 }  // namespace srse

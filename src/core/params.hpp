@@ -58,6 +58,13 @@ struct Params {
 
   /// Empty when every field is in range; otherwise "<field>: <why>" for the first bad field.
   std::string validate() const;
+  /// Empty when an agent with these parameters may go on with `next` (a protocol's phase,
+  /// srse-protocol(5)); otherwise "<option>: cannot change during a run" for the first field
+  /// that lays out the agent's state: the trace length, and whether statistics are kept
+  /// (differentiation, max-hypotheses) or the map is built over several cycles (dpm-budget).
+  std::string change_problem(const Params& next) const;
+
+  friend bool operator==(const Params&, const Params&) = default;
 };
 
 SRSE_FIELDS(Params, "parameter") {

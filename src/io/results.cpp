@@ -100,10 +100,10 @@ std::string results_csv(const ExperimentResult& r) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
       const Group& group = r.config.groups[g];
       for (const TrialStats& s : r.stats[a][g]) {
+        const TrialPlan plan = trial_plan(r.schedules[g], s.trial);
         out += format("%s,%s,%s,\"%s\",%u,%d,%d,%u,%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%llu,",
                       r.config.name.c_str(), agent_name(r.config.agents[a]), group.name.c_str(),
-                      group.label.c_str(), s.trial, group.rewarded(s.trial) ? 1 : 0,
-                      group.goal_asserted(s.trial, r.config.protocol) ? 1 : 0, s.animats,
+                      group.label.c_str(), s.trial, plan.rewarded ? 1 : 0, plan.asserted ? 1 : 0, s.animats,
                       s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
                       s.reached, static_cast<unsigned long long>(r.shortest_route));
         // The world's errors counter, or nothing when it has none (the columns stay in place).
@@ -118,7 +118,7 @@ std::string results_csv(const ExperimentResult& r) {
 
 std::string results_table(const ExperimentResult& r) {
   std::string out;
-  const bool errors = needs_errors(r.config.name);  // tolman-honzik: errors per day, like fig. 1
+  const bool errors = r.config.errors_per_day;  // tolman-honzik: errors per day, like fig. 1
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     if (errors) {
       out += format("%s animats (%u per group, reward protocol %s), mean errors per day [mean "
@@ -143,10 +143,8 @@ std::string results_table(const ExperimentResult& r) {
       out += format("%5u", t + 1);
       for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
         const TrialStats& s = r.stats[a][g][t];
-        const Group& group = r.config.groups[g];
-        const char* mark = group.goal_asserted(t + 1, r.config.protocol) ? "*"
-                           : group.rewarded(t + 1)                       ? "o"
-                                                                         : " ";
+        const TrialPlan plan = trial_plan(r.schedules[g], t + 1);
+        const char* mark = plan.asserted ? "*" : plan.rewarded ? "o" : " ";
         out += errors                  ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
                : r.shortest_route > 0 ? format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal)
                                       : format(" %12.1f%s      ", s.mean, mark);
@@ -179,9 +177,9 @@ void check_plotter() {
 namespace {
 
 // The gnuplot variables that name the images of results_files(), in its order (files 3..).
-std::vector<const char*> image_variables(const std::string& name, bool seconds) {
+std::vector<const char*> image_variables(bool errors, bool seconds) {
   std::vector<const char*> vars = {"png", "svg"};
-  if (needs_errors(name)) vars.insert(vars.end(), {"steps_png", "steps_svg"});
+  if (errors) vars.insert(vars.end(), {"steps_png", "steps_svg"});
   if (seconds) vars.insert(vars.end(), {"seconds_png", "seconds_svg"});
   return vars;
 }
@@ -189,11 +187,11 @@ std::vector<const char*> image_variables(const std::string& name, bool seconds) 
 }  // namespace
 
 std::vector<fs::path> results_files(const std::string& name, const fs::path& dir, bool plot,
-                                    bool seconds) {
+                                    bool seconds, bool errors) {
   std::vector<fs::path> files = {dir / (name + ".csv")};
   if (plot)
     for (const char* ext : {".dat", ".gp", ".png", ".svg"}) files.push_back(dir / (name + ext));
-  if (plot && needs_errors(name))  // errors per day in NAME.png/.svg, steps in NAME-steps.*
+  if (plot && errors)  // errors per day in NAME.png/.svg, steps in NAME-steps.*
     for (const char* ext : {"-steps.png", "-steps.svg"}) files.push_back(dir / (name + ext));
   if (plot && seconds)  // the world's simulated seconds per trial
     for (const char* ext : {"-seconds.png", "-seconds.svg"}) files.push_back(dir / (name + ext));
@@ -205,7 +203,7 @@ std::vector<fs::path> results_files(const std::string& name, const fs::path& dir
 // reports them. `steps`, `errors` and `seconds` get the plot commands of the three plots.
 std::string plot_data(const ExperimentResult& r, std::string& steps, std::string& errors,
                       std::string& seconds) {
-  const bool with_errors = needs_errors(r.config.name);
+  const bool with_errors = r.config.errors_per_day;
   const bool with_seconds = r.has_seconds;
   std::string dat;
   int index = 0;
@@ -250,7 +248,7 @@ std::string plot_data(const ExperimentResult& r, std::string& steps, std::string
 std::string plot_script(const ExperimentResult& r, const std::vector<fs::path>& files,
                         const std::string& steps, const std::string& errors, const std::string& seconds) {
   const std::string name = r.config.name;
-  const bool with_errors = needs_errors(name);
+  const bool with_errors = r.config.errors_per_day;
   const std::string title =
       name + ": " + r.config.world_file.substr(r.config.world_file.find_last_of('/') + 1) + ", " +
       std::to_string(r.config.animats) + " animats per group, reward " +
@@ -264,7 +262,7 @@ std::string plot_script(const ExperimentResult& r, const std::vector<fs::path>& 
   script += gnuplot_preamble();
   // The files: data is argument 1 of `gnuplot -c`, the images 2.. (draw_images' order).
   script += gnuplot_file_variable("data", 1, files[1].filename().string());
-  const std::vector<const char*> vars = image_variables(name, r.has_seconds);
+  const std::vector<const char*> vars = image_variables(r.config.errors_per_day, r.has_seconds);
   for (std::size_t i = 3; i < files.size(); ++i)
     script += gnuplot_file_variable(vars[i - 3], int(i - 1), files[i].filename().string());
   script += "set title " + gnuplot_text(title) + " noenhanced\nset grid\nset key outside right top vertical\n";
@@ -304,7 +302,7 @@ std::string plot_script(const ExperimentResult& r, const std::vector<fs::path>& 
 std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& dir, bool plot) {
   check_output_directory(dir, "--out");
   const std::string name = r.config.name;
-  const std::vector<fs::path> files = results_files(name, dir, plot, r.has_seconds);
+  const std::vector<fs::path> files = results_files(name, dir, plot, r.has_seconds, r.config.errors_per_day);
   // Every file is made under a temporary name first and all are renamed together at the end:
   // a failure or an interruption leaves DIR as it was, never a new CSV beside an old plot.
   std::vector<std::unique_ptr<PendingFile>> pending;
@@ -314,7 +312,7 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
     std::string steps, errors, seconds;
     pending[1]->write(plot_data(r, steps, errors, seconds));
     pending[2]->write(plot_script(r, files, steps, errors, seconds));
-    // The images are files 3.. : png, svg, then (tolman-honzik) steps_png, steps_svg, then
+    // The images are files 3.. : png, svg, then (errors per day) steps_png, steps_svg, then
     // (time_ms) seconds_png, seconds_svg.
     std::vector<std::size_t> images;
     for (std::size_t i = 3; i < files.size(); ++i) images.push_back(i);
@@ -322,7 +320,7 @@ std::vector<fs::path> write_results(const ExperimentResult& r, const fs::path& d
   }
   // The files of an older run that these results do not have (its plots, after --no-plot; its
   // seconds plot, for a world without time_ms) go in the same commit: none is left to disagree.
-  commit_set(pending, files, results_files(name, dir, true, true));
+  commit_set(pending, files, results_files(name, dir, true, true, true));
   return files;
 }
 

@@ -26,16 +26,17 @@ std::string results_table(const ExperimentResult& result);
 /// is on the PATH: checked before an experiment runs, not after.
 void check_plotter();
 /// The files write_results writes for experiment `name` in `dir` (the CSV first); `seconds`:
-/// for a world that reports time_ms (ExperimentResult::has_seconds).
+/// for a world that reports time_ms (ExperimentResult::has_seconds); `errors`: for an
+/// experiment of errors per day (ExperimentConfig::errors_per_day, tolman-honzik).
 std::vector<std::filesystem::path> results_files(const std::string& name,
                                                  const std::filesystem::path& dir, bool plot,
-                                                 bool seconds = false);
+                                                 bool seconds = false, bool errors = false);
 /// Writes DIR/NAME.csv, DIR/NAME.dat (gnuplot data), DIR/NAME.gp (a script that redraws the
 /// plots on its own from the files beside it, io/scripts.hpp), and runs gnuplot for
-/// DIR/NAME.png and DIR/NAME.svg (and, tolman-honzik, DIR/NAME-steps.png and
+/// DIR/NAME.png and DIR/NAME.svg (and, errors per day, DIR/NAME-steps.png and
 /// DIR/NAME-steps.svg; for a world with time_ms, DIR/NAME-seconds.png and
 /// DIR/NAME-seconds.svg): exactly results_files(). All are written under temporary names and
-/// renamed together at the end, and the files of results_files(name, dir, true, true) that are
+/// renamed together at the end, and the files of results_files(name, dir, true, true, true) that are
 /// not written (the plots, without `plot`; the seconds plot, for a world without time_ms) are
 /// removed in the same commit, so DIR holds either the old set or the complete new one, never
 /// a plot that disagrees with the CSV. Returns the paths written. Throws std::runtime_error

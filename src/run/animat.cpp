@@ -2,10 +2,32 @@
 
 #include <stdexcept>
 
+#include "run/plugin_loader.hpp"
 #include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 
 namespace srse {
+
+const WorldParams& PhasedWorlds::world_params(std::uint64_t trial) const {
+  const Phase* p = phase_of(phases, trial);
+  if (p == nullptr) throw std::invalid_argument("trial " + std::to_string(trial) + " is in no phase");
+  return p->world_params;
+}
+
+std::shared_ptr<World> PhasedWorlds::make(std::uint64_t trial) const {
+  return source->create(seed, world_params(trial));
+}
+
+std::string world_change_problem(const WorldInfo& current, const WorldInfo& next) {
+  if (next.name != current.name) return "the world is " + next.name + "'s, not " + current.name + "'s";
+  if (next.tokens != current.tokens) return "its tokens differ (a phase may not change what the robot can perceive)";
+  if (next.end_token != current.end_token) return "its end token differs";
+  if (next.responses.size() != current.responses.size()) return "its responses differ";
+  for (std::size_t r = 0; r < next.responses.size(); ++r)
+    if (next.responses[r].name != current.responses[r].name || next.responses[r].cost != current.responses[r].cost)
+      return "its responses differ (response " + current.responses[r].name + ")";
+  return {};
+}
 
 
 std::vector<double> response_costs(const WorldInfo& info) {
@@ -26,8 +48,10 @@ std::string TrialResult::mode_summary() const {
   return used == 1 ? only : "mixed";
 }
 
-Animat::Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed)
+Animat::Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed,
+               std::shared_ptr<const PhasedWorlds> phases)
     : world_(std::move(world)),
+      phases_(std::move(phases)),
       agent_(std::move(params), response_costs(world_->info()), seed),
       seed_(seed) {
   // Every world token is interned up front, in the world's order, so the step loop maps tokens
@@ -65,8 +89,27 @@ void Animat::observe_and_perceive() {
   agent_.perceive(tokens_);
 }
 
+std::shared_ptr<World> Animat::world_for(std::uint64_t trial) const {
+  if (!phases_ || phases_->world_params(trial) == phases_->world_params(world_trial_)) return world_;
+  auto next = phases_->make(trial);
+  if (const std::string why = world_change_problem(world_->info(), next->info()); !why.empty())
+    throw std::invalid_argument("trial " + std::to_string(trial) + ": the world of its phase cannot replace the one before: " + why);
+  return next;
+}
+
+void Animat::enter_phase(std::uint64_t trial) {
+  if (!phases_) return;
+  const Phase* phase = phase_of(phases_->phases, trial);
+  if (phase == nullptr) throw std::invalid_argument("trial " + std::to_string(trial) + " is in no phase");
+  auto world = world_for(trial);
+  if (phase->params != agent_.params()) agent_.set_params(phase->params);
+  world_ = std::move(world);
+  world_trial_ = trial;
+}
+
 void Animat::begin_trial(const TrialSpec& spec) {
   if (in_trial_) end_trial();
+  enter_phase(trials_done_ + 1);
   spec_ = spec;
   current_ = TrialResult{};
   current_.trial = trials_done_ + 1;
@@ -158,7 +201,11 @@ void Animat::restore(const AnimatState& s) {
   }
   if (s.protocol_goal != kNone && s.protocol_goal >= agent.signs().size())
     throw std::invalid_argument("protocol goal out of range");
-  world_->load(s.world);  // throws, unchanged, on bad bytes: the last step that can fail
+  const std::uint64_t trial = world_trial(s);
+  std::shared_ptr<World> world = world_for(trial);
+  world->load(s.world);  // throws, unchanged, on bad bytes: the last step that can fail
+  world_ = std::move(world);
+  world_trial_ = trial;
   agent_ = std::move(agent);
   seed_ = s.seed;
   trials_done_ = s.trials_done;

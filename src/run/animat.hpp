@@ -9,6 +9,13 @@
 // The observation that reaches the end location is perceived in full before the trial ends; the
 // trial's step count is the number of responses. A protocol goal still held when the trial ends
 // (the cap was reached) is withdrawn.
+//
+// An animat given a schedule of phases (PhasedWorlds, srse-protocol(5)) begins each trial in its
+// phase: at the first trial of a phase whose world parameters differ from those of the world it
+// has, it makes its world anew from the source with the phase's (the agent's state carrying
+// on; the new world is reset as every trial's is), and it takes the phase's model parameters
+// (Agent::set_params). A world therefore never learns which trial it is in: it is made with
+// the parameters of its phase.
 #pragma once
 
 #include <array>
@@ -20,6 +27,7 @@
 
 #include "core/agent.hpp"
 #include "core/agent_state.hpp"
+#include "run/phase.hpp"
 #include "srse/world.hpp"
 
 namespace srse {
@@ -78,12 +86,40 @@ SRSE_FIELDS(AnimatState, "animat") {
   v("current", s.current);
 }
 
+class WorldSource;
+
+/// The worlds of a schedule: the phases (covering every trial), the source their worlds are
+/// made from and the seed they are made with (the animat's).
+struct PhasedWorlds {
+  std::shared_ptr<const WorldSource> source;
+  std::uint64_t seed = 0;
+  std::vector<Phase> phases;
+  /// A world with the parameters of trial `trial`'s phase (WorldSource::create).
+  std::shared_ptr<World> make(std::uint64_t trial) const;
+  /// The world parameters of trial `trial`'s phase.
+  const WorldParams& world_params(std::uint64_t trial) const;
+};
+
+/// The trial whose world an animat in this state has: the one in progress, else the last one
+/// done (trial 1's before any).
+inline std::uint64_t world_trial(const AnimatState& s) {
+  return s.in_trial ? s.trials_done + 1 : (s.trials_done == 0 ? 1 : s.trials_done);
+}
+
+/// Why world `next` cannot take the place of `current` in an animat (another plugin, other
+/// tokens, responses or end token: the agent's tokens and response costs are the first
+/// world's), or "".
+std::string world_change_problem(const WorldInfo& current, const WorldInfo& next);
+
 class Animat {
  public:
-  Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed);
+  /// `world` is the world of trial 1 (or, before restore(), of the state's world_trial()).
+  /// With `phases`, the animat follows their schedule (see the top).
+  Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed,
+         std::shared_ptr<const PhasedWorlds> phases = {});
 
-  /// Starts trial `trials_done()+1`: resets world and agent, asserts the goal if rewarded and
-  /// perceives the first observation.
+  /// Starts trial `trials_done()+1`: enters its phase (see the top), resets world and agent,
+  /// asserts the goal if rewarded and perceives the first observation.
   void begin_trial(const TrialSpec& spec);
   /// True when the world is done or the step cap is reached.
   bool trial_over() const;
@@ -104,6 +140,10 @@ class Animat {
   const Agent& agent() const { return agent_; }
   World& world() { return *world_; }
   const World& world() const { return *world_; }
+  /// The schedule the animat follows, or nullptr.
+  const PhasedWorlds* phases() const { return phases_.get(); }
+  /// With phases, the parameters of the world it has now.
+  const WorldParams* world_params() const { return phases_ ? &phases_->world_params(world_trial_) : nullptr; }
   std::uint64_t seed() const { return seed_; }
   std::uint64_t trials_done() const { return trials_done_; }
   bool in_trial() const { return in_trial_; }
@@ -118,15 +158,23 @@ class Animat {
   std::uint64_t state_hash() const;
 
   AnimatState snapshot() const;
-  /// Replaces this animat's whole state (agent, world, protocol) with `state`. Everything is
-  /// checked first: on any error (std::invalid_argument, or the world's WorldError) nothing
-  /// changes.
+  /// Replaces this animat's whole state (agent, world, protocol) with `state`; with phases, the
+  /// world is first made anew for the state's world_trial() when its parameters are another
+  /// phase's. Everything is checked first: on any error (std::invalid_argument, or the world's
+  /// WorldError) nothing changes.
   void restore(const AnimatState& state);
 
  private:
   void observe_and_perceive();
+  /// Before trial `trial` begins: its phase's world and model parameters.
+  void enter_phase(std::uint64_t trial);
+  /// The world for trial `trial`: the one it has when its phase's parameters are the same, else
+  /// a new one, checked against it.
+  std::shared_ptr<World> world_for(std::uint64_t trial) const;
 
   std::shared_ptr<World> world_;
+  std::shared_ptr<const PhasedWorlds> phases_;
+  std::uint64_t world_trial_ = 1;  // with phases: the trial whose phase's parameters world_ has
   Agent agent_;
   std::uint64_t seed_;
   std::vector<TokenId> agent_token_of_;        // world token → agent token

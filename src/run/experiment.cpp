@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
+#include "core/sign_table.hpp"
 #include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 
@@ -33,39 +35,120 @@ AgentKind parse_agent(const std::string& name) {
   throw std::invalid_argument("unknown agent '" + name + "' (srse, q, dyna-q or all)");
 }
 
-const char* protocol_name(RewardProtocol p) {
-  return p == RewardProtocol::kAsserted ? "asserted" : "found";
+namespace {
+
+// Rewarded (the end location the goal) from `first` on; never with 0.
+std::vector<GroupPhase> rewarded_from(std::uint32_t first, Settings model = {}) {
+  GroupPhase rewarded{.first = std::max(first, 1u), .goal = "end", .model = std::move(model)};
+  if (first == 0) return {GroupPhase{.model = rewarded.model}};
+  if (first <= 1) return {rewarded};
+  return {GroupPhase{.first = 1, .last = first - 1, .model = rewarded.model}, rewarded};
 }
 
-RewardProtocol parse_protocol(const std::string& name) {
-  if (name == "asserted") return RewardProtocol::kAsserted;
-  if (name == "found") return RewardProtocol::kFound;
-  throw std::invalid_argument("unknown reward protocol '" + name + "' (asserted or found)");
-}
+}  // namespace
 
 std::vector<Group> latent_learning_groups(std::uint32_t reward_trial) {
   return {
-      Group{"group 1", "rewarded every trial", 1, false},
-      Group{"group 2", "no reward until trial " + std::to_string(reward_trial), reward_trial, false},
-      Group{"group 3", "never rewarded", 0, false},
+      Group{"group 1", "rewarded every trial", rewarded_from(1)},
+      Group{"group 2", "no reward until trial " + std::to_string(reward_trial), rewarded_from(reward_trial)},
+      Group{"group 3", "never rewarded", rewarded_from(0)},
   };
 }
 
 std::vector<Group> tolman_honzik_groups(std::uint32_t reward_day) {
   return {
-      Group{"group 1", "rewarded every day", 1, false},
-      Group{"group 2", "no reward until day " + std::to_string(reward_day), reward_day, false},
-      Group{"group 3", "never rewarded", 0, false},
+      Group{"group 1", "rewarded every day", rewarded_from(1)},
+      Group{"group 2", "no reward until day " + std::to_string(reward_day), rewarded_from(reward_day)},
+      Group{"group 3", "never rewarded", rewarded_from(0)},
   };
 }
 
-bool needs_errors(const std::string& experiment) { return experiment == "tolman-honzik"; }
-
 std::vector<Group> vlpb_groups() {
   return {
-      Group{"without VLPB", "rewarded every trial", 1, false},
-      Group{"with VLPB", "rewarded every trial, valence level pre-bias", 1, true},
+      Group{"without VLPB", "rewarded every trial", rewarded_from(1)},
+      Group{"with VLPB", "rewarded every trial, valence level pre-bias", rewarded_from(1, {{"vlpb", "on"}})},
   };
+}
+
+void set_model_param(Params& params, const std::string& name, const std::string& value) {
+  std::string field = name;
+  std::replace(field.begin(), field.end(), '-', '_');
+  bool found = false;
+  std::string why;
+  const auto number = [](const std::string& text, auto& out) {
+    const char* end = text.data() + text.size();
+    const auto [stop, ec] = std::from_chars(text.data(), end, out);
+    return !text.empty() && ec == std::errc() && stop == end;
+  };
+  for_each_field(params, [&](const char* field_name, auto& f, auto...) {
+    if (found || field != field_name) return;
+    found = true;
+    using T = std::remove_reference_t<decltype(f)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (value == "on" || value == "true" || value == "1") f = true;
+      else if (value == "off" || value == "false" || value == "0") f = false;
+      else why = "expected on or off, got '" + value + "'";
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      if (!number(value, f)) why = "expected a number, got '" + value + "'";
+    } else if constexpr (IsVector<T>::value) {
+      T list;
+      std::string text = value;
+      std::replace(text.begin(), text.end(), ',', ' ');
+      std::size_t at = 0;
+      while (why.empty() && (at = text.find_first_not_of(' ', at)) != std::string::npos) {
+        const std::size_t stop = std::min(text.find(' ', at), text.size());
+        typename T::value_type item{};
+        if (!number(text.substr(at, stop - at), item)) why = "expected numbers, got '" + value + "'";
+        list.push_back(item);
+        at = stop;
+      }
+      if (why.empty() && list.empty()) why = "expected numbers, got nothing";
+      if (why.empty()) f = std::move(list);
+    }
+  });
+  if (!found) throw std::invalid_argument(name + ": not a model parameter (srse-model(7), PARAMETERS)");
+  if (!why.empty()) throw std::invalid_argument(name + ": " + why);
+}
+
+namespace {
+
+// "FILE:LINE: GROUP, phase N: " for messages about phase i of g.
+std::string phase_name(const Group& g, std::size_t i) {
+  const std::string& where = g.phases[i].where;
+  return (where.empty() ? "" : where + ": ") + g.name + ", phase " + std::to_string(i + 1) + ": ";
+}
+
+}  // namespace
+
+std::vector<Phase> resolve_phases(const ExperimentConfig& c, const Group& g) {
+  std::vector<Phase> out;
+  for (std::size_t i = 0; i < g.phases.size(); ++i) {
+    const GroupPhase& gp = g.phases[i];
+    Phase p;
+    p.first = gp.first;
+    p.last = gp.last == 0 ? c.trials : gp.last;
+    p.goal = gp.goal;
+    p.reward = gp.reward.value_or(c.protocol);
+    p.world_params = c.world_params;
+    for (const auto& [key, value] : gp.world) {
+      auto at = std::find_if(p.world_params.begin(), p.world_params.end(),
+                             [&](const auto& kv) { return kv.first == key; });
+      if (at == p.world_params.end()) p.world_params.emplace_back(key, value);
+      else at->second = value;
+    }
+    p.params = c.params;
+    try {
+      for (const auto& [key, value] : gp.model) set_model_param(p.params, key, value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(phase_name(g, i) + e.what());
+    }
+    if (const std::string why = p.params.validate(); !why.empty())
+      throw std::invalid_argument(phase_name(g, i) + why);
+    out.push_back(std::move(p));
+  }
+  if (const std::string why = check_phases(out, c.trials); !why.empty())
+    throw std::invalid_argument(g.name + ": " + why);
+  return out;
 }
 
 namespace {
@@ -119,15 +202,16 @@ void record_counters(const WorldCalls& calls, std::uint64_t step, Counted counte
   if (!counted.errors && !counted.seconds) (void)calls.counter(kErrorsCounter, step);
 }
 
-AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, const Group& g,
-                   std::uint64_t seed, Counted counted) {
-  Params p = c.params;
-  p.vlpb = g.vlpb;
-  Animat animat(std::move(world), p, seed);
+AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
+                   std::shared_ptr<const PhasedWorlds> phases, Counted counted) {
+  const std::vector<Phase>& schedule = phases->phases;
+  Animat animat(std::move(world), schedule.front().params, phases->seed, phases);
   AnimatRun run;
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
+    const TrialPlan plan = trial_plan(schedule, t);
     TrialSpec spec;
-    spec.rewarded = g.goal_asserted(t, c.protocol);
+    spec.rewarded = plan.asserted;
+    if (plan.asserted) spec.goal = plan.goal;
     spec.max_steps = c.max_steps;
     const TrialResult r = animat.run_trial(spec);
     run.steps.push_back(r.steps);
@@ -138,19 +222,31 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c, cons
   return run;
 }
 
-AnimatRun run_q(World& world, const ExperimentConfig& c, const Group& g, std::uint64_t seed,
+// The baselines are paid on arrival at the end location in a trial whose phase has a goal (the
+// end: a protocol with another goal runs the SRS/E animat only); their world is made anew at a
+// phase whose world parameters differ, as the SRS/E animat's.
+AnimatRun run_q(std::shared_ptr<World> world, const ExperimentConfig& c, const PhasedWorlds& phases,
                 bool planning, Counted counted) {
-  QAgent agent(c.q, static_cast<std::uint32_t>(world.info().responses.size()), seed, planning);
+  const std::uint64_t seed = phases.seed;
+  QAgent agent(c.q, static_cast<std::uint32_t>(world->info().responses.size()), seed, planning);
   AnimatRun run;
   std::vector<std::uint32_t> obs, available;
-  WorldCalls calls(world);
   std::uint64_t step = 0;  // over all trials, as the SRS/E agent counts its steps
+  std::uint32_t world_trial = 1;
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
+    if (phases.world_params(t) != phases.world_params(world_trial)) {
+      auto next = phases.make(t);
+      if (const std::string why = world_change_problem(world->info(), next->info()); !why.empty())
+        throw std::invalid_argument("trial " + std::to_string(t) + ": the world of its phase cannot replace the one before: " + why);
+      world = std::move(next);
+      world_trial = t;
+    }
+    WorldCalls calls(*world);
     calls.reset(mix_seed(seed, t), step);  // the same world seeds as the SRS/E animat's trials
     calls.observe(obs, step);
     std::uint32_t s = agent.state_of(obs);
     std::uint64_t steps = 0;
-    const bool rewarded = g.rewarded(t);
+    const bool rewarded = trial_plan(phases.phases, t).rewarded;
     while (!calls.done(step) && steps < c.max_steps) {
       calls.legal_responses(available, step + 1);  // the step it is chosen for, as act()'s
       const std::uint32_t a = agent.choose(s, available);
@@ -224,14 +320,15 @@ namespace {
 
 // One animat's trials: the agent of `agent`, in group `group`, on a world of its own.
 // `counted`: the world's counters to record at the end of every trial.
-AnimatRun run_animat(const ExperimentConfig& c, const WorldSource& source, std::size_t agent,
-                     std::size_t group, std::uint64_t seed, Counted counted) {
-  auto world = source.create(seed, c.world_params);
-  const Group& g = c.groups[group];
+AnimatRun run_animat(const ExperimentConfig& c, const std::shared_ptr<const WorldSource>& source,
+                     std::size_t agent, const std::vector<Phase>& schedule, std::uint64_t seed,
+                     Counted counted) {
+  auto phases = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, schedule});
+  auto world = phases->make(1);
   switch (c.agents[agent]) {
-    case AgentKind::kSrse: return run_srse(world, c, g, seed, counted);
-    case AgentKind::kQ: return run_q(*world, c, g, seed, false, counted);
-    case AgentKind::kDynaQ: return run_q(*world, c, g, seed, true, counted);
+    case AgentKind::kSrse: return run_srse(world, c, phases, counted);
+    case AgentKind::kQ: return run_q(world, c, *phases, false, counted);
+    case AgentKind::kDynaQ: return run_q(world, c, *phases, true, counted);
   }
   return {};
 }
@@ -280,29 +377,79 @@ ProbedWorld probe_world(const ExperimentConfig& c) {
   calls.reset(0, 0);
   w.has_errors = calls.counter(kErrorsCounter, 0).has_value();
   w.has_seconds = calls.counter(kTimeCounter, 0).has_value();
-  if (!w.has_errors && needs_errors(c.name))
+  if (!w.has_errors && c.errors_per_day)
     throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
                              "' counter (" + c.name + " needs it)");
   return w;
 }
 
+
+// Every group's schedule, resolved (resolve_phases), and the baselines' limit checked: they are
+// paid at the end location only.
+std::vector<std::vector<Phase>> check_schedules(const ExperimentConfig& c) {
+  std::vector<std::vector<Phase>> schedules;
+  for (const Group& g : c.groups) schedules.push_back(resolve_phases(c, g));
+  const bool baselines = std::any_of(c.agents.begin(), c.agents.end(), [](AgentKind k) { return k != AgentKind::kSrse; });
+  for (std::size_t g = 0; baselines && g < c.groups.size(); ++g)
+    for (const Phase& p : schedules[g])
+      if (!p.goal.empty() && p.goal != "end")
+        throw std::invalid_argument(phase_name(c.groups[g], &p - schedules[g].data()) + "goal " + p.goal +
+                                    ": the q and dyna-q agents are paid at the end location only (goal end)");
+  return schedules;
+}
+
+// A world made with each phase's parameters that differ from the experiment's, and checked
+// against the first (the same plugin, tokens and responses), and each phase's goal a sign of it.
+void check_phase_worlds(const ExperimentConfig& c, const WorldSource& source,
+                        const std::vector<std::vector<Phase>>& schedules) {
+  const std::shared_ptr<World> first = source.create(0, c.world_params);
+  const WorldInfo& info = first->info();
+  for (std::size_t g = 0; g < schedules.size(); ++g) {
+    for (std::size_t i = 0; i < schedules[g].size(); ++i) {
+      const Phase& p = schedules[g][i];
+      const std::string which = phase_name(c.groups[g], i);
+      if (p.world_params != c.world_params) {
+        std::shared_ptr<World> world;
+        try {
+          world = source.create(0, p.world_params);
+        } catch (const std::exception& e) {
+          throw std::runtime_error(which + e.what());
+        }
+        if (const std::string why = world_change_problem(info, world->info()); !why.empty())
+          throw std::runtime_error(which + "its world cannot replace the experiment's: " + why);
+      }
+      if (p.goal.empty() || p.goal == "end") continue;
+      for (const std::string& part : split_sign_text(p.goal))
+        if (part.empty() || std::find(info.tokens.begin(), info.tokens.end(), part) == info.tokens.end())
+          throw std::runtime_error(which + "goal: '" + part + "' is not a token of " + info.name);
+    }
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<const WorldSource> check_experiment_world(const ExperimentConfig& c) {
-  return probe_world(c).source;
+  const std::vector<std::vector<Phase>> schedules = check_schedules(c);
+  ProbedWorld world = probe_world(c);
+  check_phase_worlds(c, *world.source, schedules);
+  return world.source;
 }
+
 
 ExperimentResult run_experiment(const ExperimentConfig& c,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   if (c.animats == 0 || c.trials == 0 || c.groups.empty() || c.agents.empty())
     throw std::invalid_argument("an experiment needs animats, trials, groups and agents");
   // The world file is read once; every animat's world is made from those bytes.
+  const std::vector<std::vector<Phase>> schedules = check_schedules(c);
   ProbedWorld world = probe_world(c);
+  check_phase_worlds(c, *world.source, schedules);
   const auto& source = world.source;
   ExperimentResult result;
   result.config = c;
   result.has_errors = world.has_errors;
   result.has_seconds = world.has_seconds;
+  result.schedules = schedules;
   result.shortest_route = shortest_route(*world.probe);
   world.probe.reset();
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
@@ -323,7 +470,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
       const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
       try {
         result.runs[agent][group][animat] =
-            run_animat(c, *source, agent, group, seed, Counted{result.has_errors, result.has_seconds});
+            run_animat(c, source, agent, schedules[group], seed, Counted{result.has_errors, result.has_seconds});
       } catch (...) {
         std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();

@@ -2,25 +2,30 @@
 // errors per day, §4 VLPB) as protocols over many animats, for the SRS/E animat and the
 // Q-learning and Dyna-Q baselines alike.
 //
-// An experiment is a set of groups; a group says which trials are rewarded and which model
-// parameters its animats use. Animat i uses the seed mix_seed(seed, i) in every group, so the
-// groups are clones of one another until their conditions differ (paper §3.2). Every (agent,
+// An experiment is a set of groups, stated in a protocol file (run/protocol.hpp,
+// srse-protocol(5)); a group's schedule of phases by trial range says which trials are
+// rewarded, the goal, and the world's and the model's parameters (run/phase.hpp). Animat i
+// uses the seed mix_seed(seed, i) in every group, so the groups are clones of one another
+// until their conditions differ (paper §3.2). Every (agent,
 // group, animat) run is independent; runs are spread over `jobs` threads and their results
 // written into fixed slots, so the results are bit-identical for any number of jobs.
 //
 // Besides steps, every run records the world's counter named "errors" (World::counters()) at the
 // end of each trial, read through WorldCalls for every agent; a world without one leaves the
-// errors statistics out (ExperimentResult::has_errors), and tolman-honzik refuses it. Likewise
+// errors statistics out (ExperimentResult::has_errors), and an experiment of errors per day
+// (tolman-honzik) refuses it. Likewise
 // the counter "time_ms" (simulated milliseconds since the trial's reset, which a robot world
 // such as ir-robot reports), summarised in simulated seconds (ExperimentResult::has_seconds).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/params.hpp"
+#include "run/phase.hpp"
 #include "run/plugin_loader.hpp"
 #include "run/q_agent.hpp"
 
@@ -31,38 +36,33 @@ const char* agent_name(AgentKind kind);
 /// "srse", "q" or "dyna-q"; throws std::invalid_argument otherwise.
 AgentKind parse_agent(const std::string& name);
 
-/// When the SRS/E animat's goal is asserted, relative to the reward (srse-experiment(1),
-/// REWARD PROTOCOL). The reward day is the first trial with reward in the end location.
-enum class RewardProtocol {
-  kAsserted,  ///< the end location is asserted as the goal at the start of every rewarded trial
-  kFound,     ///< the reward is found on arrival; the goal is asserted from the next trial on
+/// Settings KEY=VALUE laid over others by key (a group's or a phase's, srse-protocol(5)).
+using Settings = std::vector<std::pair<std::string, std::string>>;
+
+/// One phase of a group, as a protocol states it: trials first..last and what it changes over
+/// the experiment's settings. Resolved against the experiment (resolve_phases) it is a Phase.
+struct GroupPhase {
+  std::uint32_t first = 1;
+  std::uint32_t last = 0;  ///< 0: the experiment's last trial
+  std::string goal;        ///< "" no goal (nothing rewarded), "end", or a sign "tok&tok"
+  std::optional<RewardProtocol> reward;  ///< unset: the experiment's (--reward-protocol)
+  Settings world;  ///< world parameters laid over the experiment's (and the group's)
+  Settings model;  ///< model parameters by srse-model(7) name laid over the experiment's
+  std::string where;  ///< "FILE:LINE" of a phase read from a protocol file, for messages
 };
-const char* protocol_name(RewardProtocol p);
-/// "asserted" or "found"; throws std::invalid_argument otherwise.
-RewardProtocol parse_protocol(const std::string& name);
 
 struct Group {
   std::string name;   ///< e.g. "group 2"
   std::string label;  ///< e.g. "no reward until trial 11"
-  std::uint32_t first_rewarded_trial = 1;  ///< 0: never rewarded
-  bool vlpb = false;  ///< the SRS/E animats of this group use valence level pre-bias
-  /// Reward is in the end location in this trial (what the Q-learning animats are paid).
-  bool rewarded(std::uint32_t trial) const {
-    return first_rewarded_trial != 0 && trial >= first_rewarded_trial;
-  }
-  /// The SRS/E animat's goal is asserted at the start of this trial: in a rewarded trial, or
-  /// (found) in a trial after one in which reward was found.
-  bool goal_asserted(std::uint32_t trial, RewardProtocol protocol) const {
-    return protocol == RewardProtocol::kAsserted ? rewarded(trial)
-                                                 : trial > 1 && rewarded(trial - 1);
-  }
+  /// The schedule by trial range, in order, covering every trial (check_phases).
+  std::vector<GroupPhase> phases;
 };
 
 struct ExperimentConfig {
   std::string name;            ///< "latent-learning", "vlpb", "tolman-honzik"
   std::string world_file;
   std::string plugin;          ///< empty: from the world file
-  std::vector<std::pair<std::string, std::string>> world_params;  ///< passed to every world
+  WorldParams world_params;    ///< passed to every world (a phase may change some)
   std::vector<AgentKind> agents{AgentKind::kSrse};
   std::vector<Group> groups;
   std::uint32_t animats = 100;
@@ -70,8 +70,11 @@ struct ExperimentConfig {
   std::uint64_t max_steps = 10000;
   std::uint64_t seed = 1;
   unsigned jobs = 1;
-  RewardProtocol protocol = RewardProtocol::kFound;
-  Params params;               ///< SRS/E parameters (vlpb is set per group)
+  RewardProtocol protocol = RewardProtocol::kFound;  ///< of the phases that do not say
+  Params params;               ///< SRS/E parameters (a group or phase may change some)
+  /// The table and the first plot show the world's kErrorsCounter per day (tolman-honzik,
+  /// figure 1 of the paper); the world must report it.
+  bool errors_per_day = false;
   QParams q;                   ///< Q-learning and Dyna-Q parameters
 };
 
@@ -80,8 +83,17 @@ inline constexpr const char* kErrorsCounter = "errors";
 /// The counter of simulated milliseconds since the trial's reset (World::counters()), summarised
 /// in seconds besides steps when the world reports it.
 inline constexpr const char* kTimeCounter = "time_ms";
-/// True for the experiments whose world must report kErrorsCounter (tolman-honzik).
-bool needs_errors(const std::string& experiment);
+
+/// A group's schedule resolved against the experiment: each phase's goal and reward protocol,
+/// every world parameter and every model parameter of its trials. Throws
+/// std::invalid_argument naming the phase for a bad setting (an unknown model parameter, a
+/// value out of range, phases that do not cover the trials).
+std::vector<Phase> resolve_phases(const ExperimentConfig& config, const Group& group);
+/// Sets the model parameter `name` (its field name in srse-model(7), PARAMETERS; '-' may stand
+/// for '_') of `params` from text: a number, on/off for a switch, numbers separated by spaces
+/// or commas for a list. Throws std::invalid_argument "NAME: why" for an unknown name or a
+/// value that is not of its kind; the range is Params::validate's.
+void set_model_param(Params& params, const std::string& name, const std::string& value);
 
 /// One animat's run: steps per trial, whether each trial reached the end, the world's "errors"
 /// and "time_ms" counters at the end of each trial (each empty when the world has none), and
@@ -124,6 +136,8 @@ struct ExperimentResult {
   std::vector<std::vector<std::vector<AnimatRun>>> runs;
   /// stats[agent][group][trial - 1]
   std::vector<std::vector<std::vector<TrialStats>>> stats;
+  /// schedules[group]: the group's phases resolved (resolve_phases).
+  std::vector<std::vector<Phase>> schedules;
 };
 
 /// Runs the experiment. `progress(done, total)` is called as runs finish, from whichever worker
@@ -137,7 +151,8 @@ ExperimentResult run_experiment(const ExperimentConfig& config,
 /// Throws as run_experiment would (srse sweep checks every point with it before any runs).
 std::shared_ptr<const WorldSource> check_experiment_world(const ExperimentConfig& config);
 
-/// The groups of paper §3.2: 1 rewarded every trial, 2 from `reward_trial` on, 3 never.
+/// The groups of paper §3.2: 1 rewarded every trial, 2 from `reward_trial` on, 3 never (the
+/// shipped experiments/latent-learning.protocol states the same).
 std::vector<Group> latent_learning_groups(std::uint32_t reward_trial);
 /// The groups of paper §3.1, fig. 1 (Tolman and Honzik): 1 rewarded every day, 2 from day
 /// `reward_day` on, 3 never.

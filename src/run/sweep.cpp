@@ -6,13 +6,13 @@
 
 namespace srse {
 
-namespace {
-
-std::string trim(const std::string& s) {
+std::string trim_blanks(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return {};
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
+
+namespace {
 
 bool option_name(const std::string& s) {
   if (s.empty() || s[0] == '-') return false;
@@ -22,6 +22,18 @@ bool option_name(const std::string& s) {
 }
 
 }  // namespace
+
+std::vector<std::pair<int, std::string>> setting_lines(const std::string& text) {
+  std::vector<std::pair<int, std::string>> out;
+  int number = 0;
+  for (std::string line : text_lines(text)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    line = trim_blanks(line);
+    if (!line.empty() && line[0] != '#' && line[0] != ';') out.emplace_back(number, std::move(line));
+  }
+  return out;
+}
 
 std::vector<std::string> text_lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -86,22 +98,19 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file) {
   };
   if (text.compare(0, 3, "\xef\xbb\xbf") == 0)
     throw SweepSpecError(file + ":1:1: the file starts with a UTF-8 byte-order mark (save it without one)");
-  for (std::string line : text_lines(text)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    line = trim(line);
-    if (line.empty() || line[0] == '#' || line[0] == ';') continue;
+  for (const auto& [at, line] : setting_lines(text)) {
+    number = at;
     if (line[0] == '[') {
       if (line.back() != ']') throw error("a section is '[options]' or '[axes]', got '" + line + "'");
-      const std::string name = trim(line.substr(1, line.size() - 2));
+      const std::string name = trim_blanks(line.substr(1, line.size() - 2));
       if (name == "options") section = kOptions;
       else if (name == "axes") section = kAxes;
       else throw error("unknown section [" + name + "] (options or axes)");
       continue;
     }
     const auto eq = line.find('=');
-    const std::string key = trim(line.substr(0, eq));
-    const std::string value = eq == std::string::npos ? std::string() : trim(line.substr(eq + 1));
+    const std::string key = trim_blanks(line.substr(0, eq));
+    const std::string value = eq == std::string::npos ? std::string() : trim_blanks(line.substr(eq + 1));
     if (section == kTop) {
       if (key != "experiment" || eq == std::string::npos)
         throw error("expected 'experiment = NAME' before [options] and [axes], got '" + line + "'");
@@ -123,7 +132,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file) {
       std::size_t start = 0;
       while (true) {
         const auto comma = value.find(',', start);
-        const std::string v = trim(value.substr(start, comma - start));
+        const std::string v = trim_blanks(value.substr(start, comma - start));
         if (v.empty()) throw error("axis " + key + ": empty value in '" + value + "'");
         axis.values.push_back(v);
         if (comma == std::string::npos) break;

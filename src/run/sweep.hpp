@@ -82,6 +82,12 @@ std::string sweep_header(const std::vector<std::string>& axes, const std::string
 std::string csv_field(const std::string& s);
 /// The fields of one CSV line (quoted fields unquoted).
 std::vector<std::string> csv_fields(const std::string& line);
+/// `s` without its leading and trailing spaces and tabs.
+std::string trim_blanks(const std::string& s);
+/// The lines of an INI-subset file (a sweep spec, a protocol) that say something, numbered from
+/// 1: each without its '\r' and its blanks at both ends; empty lines and comments (from '#'
+/// or ';' at the start) left out.
+std::vector<std::pair<int, std::string>> setting_lines(const std::string& text);
 /// The lines of a text, without their '\n' (a last line without one included).
 std::vector<std::string> text_lines(const std::string& text);
 /// One point's rows: each row of the experiment's CSV (header removed) prefixed with the point

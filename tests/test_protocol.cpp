@@ -1,0 +1,202 @@
+// Protocol files (srse-protocol(5)): the shipped experiments state the designs srse compiled
+// before them, phase by phase; a phase's model parameters reach the agent at its first trial;
+// and a bad protocol is refused with its FILE:LINE.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "run/animat.hpp"
+#include "run/experiment.hpp"
+#include "run/plugin_loader.hpp"
+#include "run/protocol.hpp"
+#include "test_support.hpp"
+
+using namespace srse;
+
+namespace {
+
+std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+ProtocolSpec shipped(const std::string& name) {
+  const auto file = test::source_dir() / "experiments" / (name + ".protocol");
+  return parse_protocol_file(read(file), file.string());
+}
+
+// The config srse experiment makes of a protocol with no options given.
+ExperimentConfig config_of(const ProtocolSpec& spec, std::optional<std::uint32_t> trials = {}) {
+  ExperimentConfig c;
+  c.name = spec.name;
+  c.trials = trials.value_or(spec.trials.value_or(20));
+  c.errors_per_day = spec.errors_per_day;
+  c.groups = protocol_groups(spec, c.trials, spec.reward_trial);
+  return c;
+}
+
+void same_design(const ExperimentConfig& file, const std::vector<Group>& compiled) {
+  REQUIRE(file.groups.size() == compiled.size());
+  ExperimentConfig c = file;
+  c.groups = compiled;
+  for (std::size_t g = 0; g < compiled.size(); ++g) {
+    CAPTURE(g);
+    CHECK(file.groups[g].name == compiled[g].name);
+    CHECK(file.groups[g].label == compiled[g].label);
+    const std::vector<Phase> a = resolve_phases(file, file.groups[g]);
+    const std::vector<Phase> b = resolve_phases(c, compiled[g]);
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a[i].first == b[i].first);
+      CHECK(a[i].last == b[i].last);
+      CHECK(a[i].goal == b[i].goal);
+      CHECK(a[i].reward == b[i].reward);
+      CHECK(a[i].world_params == b[i].world_params);
+      CHECK(a[i].params == b[i].params);
+    }
+  }
+}
+
+std::string refusal(const std::string& text, std::uint32_t trials = 20) {
+  try {
+    const ProtocolSpec spec = parse_protocol_file(text, "p.protocol");
+    (void)protocol_groups(spec, spec.trials.value_or(trials), spec.reward_trial);
+  } catch (const ProtocolError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+const std::string kHead = "[experiment]\nworld = w.maze\ntrials = 20\n";
+
+}  // namespace
+
+TEST_CASE("protocol: the shipped experiments are the designs srse compiled") {
+  const ProtocolSpec latent = shipped("latent-learning");
+  CHECK(latent.name == "latent-learning");
+  CHECK(latent.world == "../worlds/latent-33.maze");
+  CHECK(latent.trials == 20u);
+  CHECK(latent.reward_trial == 11u);
+  same_design(config_of(latent), latent_learning_groups(11));
+  // --reward-trial moves group 2's reward, and its label says so.
+  ExperimentConfig moved = config_of(latent);
+  moved.groups = protocol_groups(latent, 20, 4);
+  same_design(moved, latent_learning_groups(4));
+  CHECK(moved.groups[1].label == "no reward until trial 4");
+
+  const ProtocolSpec th = shipped("tolman-honzik");
+  CHECK(th.trials == 17u);
+  CHECK(th.errors_per_day);
+  CHECK(th.world == "../worlds/tolman-honzik-14.tmaze");
+  same_design(config_of(th), tolman_honzik_groups(11));
+
+  const ProtocolSpec vlpb = shipped("vlpb");
+  CHECK_FALSE(vlpb.reward_trial.has_value());
+  same_design(config_of(vlpb), vlpb_groups());
+  CHECK(resolve_phases(config_of(vlpb), config_of(vlpb).groups[1]).front().params.vlpb);
+}
+
+TEST_CASE("protocol: the goal of a phase, asserted or found") {
+  const ProtocolSpec spec = parse_protocol_file(kHead + R"([group g]
+[phase 1..3]
+[phase 4..6]
+goal = end
+[phase 7..9]
+goal = end
+reward = asserted
+[phase 10..last]
+)",
+                                                "p.protocol");
+  ExperimentConfig c = config_of(spec);
+  const std::vector<Phase> phases = resolve_phases(c, c.groups[0]);
+  REQUIRE(phases.size() == 4);
+  CHECK(phases[3].last == 20);
+  for (std::uint64_t t = 1; t <= 20; ++t) {
+    CAPTURE(t);
+    const TrialPlan plan = trial_plan(phases, t);
+    CHECK(plan.rewarded == (t >= 4 && t <= 9));
+    // found: from the trial after the first reward; asserted: in its own trials; and the
+    // reward found at the end of trial 6 is asserted at trial 7, found at 9 not at 10.
+    CHECK(plan.asserted == (t >= 5 && t <= 9));
+  }
+}
+
+TEST_CASE("protocol: a phase's model parameters reach the agent at its first trial, its state carrying on") {
+  const ProtocolSpec spec = parse_protocol_file(kHead + R"([group g]
+model.lambda = 0.5
+[phase 1..2]
+goal = end
+[phase 3..4]
+goal = end
+model.beta = 0.05
+model.vlpb = on
+)",
+                                                "p.protocol");
+  const ExperimentConfig c = config_of(spec, 4);  // --trials 4
+  const std::vector<Phase> phases = resolve_phases(c, c.groups[0]);
+  CHECK(phases[0].params.lambda == 0.5);  // the group's, under each phase
+  CHECK(phases[1].params.lambda == 0.5);
+  CHECK(phases[0].params.beta == Params{}.beta);
+  CHECK(phases[1].params.beta == 0.05);
+  CHECK(phases[1].params.vlpb);
+
+  const auto source = WorldSource::open(test::latent_maze());
+  auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, 3, phases});
+  Animat animat(schedule->make(1), phases[0].params, 3, schedule);
+  std::size_t hypotheses = 0;
+  for (std::uint64_t t = 1; t <= 4; ++t) {
+    CAPTURE(t);
+    const TrialPlan plan = trial_plan(phases, t);
+    TrialSpec spec_t;
+    spec_t.rewarded = plan.asserted;
+    spec_t.max_steps = 2000;
+    animat.begin_trial(spec_t);
+    CHECK(animat.agent().params().beta == (t >= 3 ? 0.05 : Params{}.beta));
+    CHECK(animat.agent().params().vlpb == (t >= 3));
+    // What it learnt before the phase is still there.
+    CHECK(animat.agent().hypotheses().size() >= hypotheses);
+    while (!animat.trial_over()) animat.step();
+    animat.end_trial();
+    hypotheses = animat.agent().hypotheses().size();
+  }
+  CHECK(hypotheses > 0);
+}
+
+TEST_CASE("protocol: a bad protocol is refused with FILE:LINE") {
+  CHECK(refusal(kHead + "[group g]\n[phase 1..last]\ncolour = red\n") ==
+        "p.protocol:6: unknown key 'colour' in [phase] (goal, reward, world.KEY, model.KEY)");
+  CHECK(refusal(kHead + "frobs = 3\n[group g]\n[phase 1..last]\n").rfind("p.protocol:4: unknown key 'frobs' in [experiment]", 0) == 0);
+  CHECK(refusal(kHead + "[group g]\n[phase 1..10]\n[phase 8..last]\n") ==
+        "p.protocol:6: [phase 8..20]: overlaps the phase before it (trials to 10)");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..10]\n[phase 11..25]\n") ==
+        "p.protocol:6: [phase 11..25]: past the last trial, 20");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..10]\n[phase 12..last]\n") ==
+        "p.protocol:6: [phase 12..20]: trial 11 is in no phase");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..10]\n") == "p.protocol:5: group 'g': trials 11..20 are in no phase");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..last]\nmodel.gamma = 2\n") ==
+        "p.protocol:6: gamma: not a model parameter (srse-model(7), PARAMETERS)");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..last]\nmodel.beta = lots\n") ==
+        "p.protocol:6: beta: expected a number, got 'lots'");
+  CHECK(refusal(kHead + "[phase 1..last]\n") == "p.protocol:4: [phase 1..last] before any [group NAME]");
+  CHECK(refusal(kHead + "[group g]\n[group h]\n[phase 1..last]\n") ==
+        "p.protocol:5: group 'g' (line 4) has no [phase]");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..reward-trial]\n") ==
+        "p.protocol:5: 'reward-trial': the experiment names no reward-trial");
+  CHECK(refusal(kHead + "[group g]\n[phase 1..last]\ngoal = end\ngoal = end\n") == "p.protocol:7: goal given twice in this section");
+  CHECK(refusal("[group g]\n[phase 1..last]\n") == "p.protocol:2: no [experiment] section");
+}
+
+TEST_CASE("protocol: a phase's model parameter out of range is refused naming its phase") {
+  const ProtocolSpec spec = parse_protocol_file(kHead + "[group g]\n[phase 1..last]\nmodel.beta = 2\n", "p.protocol");
+  ExperimentConfig c = config_of(spec);
+  try {
+    (void)resolve_phases(c, c.groups[0]);
+    FAIL("accepted");
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).rfind("p.protocol:5: g, phase 1: beta", 0) == 0);
+  }
+}
