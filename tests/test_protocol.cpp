@@ -7,10 +7,12 @@
 #include <sstream>
 #include <string>
 
+#include "io/results.hpp"
 #include "run/animat.hpp"
 #include "run/experiment.hpp"
 #include "run/plugin_loader.hpp"
 #include "run/protocol.hpp"
+#include "srse/rng.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -199,4 +201,87 @@ TEST_CASE("protocol: a phase's model parameter out of range is refused naming it
   } catch (const std::invalid_argument& e) {
     CHECK(std::string(e.what()).rfind("p.protocol:5: g, phase 1: beta", 0) == 0);
   }
+}
+
+namespace {
+
+// Where the robot is after seven moves north from the start of latent-33-detour.maze: up path 1,
+// through 5,5-4,5 (block A) and 4,5-3,5 (block B). The world is left as it was.
+std::string after_seven_north(World& world) {
+  const std::vector<std::uint8_t> saved = world.save();
+  world.reset(0);
+  for (int i = 0; i < 7; ++i) world.act(0);  // N
+  std::vector<std::uint32_t> obs;
+  world.observe(obs);
+  world.load(saved);
+  std::string where;
+  for (const std::uint32_t t : obs) where += (where.empty() ? "" : " ") + world.info().tokens[t];
+  return where;
+}
+
+ExperimentConfig detour_config(unsigned animats, unsigned jobs) {
+  const ProtocolSpec spec = shipped("tolman-honzik-detour");
+  ExperimentConfig c = config_of(spec);
+  c.world_file = (test::source_dir() / "worlds" / "latent-33-detour.maze").string();
+  c.agents = {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ};
+  c.variants = {"block"};
+  c.animats = animats;
+  c.jobs = jobs;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("protocol: the detour's block is in the world from trial 15 exactly, for every animat") {
+  const ExperimentConfig c = detour_config(100, 1);
+  REQUIRE(c.groups.size() == 6);  // three groups, once with block A and once with block B
+  const auto source = WorldSource::open(c.world_file);
+  for (const Group& g : c.groups) {
+    CAPTURE(g.shown_name(c.variants));
+    REQUIRE(g.variant.size() == 1);
+    const std::string blocked = g.variant[0] == "A" ? "loc:5,5" : "loc:4,5";
+    const std::vector<Phase> phases = resolve_phases(c, g);
+    for (std::uint32_t i = 0; i < c.animats; ++i) {
+      const std::uint64_t seed = mix_seed(c.seed, i);
+      auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, phases});
+      // The SRS/E animat's world, trial by trial ...
+      Animat animat(schedule->make(1), phases.front().params, seed, schedule);
+      // ... and the baselines' (run_q's path through the same schedule).
+      std::shared_ptr<World> q_world = schedule->make(1);
+      for (std::uint32_t t = 1; t <= c.trials; ++t) {
+        CAPTURE(i, t);
+        TrialSpec spec;
+        spec.max_steps = 1;
+        animat.begin_trial(spec);
+        const std::string expected = t >= 15 ? blocked : "loc:3,5";
+        REQUIRE(after_seven_north(animat.world()) == expected);
+        animat.step();
+        animat.end_trial();
+        q_world = schedule->world_for(q_world, t == 1 ? 1 : t - 1, t);
+        REQUIRE(after_seven_north(*q_world) == expected);
+      }
+    }
+  }
+}
+
+TEST_CASE("protocol: the detour's runs are the same for --jobs 1 and 2; the blocks' clones part at trial 15") {
+  const ExperimentResult one = run_experiment(detour_config(4, 1));
+  const ExperimentResult two = run_experiment(detour_config(4, 2));
+  CHECK(results_csv(one) == results_csv(two));
+  for (std::size_t a = 0; a < 3; ++a) {
+    bool parted = false;
+    for (std::size_t g = 0; g < 3; ++g)
+      for (std::size_t i = 0; i < 4; ++i) {
+        const AnimatRun& block_a = one.runs[a][g][i];
+        const AnimatRun& block_b = one.runs[a][g + 3][i];
+        for (std::size_t t = 0; t < 14; ++t) REQUIRE(block_a.steps[t] == block_b.steps[t]);
+        parted |= block_a.steps[14] != block_b.steps[14];
+      }
+    CHECK(parted);
+  }
+  // Each phase's shortest route on its own world: 9 steps open, 13 round block A, 17 round B.
+  CHECK(one.shortest[0][13] == 9);
+  CHECK(one.shortest[0][14] == 13);
+  CHECK(one.shortest[3][14] == 17);
+  CHECK(one.phase_routes_differ);
 }

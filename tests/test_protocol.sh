@@ -101,5 +101,10 @@ $head
 model.beta = 1.5
 P
 
+# A protocol with variants is refused by srse sweep, before any run.
+printf 'experiment = tolman-honzik-detour\n[axes]\nseed = 1, 2\n' >"$tmp/detour.sweep"
+expect 1 "tolman-honzik-detour: a protocol with variants (vary.block) cannot be swept" -- \
+  "$srse" sweep "$tmp/detour.sweep" --no-plot --out "$tmp/sweep-out"
+
 echo "protocol: $fails failure(s)"
 [ "$fails" -eq 0 ]

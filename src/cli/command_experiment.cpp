@@ -240,6 +240,8 @@ struct ExperimentCommand final : Command {
     fill("max-steps", config_.max_steps, spec.max_steps, std::uint64_t{10000});
     config_.protocol = spec.reward.value_or(RewardProtocol::kFound);
     config_.errors_per_day = spec.errors_per_day;
+    config_.variants.clear();
+    for (const auto& [name, values] : spec.variants) config_.variants.push_back(name);
     if (option_given(args, "reward-trial")) {
       if (!spec.reward_trial)
         throw UsageError("--reward-trial: " + spec.file + " names no reward-trial");

@@ -213,6 +213,9 @@ struct SweepCommand final : Command {
       } catch (const std::exception& e) {
         throw std::runtime_error(at_point(spec, i, e.what()) + e.what());
       }
+      if (!c.variants.empty())  // a point's CSV is the experiment's header and rows, no more
+        throw std::runtime_error(at_point(spec, i, "") + c.name + ": a protocol with variants (vary." +
+                                 c.variants.front() + ") cannot be swept (its CSV has a column for each variant)");
       if (inputs.insert("w" + c.world_file).second) roles.input("the world file of point " + std::to_string(i), c.world_file);
       if (c.plugin.find('/') != std::string::npos && inputs.insert("p" + c.plugin).second)
         roles.input("the --plugin of point " + std::to_string(i), c.plugin);

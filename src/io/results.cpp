@@ -31,7 +31,7 @@ std::string format(const char* fmt, auto... args) {
 }
 
 std::string series_name(const ExperimentResult& r, std::size_t a, std::size_t g) {
-  const std::string group = r.config.groups[g].name;
+  const std::string group = r.config.groups[g].shown_name(r.config.variants);
   return r.config.agents.size() > 1 ? std::string(agent_name(r.config.agents[a])) + " " + group
                                     : group;
 }
@@ -95,7 +95,9 @@ void commit_set(const std::vector<std::unique_ptr<PendingFile>>& pending,
 }  // namespace
 
 std::string results_csv(const ExperimentResult& r) {
-  std::string out = std::string(kResultsCsvHeader) + "\n";
+  std::string out = kResultsCsvHeader;
+  for (const std::string& v : r.config.variants) out += "," + v;  // a protocol's variants
+  out += "\n";
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
       const Group& group = r.config.groups[g];
@@ -105,11 +107,13 @@ std::string results_csv(const ExperimentResult& r) {
                       r.config.name.c_str(), agent_name(r.config.agents[a]), group.name.c_str(),
                       group.label.c_str(), s.trial, plan.rewarded ? 1 : 0, plan.asserted ? 1 : 0, s.animats,
                       s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
-                      s.reached, static_cast<unsigned long long>(r.shortest_route));
+                      s.reached, static_cast<unsigned long long>(r.shortest[g][s.trial - 1]));
         // The world's errors counter, or nothing when it has none (the columns stay in place).
         out += r.has_errors ? spread_columns(s.errors, 1) : std::string(",,,");
         // The world's time_ms in simulated seconds, or nothing when it has none.
-        out += "," + (r.has_seconds ? spread_columns(s.seconds, 4) : std::string(",,,")) + "\n";
+        out += "," + (r.has_seconds ? spread_columns(s.seconds, 4) : std::string(",,,"));
+        for (const std::string& value : group.variant) out += "," + value;
+        out += "\n";
       }
     }
   }
@@ -131,13 +135,16 @@ std::string results_table(const ExperimentResult& r) {
       // look alike): no share of animats can be said to take it.
       out += format("%s animats (%u per group, reward protocol %s), mean steps per trial ",
                     agent_name(r.config.agents[a]), r.config.animats, protocol_name(r.config.protocol));
-      out += r.shortest_route > 0 ? format("[%% on the shortest route, %llu steps]\n",
+      out += r.phase_routes_differ ? format("[%% on the shortest route of the trial's phase; %llu steps "
+                                            "in the experiment's world]\n",
+                                            static_cast<unsigned long long>(r.shortest_route))
+             : r.shortest_route > 0 ? format("[%% on the shortest route, %llu steps]\n",
                                            static_cast<unsigned long long>(r.shortest_route))
                                   : std::string("(the shortest route is unknown)\n");
       out += "trial";
     }
     for (const Group& g : r.config.groups)
-      out += format(r.has_seconds ? " %31s" : " %20s", g.name.c_str());
+      out += format(r.has_seconds ? " %31s" : " %20s", g.shown_name(r.config.variants).c_str());
     out += "\n";
     for (std::uint32_t t = 0; t < r.config.trials; ++t) {
       out += format("%5u", t + 1);
@@ -146,7 +153,8 @@ std::string results_table(const ExperimentResult& r) {
         const TrialPlan plan = trial_plan(r.schedules[g], t + 1);
         const char* mark = plan.asserted ? "*" : plan.rewarded ? "o" : " ";
         out += errors                  ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
-               : r.shortest_route > 0 ? format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal)
+               : r.shortest_route > 0 || r.phase_routes_differ
+                   ? format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal)
                                       : format(" %12.1f%s      ", s.mean, mark);
         if (r.has_seconds) out += format(" %9.2fs", s.seconds.mean);
       }

@@ -18,6 +18,16 @@ std::shared_ptr<World> PhasedWorlds::make(std::uint64_t trial) const {
   return source->create(seed, world_params(trial));
 }
 
+std::shared_ptr<World> PhasedWorlds::world_for(const std::shared_ptr<World>& current, std::uint64_t current_trial,
+                                               std::uint64_t trial) const {
+  if (world_params(trial) == world_params(current_trial)) return current;
+  auto next = make(trial);
+  if (const std::string why = world_change_problem(current->info(), next->info()); !why.empty())
+    throw std::invalid_argument("trial " + std::to_string(trial) +
+                                ": the world of its phase cannot replace the one before: " + why);
+  return next;
+}
+
 std::string world_change_problem(const WorldInfo& current, const WorldInfo& next) {
   if (next.name != current.name) return "the world is " + next.name + "'s, not " + current.name + "'s";
   if (next.tokens != current.tokens) return "its tokens differ (a phase may not change what the robot can perceive)";
@@ -90,11 +100,7 @@ void Animat::observe_and_perceive() {
 }
 
 std::shared_ptr<World> Animat::world_for(std::uint64_t trial) const {
-  if (!phases_ || phases_->world_params(trial) == phases_->world_params(world_trial_)) return world_;
-  auto next = phases_->make(trial);
-  if (const std::string why = world_change_problem(world_->info(), next->info()); !why.empty())
-    throw std::invalid_argument("trial " + std::to_string(trial) + ": the world of its phase cannot replace the one before: " + why);
-  return next;
+  return phases_ ? phases_->world_for(world_, world_trial_, trial) : world_;
 }
 
 void Animat::enter_phase(std::uint64_t trial) {

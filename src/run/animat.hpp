@@ -98,6 +98,12 @@ struct PhasedWorlds {
   std::shared_ptr<World> make(std::uint64_t trial) const;
   /// The world parameters of trial `trial`'s phase.
   const WorldParams& world_params(std::uint64_t trial) const;
+  /// The world for trial `trial` of an animat whose world `current` was made for trial
+  /// `current_trial`: `current` when the two trials' phases have the same world parameters,
+  /// else a new one, checked against it (world_change_problem; std::invalid_argument). What
+  /// the SRS/E animat and the baselines alike go through.
+  std::shared_ptr<World> world_for(const std::shared_ptr<World>& current, std::uint64_t current_trial,
+                                   std::uint64_t trial) const;
 };
 
 /// The trial whose world an animat in this state has: the one in progress, else the last one

@@ -70,6 +70,13 @@ std::vector<Group> vlpb_groups() {
   };
 }
 
+std::string Group::shown_name(const std::vector<std::string>& variants) const {
+  std::string shown;
+  for (std::size_t i = 0; i < variants.size() && i < variant.size(); ++i)
+    shown += (shown.empty() ? "" : ", ") + variants[i] + " " + variant[i];
+  return shown.empty() ? name : name + " (" + shown + ")";
+}
+
 void set_model_param(Params& params, const std::string& name, const std::string& value) {
   std::string field = name;
   std::replace(field.begin(), field.end(), '-', '_');
@@ -234,13 +241,8 @@ AnimatRun run_q(std::shared_ptr<World> world, const ExperimentConfig& c, const P
   std::uint64_t step = 0;  // over all trials, as the SRS/E agent counts its steps
   std::uint32_t world_trial = 1;
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
-    if (phases.world_params(t) != phases.world_params(world_trial)) {
-      auto next = phases.make(t);
-      if (const std::string why = world_change_problem(world->info(), next->info()); !why.empty())
-        throw std::invalid_argument("trial " + std::to_string(t) + ": the world of its phase cannot replace the one before: " + why);
-      world = std::move(next);
-      world_trial = t;
-    }
+    world = phases.world_for(world, world_trial, t);
+    world_trial = t;
     WorldCalls calls(*world);
     calls.reset(mix_seed(seed, t), step);  // the same world seeds as the SRS/E animat's trials
     calls.observe(obs, step);
@@ -348,7 +350,7 @@ void summarise_runs(ExperimentResult& result) {
           if (result.has_errors) errors.push_back(run.errors[t]);
           if (result.has_seconds) time_ms.push_back(run.time_ms[t]);
         }
-        TrialStats s = summarise(std::move(steps), result.shortest_route, reached);
+        TrialStats s = summarise(std::move(steps), result.shortest[g][t], reached);
         s.trial = t + 1;
         if (result.has_errors) s.errors = spread(errors);
         if (result.has_seconds) {  // milliseconds to seconds
@@ -452,6 +454,20 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
   result.schedules = schedules;
   result.shortest_route = shortest_route(*world.probe);
   world.probe.reset();
+  // Each phase's shortest route on its own world, searched once per distinct world parameters.
+  std::vector<std::pair<WorldParams, std::uint64_t>> searched = {{c.world_params, result.shortest_route}};
+  result.shortest.assign(c.groups.size(), std::vector<std::uint64_t>(c.trials, result.shortest_route));
+  for (std::size_t g = 0; g < c.groups.size(); ++g) {
+    for (const Phase& p : schedules[g]) {
+      auto at = std::find_if(searched.begin(), searched.end(), [&](const auto& s) { return s.first == p.world_params; });
+      if (at == searched.end()) {
+        searched.emplace_back(p.world_params, shortest_route(*source->create(0, p.world_params)));
+        at = searched.end() - 1;
+      }
+      for (std::uint64_t t = p.first; t <= p.last; ++t) result.shortest[g][t - 1] = at->second;
+      result.phase_routes_differ |= at->second != result.shortest_route;
+    }
+  }
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
   result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(
                                    n_groups, std::vector<AnimatRun>(c.animats)));

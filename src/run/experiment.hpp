@@ -56,6 +56,11 @@ struct Group {
   std::string label;  ///< e.g. "no reward until trial 11"
   /// The schedule by trial range, in order, covering every trial (check_phases).
   std::vector<GroupPhase> phases;
+  /// The group's value of each of the experiment's variants (ExperimentConfig::variants), in
+  /// their order; empty without variants.
+  std::vector<std::string> variant;
+  /// The name shown in tables and plots: "group 1", or "group 1 (block A)" with a variant.
+  std::string shown_name(const std::vector<std::string>& variants) const;
 };
 
 struct ExperimentConfig {
@@ -75,6 +80,9 @@ struct ExperimentConfig {
   /// The table and the first plot show the world's kErrorsCounter per day (tolman-honzik,
   /// figure 1 of the paper); the world must report it.
   bool errors_per_day = false;
+  /// The names of the experiment's variants (a protocol's vary.NAME, srse-protocol(5)): each
+  /// group runs once per value, and the CSV has a column of each after the others.
+  std::vector<std::string> variants;
   QParams q;                   ///< Q-learning and Dyna-Q parameters
 };
 
@@ -130,6 +138,8 @@ struct TrialStats {
 struct ExperimentResult {
   ExperimentConfig config;
   std::uint64_t shortest_route = 0;  ///< fewest responses from start to end (breadth-first)
+  /// Some phase's world has another shortest route than the experiment's (see `shortest`).
+  bool phase_routes_differ = false;
   bool has_errors = false;           ///< the world reports an "errors" counter
   bool has_seconds = false;          ///< the world reports a "time_ms" counter
   /// runs[agent][group][animat]
@@ -138,6 +148,9 @@ struct ExperimentResult {
   std::vector<std::vector<std::vector<TrialStats>>> stats;
   /// schedules[group]: the group's phases resolved (resolve_phases).
   std::vector<std::vector<Phase>> schedules;
+  /// shortest[group][trial - 1]: the shortest route of the trial's phase, on that phase's
+  /// world (shortest_route is the experiment's world's, the phases' without world settings).
+  std::vector<std::vector<std::uint64_t>> shortest;
 };
 
 /// Runs the experiment. `progress(done, total)` is called as runs finish, from whichever worker

@@ -17,6 +17,19 @@ bool whole_number(const std::string& text, T& out) {
   return !text.empty() && ec == std::errc() && stop == end;
 }
 
+// The words of a list separated by commas or blanks.
+std::vector<std::string> list_words(std::string list) {
+  std::replace(list.begin(), list.end(), ',', ' ');
+  std::vector<std::string> words;
+  std::size_t at = 0;
+  while ((at = list.find_first_not_of(" \t", at)) != std::string::npos) {
+    const std::size_t stop = std::min(list.find_first_of(" \t", at), list.size());
+    words.push_back(list.substr(at, stop - at));
+    at = stop;
+  }
+  return words;
+}
+
 // KEY = VALUE into `settings` (world.KEY or model.KEY), refusing a key given twice.
 void add_setting(Settings& settings, const std::string& key, const std::string& value,
                  const std::string& what) {
@@ -102,6 +115,26 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
         add_setting(into, key.substr(6), value, "world");
         continue;
       }
+      if (key.rfind("vary.", 0) == 0) {
+        if (section != kExperiment) throw std::invalid_argument(key + ": variants are the experiment's ([experiment])");
+        const std::string name = key.substr(5);
+        if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") != std::string::npos)
+          throw std::invalid_argument(key + ": a variant's name is lower-case letters, digits, '-' and '_'");
+        if (name == "reward-trial") throw std::invalid_argument(key + ": reward-trial is the experiment's named trial");
+        for (const auto& [n, values] : spec.variants)
+          if (n == name) throw std::invalid_argument(key + " given twice");
+        std::vector<std::string> values;
+        for (const std::string& v : list_words(value)) {
+          if (v.find_first_of("\"{}") != std::string::npos)
+            throw std::invalid_argument(key + ": '" + v + "' holds a quote or a brace");
+          if (std::find(values.begin(), values.end(), v) != values.end())
+            throw std::invalid_argument(key + ": '" + v + "' given twice");
+          values.push_back(v);
+        }
+        if (values.empty()) throw std::invalid_argument(key + ": no values (vary." + name + " = V1, V2, ...)");
+        spec.variants.emplace_back(name, std::move(values));
+        continue;
+      }
       if (key.rfind("model.", 0) == 0) {
         if (section == kExperiment)
           throw std::invalid_argument(key + ": the experiment's model parameters are the command line's; "
@@ -161,13 +194,7 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
         spec.errors_per_day = value == "yes";
       } else if (key == "agents") {
         std::vector<AgentKind> agents;
-        std::string list = value;
-        std::replace(list.begin(), list.end(), ',', ' ');
-        std::size_t at = 0;
-        while ((at = list.find_first_not_of(" \t", at)) != std::string::npos) {
-          const std::size_t stop = std::min(list.find_first_of(" \t", at), list.size());
-          const std::string word = list.substr(at, stop - at);
-          at = stop;
+        for (const std::string& word : list_words(value)) {
           if (word == "all") {
             agents.insert(agents.end(), {AgentKind::kSrse, AgentKind::kQ, AgentKind::kDynaQ});
             continue;
@@ -184,7 +211,7 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
         spec.agents = agents;
       } else {
         throw error("unknown key '" + key + "' in [experiment] (name, world, plugin, trials, animats, seed, "
-                    "max-steps, agents, reward, reward-trial, errors-per-day, world.KEY)");
+                    "max-steps, agents, reward, reward-trial, errors-per-day, world.KEY, vary.NAME)");
       }
     } else if (section == kGroup) {
       if (key == "label") {
@@ -254,6 +281,21 @@ std::string fill_label(std::string label, std::optional<std::uint32_t> reward_tr
   return label;
 }
 
+// `text` with each {NAME} of the variants replaced by its value in `values`.
+std::string with_variants(std::string text, const ProtocolSpec& spec, const std::vector<std::string>& values) {
+  for (std::size_t i = 0; i < spec.variants.size(); ++i) {
+    const std::string mark = "{" + spec.variants[i].first + "}";
+    for (auto at = text.find(mark); at != std::string::npos; at = text.find(mark, at + values[i].size()))
+      text.replace(at, mark.size(), values[i]);
+  }
+  return text;
+}
+
+Settings with_variants(Settings settings, const ProtocolSpec& spec, const std::vector<std::string>& values) {
+  for (auto& [key, value] : settings) value = with_variants(value, spec, values);
+  return settings;
+}
+
 // `under` with `over` laid on it by key.
 Settings layered(Settings under, const Settings& over) {
   for (const auto& [key, value] : over) {
@@ -266,8 +308,42 @@ Settings layered(Settings under, const Settings& over) {
 
 }  // namespace
 
+static std::vector<Group> protocol_groups_once(const ProtocolSpec& spec, std::uint32_t trials,
+                                               std::optional<std::uint32_t> reward_trial);
+
 std::vector<Group> protocol_groups(const ProtocolSpec& spec, std::uint32_t trials,
                                    std::optional<std::uint32_t> reward_trial) {
+  std::vector<Group> plain = protocol_groups_once(spec, trials, reward_trial);
+  if (spec.variants.empty()) return plain;
+  // Every combination of the variants' values, the first variant's outermost.
+  std::vector<std::vector<std::string>> combinations = {{}};
+  for (const auto& [name, values] : spec.variants) {
+    std::vector<std::vector<std::string>> longer;
+    for (const auto& c : combinations)
+      for (const std::string& v : values) {
+        longer.push_back(c);
+        longer.back().push_back(v);
+      }
+    combinations = std::move(longer);
+  }
+  std::vector<Group> groups;
+  for (const auto& values : combinations) {
+    for (Group g : plain) {
+      g.label = with_variants(g.label, spec, values);
+      for (GroupPhase& p : g.phases) {
+        p.goal = with_variants(p.goal, spec, values);
+        p.world = with_variants(p.world, spec, values);
+        p.model = with_variants(p.model, spec, values);
+      }
+      g.variant = values;
+      groups.push_back(std::move(g));
+    }
+  }
+  return groups;
+}
+
+static std::vector<Group> protocol_groups_once(const ProtocolSpec& spec, std::uint32_t trials,
+                                               std::optional<std::uint32_t> reward_trial) {
   std::vector<Group> groups;
   for (const ProtocolGroup& pg : spec.groups) {
     const std::string group_where = spec.file + ":" + std::to_string(pg.line);

@@ -59,6 +59,9 @@ struct ProtocolSpec {
   std::optional<RewardProtocol> reward;
   bool errors_per_day = false;
   WorldParams world_params;
+  /// vary.NAME = V1, V2, ...: every group runs once per value (variant-major), with {NAME} in
+  /// its labels, goals and settings replaced by the value.
+  std::vector<std::pair<std::string, std::vector<std::string>>> variants;
   std::vector<ProtocolGroup> groups;
   int reward_trial_line = 0;
 };
@@ -71,8 +74,9 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
 /// The groups of `spec` for an experiment of `trials` trials whose named trial is
 /// `reward_trial` (the file's, or --reward-trial's): each phase's bounds worked out and checked
 /// (in order, disjoint, covering 1..trials, none past the last), each label's {reward-trial}
-/// filled in, the group's settings laid under its phases'. Each GroupPhase's `where` is
-/// "FILE:LINE" of its phase. Throws ProtocolError "FILE:LINE: why".
+/// filled in, the group's settings laid under its phases'; with variants, each group once per
+/// combination of their values (the first variant's values outermost), {NAME} replaced. Each
+/// GroupPhase's `where` is "FILE:LINE" of its phase. Throws ProtocolError "FILE:LINE: why".
 std::vector<Group> protocol_groups(const ProtocolSpec& spec, std::uint32_t trials,
                                    std::optional<std::uint32_t> reward_trial);
 
