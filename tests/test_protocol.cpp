@@ -279,6 +279,23 @@ TEST_CASE("protocol: the detour's runs are the same for --jobs 1 and 2; the bloc
       }
     CHECK(parted);
   }
+  // Routes: the maze's three; with a block on, no animat arrives by path 1, and with block B
+  // every animat that arrives does so by path 3, the only route left.
+  REQUIRE(one.routes == std::vector<std::string>{"path1", "path2", "path3"});
+  for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t g = 0; g < 6; ++g)
+      for (std::size_t t = 0; t < 20; ++t) {
+        CAPTURE(a, g, t);
+        const TrialStats& s = one.stats[a][g][t];
+        REQUIRE(s.choice.size() == 3);
+        CHECK(s.choice[0] + s.choice[1] + s.choice[2] <= 1 + 1e-9);
+        CHECK(s.arrival[0] + s.arrival[1] + s.arrival[2] == Approx(s.reached));
+        if (t >= 14) CHECK(s.arrival[0] == 0);
+        if (t >= 14 && g >= 3) CHECK(s.arrival[2] == Approx(s.reached));
+      }
+  const std::string header = results_csv(one).substr(0, results_csv(one).find('\n'));
+  CHECK(header.substr(header.find(",choice_path1")) ==
+        ",choice_path1,choice_path2,choice_path3,arrival_path1,arrival_path2,arrival_path3,block");
   // Each phase's shortest route on its own world: 9 steps open, 13 round block A, 17 round B.
   CHECK(one.shortest[0][13] == 9);
   CHECK(one.shortest[0][14] == 13);

@@ -96,6 +96,9 @@ void commit_set(const std::vector<std::unique_ptr<PendingFile>>& pending,
 
 std::string results_csv(const ExperimentResult& r) {
   std::string out = kResultsCsvHeader;
+  // A world with routes: the share of first choices and of arrivals by each route.
+  for (const std::string& route : r.routes) out += ",choice_" + route;
+  for (const std::string& route : r.routes) out += ",arrival_" + route;
   for (const std::string& v : r.config.variants) out += "," + v;  // a protocol's variants
   out += "\n";
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
@@ -112,6 +115,8 @@ std::string results_csv(const ExperimentResult& r) {
         out += r.has_errors ? spread_columns(s.errors, 1) : std::string(",,,");
         // The world's time_ms in simulated seconds, or nothing when it has none.
         out += "," + (r.has_seconds ? spread_columns(s.seconds, 4) : std::string(",,,"));
+        for (const double share : s.choice) out += format(",%.4f", share);
+        for (const double share : s.arrival) out += format(",%.4f", share);
         for (const std::string& value : group.variant) out += "," + value;
         out += "\n";
       }

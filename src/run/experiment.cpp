@@ -198,7 +198,22 @@ std::uint64_t shortest_route(World& world) {
 
 // Which counters the world reports, of those an experiment summarises.
 struct Counted {
-  bool errors = false, seconds = false;
+  bool errors = false, seconds = false, routes = false;
+};
+
+// The routes of one trial: the first one entered and the last one left for the end.
+struct RouteTrack {
+  std::uint32_t first = TrueState::kNoRoute, last = TrueState::kNoRoute;
+  void at(const WorldCalls& calls, std::uint64_t step) {
+    const std::uint32_t r = calls.true_state_route(step);
+    if (r == TrueState::kNoRoute) return;
+    if (first == TrueState::kNoRoute) first = r;
+    last = r;
+  }
+  void record(AnimatRun& run) const {
+    run.first_route.push_back(first);
+    run.arrival_route.push_back(last);
+  }
 };
 
 // At the end of every trial, for every agent: the world's counters, through the host's checks,
@@ -220,7 +235,13 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
     spec.rewarded = plan.asserted;
     if (plan.asserted) spec.goal = plan.goal;
     spec.max_steps = c.max_steps;
-    const TrialResult r = animat.run_trial(spec);
+    RouteTrack routes;
+    const TrialResult r = counted.routes
+        ? animat.run_trial(spec, [&](const Animat&, const Decision&) {
+            routes.at(WorldCalls(animat.world()), animat.agent().step());
+          })
+        : animat.run_trial(spec);
+    if (counted.routes) routes.record(run);
     run.steps.push_back(r.steps);
     run.reached.push_back(r.reached_end);
     record_counters(WorldCalls(animat.world()), animat.agent().step(), counted, run);
@@ -249,17 +270,20 @@ AnimatRun run_q(std::shared_ptr<World> world, const ExperimentConfig& c, const P
     std::uint32_t s = agent.state_of(obs);
     std::uint64_t steps = 0;
     const bool rewarded = trial_plan(phases.phases, t).rewarded;
+    RouteTrack routes;
     while (!calls.done(step) && steps < c.max_steps) {
       calls.legal_responses(available, step + 1);  // the step it is chosen for, as act()'s
       const std::uint32_t a = agent.choose(s, available);
       calls.act(a, ++step);
       ++steps;
+      if (counted.routes) routes.at(calls, step);
       calls.observe(obs, step);
       const std::uint32_t s2 = agent.state_of(obs);
       const bool done = calls.done(step);
       agent.learn(s, a, rewarded && done ? 1.0 : 0.0, s2, done);
       s = s2;
     }
+    if (counted.routes) routes.record(run);
     run.steps.push_back(steps);
     run.reached.push_back(calls.done(step));
     record_counters(calls, step, counted, run);
@@ -353,6 +377,15 @@ void summarise_runs(ExperimentResult& result) {
         TrialStats s = summarise(std::move(steps), result.shortest[g][t], reached);
         s.trial = t + 1;
         if (result.has_errors) s.errors = spread(errors);
+        if (!result.routes.empty()) {  // shares of the animats by route
+          s.choice.assign(result.routes.size(), 0.0);
+          s.arrival.assign(result.routes.size(), 0.0);
+          const double n = double(result.runs[a][g].size());
+          for (const AnimatRun& run : result.runs[a][g]) {
+            if (run.first_route[t] < s.choice.size()) s.choice[run.first_route[t]] += 1 / n;
+            if (run.reached[t] && run.arrival_route[t] < s.arrival.size()) s.arrival[run.arrival_route[t]] += 1 / n;
+          }
+        }
         if (result.has_seconds) {  // milliseconds to seconds
           const Spread ms = spread(time_ms);
           s.seconds = {ms.mean / 1000, ms.median / 1000, ms.ci_low / 1000, ms.ci_high / 1000};
@@ -369,6 +402,7 @@ struct ProbedWorld {
   std::shared_ptr<const WorldSource> source;
   std::shared_ptr<World> probe;
   bool has_errors = false, has_seconds = false;
+  std::vector<std::string> routes;
 };
 
 ProbedWorld probe_world(const ExperimentConfig& c) {
@@ -379,6 +413,7 @@ ProbedWorld probe_world(const ExperimentConfig& c) {
   calls.reset(0, 0);
   w.has_errors = calls.counter(kErrorsCounter, 0).has_value();
   w.has_seconds = calls.counter(kTimeCounter, 0).has_value();
+  w.routes = calls.true_state_route_names(0);
   if (!w.has_errors && c.errors_per_day)
     throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
                              "' counter (" + c.name + " needs it)");
@@ -451,6 +486,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
   result.config = c;
   result.has_errors = world.has_errors;
   result.has_seconds = world.has_seconds;
+  result.routes = world.routes;
   result.schedules = schedules;
   result.shortest_route = shortest_route(*world.probe);
   world.probe.reset();
@@ -486,7 +522,8 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
       const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
       try {
         result.runs[agent][group][animat] =
-            run_animat(c, source, agent, schedules[group], seed, Counted{result.has_errors, result.has_seconds});
+            run_animat(c, source, agent, schedules[group], seed,
+                       Counted{result.has_errors, result.has_seconds, !result.routes.empty()});
       } catch (...) {
         std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();

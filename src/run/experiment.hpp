@@ -112,6 +112,10 @@ struct AnimatRun {
   std::vector<std::uint64_t> time_ms;
   std::vector<std::uint8_t> reached;
   std::vector<std::uint64_t> hashes;
+  /// On a world with routes (TrueState::route_names()), per trial: the first route the animat
+  /// entered (its first choice at the start) and the last it was on before the end (the route
+  /// by which it arrived); TrueState::kNoRoute for none. Empty on a world without routes.
+  std::vector<std::uint32_t> first_route, arrival_route;
 };
 
 /// Mean, median and the 95% confidence interval of the mean (normal approximation) of a sample.
@@ -133,6 +137,9 @@ struct TrialStats {
   double reached = 0;              ///< fraction that reached the end within max_steps
   Spread errors;                   ///< of the "errors" counter at trial end (if has_errors)
   Spread seconds;                  ///< of "time_ms" at trial end, in seconds (if has_seconds)
+  /// Per route of the world (ExperimentResult::routes): the share of the animats whose first
+  /// choice was it, and of those that arrived by it.
+  std::vector<double> choice, arrival;
 };
 
 struct ExperimentResult {
@@ -142,6 +149,8 @@ struct ExperimentResult {
   bool phase_routes_differ = false;
   bool has_errors = false;           ///< the world reports an "errors" counter
   bool has_seconds = false;          ///< the world reports a "time_ms" counter
+  /// The world's routes (TrueState::route_names(), srse-maze(5) ROUTES); empty: none.
+  std::vector<std::string> routes;
   /// runs[agent][group][animat]
   std::vector<std::vector<std::vector<AnimatRun>>> runs;
   /// stats[agent][group][trial - 1]

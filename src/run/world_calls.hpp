@@ -163,6 +163,12 @@ class WorldCalls {
     call("key()", step, [&] { truth()->key(key); });
     if (key.empty()) throw error(step, "key() reported an empty key (a true state's key is not empty)");
   }
+  /// TrueState::route_names(); empty for a world without a true state.
+  std::vector<std::string> true_state_route_names(std::uint64_t step) const {
+    std::vector<std::string> names;
+    if (truth() != nullptr) call("route_names()", step, [&] { truth()->route_names(names); });
+    return names;
+  }
   /// TrueState::route(), then the contract: an index into route_names() or kNoRoute. Only for a
   /// world that offers it.
   std::uint32_t true_state_route(std::uint64_t step) const {
