@@ -182,8 +182,14 @@ TEST_CASE("DPM: a zero-cost step makes the update build in full, with the same m
   DynamicPolicyMap map;
   map.build(g.goal, g.store, g.costs, g.signs);
   for (int round = 0; round < 20; ++round) {
+    INFO("round " << round);
     change_cm(g, map, uniform_below(rng, static_cast<std::uint32_t>(g.store.size())), random_cm(rng));
-    map.update(g.goal, g.store, g.costs, g.signs);
+    // Pv is not strictly increasing along a zero-cost arc, so no repair is exact: update()
+    // says it built the map anew, and counts a construction, not a repair.
+    const std::size_t builds = map.builds(), repairs = map.repairs();
+    CHECK_FALSE(map.update(g.goal, g.store, g.costs, g.signs));
+    CHECK(map.builds() == builds + 1);
+    CHECK(map.repairs() == repairs);
     DynamicPolicyMap full;
     full.build(g.goal, g.store, g.costs, g.signs);
     check_same_map(map, full);
