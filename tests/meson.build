@@ -1,3 +1,13 @@
+# Every test says three things (a new test follows the same scheme):
+#   suite:   'quick' if it takes under 5 s in a plain build (`meson test --suite quick`, the whole
+#            suite in under a minute, is what to run while working), 'slow' otherwise, 'system'
+#            if it needs tmux or a Slurm cluster; a test the sanitizers add nothing to (it checks
+#            built files or packaging, no code path of srse's own runs that other tests do not
+#            run) is also in 'plain-only', which scripts/test leaves out of the ASan tree.
+#   depends: what it loads or runs and nothing more (its own executable is implied), so that
+#            `meson test NAME` builds only that.
+#   timeout: a bound for a hang, never a speed: about ten times its plain-build time on a loaded
+#            2-core machine; scripts/test multiplies it by 3 under the sanitizers.
 catch2_dep = declare_dependency()
 if not cxx.has_header('catch2/catch.hpp')
   error('Catch2 v2 not found: install catch2')
@@ -75,29 +85,31 @@ endforeach
 # (tests/plugins/compat, tests/test_compat.sh).
 subdir('plugins/compat')
 
+# name : [suite, timeout (s), what the test loads or runs besides its own executable]
+worlds = world_plugins
 unit_tests = {
-  'rng' : ['test_rng.cpp'],
-  'model' : ['test_model.cpp'],
-  'next_decision' : ['test_next_decision.cpp'],
-  'dpm' : ['test_dpm.cpp'],
-  'loader' : ['test_loader.cpp'],
-  'conformance' : ['test_conformance.cpp'],
-  'determinism' : ['test_determinism.cpp'],
-  'latent' : ['test_latent.cpp'],
-  'experiment' : ['test_experiment.cpp'],
-  'checkpoint' : ['test_checkpoint.cpp'],
-  'replay' : ['test_replay.cpp'],
-  'fields' : ['test_fields.cpp'],
-  'hypothesis_store' : ['test_hypothesis_store.cpp'],
-  'management' : ['test_management.cpp'],
-  'differentiation' : ['test_differentiation.cpp'],
-  'inspect' : ['test_inspect.cpp'],
-  'world_file' : ['test_world_file.cpp'],
-  'sdk_helpers' : ['test_sdk_helpers.cpp'],
-  'true_state' : ['test_true_state.cpp'],
-  'world_open' : ['test_world_open.cpp'],
-  'world_calls' : ['test_world_calls.cpp'],
-  'ir_robot_latent' : ['test_ir_robot_latent.cpp'],
+  'rng' : ['quick', 30, []],
+  'model' : ['quick', 60, worlds],
+  'next_decision' : ['quick', 60, worlds],
+  'dpm' : ['quick', 60, worlds],
+  'loader' : ['quick', 60, worlds + bad_plugins + compat_plugins],
+  'conformance' : ['slow', 300, worlds],
+  'determinism' : ['quick', 60, worlds],
+  'latent' : ['quick', 60, worlds],
+  'experiment' : ['slow', 300, worlds + [counting_plugin, metric_plugin]],
+  'checkpoint' : ['quick', 60, worlds],
+  'replay' : ['quick', 60, worlds + [srse_exe]],
+  'fields' : ['quick', 30, worlds],
+  'hypothesis_store' : ['quick', 30, []],
+  'management' : ['quick', 30, []],
+  'differentiation' : ['slow', 900, worlds],
+  'inspect' : ['quick', 60, worlds + [srse_exe]],
+  'world_file' : ['quick', 30, worlds],
+  'sdk_helpers' : ['quick', 30, worlds],
+  'true_state' : ['quick', 60, worlds + bad_plugins + compat_plugins + [metric_plugin]],
+  'world_open' : ['quick', 60, worlds + [dup_tokens_plugin, srse_exe]],
+  'world_calls' : ['quick', 30, worlds + [metric_plugin]],
+  'ir_robot_latent' : ['slow', 300, worlds],
 }
 # What every unit test is built and run with; a plugin's own tests (plugins/NAME/tests/meson.build,
 # subdir'ed from the top-level meson.build after this file) use the same.
@@ -107,22 +119,26 @@ unit_test_kwargs = {
   'dependencies' : [check_dep, run_dep, io_dep, cereal_dep, json_dep],
 }
 unit_test_inc = [public_inc, include_directories('.')]
-# Shipped replays name their world file relative to the source root.
+# Shipped replays name their world file relative to the source root. A plugin's own tests are
+# quick and load the in-tree plugins at most.
 unit_test_run_kwargs = {
-  'depends' : world_plugins + bad_plugins + compat_plugins + [dup_tokens_plugin, counting_plugin, metric_plugin, srse_exe],
-  'timeout' : 300,
+  'suite' : 'quick',
+  'depends' : worlds,
+  'timeout' : 60,
   'workdir' : meson.project_source_root(),
 }
-foreach name, sources : unit_tests
-  exe = executable('test_' + name, sources, include_directories : unit_test_inc, kwargs : unit_test_kwargs)
-  test(name, exe, kwargs : unit_test_run_kwargs)
+foreach name, how : unit_tests
+  exe = executable('test_' + name, 'test_' + name + '.cpp', include_directories : unit_test_inc,
+                   kwargs : unit_test_kwargs)
+  test(name, exe, suite : how[0], timeout : how[1], depends : how[2],
+       workdir : meson.project_source_root())
 endforeach
 
 # The viewer's drawn path against the agent's choice: the one unit test that draws screens.
 viewer_path_exe = executable('test_viewer_path', 'test_viewer_path.cpp',
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [viewer_dep, run_dep, io_dep, cereal_dep])
-test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
+test('viewer-path', viewer_path_exe, suite : 'quick', depends : world_plugins, timeout : 60,
      workdir : meson.project_source_root())
 
 # The viewer's Session below the screen: a long run's memory, stepping back through the cache of
@@ -130,23 +146,24 @@ test('viewer-path', viewer_path_exe, depends : world_plugins, timeout : 300,
 view_session_exe = executable('test_view_session', 'test_view_session.cpp',
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [viewer_dep, run_dep, io_dep, cereal_dep])
-test('view-session', view_session_exe, depends : world_plugins, timeout : 300,
+test('view-session', view_session_exe, suite : 'quick', depends : world_plugins, timeout : 60,
      workdir : meson.project_source_root())
 
 test('cli', find_program('bash'), args : [files('test_cli.sh'), srse_exe.full_path(),
                                           meson.project_source_root(), meson.current_build_dir()],
-     depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins, timeout : 120)
+     suite : 'slow', depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins, timeout : 120)
 
 # srse check-plugin on every in-tree plugin (passes) and on each broken plugin (fails its property).
 test('check-plugin', find_program('bash'),
      args : [files('test_check_plugin.sh'), srse_exe.full_path(), meson.project_source_root(),
              meson.project_build_root()],
-     depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins + bad_plugins + broken_plugins, timeout : 120)
+     suite : 'slow', depends : [srse_exe, counting_plugin, metric_plugin] + world_plugins + bad_plugins + broken_plugins,
+     timeout : 200)
 
 # srse run --trajectory: the CSV of poses, its plot, and its refusals (tests/test_trajectory.sh).
 test('trajectory', find_program('bash'), args : [files('test_trajectory.sh'), srse_exe.full_path(),
                                                  meson.project_source_root(), meson.current_build_dir()],
-     depends : [srse_exe, metric_plugin] + world_plugins, timeout : 120)
+     suite : 'quick', depends : [srse_exe, metric_plugin] + world_plugins, timeout : 60)
 
 # A checkpoint or replay re-framed with one header field changed (checksums recomputed).
 rewrite_header = executable('rewrite_header', 'tools/rewrite_header.cpp',
@@ -157,7 +174,7 @@ foreach item : ['1', '2', '3', '4', '5', '6', '7', '8', '9', '10', '11']
   test('hardening-' + item, find_program('bash'),
        args : [files('test_hardening.sh'), item, srse_exe.full_path(), meson.project_source_root(),
                meson.project_build_root()],
-       depends : [srse_exe, rewrite_header] + world_plugins + bad_plugins, timeout : 120)
+       suite : 'quick', depends : [srse_exe, rewrite_header] + world_plugins + bad_plugins, timeout : 60)
 endforeach
 
 # The third round of hardening (tests/test_hardening3.sh ITEM): items 1-11, item 5 once per
@@ -171,23 +188,25 @@ foreach item : hardening3_items
   test('hardening3-' + item, find_program('bash'),
        args : [files('test_hardening3.sh'), item, srse_exe.full_path(), meson.project_source_root(),
                meson.project_build_root()],
-       depends : [srse_exe, rewrite_header, metric_plugin] + world_plugins, timeout : 120)
+       suite : item == 'gnuplot' ? 'slow' : 'quick',
+       depends : [srse_exe, rewrite_header, metric_plugin] + world_plugins, timeout : item == 'gnuplot' ? 120 : 60)
 endforeach
 
 # About 20 s in a plain build, a minute and a half under ASan on a loaded machine: the bound is
 # for a hung viewer, not a speed (every tmux check waits for a state).
 test('view', find_program('bash'), args : [files('test_view.sh'), srse_exe.full_path(),
                                            meson.project_source_root()],
-     depends : [srse_exe] + world_plugins, timeout : 300, is_parallel : false)
+     suite : 'system', depends : [srse_exe] + world_plugins, timeout : 300, is_parallel : false)
 
-# The plugin SDK: only the ABI symbols exported, the toolchain fingerprint checked, and the
-# out-of-tree example (examples/corridor-world) built from a staged install with pkg-config
+# The plugin SDK: only the ABI symbols exported (nm on the built plugins: plain-only, no srse
+# code runs), the toolchain fingerprint checked, and the out-of-tree example (examples/corridor-world) built from a staged install with pkg-config
 # alone and run by the installed srse (tests/test_sdk.sh).
-foreach what : ['symbols', 'toolchain', 'example']
+sdk_tests = {'symbols' : [['quick', 'plain-only'], 60], 'toolchain' : ['quick', 60], 'example' : ['slow', 200]}
+foreach what, how : sdk_tests
   test('sdk-' + what, find_program('bash'),
        args : [files('test_sdk.sh'), what, srse_exe.full_path(), meson.project_source_root(),
                meson.project_build_root()],
-       depends : [srse_exe] + world_plugins + bad_plugins, timeout : 120)
+       suite : how[0], depends : [srse_exe] + world_plugins + bad_plugins, timeout : how[1])
 endforeach
 subdir('fuzz')
 
@@ -195,28 +214,28 @@ subdir('fuzz')
 # bad specs (tests/test_sweep.sh).
 test('sweep', find_program('bash'),
      args : [files('test_sweep.sh'), srse_exe.full_path(), meson.project_source_root()],
-     depends : [srse_exe] + world_plugins, timeout : 180)
+     suite : 'slow', depends : [srse_exe] + world_plugins, timeout : 120)
 # A sweep on a real single-node Slurm cluster, merged and compared with the local run
 # (tests/test_slurm.sh; installs Debian's Slurm and munge if missing, and fails without them).
 test('slurm-sweep', find_program('bash'),
      args : [files('test_slurm.sh'), srse_exe.full_path(), meson.project_source_root()],
-     depends : [srse_exe] + world_plugins, timeout : 600)
+     suite : 'system', depends : [srse_exe] + world_plugins, timeout : 300)
 # run/sweep: grid order, the shards' partition, shard files' refusals, merge for every N.
 sweep_grid_exe = executable('test_sweep_grid', 'test_sweep.cpp',
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [io_dep])
-test('sweep-grid', sweep_grid_exe, timeout : 120)
+test('sweep-grid', sweep_grid_exe, suite : 'quick', timeout : 30)
 
 # Plugins of every earlier ABI, built against today's headers and their own: listed, checked and
 # run by today's srse (tests/test_compat.sh, srse-plugin(7) COMPATIBILITY).
 test('compat', find_program('bash'),
      args : [files('test_compat.sh'), srse_exe.full_path(), meson.project_source_root(), meson.project_build_root()],
-     depends : [srse_exe] + compat_plugins + bad_plugins, timeout : 300)
+     suite : 'slow', depends : [srse_exe] + compat_plugins + bad_plugins, timeout : 120)
 
 # Protocol files (srse-protocol(5)): the shipped experiments' designs, phases, refusals.
 test_protocol_exe = executable('test_protocol', 'test_protocol.cpp', include_directories : unit_test_inc,
   kwargs : unit_test_kwargs)
-test('protocol', test_protocol_exe, kwargs : unit_test_run_kwargs, suite : 'quick')
+test('protocol', test_protocol_exe, kwargs : unit_test_run_kwargs)
 test('protocol-cli', find_program('bash'), args : [files('test_protocol.sh'), srse_exe.full_path(),
                                                    meson.project_source_root()],
      depends : [srse_exe] + world_plugins, suite : 'quick', timeout : 60)

@@ -35,7 +35,7 @@ foreach target, macro : fuzz_targets
     include_directories : fuzz_inc,
     dependencies : fuzz_deps)
   test('fuzz-regression-' + target, runner, args : corpus_dirs,
-       workdir : meson.project_source_root(), depends : world_plugins, timeout : 300)
+       workdir : meson.project_source_root(), suite : 'quick', depends : world_plugins, timeout : 60)
 
   if build_fuzzers
     fuzz_exes += executable('fuzz-' + target, 'fuzz_targets.cpp',
