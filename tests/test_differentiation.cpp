@@ -12,6 +12,12 @@
 //     a hypothesis needs before it is judged: min_evidence predictions).
 // doc/reproduction.md ("Hypothesis management on aliased worlds") reports these and the runs not asserted here (other
 // seeds, the robot with place recognition off, group 2 on the aliased T-maze).
+//
+// Under the sanitizers (test::kSanitized) the first two run 25 animats a group, not 100: their
+// claims hold there with a wide margin (checked on seeds 1-5). The T-maze's does not: at 50
+// animats the days' means cross on 5 of the 12 days, so the claim is checked in the plain build
+// only, whose numbers the sanitizer build's equal (a run is a function of its inputs and seed);
+// the sanitizer build runs the same experiment small for what the sanitizers look for.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -26,7 +32,8 @@ using srse::test::mean_over;
 
 namespace {
 
-ExperimentConfig config(const char* name, const char* world, bool differentiation) {
+ExperimentConfig config(const char* name, const char* world, bool differentiation,
+                        int animats = test::kSanitized ? 25 : 100) {
   ExperimentConfig c;
   c.name = name;
   c.world_file = (test::source_dir() / "worlds" / world).string();
@@ -35,7 +42,7 @@ ExperimentConfig config(const char* name, const char* world, bool differentiatio
   c.groups = tmaze ? tolman_honzik_groups(11) : latent_learning_groups(11);
   c.errors_per_day = tmaze;
   c.trials = tmaze ? 17 : 20;
-  c.animats = 100;
+  c.animats = animats;
   c.jobs = 2;
   c.params.differentiation = differentiation;
   return c;
@@ -67,6 +74,7 @@ TEST_CASE("aliased corridors: off, group 1 never settles; on, its trial 20 takes
   CHECK(g1_on[19].mean < 0.5 * g1_off[19].mean);
 }
 
+#if !SRSE_TEST_SANITIZED
 TEST_CASE("aliased T-maze: with differentiation group 1 enters fewer culs than without after day 5") {
   const ExperimentResult off =
       run_experiment(config("tolman-honzik", "tolman-honzik-14-aliased.tmaze", false));
@@ -79,3 +87,13 @@ TEST_CASE("aliased T-maze: with differentiation group 1 enters fewer culs than w
     CHECK(on.stats[0][0][day - 1].errors.mean < off.stats[0][0][day - 1].errors.mean);
   }
 }
+#else
+TEST_CASE("aliased T-maze: the experiment with and without differentiation, 10 animats a group") {
+  for (bool differentiation : {false, true}) {
+    const ExperimentResult r =
+        run_experiment(config("tolman-honzik", "tolman-honzik-14-aliased.tmaze", differentiation, 10));
+    REQUIRE(r.has_errors);
+    CHECK(r.stats[0][0].size() == 17);
+  }
+}
+#endif

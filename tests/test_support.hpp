@@ -14,6 +14,20 @@ namespace srse::test {
 
 inline std::filesystem::path source_dir() { return SRSE_SOURCE_DIR; }
 
+/// Built with AddressSanitizer (scripts/test's ASan+UBSan tree), where a step costs about eight
+/// times as much: experiment tests run smaller there where their claims hold at that size.
+#if defined(__SANITIZE_ADDRESS__)
+#define SRSE_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SRSE_TEST_SANITIZED 1
+#endif
+#endif
+#ifndef SRSE_TEST_SANITIZED
+#define SRSE_TEST_SANITIZED 0
+#endif
+inline constexpr bool kSanitized = SRSE_TEST_SANITIZED;
+
 /// The standard output of the shell command line `srse ARGS`; throws (failing the test) when
 /// it cannot be started or does not exit with status 0.
 inline std::string srse_output(const std::string& args) {
