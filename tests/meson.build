@@ -12,7 +12,11 @@ catch2_dep = declare_dependency()
 if not cxx.has_header('catch2/catch.hpp')
   error('Catch2 v2 not found: install catch2')
 endif
-catch_main = static_library('catch_main', 'catch_main.cpp')
+# Under the sanitizers a test's own code is built without optimisation: at -O2, ASan+UBSan make a
+# Catch2 file four times as slow to compile (test_inspect.cpp: 50 s, 12 s at -O0), most of the
+# sanitizer tree's build, while what the tests exercise (src/, plugins/) keeps the tree's -O2.
+test_build_options = get_option('b_sanitize') != 'none' ? ['optimization=0'] : []
+catch_main = static_library('catch_main', 'catch_main.cpp', override_options : test_build_options)
 
 test_args = [
   '-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root()),
@@ -117,6 +121,7 @@ unit_test_kwargs = {
   'cpp_args' : test_args,
   'link_with' : catch_main,
   'dependencies' : [check_dep, run_dep, io_dep, cereal_dep, json_dep],
+  'override_options' : test_build_options,
 }
 unit_test_inc = [public_inc, include_directories('.')]
 # Shipped replays name their world file relative to the source root. A plugin's own tests are
@@ -136,6 +141,7 @@ endforeach
 
 # The viewer's drawn path against the agent's choice: the one unit test that draws screens.
 viewer_path_exe = executable('test_viewer_path', 'test_viewer_path.cpp',
+  override_options : test_build_options,
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [viewer_dep, run_dep, io_dep, cereal_dep])
 test('viewer-path', viewer_path_exe, suite : 'quick', depends : world_plugins, timeout : 60,
@@ -144,6 +150,7 @@ test('viewer-path', viewer_path_exe, suite : 'quick', depends : world_plugins, t
 # The viewer's Session below the screen: a long run's memory, stepping back through the cache of
 # recent states, discarding the future, and that viewing leaves the run as it is.
 view_session_exe = executable('test_view_session', 'test_view_session.cpp',
+  override_options : test_build_options,
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [viewer_dep, run_dep, io_dep, cereal_dep])
 test('view-session', view_session_exe, suite : 'quick', depends : world_plugins, timeout : 60,
@@ -222,6 +229,7 @@ test('slurm-sweep', find_program('bash'),
      suite : 'system', depends : [srse_exe] + world_plugins, timeout : 300)
 # run/sweep: grid order, the shards' partition, shard files' refusals, merge for every N.
 sweep_grid_exe = executable('test_sweep_grid', 'test_sweep.cpp',
+  override_options : test_build_options,
   cpp_args : test_args, include_directories : public_inc, link_with : catch_main,
   dependencies : [io_dep])
 test('sweep-grid', sweep_grid_exe, suite : 'quick', timeout : 30)
