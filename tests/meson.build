@@ -247,3 +247,13 @@ test('protocol', test_protocol_exe, kwargs : unit_test_run_kwargs)
 test('protocol-cli', find_program('bash'), args : [files('test_protocol.sh'), srse_exe.full_path(),
                                                    meson.project_source_root()],
      depends : [srse_exe] + world_plugins, suite : 'quick', timeout : 60)
+
+# The numbers and lists the documents quote that the code defines (tests/test_docs.sh), and
+# doc/reproduction.md's tables against what srse gives now (scripts/reproduce --check, minutes of
+# experiments with the plain build's srse; it fails naming the stale tables, with a diff).
+test('docs', find_program('bash'), args : [files('test_docs.sh'), srse_exe.full_path(), meson.project_source_root()],
+     suite : ['quick', 'plain-only'], depends : [srse_exe], timeout : 30)
+test('reproduce-check', find_program('python3'),
+     args : [files('../scripts/reproduce'), '--srse', srse_exe.full_path(), '--jobs', '2',
+             '--check', meson.project_source_root() / 'doc' / 'reproduction.md'],
+     suite : ['slow', 'plain-only'], depends : [srse_exe] + world_plugins, timeout : 1800)
