@@ -67,7 +67,7 @@ struct Perturb {
       visit(x.first);
       visit(x.second);
     } else {
-      for_each_field(x, *this);
+      for_each_saved_field(x, *this);
     }
   }
 };
@@ -107,7 +107,7 @@ struct EmptyVectors {
       visit(x.first);
       visit(x.second);
     } else if constexpr (HasFields<T>) {
-      for_each_field(x, *this);
+      for_each_saved_field(x, *this);
     }
   }
 };
@@ -185,12 +185,12 @@ struct Evolving {
   std::vector<std::uint32_t> c{7};
 };
 SRSE_FIELDS(EvolvingV1, "evolving") { v("a", s.a), v("b", s.b); }
-SRSE_FIELDS(Evolving, "evolving") { v("a", s.a), v("b", s.b), v("c", s.c, 2); }
+SRSE_FIELDS(Evolving, "evolving") { v("a", s.a), v("b", s.b), v("c", s.c, 2, std::vector<std::uint32_t>{7}); }
 }  // namespace srse
 CEREAL_CLASS_VERSION(srse::EvolvingV1, 1)
 CEREAL_CLASS_VERSION(srse::Evolving, 2)
 
-TEST_CASE("a field added in a later class version loads from older files with its default") {
+TEST_CASE("a field added in a later class version loads from older files with its before value") {
   const std::string v1 = payload::encode(EvolvingV1{3, 0.5});
   const auto old = payload::decode<Evolving>(v1, "evolving");
   CHECK(old.a == 3);

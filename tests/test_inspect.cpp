@@ -32,7 +32,7 @@ template <class T>
 std::vector<std::string> field_names() {
   std::vector<std::string> names;
   T probe{};
-  for_each_field(probe, [&](const char* name, auto&, auto...) { names.push_back(name); });
+  for_each_saved_field(probe, [&](const char* name, auto&, auto) { names.push_back(name); });
   return names;
 }
 

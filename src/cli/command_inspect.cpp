@@ -29,11 +29,17 @@ struct ToJson {
       ordered_json a = ordered_json::array();
       for (const auto& e : x) a.push_back(of(e));
       return a;
+    } else if constexpr (IsSequence<T>::value) {
+      ordered_json a = ordered_json::array();
+      x.each([&a](const auto& e) { a.push_back(of(e)); });
+      return a;
+    } else if constexpr (IsSaved<T>::value) {
+      return of(x.view);
     } else if constexpr (IsPair<T>::value) {
       return ordered_json::array({of(x.first), of(x.second)});
     } else {
       ordered_json o = ordered_json::object();
-      for_each_field(x, [&o](const char* name, const auto& f, auto...) { o[name] = of(f); });
+      for_each_saved_field(x, [&o](const char* name, const auto& f, auto) { o[name] = of(f); });
       return o;
     }
   }

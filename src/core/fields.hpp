@@ -1,29 +1,45 @@
-// core/fields.hpp — one field list per state struct, walked by everything that needs the
-// fields: the state hash (here), saving and loading (io/state_archive.hpp), and inspect.
+// core/fields.hpp — one field list per part of the saved state, walked by everything that needs
+// the fields: the state hash (here), saving and loading (io/state_archive.hpp), and inspect.
 //
-// A struct of the saved state declares its fields once, in the order they are saved:
+// A struct or component of the saved state declares its fields once:
 //
 //   SRSE_FIELDS(Goal, "goal") {
-//     v("sign", s.sign); v("priority", s.priority); v("asserted", s.asserted); v("rewarded", s.rewarded);
+//     v("sign", s.sign), v("priority", s.priority), v("asserted", s.asserted), v("rewarded", s.rewarded);
 //   }
 //
-// which defines `for_each_field(s, v)` for Goal and const Goal, calling v(name, field) for each.
-// A field added to a list is thereby hashed, saved, loaded and shown; only its validation (in
-// the struct's from_state or restore) is written by hand.
+// which defines `for_each_field(s, v)` for Goal and const Goal, calling v(name, field) for each
+// (a class whose members are private says SRSE_FIELDS_ACCESS(Type) in its body). A field added
+// to a list is thereby hashed, saved, loaded and shown; only its check (in the owner's
+// `loaded`, below) is written by hand. A field is one of:
+//   - a member: integers, enums, doubles, bools, std::string, std::vector, std::array,
+//     std::pair of these, and structs or components that have a field list themselves (saved
+//     as a nested class of their own);
+//   - part(c): a component whose fields are the owner's own, in place (no class of its own):
+//     how the Agent's list names its components;
+//   - saved(view, into): a field whose saved form is not a member (the store's hypotheses,
+//     assembled from its indices): `view` is what is hashed, saved and shown — a value, or a
+//     sequence(n, each) that yields its n elements without copying the state — and a loaded
+//     value goes `into` a member of the loading form, or to a setter<T>(f).
 //
-// A field added to a struct that files already hold is written v("name", s.name, N), where N is
-// the struct's new class version (CEREAL_CLASS_VERSION, raised to N in io/state_archive.hpp):
-// a file written before it loads with the field at its default. Visitors therefore take an
-// optional third argument, the version the field first appears in (1 when absent).
+// A field added to a class that files already hold is written v("name", s.name, N), where N is
+// the class's new version (CEREAL_CLASS_VERSION, raised to N in io/state_archive.hpp), or
+// v("name", s.name, N, before) when a state of before N behaves as if the field held `before`
+// (otherwise: its value-initialised value, 0, false or empty). A file written before N loads
+// with the field at `before`, and the hash leaves the field out while it holds `before`, so a
+// state the older version could hold hashes as it did then. The saved order is the version
+// order: the fields of version 1 in list order, parts included, then those of version 2, ...
+// (a field added later goes after every earlier one, wherever it stands in its list).
 //
-// Field types are: integers, enums, doubles, bools, std::string, std::vector, std::array,
-// std::pair of these, and structs that have a field list themselves.
+// A type whose loaded fields must be checked and its indices rebuilt declares
+// `void loaded(T&)` (found by argument-dependent lookup): the loader calls it after the
+// fields, and it throws std::invalid_argument naming what is inconsistent.
 #pragma once
 
 #include <array>
 #include <concepts>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -40,9 +56,47 @@ namespace srse {
     requires std::is_same_v<std::remove_const_t<S>, Type>                                     \
   void for_each_field(S& s, V&& v)
 
-/// True for a struct with a field list.
-template <class T>
-concept HasFields = requires(T& t) { for_each_field(t, [](const char*, auto&, auto...) {}); };
+/// In the body of a class whose field list names private members.
+#define SRSE_FIELDS_ACCESS(Type)                                                              \
+  template <class S, class V>                                                                 \
+    requires std::is_same_v<std::remove_const_t<S>, Type>                                     \
+  friend void for_each_field(S& s, V&& v)
+
+/// A component whose fields are its owner's, in place.
+template <class C>
+struct Part {
+  C& component;
+};
+template <class C>
+Part<C> part(C& c) { return {c}; }
+
+/// A sequence of `n` elements yielded by each(f), which calls f(element) for each in order.
+template <class Each>
+struct Sequence {
+  std::size_t n;
+  Each each;
+  std::size_t size() const { return n; }
+};
+template <class Each>
+Sequence<Each> sequence(std::size_t n, Each each) { return {n, std::move(each)}; }
+
+/// Loads a value of type T by handing it to fn (a component that keeps it in another form).
+template <class T, class Fn>
+struct Setter {
+  using value_type = T;
+  Fn fn;
+};
+template <class T, class Fn>
+Setter<T, Fn> setter(Fn fn) { return {std::move(fn)}; }
+
+/// A field saved as `view` and loaded into `into` (a member, or a Setter).
+template <class View, class Into>
+struct Saved {
+  View view;
+  Into into;
+};
+template <class View, class Into>
+Saved<View, Into> saved(View view, Into&& into) { return {std::move(view), std::forward<Into>(into)}; }
 
 template <class T>
 struct IsVector : std::false_type {};
@@ -56,6 +110,89 @@ template <class T>
 struct IsPair : std::false_type {};
 template <class T, class U>
 struct IsPair<std::pair<T, U>> : std::true_type {};
+template <class T>
+struct IsPart : std::false_type {};
+template <class C>
+struct IsPart<Part<C>> : std::true_type {};
+template <class T>
+struct IsSequence : std::false_type {};
+template <class E>
+struct IsSequence<Sequence<E>> : std::true_type {};
+template <class T>
+struct IsSetter : std::false_type {};
+template <class T, class F>
+struct IsSetter<Setter<T, F>> : std::true_type {};
+template <class T>
+struct IsSaved : std::false_type {};
+template <class V, class I>
+struct IsSaved<Saved<V, I>> : std::true_type {};
+
+/// When a field first appears: its class version, and the value a state of before it holds
+/// (nullptr: the field type's value-initialised value). `Later`: the list gave a version (only
+/// such a field can be left out of the hash). Converts to the version.
+template <class F, bool Later = true>
+struct Since {
+  std::uint32_t version = 1;
+  const F* before = nullptr;
+  operator std::uint32_t() const { return version; }
+};
+
+namespace detail {
+
+// Every field of x, parts expanded in place, each as fn(name, field, Since).
+template <class T, class Fn>
+void walk_flat(T& x, Fn& fn) {
+  for_each_field(x, [&fn](const char* name, auto&& f, auto... extra) {
+    using F = std::remove_reference_t<decltype(f)>;
+    using Plain = std::remove_cv_t<F>;
+    if constexpr (IsPart<Plain>::value) {
+      walk_flat(f.component, fn);
+    } else if constexpr (sizeof...(extra) == 0) {
+      fn(name, f, Since<Plain, false>{});
+    } else if constexpr (sizeof...(extra) == 1) {
+      fn(name, f, Since<Plain>{static_cast<std::uint32_t>(extra)...});
+    } else {
+      static_assert(sizeof...(extra) == 2, "a field is v(name, field[, since[, before]])");
+      const auto [version, before] = std::tuple(extra...);
+      const Plain value = static_cast<Plain>(before);
+      fn(name, f, Since<Plain>{static_cast<std::uint32_t>(version), &value});
+    }
+  });
+}
+
+template <class T>
+std::uint32_t latest_version(T& x) {
+  std::uint32_t top = 1;
+  auto note = [&top](const char*, auto&, auto since) {
+    if (since.version > top) top = since.version;
+  };
+  walk_flat(x, note);
+  return top;
+}
+
+}  // namespace detail
+
+/// Every field of `x` in saved order (version 1 first; parts expanded in place), as
+/// fn(name, field, since). The one walk every user of the fields goes through.
+template <class T, class Fn>
+void for_each_saved_field(T& x, Fn&& fn) {
+  // The list is the same for every value of a type: its versions are counted once.
+  static const std::uint32_t top = detail::latest_version(x);
+  for (std::uint32_t version = 1; version <= top; ++version) {
+    auto in_version = [&fn, version](const char* name, auto& f, auto since) {
+      if (since.version == version) fn(name, f, since);
+    };
+    detail::walk_flat(x, in_version);
+  }
+}
+
+/// True for a struct with a field list.
+template <class T>
+concept HasFields = requires(T& t) { for_each_field(t, [](const char*, auto&&, auto...) {}); };
+
+/// True for a type whose loading form is checked after its fields are read (`loaded`).
+template <class T>
+concept ChecksLoaded = requires(T& t) { loaded(t); };
 
 /// Writes a value into a sink, the one order and shape shared by the state hash and the saved
 /// payload: a container's size before its elements (an array has none), a pair's two halves,
@@ -74,6 +211,11 @@ void write_value(Sink& sink, const T& x) {
   } else if constexpr (IsVector<T>::value) {
     sink.size(x.size());
     for (const auto& e : x) write_value(sink, e);
+  } else if constexpr (IsSequence<T>::value) {
+    sink.size(x.size());
+    x.each([&sink](const auto& e) { write_value(sink, e); });
+  } else if constexpr (IsSaved<T>::value) {
+    write_value(sink, x.view);
   } else if constexpr (IsArray<T>::value) {
     for (const auto& e : x) write_value(sink, e);
   } else if constexpr (IsPair<T>::value) {
@@ -85,14 +227,37 @@ void write_value(Sink& sink, const T& x) {
   }
 }
 
-/// Every field of a listed struct, in list order.
+/// Every field of a listed struct, in saved order.
 template <class Sink, class T>
 void write_fields(Sink& sink, const T& x) {
-  for_each_field(x, [&sink](const char*, const auto& f, auto...) { write_value(sink, f); });
+  for_each_saved_field(x, [&sink](const char*, const auto& f, auto) { write_value(sink, f); });
+}
+
+/// True when `f`, a field the list gave a version, holds the value a state of before that
+/// version holds; false for a field of the first version.
+template <class F, bool Later>
+bool holds_before(const F& f, const Since<F, Later>& since) {
+  if constexpr (!Later) {
+    return false;
+  } else if (since.version <= 1) {
+    return false;
+  } else if (since.before != nullptr) {
+    static_assert(std::equality_comparable<F>, "a field with a `before` value needs ==");
+    return f == *since.before;
+  } else if constexpr (IsSaved<F>::value) {
+    return holds_before(f.view, Since<std::remove_cv_t<decltype(f.view)>>{since.version});
+  } else if constexpr (IsSequence<F>::value) {
+    return f.size() == 0;
+  } else {
+    static_assert(std::equality_comparable<F>,
+                  "a field added in a later version needs == (to be left out at its before value)");
+    return f == F{};
+  }
 }
 
 /// The state hash's sink: integers and sizes as u64, doubles by bit pattern, strings with their
-/// length, nested structs field by field.
+/// length, nested structs field by field. A field that first appears in a later version of its
+/// class is left out while it holds its before value (see the top).
 class FieldHasher {
  public:
   explicit FieldHasher(StateHasher& h) : h_(h) {}
@@ -104,39 +269,13 @@ class FieldHasher {
   void boolean(bool b) { h_.u64(b ? 1 : 0); }
   void string(const std::string& s) { h_.str(s); }
   void size(std::size_t n) { h_.u64(n); }
-  /// A field that first appears in a later version of its struct is left out of the hash while
-  /// it holds its default value: a state that the older version could hold hashes as it did
-  /// then, so replays recorded before the field existed still verify.
-  /// The default is the field's value in a default-constructed struct (a member initialiser
-  /// counts: min_evidence = 20 is at its default when it is 20).
   template <class T>
   void nested(const T& x) {
-    static const std::vector<const void*> defaults = default_fields<T>();
-    std::size_t i = 0;
-    for_each_field(x, [this, &i](const char*, const auto& f, auto... since) {
-      const std::size_t at = i++;
-      if constexpr (sizeof...(since) > 0) {
-        using F = std::remove_cvref_t<decltype(f)>;
-        static_assert(std::equality_comparable<F>,
-                      "a field added in a later version needs == (to be left out at its default)");
-        if ((std::uint32_t(since) + ... + 0) > 1 && f == *static_cast<const F*>(defaults[at])) return;
-      }
+    for_each_saved_field(x, [this](const char*, const auto& f, auto since) {
+      if (holds_before(f, since)) return;
       write_value(*this, f);
     });
   }
-
- private:
-  /// The address of every field of one default-constructed T, in list order (kept for the
-  /// program's life; the same walk in the same order makes index i the same field).
-  template <class T>
-  static std::vector<const void*> default_fields() {
-    static const T value{};
-    std::vector<const void*> out;
-    for_each_field(value, [&out](const char*, const auto& f, auto...) { out.push_back(&f); });
-    return out;
-  }
-
- public:
 
  private:
   StateHasher& h_;

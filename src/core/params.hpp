@@ -74,10 +74,10 @@ SRSE_FIELDS(Params, "parameter") {
   v("reward_boost", s.reward_boost), v("reward_alpha", s.reward_alpha);
   v("goal_priority", s.goal_priority);
   v("dpm_budget", s.dpm_budget, 2);
-  v("differentiation", s.differentiation, 3), v("min_evidence", s.min_evidence, 3);
-  v("reliable_rate", s.reliable_rate, 3), v("chance_margin", s.chance_margin, 3);
-  v("differentiation_depth", s.differentiation_depth, 3);
-  v("max_sign_items", s.max_sign_items, 3), v("max_hypotheses", s.max_hypotheses, 3);
+  v("differentiation", s.differentiation, 3), v("min_evidence", s.min_evidence, 3, 20);
+  v("reliable_rate", s.reliable_rate, 3, 0.9), v("chance_margin", s.chance_margin, 3);
+  v("differentiation_depth", s.differentiation_depth, 3, 2);
+  v("max_sign_items", s.max_sign_items, 3, 4), v("max_hypotheses", s.max_hypotheses, 3);
 }
 
 }  // namespace srse

@@ -155,7 +155,7 @@ constexpr std::uint64_t min_bytes() {
   else {
     std::uint64_t n = 0;
     T probe{};
-    for_each_field(probe, [&n](const char*, auto& f, auto...) {
+    for_each_saved_field(probe, [&n](const char*, auto& f, auto) {
       n += min_bytes<std::remove_cvref_t<decltype(f)>>();
     });
     return n;
@@ -176,14 +176,36 @@ struct FieldSaver {
 };
 
 // Loads the fields a class of version `version` has: one that first appears in a later version
-// keeps its default.
+// takes its before value (core/fields.hpp).
 template <class A>
 struct FieldLoader {
   A& ar;
   std::uint32_t version;
-  template <class T>
-  void operator()(const char*, T& x, std::uint32_t since = 1) {
-    if (since <= version) get(x);
+  template <class T, class S>
+  void operator()(const char*, T& x, const S& since) {
+    if (since.version <= version) get(x);
+    else take_before(x, since);
+  }
+  template <class T, class S>
+  static void take_before(T& x, const S& since) {
+    if constexpr (IsSaved<T>::value) {
+      into(x.into, [](auto& v) { v = {}; });
+    } else if (since.before != nullptr) {
+      x = *since.before;
+    } else {
+      x = T{};
+    }
+  }
+  // A Saved field's loaded value goes to its member, or through its setter.
+  template <class I, class Fill>
+  static void into(I& target, Fill fill) {
+    if constexpr (IsSetter<I>::value) {
+      typename I::value_type v{};
+      fill(v);
+      target.fn(std::move(v));
+    } else {
+      fill(target);
+    }
   }
   template <class T>
   void get(T& x) {
@@ -204,6 +226,8 @@ struct FieldLoader {
         get(e);
         x.push_back(std::move(e));
       }
+    } else if constexpr (IsSaved<T>::value) {
+      into(x.into, [this](auto& v) { get(v); });
     } else if constexpr (IsArray<T>::value) {
       for (auto& e : x) get(e);
     } else if constexpr (IsPair<T>::value) {
@@ -230,7 +254,14 @@ void load(A& ar, T& value, std::uint32_t version) {
     throw FormatError(std::string("payload: ") + what + " state version " + std::to_string(version) +
                       " is newer than this srse (reads " + std::to_string(current) + ")");
   if (version == 0) throw FormatError(std::string("payload: ") + what + " state version 0");
-  for_each_field(value, state_archive::FieldLoader<A>{ar, version});
+  for_each_saved_field(value, state_archive::FieldLoader<A>{ar, version});
+  if constexpr (ChecksLoaded<T>) {
+    try {
+      loaded(value);
+    } catch (const std::invalid_argument& e) {
+      throw FormatError(std::string("payload: ") + e.what());
+    }
+  }
 }
 
 }  // namespace srse
