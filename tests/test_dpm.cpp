@@ -8,7 +8,7 @@
 #include <cmath>
 #include <queue>
 
-#include "core/agent_state.hpp"
+#include "core/agent.hpp"
 #include "io/checkpoint.hpp"
 #include "run/animat.hpp"
 #include "srse/rng.hpp"

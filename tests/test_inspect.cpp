@@ -58,17 +58,27 @@ TEST_CASE("inspect --json is well-formed and shows every field of the state") {
   CHECK(j["header"]["plugin"] == h.plugin_name);
   CHECK(j["header"]["format_version"] == h.format_version);
   CHECK(j["counts"]["events"] == d.events.size());
-  const AgentState& last = d.checkpoints.empty() ? d.initial.agent : d.checkpoints.back().state.agent;
-  CHECK(j["counts"]["hypotheses"] == last.hypotheses.size());
-  CHECK(j["hypotheses"].size() == last.hypotheses.size());
-  // The whole state, in field-list order, at every level.
+  const Agent& last = d.checkpoints.empty() ? d.initial.agent : d.checkpoints.back().state.agent;
+  CHECK(j["counts"]["hypotheses"] == last.hypotheses().size());
+  CHECK(j["hypotheses"].size() == last.hypotheses().size());
+  // The whole state, in saved order, at every level (the agent's components in place).
   CHECK(keys(j["state"]) == field_names<AnimatState>());
-  CHECK(keys(j["state"]["agent"]) == field_names<AgentState>());
+  CHECK(keys(j["state"]["agent"]) == field_names<Agent>());
+  // The keys srse inspect --json has shown since format 4 (the agent's saved order).
+  CHECK(keys(j["state"]["agent"]) ==
+        std::vector<std::string>{"params", "response_cost", "rng_state", "rng_increment", "tokens",
+                                 "token_seen", "signs", "hypotheses", "goals", "goal_sequence", "rules",
+                                 "trace", "dpm", "dpm_dirty", "dpm_goal", "pending", "best_level",
+                                 "predicted_at", "active_at", "step", "in_step", "tokens_now", "active",
+                                 "novel", "corroborations", "created", "predicted_now", "temporal_tokens",
+                                 "free_hypotheses", "active_count", "studies", "study_marks",
+                                 "differentiated_count", "discarded_count", "evicted_count",
+                                 "differentiated_now", "removed_now", "kept_arcs"});
   CHECK(keys(j["state"]["agent"]["params"]) == field_names<Params>());
   CHECK(keys(j["state"]["agent"]["hypotheses"][0]) == field_names<Hypothesis>());
   CHECK(keys(j["run"]) == field_names<RunConfig>());
-  CHECK(j["state"]["agent"]["step"] == last.step);
-  CHECK(j["state"]["agent"]["hypotheses"][0]["cm"].get<double>() == last.hypotheses[0].cm);
+  CHECK(j["state"]["agent"]["step"] == last.step());
+  CHECK(j["state"]["agent"]["hypotheses"][0]["cm"].get<double>() == last.hypotheses().all()[0].cm);
 }
 
 TEST_CASE("inspect shows the world parameters, as text and JSON") {

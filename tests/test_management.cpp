@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/agent.hpp"
-#include "core/agent_state.hpp"
+#include "state_support.hpp"
 
 using namespace srse;
 
@@ -326,19 +326,19 @@ TEST_CASE("a managed agent's state round-trips: free ids, temporal signs, studie
   bool saw_free = false, saw_temporal = false, saw_study = false;
   for (int i = 0; i < 400; ++i) {
     c.step();
-    const AgentState s = c.agent.snapshot();
-    saw_free |= !s.free_hypotheses.empty();
-    saw_temporal |= !s.temporal_tokens.empty();
-    saw_study |= !s.studies.empty();
+    saw_free |= !c.agent.hypotheses().free_ids().empty();
+    saw_temporal |= !c.agent.signs().temporal_tokens().empty();
+    saw_study |= !c.agent.studies().empty();
     if (i % 37 != 0) continue;
-    Agent copy = Agent::from_state(s);
+    const Agent copy = test::round_trip(c.agent);
     REQUIRE(copy.state_hash() == c.agent.state_hash());
+    REQUIRE(payload::encode(copy) == payload::encode(c.agent));
   }
   CHECK(saw_free);
   CHECK(saw_temporal);
   CHECK(saw_study);
   // A restored agent continues exactly.
-  Agent copy = Agent::from_state(c.agent.snapshot());
+  Agent copy = test::round_trip(c.agent);
   for (int i = 0; i < 100; ++i) {
     c.step();
     std::vector<TokenId> tokens;
@@ -349,37 +349,40 @@ TEST_CASE("a managed agent's state round-trips: free ids, temporal signs, studie
   }
 }
 
-TEST_CASE("from_state rejects inconsistent management state") {
+TEST_CASE("a loaded state with inconsistent management state is refused") {
   Cycle c({{"a", "k"}, {"b"}, {"a", "m"}, {"c"}});
   c.agent.create_hypothesis(c.sign("a"), 0, c.sign("b"), 1, 0.5);
   c.run(60);
-  const AgentState good = c.agent.snapshot();
-  REQUIRE_NOTHROW(Agent::from_state(good));
-  {
-    AgentState s = good;
-    s.free_hypotheses.push_back(static_cast<HypothesisId>(s.hypotheses.size() + s.free_hypotheses.size() + 5));
-    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
-  }
-  {
-    AgentState s = good;
-    s.temporal_tokens.push_back(TemporalToken{0, 0, 1});  // a token that is its own base
-    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
-  }
-  {
-    AgentState s = good;
-    s.studies.push_back(Study{99, 0, 0, {}});
-    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
-  }
-  {
-    AgentState s = good;
-    if (s.pending.empty()) s.pending.emplace_back(s.step, 0);  // a prediction of hypothesis 0 due next
-    s.pending.insert(s.pending.begin(), s.pending.front());  // one prediction twice
-    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
-  }
-  {
-    AgentState s = good;
-    s.removed_now.push_back(Removal{static_cast<HypothesisId>(s.hypotheses.size() + s.free_hypotheses.size()),
-                                    Hypothesis{999, 0, 0}, false});  // a sign that does not exist
-    CHECK_THROWS_AS(Agent::from_state(s), std::invalid_argument);
-  }
+  const Agent& good = c.agent;
+  const std::size_t ids = good.hypotheses().id_end();
+  REQUIRE_NOTHROW(test::round_trip(good));
+  CHECK_THROWS_AS(test::tampered<std::vector<HypothesisId>>(
+                      good, "free_hypotheses",
+                      [&](auto& free) { free.push_back(static_cast<HypothesisId>(ids + 5)); }),
+                  std::invalid_argument);
+  // A token that is its own base.
+  CHECK_THROWS_AS(test::tampered<std::vector<TemporalToken>>(
+                      good, "temporal_tokens", [](auto& t) { t.push_back(TemporalToken{0, 0, 1}); }),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(test::tampered<std::vector<Study>>(good, "studies",
+                                                     [](auto& s) { s.push_back(Study{99, 0, 0, {}}); }),
+                  std::invalid_argument);
+  // One prediction twice (of hypothesis 0 due next, if none is pending).
+  using Pending = std::vector<std::pair<Step, HypothesisId>>;
+  CHECK_THROWS_AS(test::tampered<Pending>(
+                      good, "pending",
+                      [&](auto& pending) {
+                        if (pending.empty()) pending.emplace_back(good.step(), 0);
+                        pending.insert(pending.begin(), pending.front());
+                      }),
+                  std::invalid_argument);
+  // A removed hypothesis that names a sign that does not exist.
+  CHECK_THROWS_AS(test::tampered<std::vector<Removal>>(good, "removed_now",
+                                                       [&](auto& removed) {
+                                                         removed.push_back(Removal{static_cast<HypothesisId>(ids),
+                                                                                   Hypothesis{999, 0, 0}, false});
+                                                       }),
+                  std::invalid_argument);
+  // Unchanged, the same fields load.
+  CHECK_NOTHROW(test::tampered<std::vector<Study>>(good, "studies", [](auto&) {}));
 }

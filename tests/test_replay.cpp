@@ -126,7 +126,7 @@ TEST_CASE("a divergence is reported at its event or seek point, naming what diff
     for (std::size_t k : {std::size_t(0), clean.checkpoints.size() / 2, clean.checkpoints.size() - 1}) {
       ReplayData d = clean;
       AnimatState& s = d.checkpoints[k].state;
-      if (c.part == 0) s.agent.hypotheses.at(0).cm += 1e-9;
+      if (c.part == 0) s.agent.set_cm(0, s.agent.hypotheses()[0].cm + 1e-9);
       else if (c.part == 1) s.world.at(0) ^= 1;
       else s.current.steps += 1;
       ReplayPlayer player(std::move(d), h);

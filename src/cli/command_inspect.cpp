@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
+#include "cli/state_json.hpp"
 #include "io/replay.hpp"
 
 namespace srse::cli {
@@ -16,34 +16,6 @@ namespace srse::cli {
 namespace {
 
 using nlohmann::ordered_json;
-
-// Any value with a field list, as JSON: structs as objects in field order, containers as arrays.
-struct ToJson {
-  template <class T>
-  static ordered_json of(const T& x) {
-    if constexpr (std::is_enum_v<T>) {
-      return static_cast<std::underlying_type_t<T>>(x);
-    } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
-      return x;
-    } else if constexpr (IsVector<T>::value || IsArray<T>::value) {
-      ordered_json a = ordered_json::array();
-      for (const auto& e : x) a.push_back(of(e));
-      return a;
-    } else if constexpr (IsSequence<T>::value) {
-      ordered_json a = ordered_json::array();
-      x.each([&a](const auto& e) { a.push_back(of(e)); });
-      return a;
-    } else if constexpr (IsSaved<T>::value) {
-      return of(x.view);
-    } else if constexpr (IsPair<T>::value) {
-      return ordered_json::array({of(x.first), of(x.second)});
-    } else {
-      ordered_json o = ordered_json::object();
-      for_each_saved_field(x, [&o](const char* name, const auto& f, auto) { o[name] = of(f); });
-      return o;
-    }
-  }
-};
 
 std::string hex(std::uint64_t v) {
   char buf[17];
@@ -57,10 +29,8 @@ struct Contents {
   std::size_t bytes = 0;
   FrameHeader header;
   RunConfig run;
-  AnimatState state;  // the checkpoint's, or the replay's last stored state
+  AnimatState state;  // the checkpoint's, or the replay's last stored state (checked as read)
   std::size_t events = 0, checkpoints = 0;
-  // The agent rebuilt from `state.agent`: what classifies hypotheses and names their signs.
-  std::shared_ptr<const Agent> agent;
 };
 
 // A sign as its token names joined with '&' (temporal tokens as base@-lag).
@@ -96,19 +66,15 @@ Contents read_contents(const std::string& file) {
       c.state = std::move(k.animat);
       c.run = k.run;
     }
-    // Every id shown below is checked first.
-    c.agent = std::make_shared<const Agent>(Agent::from_state(c.state.agent));
   } catch (const FormatError& e) {
     throw FormatError(file + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw FormatError(file + ": payload: " + e.what());
   }
   return c;
 }
 
 void print_text(const std::string& file, const Contents& c) {
   const FrameHeader& h = c.header;
-  const AgentState& a = c.state.agent;
+  const Agent& agent = c.state.agent;
   std::printf("file:            %s (%s, %zu bytes)\n", file.c_str(), c.replay ? "replay" : "checkpoint",
               c.bytes);
   std::printf("format version:  %u\nsrse version:    %s\nplugin:          %s %s\n", h.format_version,
@@ -133,12 +99,11 @@ void print_text(const std::string& file, const Contents& c) {
   if (c.replay) std::printf("events:          %zu (%zu seeking checkpoints)\n", c.events, c.checkpoints);
   std::printf("%s trials done %llu, agent step %llu, signs %zu, hypotheses %zu, goals %zu\n",
               c.replay ? "last stored state:" : "state:",
-              static_cast<unsigned long long>(c.state.trials_done), static_cast<unsigned long long>(a.step),
-              a.signs.size(), a.hypotheses.size(), a.goals.size());
-  const Agent& agent = *c.agent;
+              static_cast<unsigned long long>(c.state.trials_done), static_cast<unsigned long long>(agent.step()),
+              agent.signs().size(), agent.hypotheses().size(), agent.goals().goals().size());
   const Census census = agent.census();
   std::printf("management:      differentiation %s, %llu differentiated, %llu discarded, %llu evicted\n",
-              a.params.differentiation ? "on" : "off",
+              agent.params().differentiation ? "on" : "off",
               static_cast<unsigned long long>(agent.differentiated_count()),
               static_cast<unsigned long long>(agent.discarded_count()),
               static_cast<unsigned long long>(agent.evicted_count()));
@@ -161,8 +126,7 @@ void print_text(const std::string& file, const Contents& c) {
 
 ordered_json to_json(const std::string& file, const Contents& c) {
   const FrameHeader& h = c.header;
-  const AgentState& a = c.state.agent;
-  const Agent& agent = *c.agent;
+  const Agent& agent = c.state.agent;
   const auto names = [&](const std::vector<TokenId>& tokens) {
     ordered_json n = ordered_json::array();
     for (TokenId t : tokens) n.push_back(agent.signs().token_name(t));
@@ -182,12 +146,12 @@ ordered_json to_json(const std::string& file, const Contents& c) {
                  {"plugin", h.plugin_name},           {"plugin_version", h.plugin_version},
                  {"world_hash", hex(h.world_hash)},   {"payload_length", h.payload_length},
                  {"payload_checksum", hex(h.payload_checksum)}};
-  j["run"] = ToJson::of(c.run);
+  j["run"] = state_json(c.run);
   j["counts"] = {{"events", c.events},          {"checkpoints", c.checkpoints},
-                 {"trials_done", c.state.trials_done}, {"agent_step", a.step},
-                 {"tokens", a.tokens.size()},   {"signs", a.signs.size()},
-                 {"hypotheses", a.hypotheses.size()}, {"goals", a.goals.size()},
-                 {"pending", a.pending.size()}};
+                 {"trials_done", c.state.trials_done}, {"agent_step", agent.step()},
+                 {"tokens", agent.signs().token_count()}, {"signs", agent.signs().size()},
+                 {"hypotheses", agent.hypotheses().size()}, {"goals", agent.goals().goals().size()},
+                 {"pending", agent.pending().size()}};
   ordered_json hyps = ordered_json::array();
   for (HypothesisId id : live_ids(agent)) {
     const Hypothesis x = agent.hypotheses()[id];
@@ -201,7 +165,7 @@ ordered_json to_json(const std::string& file, const Contents& c) {
   j["hypotheses"] = std::move(hyps);
   const Census census = agent.census();
   ordered_json m;
-  m["differentiation"] = a.params.differentiation;
+  m["differentiation"] = agent.params().differentiation;
   m["differentiated"] = agent.differentiated_count();
   m["discarded"] = agent.discarded_count();
   m["evicted"] = agent.evicted_count();
@@ -233,7 +197,7 @@ ordered_json to_json(const std::string& file, const Contents& c) {
   }
   m["removed_now"] = std::move(removed);
   j["management"] = std::move(m);
-  j["state"] = ToJson::of(c.state);
+  j["state"] = state_json(c.state);
   return j;
 }
 

@@ -1,7 +1,5 @@
 #include "core/agent.hpp"
 
-#include "core/agent_state.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,13 +17,20 @@ const char* mode_name(Mode m) {
   return "?";
 }
 
-namespace {
 // Parameters are checked before any member is sized from them (trace_length sizes the rings).
-Params checked(Params p) {
+Params Agent::checked(Params p) {
   if (auto why = p.validate(); !why.empty()) throw std::invalid_argument(why);
   return p;
 }
 
+void Agent::check_costs(const std::vector<double>& response_cost) {
+  if (response_cost.empty()) throw std::invalid_argument("responses: a world needs at least one");
+  for (double c : response_cost)
+    if (!(c > 0.0) || !std::isfinite(c))
+      throw std::invalid_argument("responses: every response cost must be finite and > 0");
+}
+
+namespace {
 // `to` = `from` for the few ids of one perception, into the capacity `to` has kept: the step
 // loop copies three such lists, and for one to three ids vector's assignment (and the memmove
 // a copy loop becomes) costs several times the copy.
@@ -41,10 +46,7 @@ Agent::Agent(Params params, std::vector<double> response_cost, std::uint64_t see
       rng_(seed, kAgentStream),
       trace_(params_.trace_length),
       due_(params_.trace_length + 1) {
-  if (response_cost_.empty()) throw std::invalid_argument("responses: a world needs at least one");
-  for (double c : response_cost_)
-    if (!(c > 0.0) || !std::isfinite(c))
-      throw std::invalid_argument("responses: every response cost must be finite and > 0");
+  check_costs(response_cost_);
 }
 
 void Agent::set_params(Params params) {
@@ -76,12 +78,11 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   tokens_.erase(std::unique(tokens_.begin(), tokens_.end()), tokens_.end());
 
   // Novelty: every token seen for the first time makes its one-token sign (paper §2.3).
-  if (token_seen_.size() < signs_.token_count()) token_seen_.resize(signs_.token_count(), 0);
+  signs_.cover_perceived();
   novel_.clear();
   for (TokenId t : tokens_) {
-    if (t >= token_seen_.size()) throw std::out_of_range("perceive: token was never interned");
-    if (token_seen_[t]) continue;
-    token_seen_[t] = 1;
+    if (t >= signs_.token_count()) throw std::out_of_range("perceive: token was never interned");
+    if (!signs_.first_perceived(t)) continue;
     SignId s = signs_.token_sign(t);
     if (s == kNone) s = signs_.make_sign({t});
     novel_.push_back(s);
@@ -90,15 +91,11 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   grow_per_sign();
   // Ids removed at the last perception may now name new hypotheses (its events are gone).
   store_.release_removed();
-  differentiated_now_.clear();
-  removed_now_.clear();
+  manager_.begin_perception();
 
   signs_.activate(derive_temporal_tokens(n), active_);
   for (SignId s : active_) active_at_[s] = n + 1;
-  if (params_.keeps_statistics()) {
-    if (active_count_.size() < signs_.size()) active_count_.resize(signs_.size(), 0);
-    for (SignId s : active_) ++active_count_[s];
-  }
+  if (params_.keeps_statistics()) manager_.count_activity(active_, signs_.size());
 
   // decide() will read the hypotheses of the signs active now: start fetching them while
   // validation and creation work on what is already in cache.
@@ -107,22 +104,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   validate_predictions(n);
   goals_.satisfy(active_);
   create_hypotheses(n);
-  if (!to_differentiate_.empty() || !to_discard_.empty() || params_.max_hypotheses > 0) {
-    for (const auto& [parent, token] : to_differentiate_) {
-      const Hypothesis p = store_[parent];
-      std::vector<TokenId> items = signs_.items(p.s1);
-      items.push_back(token);
-      const SignId s1 = make_sign(std::move(items));
-      grow_per_sign();
-      const HypothesisId h = add_hypothesis(s1, p.r1, p.s2, p.delay, params_.cm_initial, n, parent);
-      if (h == kNone) continue;  // that competitor exists already
-      differentiated_now_.push_back(h);
-      ++differentiated_count_;
-    }
-    to_differentiate_.clear();
-    remove_hypotheses(to_discard_, false);
-    enforce_cap();
-  }
+  if (manager_.has_decisions() || params_.max_hypotheses > 0) manage(n);
 
   TraceEntry& entry = trace_.push(n);
   copy_ids(entry.tokens, tokens_);
@@ -503,17 +485,14 @@ std::vector<ValencedArc> Agent::valenced_path() const {
 
 std::vector<std::pair<Step, HypothesisId>> Agent::pending() const {
   std::vector<std::pair<Step, HypothesisId>> out;
-  for (std::size_t k = 0; k < due_.size(); ++k) {
-    const Step due = step_ + k;
-    for (HypothesisId h : due_[due % due_.size()]) out.emplace_back(due, h);
-  }
+  pending_predictions().each([&out](const auto& p) { out.push_back(p); });
   return out;
 }
 
 std::uint64_t Agent::state_hash() const {
-  // Every field of the saved state, through its one field list (core/agent_state.hpp): what a
-  // checkpoint holds is exactly what the hash covers, the stale-within-epsilon DPM included.
-  return hash_fields(snapshot());
+  // Every field of the saved state, through its one field list (agent.hpp): what a checkpoint
+  // holds is exactly what the hash covers, the stale-within-epsilon DPM included.
+  return hash_fields(*this);
 }
 
 }  // namespace srse

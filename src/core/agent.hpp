@@ -18,12 +18,14 @@
 #include <array>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
 #include "core/dynamic_policy_map.hpp"
 #include "core/goal_list.hpp"
 #include "core/hypothesis.hpp"
+#include "core/hypothesis_manager.hpp"
 #include "core/params.hpp"
 #include "core/sign_table.hpp"
 #include "core/trace.hpp"
@@ -97,53 +99,14 @@ struct Census {
   std::size_t operator[](HypothesisClass c) const { return count[static_cast<std::size_t>(c)]; }
 };
 
-/// A feature a partial hypothesis's successes are tested against: token `token` (a world
-/// token) active `lag` steps before the activation (0: at the activation, with s1), counted in
-/// the studied predictions it was present at.
-struct Candidate {
-  TokenId token = 0;
-  std::uint32_t lag = 0;
-  std::uint32_t successes = 0;
-  std::uint32_t failures = 0;
-  friend bool operator==(const Candidate&, const Candidate&) = default;
-};
-SRSE_FIELDS(Candidate, "candidate") {
-  v("token", s.token), v("lag", s.lag), v("successes", s.successes), v("failures", s.failures);
-}
-
-/// A partial hypothesis under study for differentiation: its next min_evidence validated
-/// predictions, and the features present at them (taken from the first corroborated one;
-/// failures before it count against every feature).
-struct Study {
-  HypothesisId hypothesis = 0;
-  std::uint32_t successes = 0;
-  std::uint32_t failures = 0;
-  std::vector<Candidate> candidates;
-  friend bool operator==(const Study&, const Study&) = default;
-};
-SRSE_FIELDS(Study, "study") {
-  v("hypothesis", s.hypothesis), v("successes", s.successes), v("failures", s.failures);
-  v("candidates", s.candidates);
-}
-
-/// A hypothesis removed at this step: as it was, and why.
-struct Removal {
-  HypothesisId id = 0;
-  Hypothesis hypothesis;
-  bool evicted = false;  ///< by the cap; else discarded as at chance
-  friend bool operator==(const Removal&, const Removal&) = default;
-};
-SRSE_FIELDS(Removal, "removal") {
-  v("id", s.id), v("hypothesis", s.hypothesis), v("evicted", s.evicted);
-}
-
-struct AgentState;
-
 class Agent {
  public:
   /// `response_cost[r]` is response_cost(r) of eqn 4 (all > 0); the RNG is pcg32 seeded from
   /// `seed` on the agent's own stream.
   Agent(Params params, std::vector<double> response_cost, std::uint64_t seed);
+  /// An agent of default parameters and one response: what a saved state is loaded into (its
+  /// field list, below; io/state_archive.hpp), which then checks and rebuilds it (loaded()).
+  Agent() : Agent(Params{}, {1.0}, 0) {}
 
   // --- the step loop -------------------------------------------------------------------------
   void start_trial();
@@ -247,30 +210,49 @@ class Agent {
   Census census() const;
   /// The tokens h's s1 adds to its parent's s1 (empty without a live parent).
   std::vector<TokenId> extra_tokens(HypothesisId h) const;
-  std::uint64_t differentiated_count() const { return differentiated_count_; }
-  std::uint64_t discarded_count() const { return discarded_count_; }
-  std::uint64_t evicted_count() const { return evicted_count_; }
-  const std::vector<Study>& studies() const { return studies_; }
+  std::uint64_t differentiated_count() const { return manager_.differentiated_count(); }
+  std::uint64_t discarded_count() const { return manager_.discarded_count(); }
+  std::uint64_t evicted_count() const { return manager_.evicted_count(); }
+  const std::vector<Study>& studies() const { return manager_.studies(); }
   /// This step's hypothesis management: competitors made, hypotheses removed.
-  const std::vector<HypothesisId>& differentiated() const { return differentiated_now_; }
-  const std::vector<Removal>& removed() const { return removed_now_; }
+  const std::vector<HypothesisId>& differentiated() const { return manager_.differentiated(); }
+  const std::vector<Removal>& removed() const { return manager_.removed(); }
   /// With a cap: the arcs of the valenced paths of the last decision, which the cap keeps at
   /// the next perception (ascending ids).
-  const std::vector<HypothesisId>& kept_arcs() const { return kept_; }
+  const std::vector<HypothesisId>& kept_arcs() const { return manager_.kept_arcs(); }
   /// Perceptions at which sign s was active (kept when Params::keeps_statistics()).
-  std::uint64_t activity(SignId s) const { return s < active_count_.size() ? active_count_[s] : 0; }
+  std::uint64_t activity(SignId s) const { return manager_.activity(s); }
   /// FNV-1a 64 over the whole canonical state (signs, hypotheses, pending predictions, traces,
-  /// goals, rules, VLPB levels, DPM, RNG and counters).
+  /// goals, rules, VLPB levels, DPM, RNG and counters): its field list, below.
   std::uint64_t state_hash() const;
 
   // --- checkpoints ---------------------------------------------------------------------------
-  /// The complete state as plain data (core/agent_state.hpp).
-  AgentState snapshot() const;
-  /// An agent identical to the one `state` was taken from. Throws std::invalid_argument, naming
-  /// what is inconsistent, for a state no agent could have had.
-  static Agent from_state(const AgentState& state);
+  /// Checks an agent whose fields a saved state gave and builds its indices: afterwards it is
+  /// identical to the agent the state was saved from (the same state_hash, a bit-identical
+  /// continuation). Throws std::invalid_argument, naming what is inconsistent, for a state no
+  /// agent could have had. Called by the loader (core/fields.hpp).
+  friend void loaded(Agent& agent) { agent.restore_loaded(); }
 
  private:
+  SRSE_FIELDS_ACCESS(Agent);
+  static Params checked(Params p);
+  static void check_costs(const std::vector<double>& response_cost);
+  void restore_loaded();
+  void restore_pending();
+  void check_per_sign() const;
+  void check_events() const;
+  /// The predictions awaiting validation, in due order, without a copy (the saved form).
+  auto pending_predictions() const {
+    std::size_t n = 0;
+    for (const auto& bucket : due_) n += bucket.size();
+    return sequence(n, [this](auto&& f) {
+      for (std::size_t k = 0; k < due_.size(); ++k) {
+        const Step due = step_ + k;
+        for (const Due& d : due_[due % due_.size()]) f(std::pair<Step, HypothesisId>(due, d.id));
+      }
+    });
+  }
+  void manage(Step n);
   void grow_per_sign();
   /// decide()'s checks of its arguments (`who` names the caller in the exception).
   void check_choice(const char* who, std::optional<ResponseId> operator_command,
@@ -318,7 +300,7 @@ class Agent {
   Params params_;
   std::vector<double> response_cost_;
   Rng rng_;
-  SignTable signs_;
+  SignTable signs_;  // and which tokens have been perceived
   HypothesisStore store_;
   GoalList goals_;
   std::vector<BehaviourRule> rules_;
@@ -327,7 +309,7 @@ class Agent {
   bool dpm_dirty_ = true;
   SignId dpm_goal_ = kNone;            // the top goal the DPM was built for
   std::vector<std::vector<Due>> due_;  // pending predictions, ring by due step
-  std::vector<std::uint8_t> token_seen_;        // per token
+  std::vector<std::pair<Step, HypothesisId>> loading_pending_;  // a saved state's, until restored
   std::vector<std::uint32_t> best_level_;       // per sign (VLPB)
   // per sign: last step it was predicted for + 1 (a record for inspection; whether s2 was
   // expected is judged per delay, from due_now_)
@@ -347,22 +329,39 @@ class Agent {
   // and read by creation in the same perceive(), so it is never part of the saved state.
   std::vector<std::pair<SignId, std::uint32_t>> due_now_;
 
-  // Hypothesis management (paper §2.3).
-  std::vector<std::uint64_t> active_count_;      // per sign, when keeping statistics
-  std::vector<Study> studies_;                   // ascending hypothesis id
-  // (id, activations when its last study ended), ascending id: the next study waits until
-  // activations have doubled.
-  std::vector<std::pair<HypothesisId, std::uint32_t>> study_marks_;
-  std::uint64_t differentiated_count_ = 0, discarded_count_ = 0, evicted_count_ = 0;
-  std::vector<HypothesisId> differentiated_now_;
-  std::vector<Removal> removed_now_;
-  // Scratch of one perception: the tokens that activate signs (world and temporal), the
-  // hypotheses judged at chance, the competitors to make ((parent, token of the feature)).
+  // Hypothesis management (paper §2.3): what it keeps between steps (core/management.cpp).
+  HypothesisManager manager_;
+  // Scratch of one perception: the tokens that activate signs (world and temporal).
   std::vector<TokenId> sign_tokens_;
   bool perceiving_ = false;  // inside perceive() (never true in a saved state)
-  std::vector<HypothesisId> to_discard_;
-  std::vector<HypothesisId> kept_;  // the valenced arcs the cap keeps at the next perception
-  std::vector<std::pair<HypothesisId, TokenId>> to_differentiate_;
 };
+
+/// The agent's saved state: its components and its own members. A component's list
+/// (SignTable, HypothesisStore, GoalList, Trace, HypothesisManager) stands in place, in its
+/// version order (core/fields.hpp: the saved order is version 1's fields, then version 2's,
+/// ...); the DPM is a class of its own. What is listed is hashed, saved, loaded and shown
+/// without more code; a member left out is neither hashed nor saved (and is scratch: it must
+/// not affect what the agent does next). Its check goes in the component's restore_loaded or
+/// check_loaded, called from Agent::restore_loaded (core/agent_restore.cpp).
+SRSE_FIELDS(Agent, "agent") {
+  v("params", s.params_), v("response_cost", s.response_cost_);
+  v("rng_state", saved(s.rng_.raw_state(), setter<std::uint64_t>([&s](auto state) {
+      s.rng_.set_raw(state, s.rng_.raw_increment());
+    })));
+  v("rng_increment", saved(s.rng_.raw_increment(), setter<std::uint64_t>([&s](auto increment) {
+      if ((increment & 1u) == 0) throw std::invalid_argument("RNG increment is even (not a pcg32 stream)");
+      s.rng_.set_raw(s.rng_.raw_state(), increment);
+    })));
+  v("signs", part(s.signs_)), v("hypotheses", part(s.store_)), v("goals", part(s.goals_));
+  v("rules", s.rules_), v("trace", part(s.trace_)), v("dpm", s.dpm_);
+  v("dpm_dirty", s.dpm_dirty_), v("dpm_goal", s.dpm_goal_);
+  v("pending", saved(s.pending_predictions(), s.loading_pending_));
+  v("best_level", s.best_level_), v("predicted_at", s.predicted_at_), v("active_at", s.active_at_);
+  v("step", s.step_), v("in_step", s.in_step_);
+  v("tokens_now", s.tokens_), v("active", s.active_), v("novel", s.novel_);
+  v("corroborations", s.corroborations_), v("created", s.created_);
+  v("predicted_now", s.predicted_now_);
+  v("management", part(s.manager_));
+}
 
 }  // namespace srse

@@ -319,37 +319,44 @@ bool DynamicPolicyMap::repair(const HypothesisStore& store) {
     for (Cold& c : cold_) c.mark = 0;
     mark_epoch_ = 1;
   }
-  const std::uint32_t gen = mark_epoch_;
   const std::size_t limit = settled_.size() / 4 + 16;  // past this a full build is as cheap
   scratch_.clear();
-  auto mark = [&](SignId s) {
-    if (cold_[s].mark != gen) {
-      cold_[s].mark = gen;
-      scratch_.push_back(s);
-    }
-  };
-  auto strict = [](double pv, double candidate) {
-    return candidate > pv && candidate < kUnreached;
-  };
-  // Offers x the path through arc h at `candidate` with `level`.
-  auto offer = [&](SignId x, double candidate, std::uint32_t level, HypothesisId h) {
-    const Hot& t = hot_[x];
-    const bool fresh = !on_map(x);
-    if (t.tag == settled_tag() && cold_[x].mark == gen) return;  // settled again already: final
-    const bool better = fresh || candidate < t.pv || (candidate == t.pv && h < t.arc);
-    const bool relevel =
-        !better && h == t.arc && candidate == t.pv && level != cold_[x].level;
-    if (!better && !relevel) return;
-    reach(x, candidate, level, h);
-    mark(x);
-    heap_push_or_decrease(x);
-  };
+  if (!repair_lose(limit) || !repair_offer_settled(store) || !repair_search(limit)) return false;
+  repair_order();
+  return true;
+}
 
-  // 1. Unreach every sign whose best arc changed, and the signs whose best path runs through it.
+namespace {
+bool strict(double pv, double candidate) { return candidate > pv && candidate < DynamicPolicyMap::kUnreached; }
+}  // namespace
+
+void DynamicPolicyMap::repair_mark(SignId s) {
+  if (cold_[s].mark != mark_epoch_) {
+    cold_[s].mark = mark_epoch_;
+    scratch_.push_back(s);
+  }
+}
+
+// Offers x the path through arc h at `candidate` with `level`.
+void DynamicPolicyMap::repair_offer(SignId x, double candidate, std::uint32_t level, HypothesisId h) {
+  const Hot& t = hot_[x];
+  const bool fresh = !on_map(x);
+  if (t.tag == settled_tag() && cold_[x].mark == mark_epoch_) return;  // settled again already: final
+  const bool better = fresh || candidate < t.pv || (candidate == t.pv && h < t.arc);
+  const bool relevel = !better && h == t.arc && candidate == t.pv && level != cold_[x].level;
+  if (!better && !relevel) return;
+  reach(x, candidate, level, h);
+  repair_mark(x);
+  heap_push_or_decrease(x);
+}
+
+// 1. Unreaches every sign whose best arc changed, and the signs whose best path runs through it
+// (into lost_); false past `limit` of them.
+bool DynamicPolicyMap::repair_lose(std::size_t limit) {
   std::vector<SignId>& lost = lost_;
   lost.clear();
   auto lose = [&](SignId s) {
-    mark(s);
+    repair_mark(s);
     hot_[s].tag = 0;
     lost.push_back(s);
   };
@@ -363,11 +370,15 @@ bool DynamicPolicyMap::repair(const HypothesisStore& store) {
     }
     if (lost.size() > limit) return false;
   }
-  // 2. Offers from the signs still settled: to each lost sign its arcs into them, and to the
-  // source of each changed arc into them that arc.
-  const std::size_t lost_count = lost.size();
+  return true;
+}
+
+// 2. Offers from the signs still settled: to each lost sign its arcs into them, and to the
+// source of each changed arc into them that arc. False where a path would not rise strictly.
+bool DynamicPolicyMap::repair_offer_settled(const HypothesisStore& store) {
+  const std::size_t lost_count = lost_.size();
   for (std::size_t i = 0; i < lost_count; ++i) {
-    const SignId x = lost[i];
+    const SignId x = lost_[i];
     for (const OutArc& out : store.from(x)) {
       if (!reached(out.s2) || out.id >= synced_) continue;
       const double ce = arc_of(out.id).ce;
@@ -375,7 +386,7 @@ bool DynamicPolicyMap::repair(const HypothesisStore& store) {
       const double pv2 = hot_[out.s2].pv;
       const double candidate = pv2 + ce;
       if (!strict(pv2, candidate)) return false;
-      offer(x, candidate, cold_[out.s2].level + 1, out.id);
+      repair_offer(x, candidate, cold_[out.s2].level + 1, out.id);
     }
   }
   for (HypothesisId h : changed_arcs_) {
@@ -386,9 +397,13 @@ bool DynamicPolicyMap::repair(const HypothesisStore& store) {
     const double pv2 = hot_[s2].pv;
     const double candidate = pv2 + in.ce;
     if (!strict(pv2, candidate)) return false;
-    offer(in.s1, candidate, cold_[s2].level + 1, h);
+    repair_offer(in.s1, candidate, cold_[s2].level + 1, h);
   }
-  // 3. Uniform-cost search over what changed.
+  return true;
+}
+
+// 3. Uniform-cost search over what changed; false past `limit` changed signs.
+bool DynamicPolicyMap::repair_search(std::size_t limit) {
   while (!heap_.empty()) {
     const SignId u = heap_pop();
     hot_[u].tag = settled_tag();
@@ -398,26 +413,31 @@ bool DynamicPolicyMap::repair(const HypothesisStore& store) {
       if (!std::isfinite(in.ce)) continue;
       const double candidate = pv + in.ce;
       if (!strict(pv, candidate)) return false;
-      offer(in.s1, candidate, next_level, in.id);
+      repair_offer(in.s1, candidate, next_level, in.id);
     }
     if (scratch_.size() > limit) return false;
   }
-  // 4. The settlement order: the unchanged signs, merged with the changed ones now reached.
+  return true;
+}
+
+// 4. The settlement order: the unchanged signs, merged with the changed ones now reached; and
+// 5. the counters, as a build would count them (every arc into a settled sign is examined).
+void DynamicPolicyMap::repair_order() {
   std::size_t keep = 0;
   for (SignId s : settled_)
-    if (cold_[s].mark != gen) settled_[keep++] = s;
+    if (cold_[s].mark != mark_epoch_) settled_[keep++] = s;
   settled_.resize(keep);
-  lost.clear();
+  std::vector<SignId>& changed = lost_;
+  changed.clear();
   for (SignId s : scratch_)
-    if (reached(s)) lost.push_back(s);
+    if (reached(s)) changed.push_back(s);
   auto by_pv = [this](SignId a, SignId b) { return before(a, b); };
-  std::sort(lost.begin(), lost.end(), by_pv);
+  std::sort(changed.begin(), changed.end(), by_pv);
   merged_.clear();
-  merged_.reserve(settled_.size() + lost.size());
-  std::merge(settled_.begin(), settled_.end(), lost.begin(), lost.end(), std::back_inserter(merged_),
-             by_pv);
+  merged_.reserve(settled_.size() + changed.size());
+  std::merge(settled_.begin(), settled_.end(), changed.begin(), changed.end(),
+             std::back_inserter(merged_), by_pv);
   settled_.swap(merged_);
-  // 5. The counters, as a build would count them (every arc into a settled sign is examined).
   max_level_ = 0;
   arcs_examined_ = 0;
   for (SignId s : settled_) {
@@ -426,7 +446,6 @@ bool DynamicPolicyMap::repair(const HypothesisStore& store) {
     arcs_examined_ += c.examined;
     if (c.level > max_level_) max_level_ = c.level;
   }
-  return true;
 }
 
 bool DynamicPolicyMap::update(SignId goal, const HypothesisStore& store,
@@ -454,21 +473,21 @@ bool DynamicPolicyMap::update(SignId goal, const HypothesisStore& store,
 
 DynamicPolicyMap::Snapshot DynamicPolicyMap::snapshot() const {
   Snapshot out;
-  out.builds = builds_;
-  if (!built()) return out;
   out.goal = goal_;
-  for (SignId s : settled_) {
-    out.settled.push_back(Node{s, hot_[s].pv, cold_[s].level, hot_[s].arc});
-    for (std::uint32_t i = 0; i < cold_[s].examined; ++i)
-      if (const InArc& in = pool_[seg_[s].begin + i]; std::isfinite(in.ce)) out.arcs.emplace_back(in.id, in.ce);
-  }
-  std::sort(out.arcs.begin(), out.arcs.end());
-  for (const Entry& e : heap_) out.frontier.push_back(Node{e.sign, e.pv, cold_[e.sign].level, hot_[e.sign].arc});
-  std::sort(out.frontier.begin(), out.frontier.end(),
-            [](const Node& a, const Node& b) { return a.sign < b.sign; });
-  out.max_level = max_level_;
-  out.arcs_examined = arcs_examined_;
+  settled_nodes().each([&out](const Node& n) { out.settled.push_back(n); });
+  examined_arcs().each([&out](const auto& arc) { out.arcs.push_back(arc); });
+  frontier_nodes().each([&out](const Node& n) { out.frontier.push_back(n); });
+  out.max_level = built() ? max_level_ : 0;
+  out.arcs_examined = built() ? arcs_examined_ : 0;
+  out.builds = builds_;
   return out;
+}
+
+void DynamicPolicyMap::restore_loaded(const HypothesisStore& store,
+                                      const std::vector<double>& response_cost, std::size_t sign_count) {
+  const Snapshot loaded = std::move(loading_);
+  loading_ = Snapshot{};
+  restore(loaded, store, response_cost, sign_count);
 }
 
 void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,

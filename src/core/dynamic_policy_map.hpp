@@ -32,6 +32,7 @@
 //              only (their Pv, level and best arc are final for this construction).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <iterator>
 #include <limits>
@@ -56,7 +57,8 @@ class DynamicPolicyMap {
 
   /// Everything a map holds, in canonical order (for checkpoints: a map that is stale within
   /// dpm_rebuild_epsilon, or still under construction, cannot be recomputed from the
-  /// hypotheses, so it is saved).
+  /// hypotheses, so it is saved). The map's field list (below) saves it without a copy; a
+  /// Snapshot is what a saved state loads into, and a copy to compare maps by.
   struct Node {
     SignId sign;
     double pv;
@@ -80,6 +82,9 @@ class DynamicPolicyMap {
   /// `sign_count` signs). Throws std::invalid_argument (and changes nothing) if it does not fit.
   void restore(const Snapshot& s, const HypothesisStore& store,
                const std::vector<double>& response_cost, std::size_t sign_count);
+  /// The same for the map a saved state gave (its field list loads into a Snapshot).
+  void restore_loaded(const HypothesisStore& store, const std::vector<double>& response_cost,
+                      std::size_t sign_count);
 
   /// Builds the map towards `goal` from every hypothesis in `store`; `response_cost[r]` is
   /// response_cost(r). Hypotheses whose Ce is not finite (Cm = 0) are not arcs.
@@ -181,6 +186,13 @@ class DynamicPolicyMap {
   void apply_changes(const HypothesisStore& store, const std::vector<double>& response_cost,
                      bool settled_too);
   bool repair(const HypothesisStore& store);
+  // The steps of repair() (dynamic_policy_map.cpp says why it is exact).
+  void repair_mark(SignId s);
+  void repair_offer(SignId x, double candidate, std::uint32_t level, HypothesisId h);
+  bool repair_lose(std::size_t limit);
+  bool repair_offer_settled(const HypothesisStore& store);
+  bool repair_search(std::size_t limit);
+  void repair_order();
   /// Puts s on this map, unsettled, with these values.
   void reach(SignId s, double pv, std::uint32_t level, HypothesisId arc);
   void settle_next();
@@ -220,15 +232,52 @@ class DynamicPolicyMap {
   std::vector<SignId> scratch_;  // update(): the signs it changed
   std::vector<SignId> lost_, merged_;
   std::vector<HypothesisId> changed_arcs_;
+  Snapshot loading_;  // what a saved state gave, until restore_loaded() (else empty)
+
+  // The saved form, without a copy (snapshot() collects the same).
+  auto settled_nodes() const {
+    return sequence(built() ? settled_.size() : 0, [this](auto&& f) {
+      for (SignId s : settled_) f(Node{s, hot_[s].pv, cold_[s].level, hot_[s].arc});
+    });
+  }
+  /// The arcs examined into settled signs with a finite Ce, ascending id, with that Ce.
+  bool examined(HypothesisId h) const {
+    const SignId s2 = target_[h];
+    return s2 != kNone && reached(s2) && slot_[h] < cold_[s2].examined && std::isfinite(arc_of(h).ce);
+  }
+  auto examined_arcs() const {
+    std::size_t n = 0;
+    if (built())
+      for (std::size_t h = 0; h < synced_; ++h) n += examined(static_cast<HypothesisId>(h));
+    return sequence(n, [this, n](auto&& f) {
+      for (std::size_t h = 0; n > 0 && h < synced_; ++h)
+        if (examined(static_cast<HypothesisId>(h))) f(std::make_pair(static_cast<HypothesisId>(h), arc_of(static_cast<HypothesisId>(h)).ce));
+    });
+  }
+  /// The signs reached but not settled, ascending sign.
+  auto frontier_nodes() const {
+    return sequence(heap_.size(), [this](auto&& f) {
+      for (std::size_t s = 0; s < cold_.size() && !heap_.empty(); ++s)
+        if (const std::uint32_t at = cold_[s].heap_pos; at != kNone)
+          f(Node{static_cast<SignId>(s), heap_[at].pv, cold_[s].level, hot_[s].arc});
+    });
+  }
+  SRSE_FIELDS_ACCESS(DynamicPolicyMap);
 };
 
 SRSE_FIELDS(DynamicPolicyMap::Node, "DPM node") {
   v("sign", s.sign), v("pv", s.pv), v("level", s.level), v("arc", s.arc);
 }
-SRSE_FIELDS(DynamicPolicyMap::Snapshot, "DPM") {
-  v("goal", s.goal), v("settled", s.settled), v("arcs", s.arcs), v("max_level", s.max_level);
-  v("arcs_examined", s.arcs_examined), v("builds", s.builds);
-  v("frontier", s.frontier, 2);
+/// A nested class of the agent's saved state (its own class version: the frontier came in 2).
+SRSE_FIELDS(DynamicPolicyMap, "DPM") {
+  const bool built = s.built();
+  v("goal", saved(s.goal_, s.loading_.goal));
+  v("settled", saved(s.settled_nodes(), s.loading_.settled));
+  v("arcs", saved(s.examined_arcs(), s.loading_.arcs));
+  v("max_level", saved(built ? s.max_level_ : 0, s.loading_.max_level));
+  v("arcs_examined", saved(std::uint64_t{built ? s.arcs_examined_ : 0}, s.loading_.arcs_examined));
+  v("builds", saved(std::uint64_t{s.builds_}, s.loading_.builds));
+  v("frontier", saved(s.frontier_nodes(), s.loading_.frontier), 2);
 }
 
 }  // namespace srse

@@ -239,19 +239,15 @@ template <class F, bool Later>
 bool holds_before(const F& f, const Since<F, Later>& since) {
   if constexpr (!Later) {
     return false;
-  } else if (since.version <= 1) {
-    return false;
-  } else if (since.before != nullptr) {
-    static_assert(std::equality_comparable<F>, "a field with a `before` value needs ==");
-    return f == *since.before;
-  } else if constexpr (IsSaved<F>::value) {
-    return holds_before(f.view, Since<std::remove_cv_t<decltype(f.view)>>{since.version});
+  } else if constexpr (IsSaved<F>::value) {  // (a view has no before value of its own)
+    return since.version > 1 && holds_before(f.view, Since<std::remove_cv_t<decltype(f.view)>>{since.version});
   } else if constexpr (IsSequence<F>::value) {
-    return f.size() == 0;
+    return since.version > 1 && f.size() == 0;
   } else {
     static_assert(std::equality_comparable<F>,
                   "a field added in a later version needs == (to be left out at its before value)");
-    return f == F{};
+    if (since.version <= 1) return false;
+    return since.before != nullptr ? f == *since.before : f == F{};
   }
 }
 

@@ -1,6 +1,8 @@
 #include "core/goal_list.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 namespace srse {
 
@@ -57,6 +59,18 @@ std::vector<Goal> GoalList::ordered() const {
   std::vector<Goal> out = goals_;
   std::sort(out.begin(), out.end(), before);
   return out;
+}
+
+void GoalList::check_loaded(std::size_t sign_count) const {
+  const auto bad = [](const char* what) { throw std::invalid_argument(what); };
+  for (std::size_t i = 0; i < goals_.size(); ++i) {
+    const Goal& g = goals_[i];
+    if (g.sign >= sign_count) bad("goal sign out of range");
+    if (!std::isfinite(g.priority)) bad("goal priority is not finite");
+    if (g.asserted >= next_) bad("goal assertion number out of range");
+    for (std::size_t j = 0; j < i; ++j)
+      if (goals_[j].sign == g.sign) bad("a goal appears twice");
+  }
 }
 
 }  // namespace srse

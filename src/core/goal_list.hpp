@@ -42,15 +42,17 @@ class GoalList {
   bool empty() const { return goals_.empty(); }
   std::uint64_t next_sequence() const { return next_; }
   void clear() { goals_.clear(); }
-  /// Restores a list exactly (for checkpoints).
-  void restore(std::vector<Goal> goals, std::uint64_t next) {
-    goals_ = std::move(goals);
-    next_ = next;
-  }
+  /// What a loaded list must satisfy: goals on distinct signs below `sign_count`, of finite
+  /// priority, asserted before the next sequence number. Throws std::invalid_argument.
+  void check_loaded(std::size_t sign_count) const;
 
  private:
+  SRSE_FIELDS_ACCESS(GoalList);
   std::vector<Goal> goals_;  // kept in assertion order
   std::uint64_t next_ = 0;
 };
+
+/// Part of the agent's saved state.
+SRSE_FIELDS(GoalList, "goals") { v("goals", s.goals_), v("goal_sequence", s.next_); }
 
 }  // namespace srse

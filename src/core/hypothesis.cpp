@@ -1,7 +1,10 @@
 #include "core/hypothesis.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 
 namespace srse {
@@ -126,9 +129,9 @@ void HypothesisStore::release_removed() {
 }
 
 std::vector<HypothesisId> HypothesisStore::free_ids() const {
-  std::vector<HypothesisId> ids(free_.begin(), free_.end());
-  ids.insert(ids.end(), removed_.begin(), removed_.end());
-  std::sort(ids.begin(), ids.end());
+  std::vector<HypothesisId> ids;
+  ids.reserve(loc_.size() - size());
+  gaps().each([&ids](HypothesisId h) { ids.push_back(h); });
   return ids;
 }
 
@@ -171,9 +174,37 @@ void HypothesisStore::restore_counts(HypothesisId h, std::uint32_t activations,
 std::vector<Hypothesis> HypothesisStore::all() const {
   std::vector<Hypothesis> out;
   out.reserve(size());
-  for (HypothesisId h = 0; h < id_end(); ++h)
-    if (alive(h)) out.push_back((*this)[h]);
+  live().each([&out](const Hypothesis& h) { out.push_back(h); });
   return out;
+}
+
+void HypothesisStore::restore_loaded(const Limits& limits) {
+  const Loading loaded = std::move(loading_);
+  *this = HypothesisStore{};
+  const auto bad = [](const char* what) { throw std::invalid_argument(what); };
+  const std::vector<HypothesisId>& free = loaded.free;
+  const std::size_t n_hyps = loaded.live.size() + free.size();
+  if (n_hyps >= kNone) bad("too many hypotheses");
+  for (std::size_t i = 0; i < free.size(); ++i)
+    if (free[i] >= n_hyps || (i > 0 && free[i] <= free[i - 1])) bad("free hypothesis id out of range or order");
+  const auto is_free = [&](HypothesisId h) { return std::binary_search(free.begin(), free.end(), h); };
+  HypothesisId id = 0;
+  for (std::size_t i = 0; i < loaded.live.size(); ++i, ++id) {
+    while (is_free(id)) ++id;
+    const Hypothesis& h = loaded.live[i];
+    if (h.s1 >= limits.signs || h.s2 >= limits.signs) bad("hypothesis sign out of range");
+    if (h.r1 >= limits.responses) bad("hypothesis response out of range");
+    if (h.delay < 1 || h.delay > limits.max_delay) bad("hypothesis delay out of range");
+    if (!(h.cm >= 0.0 && h.cm <= 1.0)) bad("hypothesis Cm outside [0, 1]");
+    if (h.successes > h.activations) bad("hypothesis has more successes than predictions");
+    if (h.parent != kNone && (h.parent >= n_hyps || h.parent == id || is_free(h.parent)))
+      bad("hypothesis parent out of range");
+    if (add(h.s1, h.r1, h.s2, h.delay, h.cm, h.created, h.parent, id) != id) bad("a hypothesis appears twice");
+    restore_counts(id, h.activations, h.successes);
+  }
+  // Free ids after the last live one.
+  while (id_end() < n_hyps) add_free(static_cast<HypothesisId>(id_end()));
+  release_removed();  // puts the free ids in the order add() takes them
 }
 
 std::size_t HypothesisStore::memory_bytes() const {

@@ -151,6 +151,31 @@ class HypothesisStore {
   std::size_t size() const { return loc_.size() - free_.size() - removed_.size(); }
   /// Every live hypothesis in id order (assembled: a copy).
   std::vector<Hypothesis> all() const;
+  /// The same without a copy: each(f) calls f(hypothesis) in id order (the saved form).
+  auto live() const {
+    return sequence(size(), [this](auto&& f) {
+      for (HypothesisId h = 0; h < id_end(); ++h)
+        if (alive(h)) f((*this)[h]);
+    });
+  }
+  /// The ids below id_end() that name no hypothesis, ascending, without a copy.
+  auto gaps() const {
+    return sequence(loc_.size() - size(), [this](auto&& f) {
+      for (HypothesisId h = 0; h < id_end(); ++h)
+        if (!alive(h)) f(h);
+    });
+  }
+
+  /// What a restored store must satisfy: the limits of the agent it belongs to.
+  struct Limits {
+    std::size_t signs;          ///< s1, s2 below this
+    std::size_t responses;      ///< r1 below this
+    std::uint32_t max_delay;    ///< t in 1..max_delay
+  };
+  /// Checks the saved hypotheses and free ids a state gave and builds the store from them:
+  /// the saved hypotheses are the live ones in id order, the ids between them the free ones.
+  /// Throws std::invalid_argument naming what is inconsistent.
+  void restore_loaded(const Limits& limits);
   /// Bytes held by the store and its indices (for the benchmark's bytes per hypothesis).
   std::size_t memory_bytes() const;
   /// Asks the cache for the OutArc block of s1 (up to 2 KiB), which the step is about to read:
@@ -175,6 +200,18 @@ class HypothesisStore {
   std::vector<std::pair<HypothesisId, HypothesisId>> parents_;  // (id, parent), ids ascending
   std::vector<HypothesisId> free_;     // free ids, descending (the lowest is taken first)
   std::vector<HypothesisId> removed_;  // removed since the last release_removed()
+  // What a saved state gave, until restore_loaded() builds the store from it (else empty).
+  struct Loading {
+    std::vector<Hypothesis> live;
+    std::vector<HypothesisId> free;
+  } loading_;
+  SRSE_FIELDS_ACCESS(HypothesisStore);
 };
+
+/// Part of the agent's saved state (class versions are the agent's: free ids came in 2).
+SRSE_FIELDS(HypothesisStore, "hypotheses") {
+  v("hypotheses", saved(s.live(), s.loading_.live));
+  v("free_hypotheses", saved(s.gaps(), s.loading_.free), 2);
+}
 
 }  // namespace srse

@@ -134,32 +134,20 @@ std::uint32_t Agent::still_pending(SignId s1, ResponseId r1, Step activated) con
 void Agent::judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated) {
   OutArc a = store_.at(at);
   if (a.delay > 1) a.activations -= still_pending(at.s1, a.r1, activated);
-  auto study = std::lower_bound(studies_.begin(), studies_.end(), h,
-                                [](const Study& s, HypothesisId id) { return s.hypothesis < id; });
-  bool studying = study != studies_.end() && study->hypothesis == h;
+  Study* study = manager_.study(h);
   const HypothesisClass c = classify_counts(a.activations, a.successes, a.s2);
   if (c == HypothesisClass::kAtChance) {
-    to_discard_.push_back(h);
-    if (studying) studies_.erase(study);
+    manager_.discard(h);
     return;
   }
-  if (!studying && c == HypothesisClass::kPartial &&
-      signs_.items(at.s1).size() < params_.max_sign_items) {
-    auto mark = std::lower_bound(study_marks_.begin(), study_marks_.end(), std::make_pair(h, 0u));
-    const std::uint32_t last = mark != study_marks_.end() && mark->first == h ? mark->second : 0;
-    if (a.activations >= 2 * static_cast<std::uint64_t>(last)) {
-      study = studies_.insert(study, Study{h, 0, 0, {}});
-      studying = true;
-    }
-  }
-  if (!studying) return;
+  if (study == nullptr && c == HypothesisClass::kPartial &&
+      signs_.items(at.s1).size() < params_.max_sign_items)
+    study = manager_.begin_study(h, a.activations);
+  if (study == nullptr) return;
   observe_study(*study, at.s1, success, activated);
   if (study->successes + study->failures < params_.min_evidence) return;
   conclude_study(*study, activated);
-  auto mark = std::lower_bound(study_marks_.begin(), study_marks_.end(), std::make_pair(h, 0u));
-  if (mark != study_marks_.end() && mark->first == h) mark->second = a.activations;
-  else study_marks_.insert(mark, std::make_pair(h, a.activations));
-  studies_.erase(study);
+  manager_.end_study(h, a.activations);
 }
 
 // One studied prediction: the features present at its activation are counted.
@@ -213,8 +201,26 @@ void Agent::conclude_study(const Study& study, Step /*n*/) {
   }
   if (best == nullptr) return;
   const TokenId token = best->lag == 0 ? best->token : signs_.temporal_token(best->token, best->lag);
-  if (token_seen_.size() < signs_.token_count()) token_seen_.resize(signs_.token_count(), 0);
-  to_differentiate_.emplace_back(study.hypothesis, token);
+  signs_.cover_perceived();
+  manager_.differentiate(study.hypothesis, token);
+}
+
+// The end of a perception that made decisions (or with a cap): the competitors are made, the
+// hypotheses judged at chance removed, and the cap enforced.
+void Agent::manage(Step n) {
+  for (const auto& [parent, token] : manager_.to_differentiate()) {
+    const Hypothesis p = store_[parent];
+    std::vector<TokenId> items = signs_.items(p.s1);
+    items.push_back(token);
+    const SignId s1 = make_sign(std::move(items));
+    grow_per_sign();
+    const HypothesisId h = add_hypothesis(s1, p.r1, p.s2, p.delay, params_.cm_initial, n, parent);
+    if (h == kNone) continue;  // that competitor exists already
+    manager_.made_competitor(h);
+  }
+  manager_.clear_competitors_to_make();
+  remove_hypotheses(manager_.to_discard(), false);
+  enforce_cap();
 }
 
 // Removes the hypotheses `ids` (any order) and every trace of them in the step
@@ -225,26 +231,24 @@ void Agent::remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted) {
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   const auto gone = [&](HypothesisId h) { return std::binary_search(ids.begin(), ids.end(), h); };
   for (HypothesisId h : ids) {
-    removed_now_.push_back(Removal{h, store_[h], evicted});
+    manager_.removed(h, store_[h], evicted);
     store_.remove(h);
   }
   for (auto& bucket : due_) std::erase_if(bucket, [&](const Due& d) { return gone(d.id); });
-  std::erase_if(studies_, [&](const Study& s) { return gone(s.hypothesis); });
-  std::erase_if(study_marks_, [&](const auto& m) { return gone(m.first); });
-  // This step's events name live hypotheses only (removed_now_ keeps what the removed were).
+  // This step's events name live hypotheses only (removed() keeps what the removed were).
   std::erase_if(corroborations_, [&](const Corroboration& c) { return gone(c.hypothesis); });
   std::erase_if(created_, gone);
-  std::erase_if(differentiated_now_, gone);
+  manager_.forget(ids, evicted);
   dpm_.forget_graph();
   dpm_dirty_ = true;
-  (evicted ? evicted_count_ : discarded_count_) += ids.size();
   ids.clear();
 }
 
 // The arcs of the valenced paths from the signs active at this decision, in the map it was made
 // in, ascending: what the cap keeps at the next perception.
 void Agent::note_valenced_arcs() {
-  kept_.clear();
+  std::vector<HypothesisId>& kept = manager_.kept_arcs();
+  kept.clear();
   if (!dpm_.built()) return;
   for (SignId s : active_)
     // At most one link per settled sign (a built map holds no cycle; see valenced_path).
@@ -252,17 +256,17 @@ void Agent::note_valenced_arcs() {
          dpm_.best_arc(static_cast<SignId>(at)) != kNone && links < dpm_.settled().size(); ++links) {
       const HypothesisId arc = dpm_.best_arc(static_cast<SignId>(at));
       if (!store_.alive(arc)) break;
-      kept_.push_back(arc);
+      kept.push_back(arc);
       at = store_[arc].s2;
     }
-  std::sort(kept_.begin(), kept_.end());
-  kept_.erase(std::unique(kept_.begin(), kept_.end()), kept_.end());
+  std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
 }
 
 void Agent::enforce_cap() {
   const std::uint64_t cap = params_.max_hypotheses;
   if (cap == 0 || store_.size() <= cap) return;
-  const std::vector<HypothesisId>& kept = kept_;
+  const std::vector<HypothesisId>& kept = manager_.kept_arcs();
   struct Rank {
     bool judged_fit;
     double cm;

@@ -1,6 +1,7 @@
 #include "core/sign_table.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 namespace srse {
@@ -109,6 +110,55 @@ void SignTable::activate(const std::vector<TokenId>& tokens, std::vector<SignId>
     }
   }
   if (!std::is_sorted(active.begin(), active.end())) std::sort(active.begin(), active.end());
+}
+
+namespace {
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument(what); }
+}  // namespace
+
+// Rebuilt through the table's own operations, in id order: each token, temporal token and sign
+// must come out with the id it was saved under.
+void SignTable::restore_loaded(std::uint32_t max_lag) {
+  const SignTable loaded = std::move(*this);
+  *this = SignTable{};
+  restore_tokens(loaded, max_lag);
+  if (loaded.perceived_.size() > loaded.token_names_.size()) bad("more token flags than tokens");
+  for (auto f : loaded.perceived_)
+    if (f > 1) bad("token flag is not 0 or 1");
+  perceived_ = loaded.perceived_;
+  for (std::size_t i = 0; i < loaded.items_.size(); ++i) {
+    const auto& items = loaded.items_[i];
+    if (items.empty()) bad("a sign has no items");
+    for (TokenId t : items)
+      if (t >= token_count()) bad("sign item out of range");
+    if (!std::is_sorted(items.begin(), items.end()) ||
+        std::adjacent_find(items.begin(), items.end()) != items.end())
+      bad("sign items are not sorted and unique");
+    if (make_sign(items) != i) bad("a sign appears twice");
+  }
+}
+
+// Temporal tokens are made from their base (an earlier world token) where they stand.
+void SignTable::restore_tokens(const SignTable& loaded, std::uint32_t max_lag) {
+  const auto& names = loaded.token_names_;
+  const auto& temporal = loaded.temporal_;
+  for (std::size_t i = 0; i < temporal.size(); ++i) {
+    const TemporalToken& t = temporal[i];
+    if (t.token >= names.size() || (i > 0 && t.token <= temporal[i - 1].token))
+      bad("temporal token out of range or order");
+    if (t.base >= t.token || t.lag < 1 || t.lag > max_lag) bad("temporal token's base or lag out of range");
+  }
+  std::size_t next_temporal = 0;
+  for (std::size_t t = 0; t < names.size(); ++t) {
+    if (next_temporal < temporal.size() && temporal[next_temporal].token == t) {
+      const TemporalToken& tt = temporal[next_temporal++];
+      if (this->temporal(tt.base) != nullptr) bad("temporal token of a temporal token");
+      if (temporal_token(tt.base, tt.lag) != t || token_name(static_cast<TokenId>(t)) != names[t])
+        bad("temporal token '" + names[t] + "' does not match its base and lag");
+      continue;
+    }
+    if (intern_token(names[t]) != t) bad("token '" + names[t] + "' appears twice");
+  }
 }
 
 }  // namespace srse

@@ -55,6 +55,17 @@ class SignTable {
       if (l == lag) out.push_back(t);
   }
   std::size_t token_count() const { return token_names_.size(); }
+  /// Gives every interned token its perceived flag (not set yet): the flags cover the tokens
+  /// interned so far, and no more, so that the saved state says which were interned since.
+  void cover_perceived() {
+    if (perceived_.size() < token_names_.size()) perceived_.resize(token_names_.size(), 0);
+  }
+  /// Notes that token t (covered by cover_perceived()) is perceived; true the first time.
+  bool first_perceived(TokenId t) {
+    if (perceived_[t]) return false;
+    perceived_[t] = 1;
+    return true;
+  }
 
   /// The sign with exactly these items (sorted, unique, each an interned token), created if new.
   SignId make_sign(std::vector<TokenId> items);
@@ -73,9 +84,17 @@ class SignTable {
   /// unique). Cost: the sum over active tokens of the number of conjunctions containing each.
   void activate(const std::vector<TokenId>& tokens, std::vector<SignId>& active);
 
+  /// Checks the fields a saved state gave (tokens, their flags, signs, temporal tokens of lag
+  /// 1..max_lag) and builds the indices from them; throws std::invalid_argument naming what
+  /// is inconsistent.
+  void restore_loaded(std::uint32_t max_lag);
+
  private:
+  SRSE_FIELDS_ACCESS(SignTable);
   TokenId new_token(std::string_view name);
+  void restore_tokens(const SignTable& loaded, std::uint32_t max_lag);
   std::vector<std::string> token_names_;
+  std::vector<std::uint8_t> perceived_;                      // per token covered: perceived yet
   std::vector<TemporalToken> temporal_;                      // by id of the temporal token
   std::vector<std::vector<std::pair<std::uint32_t, TokenId>>> temporal_by_base_;  // (lag, token)
   std::map<std::string, TokenId, std::less<>> token_ids_;
@@ -95,5 +114,11 @@ class SignTable {
   std::vector<Tally> tally_;
   std::uint64_t epoch_ = 0;
 };
+
+/// Part of the agent's saved state (class versions are the agent's: temporal tokens came in 2).
+SRSE_FIELDS(SignTable, "signs") {
+  v("tokens", s.token_names_), v("token_seen", s.perceived_), v("signs", s.items_);
+  v("temporal_tokens", s.temporal_, 2);
+}
 
 }  // namespace srse

@@ -5,12 +5,15 @@
 // last step of a trial, which takes no response).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "srse/types.hpp"
 #include "core/fields.hpp"
 
 namespace srse {
+
+class SignTable;
 
 struct TraceEntry {
   Step step = 0;
@@ -50,11 +53,36 @@ class Trace {
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return ring_.size(); }
   void clear() { size_ = 0; }
+  /// The entries, oldest first, without a copy (the saved form).
+  auto oldest_first() const {
+    return sequence(size_, [this](auto&& f) {
+      for (std::size_t age = size_; age-- > 0;) f(back(age));
+    });
+  }
+
+  /// What the entries a state gave must satisfy, and the ring they are put back in: at most
+  /// `capacity` of them, at increasing steps before `now`, each with sorted unique world tokens
+  /// of `signs`, its signs and a response (or none) below `responses`. Throws
+  /// std::invalid_argument naming what is inconsistent.
+  void restore_loaded(std::size_t capacity, Step now, const SignTable& signs, std::size_t responses);
 
  private:
+  SRSE_FIELDS_ACCESS(Trace);
+  /// The entries of a saved state, oldest first, until restore_loaded() rings them.
+  void load(std::vector<TraceEntry> entries) {
+    ring_ = std::move(entries);
+    size_ = ring_.size();
+    head_ = size_ == 0 ? 0 : size_ - 1;
+  }
   std::vector<TraceEntry> ring_;
   std::size_t head_ = 0;
   std::size_t size_ = 0;
 };
+
+/// Part of the agent's saved state.
+SRSE_FIELDS(Trace, "trace") {
+  v("trace", saved(s.oldest_first(),
+                   setter<std::vector<TraceEntry>>([&s](auto entries) { s.load(std::move(entries)); })));
+}
 
 }  // namespace srse

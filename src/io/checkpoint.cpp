@@ -21,7 +21,7 @@ FrameHeader header_for(const RunConfig& run, const Animat& animat) {
 std::string encode_checkpoint(const RunConfig& run, const Animat& animat) {
   FrameHeader h = header_for(run, animat);
   h.magic = std::string(kCheckpointMagic);
-  const CheckpointPayload p{run, animat.snapshot()};
+  const CheckpointPayloadView p{run, animat.snapshot()};
   return encode_frame(h, payload::encode(p));
 }
 
@@ -78,7 +78,7 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
     throw FormatError("payload: run settings: " + why);
   std::unique_ptr<Animat> animat;
   try {
-    animat = std::make_unique<Animat>(world, c.animat.agent.params, c.animat.seed);
+    animat = std::make_unique<Animat>(world, c.animat.agent.params(), c.animat.seed);
     animat->restore(c.animat);
   } catch (const std::invalid_argument& e) {
     throw FormatError(std::string("payload: ") + e.what());

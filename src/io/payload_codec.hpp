@@ -8,13 +8,18 @@
 
 namespace srse {
 
-struct CheckpointPayload {
+/// A checkpoint's payload: as read (an AnimatState), or as written from a running animat (an
+/// AnimatView, which copies nothing of its agent).
+template <class State>
+struct BasicCheckpointPayload {
   RunConfig run;
-  AnimatState animat;
+  State animat;
 };
+using CheckpointPayload = BasicCheckpointPayload<AnimatState>;
+using CheckpointPayloadView = BasicCheckpointPayload<AnimatView>;
 
-template <class A>
-void serialize(A& ar, CheckpointPayload& p, std::uint32_t version) {
+template <class A, class State>
+void serialize(A& ar, BasicCheckpointPayload<State>& p, std::uint32_t version) {
   state_archive::check_version<A>(version, "checkpoint");
   ar(p.run, p.animat);
 }
@@ -54,3 +59,4 @@ T decode(std::string_view bytes, const char* what) {
 
 CEREAL_CLASS_VERSION(srse::RunConfig, 1)
 CEREAL_CLASS_VERSION(srse::CheckpointPayload, 1)
+CEREAL_CLASS_VERSION(srse::CheckpointPayloadView, 1)

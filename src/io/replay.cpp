@@ -279,18 +279,18 @@ void SeekSchedule::schedule(std::uint64_t at, std::uint64_t bytes) {
 
 void SeekSchedule::after_event(ReplayData& data, std::uint64_t at, const Animat& animat) {
   if (!due(at)) return;
-  data.checkpoints.emplace_back(at, animat.snapshot());
+  data.checkpoints.emplace_back(at, animat.copy_state());
   schedule(at, data.checkpoints.back().bytes.size());
 }
 
 void begin_recording(ReplayData& data, const Animat& animat) {
-  data.initial = animat.snapshot();
+  data.initial = animat.copy_state();
   data.initial_bytes = payload::encode(data.initial);
 }
 
 void close_recording(ReplayData& data, std::uint64_t at, const Animat& animat) {
   if (at == 0 || (!data.checkpoints.empty() && data.checkpoints.back().at == at)) return;
-  data.checkpoints.emplace_back(at, animat.snapshot());
+  data.checkpoints.emplace_back(at, animat.copy_state());
 }
 
 std::string check_event(const ReplayData& data, std::size_t index, const Animat& animat,
@@ -307,7 +307,7 @@ std::string check_event(const ReplayData& data, const ReplayEvent& e, std::size_
                                    [](const SeekPoint& c, std::uint64_t k) { return c.at < k; });
   if (it == data.checkpoints.end() || it->at != at) return "";
   const AnimatState& recorded = it->state;
-  const AnimatState now = animat.snapshot();
+  const AnimatView now = animat.snapshot();
   if (hash_fields(now.agent) != hash_fields(recorded.agent)) return "the agent";
   if (now.world != recorded.world) return "the world";
   if (hash_fields(now) != hash_fields(recorded)) return "the trial protocol";

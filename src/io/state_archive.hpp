@@ -17,7 +17,6 @@
 #include <cereal/archives/portable_binary.hpp>
 #include <cereal/cereal.hpp>
 
-#include "core/agent_state.hpp"
 #include "run/animat.hpp"
 
 namespace srse {
@@ -254,13 +253,13 @@ void load(A& ar, T& value, std::uint32_t version) {
     throw FormatError(std::string("payload: ") + what + " state version " + std::to_string(version) +
                       " is newer than this srse (reads " + std::to_string(current) + ")");
   if (version == 0) throw FormatError(std::string("payload: ") + what + " state version 0");
-  for_each_saved_field(value, state_archive::FieldLoader<A>{ar, version});
-  if constexpr (ChecksLoaded<T>) {
-    try {
-      loaded(value);
-    } catch (const std::invalid_argument& e) {
-      throw FormatError(std::string("payload: ") + e.what());
-    }
+  // A value a field cannot hold (a setter's refusal) or fields that do not fit together
+  // (loaded()) are bad content, like a malformed archive.
+  try {
+    for_each_saved_field(value, state_archive::FieldLoader<A>{ar, version});
+    if constexpr (ChecksLoaded<T>) loaded(value);
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(std::string("payload: ") + e.what());
   }
 }
 
@@ -273,8 +272,8 @@ CEREAL_CLASS_VERSION(srse::BehaviourRule, 1)
 CEREAL_CLASS_VERSION(srse::Corroboration, 1)
 CEREAL_CLASS_VERSION(srse::DynamicPolicyMap::Node, 1)
 CEREAL_CLASS_VERSION(srse::TraceEntry, 1)
-CEREAL_CLASS_VERSION(srse::DynamicPolicyMap::Snapshot, 2)
-CEREAL_CLASS_VERSION(srse::AgentState, 3)
+CEREAL_CLASS_VERSION(srse::DynamicPolicyMap, 2)
+CEREAL_CLASS_VERSION(srse::Agent, 3)
 CEREAL_CLASS_VERSION(srse::TemporalToken, 1)
 CEREAL_CLASS_VERSION(srse::Candidate, 1)
 CEREAL_CLASS_VERSION(srse::Study, 1)
@@ -282,3 +281,4 @@ CEREAL_CLASS_VERSION(srse::Removal, 1)
 CEREAL_CLASS_VERSION(srse::TrialSpec, 1)
 CEREAL_CLASS_VERSION(srse::TrialResult, 2)
 CEREAL_CLASS_VERSION(srse::AnimatState, 1)
+CEREAL_CLASS_VERSION(srse::AnimatView, 1)

@@ -179,21 +179,16 @@ TrialResult Animat::run_trial(const TrialSpec& spec,
   return end_trial();
 }
 
-AnimatState Animat::snapshot() const {
-  AnimatState s;
-  s.agent = agent_.snapshot();
-  s.world = world_->save();
-  s.seed = seed_;
-  s.trials_done = trials_done_;
-  s.in_trial = in_trial_;
-  s.spec = spec_;
-  s.protocol_goal = protocol_goal_;
-  s.current = current_;
-  return s;
+AnimatView Animat::snapshot() const {
+  return AnimatView{agent_, world_->save(), seed_, trials_done_, in_trial_, spec_, protocol_goal_, current_};
+}
+
+AnimatState Animat::copy_state() const {
+  return AnimatState{agent_, world_->save(), seed_, trials_done_, in_trial_, spec_, protocol_goal_, current_};
 }
 
 void Animat::restore(const AnimatState& s) {
-  Agent agent = Agent::from_state(s.agent);
+  Agent agent = s.agent;  // checked when it was loaded (core/agent_restore.cpp)
   if (agent.response_count() != world_->info().responses.size())
     throw std::invalid_argument("the saved agent has " + std::to_string(agent.response_count()) +
                                 " responses, the world " +

@@ -26,7 +26,6 @@
 #include <vector>
 
 #include "core/agent.hpp"
-#include "core/agent_state.hpp"
 #include "run/phase.hpp"
 #include "srse/world.hpp"
 
@@ -67,8 +66,11 @@ SRSE_FIELDS(TrialResult, "trial result") {
 }
 
 /// The complete state of an Animat: its agent, its world's saved bytes and the protocol's.
-struct AnimatState {
-  AgentState agent;
+/// AnimatState holds its agent (a state read back, or a stored copy); AnimatView refers to a
+/// running animat's (Animat::snapshot(), which copies nothing of the agent).
+template <class AgentField>
+struct BasicAnimatState {
+  AgentField agent;
   std::vector<std::uint8_t> world;
   std::uint64_t seed = 0;
   std::uint64_t trials_done = 0;
@@ -77,10 +79,21 @@ struct AnimatState {
   SignId protocol_goal = kNone;
   TrialResult current;
 };
+using AnimatState = BasicAnimatState<Agent>;
+using AnimatView = BasicAnimatState<const Agent&>;
+
+template <class T>
+struct IsAnimatState : std::false_type {};
+template <class A>
+struct IsAnimatState<BasicAnimatState<A>> : std::true_type {};
 
 /// The animat's field list (core/fields.hpp): Animat::state_hash hashes it and checkpoints save
 /// it; the world is its saved bytes.
-SRSE_FIELDS(AnimatState, "animat") {
+template <class A>
+constexpr const char* field_list_label(const BasicAnimatState<A>*) { return "animat"; }
+template <class S, class V>
+  requires IsAnimatState<std::remove_const_t<S>>::value
+void for_each_field(S& s, V&& v) {
   v("agent", s.agent), v("world", s.world), v("seed", s.seed), v("trials_done", s.trials_done);
   v("in_trial", s.in_trial), v("spec", s.spec), v("protocol_goal", s.protocol_goal);
   v("current", s.current);
@@ -163,7 +176,11 @@ class Animat {
   /// Combined FNV-1a of the agent, the world and the protocol's counters.
   std::uint64_t state_hash() const;
 
-  AnimatState snapshot() const;
+  /// The animat's state as it stands (its agent referred to, not copied): what state_hash()
+  /// hashes and a checkpoint saves.
+  AnimatView snapshot() const;
+  /// A copy of the state (a replay's stored states).
+  AnimatState copy_state() const;
   /// Replaces this animat's whole state (agent, world, protocol) with `state`; with phases, the
   /// world is first made anew for the state's world_trial() when its parameters are another
   /// phase's. Everything is checked first: on any error (std::invalid_argument, or the world's

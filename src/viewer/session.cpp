@@ -124,7 +124,7 @@ bool Session::apply_or_stop(const ReplayEvent& e) {
 
 void Session::keep_state(std::size_t cursor) {
   if (!RecentStates::wanted(position_, cursor) || recent_.holds(position_)) return;
-  recent_.keep(position_, animat_->snapshot());
+  recent_.keep(position_, animat_->copy_state());
   recent_.prune(cursor);
 }
 
@@ -336,15 +336,15 @@ bool Session::seek_step(Step step, std::size_t max_events) {
     std::size_t at = 0;
     const AnimatState* from = &data_.initial;
     for (const SeekPoint& c : data_.checkpoints)
-      if (c.state.agent.step < want) at = c.at, from = &c.state;
+      if (c.state.agent.step() < want) at = c.at, from = &c.state;
     for (const auto& [kept, state] : recent_.states())
-      if (kept > at && kept <= position_ && state.agent.step < want) at = kept, from = &state;
+      if (kept > at && kept <= position_ && state.agent.step() < want) at = kept, from = &state;
     animat_->restore(*from);
     position_ = at;
     last_ = {};
     satisfied_.clear();
-    if (at == 0 && data_.initial.agent.step >= want) {
-      message_ = "the timeline begins at " + step_of(data_.initial.agent.step);
+    if (at == 0 && data_.initial.agent.step() >= want) {
+      message_ = "the timeline begins at " + step_of(data_.initial.agent.step());
       return true;
     }
   }
@@ -389,15 +389,15 @@ std::string Session::origin() const {
     // A recording begins where its run began recording: at the start, or after the trials run
     // before --record-from-trial, whose events it does not hold.
     const std::string events = " (" + number(size()) + " event" + (size() == 1 ? "" : "s") + ")";
-    if (s.agent.step == 0) return file + ": recorded from the start of its run" + events;
+    if (s.agent.step() == 0) return file + ": recorded from the start of its run" + events;
     if (s.in_trial)
-      return file + ": recorded from " + step_of(s.agent.step) + ", in trial " + number(s.trials_done + 1) + events;
-    return file + ": recorded from " + step_of(s.agent.step) + ", after " + number(s.trials_done) +
+      return file + ": recorded from " + step_of(s.agent.step()) + ", in trial " + number(s.trials_done + 1) + events;
+    return file + ": recorded from " + step_of(s.agent.step()) + ", after " + number(s.trials_done) +
            " unrecorded trial" + (s.trials_done == 1 ? "" : "s") + events;
   }
   std::string where = s.in_trial ? "in trial " + number(s.trials_done + 1) : "after trial " + number(s.trials_done);
-  if (s.agent.step == 0) where = "at the start";
-  return file + ": checkpoint of a run of seed " + number(s.seed) + ", " + where + " (" + step_of(s.agent.step) +
+  if (s.agent.step() == 0) where = "at the start";
+  return file + ": checkpoint of a run of seed " + number(s.seed) + ", " + where + " (" + step_of(s.agent.step()) +
          "); live from there";
 }
 

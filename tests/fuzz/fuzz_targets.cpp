@@ -7,7 +7,8 @@
 //   FUZZ_CHECKPOINT_PAYLOAD  the input is a raw checkpoint payload; it is framed with valid
 //                            checksums (a header for worlds/latent-33-v1.maze with the version of
 //                            the grid-maze plugin that is loaded) and then decoded and restored, so
-//                            hostile content reaches the Cereal layer, Agent::from_state and
+//                            hostile content reaches the Cereal layer, the agent's checks as it is
+//                            loaded (Agent::restore_loaded) and
 //                            Animat::restore.
 //   FUZZ_MAZE                the input is the text of a .maze file: srse::parse_grid_file (the
 //                            SDK's reader, as grid-maze and ir-robot call it).
