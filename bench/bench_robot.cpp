@@ -70,7 +70,9 @@ void BM_RobotResponse_Noise(benchmark::State& state) {
 BENCHMARK(BM_RobotResponse_Noise);
 
 void BM_RobotAnimatStep(benchmark::State& state) {
-  Animat animat(robot(), Params{}, 1);
+  Params unmanaged;  // the model without hypothesis management, as these figures have always been
+  unmanaged.differentiation = false;
+  Animat animat(robot(), unmanaged, 1);
   TrialSpec spec;
   spec.max_steps = 5000;
   std::uint64_t ticks = 0;
@@ -98,6 +100,7 @@ void BM_RobotLatentLearning(benchmark::State& state) {
   c.animats = 100;
   c.trials = 20;
   c.jobs = 2;
+  c.params.differentiation = false;
   double steps = 0;
   for (auto _ : state) {
     const ExperimentResult r = run_experiment(c);

@@ -116,8 +116,16 @@ void run_animat_steps(benchmark::State& state, Animat& animat, const TrialSpec& 
   state.counters["dpm_builds_per_step"] = static_cast<double>(builds) / steps;
 }
 
+// The model without hypothesis management (Params' default is on; bench_management.cpp
+// measures what management costs), as these figures have always been.
+Params unmanaged() {
+  Params p;
+  p.differentiation = false;
+  return p;
+}
+
 void BM_SrseStep_Exploring(benchmark::State& state) {
-  Animat animat(WorldSource::open(latent_maze())->create(kSeed), Params{}, kSeed);
+  Animat animat(WorldSource::open(latent_maze())->create(kSeed), unmanaged(), kSeed);
   TrialSpec spec;
   spec.max_steps = 5000;
   run_animat_steps(state, animat, spec);
@@ -127,7 +135,7 @@ BENCHMARK(BM_SrseStep_Exploring);
 void BM_SrseStep_Valenced(benchmark::State& state) {
   // The latent-learning protocol: 10 exploratory trials (not timed) teach the maze, then every
   // trial is rewarded and mostly valenced.
-  Animat animat(WorldSource::open(latent_maze())->create(kSeed), Params{}, kSeed);
+  Animat animat(WorldSource::open(latent_maze())->create(kSeed), unmanaged(), kSeed);
   TrialSpec spec;
   spec.max_steps = 5000;
   for (int t = 0; t < 10; ++t) animat.run_trial(spec);
@@ -258,7 +266,7 @@ std::unique_ptr<GridFixture> make_grid_fixture(const GridSpec& spec) {
   const std::uint32_t cells = f->cells();
 
   // λ = 0: no hypothesis is created while stepping, so H stays what the argument says.
-  Params params;
+  Params params = unmanaged();
   params.lambda = 0.0;
   params.beta = kGridBeta;
   f->agent = std::make_unique<Agent>(params, std::vector<double>(kResponses, 1.0), kSeed);

@@ -104,6 +104,7 @@ unit_tests = {
   'checkpoint' : ['quick', 60, worlds],
   'replay' : ['quick', 60, worlds + [srse_exe]],
   'fields' : ['quick', 30, worlds],
+  'params' : ['quick', 30, [srse_exe]],
   'hypothesis_store' : ['quick', 30, []],
   'management' : ['quick', 30, []],
   'differentiation' : ['slow', 900, worlds],

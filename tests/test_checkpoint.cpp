@@ -320,8 +320,8 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
     CHECK(rejection(reframed(before)) ==
           "version: checkpoint format version " + std::to_string(old) + ", this srse reads " +
               std::to_string(kFormatVersion) +
-              ": resume it with the srse that wrote it, or run it again with --differentiation "
-              "off (the same run without aliasing)");
+              ": resume it with the srse that wrote it, or run it again (srse-files(5), format "
+              "version: the same run)");
   }
 
   FrameHeader other = h;

@@ -42,6 +42,7 @@ ExperimentConfig latent_config(std::vector<AgentKind> agents, unsigned jobs = 2)
   c.animats = 100;
   c.trials = 14;
   c.jobs = jobs;
+  c.params.differentiation = false;  // the model of paper §2.1-2.2 (test_differentiation: on)
   return c;
 }
 
@@ -184,6 +185,7 @@ TEST_CASE("VLPB: pre-biased animats reach the goal in fewer steps over the early
   ExperimentConfig c;
   c.name = "vlpb";
   c.world_file = test::latent_maze().string();
+  c.params.differentiation = false;
   c.groups = vlpb_groups();
   c.animats = 100;
   c.trials = 10;
@@ -698,6 +700,7 @@ ExperimentConfig fourteen_unit_config(const char* world) {
   ExperimentConfig c;
   c.name = "tolman-honzik";
   c.world_file = (test::source_dir() / "worlds" / world).string();
+  c.params.differentiation = false;
   c.agents = {AgentKind::kSrse, AgentKind::kQ};
   c.groups = tolman_honzik_groups(11);
   c.errors_per_day = true;

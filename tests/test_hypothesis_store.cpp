@@ -123,6 +123,7 @@ TEST_CASE("store: a location taken before an insertion is relocated, never misre
 TEST_CASE("agent: a prediction pending while a hypothesis is inserted before it validates it") {
   Params p;
   p.lambda = 0.0;
+  p.differentiation = false;  // (a trace of 3 is too short to study delay 2)
   p.trace_length = 3;
   p.creation_delays = {1, 2};
   Agent a(p, {1.0}, 5);

@@ -22,6 +22,7 @@ ExperimentConfig robot_latent_config(std::string plugin) {
   c.animats = 100;
   c.trials = 14;
   c.jobs = 2;
+  c.params.differentiation = false;  // the model of paper §2.1-2.2, as doc/reproduction.md's robot tables
   return c;
 }
 

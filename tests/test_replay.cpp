@@ -300,8 +300,7 @@ TEST_CASE("a replay of an older format is refused by name: re-record it") {
     CHECK_THROWS_WITH(decode_replay(encode_frame(h, payload)),
                       "version: replay format version " + std::to_string(old) + ", this srse reads " +
                           std::to_string(kFormatVersion) +
-                          ": re-record it with srse run ... --record --differentiation off (the "
-                          "same run without aliasing)");
+                          ": re-record it (srse-files(5), format version: the same run)");
   }
 }
 

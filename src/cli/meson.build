@@ -10,3 +10,10 @@ srse_exe = executable('srse',
   ],
   dependencies : [check_dep, run_dep, io_dep, viewer_dep, boost_po_dep, cereal_dep, json_dep],
   install : true)
+
+# Rewrites srse-model(7)'s PARAMETERS entries from the parameter table (src/core/params.hpp):
+# `ninja -C build update-man-parameters`; tests/test_params.cpp fails while they differ.
+update_man_parameters = executable('update-man-parameters', 'update_man_parameters.cpp',
+  include_directories : public_inc, dependencies : [core_dep])
+run_target('update-man-parameters', command : [update_man_parameters,
+  meson.project_source_root() / 'man' / 'srse-model.7'])

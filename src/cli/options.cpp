@@ -1,4 +1,6 @@
 #include <iostream>
+#include <string>
+#include <type_traits>
 
 #include "cli/command.hpp"
 
@@ -12,54 +14,45 @@ po::options_description command_options(const char* title) {
   return o;
 }
 
+namespace {
+// One row of the parameter table (core/params.hpp) as its option.
+template <class T>
+void add_model_option(po::options_description& o, Params& p, const Param<T>& row) {
+  const std::string name = row.option_name();
+  T& field = p.*row.member;
+  if constexpr (std::is_same_v<T, bool>) {
+    if (row.kind == OptionKind::kFlag) {
+      o.add_options()(name.c_str(), po::bool_switch(&field), row.help);
+    } else if (row.kind == OptionKind::kOnOff) {
+      o.add_options()(name.c_str(),
+                      po::value<std::string>()
+                          ->default_value(param_default_text(row))
+                          ->notifier([&field, name](const std::string& v) {
+                            if (v != "on" && v != "off")
+                              throw UsageError("--" + name + ": expected on or off, got '" + v + "'");
+                            field = v == "on";
+                          }),
+                      row.help);
+    }
+  } else if (row.kind == OptionKind::kEnables) {
+    bool& enabled = p.*row.enables;
+    o.add_options()(name.c_str(), po::value(&field)->notifier([&enabled](const T&) { enabled = true; }),
+                    row.help);
+  } else if constexpr (IsVector<T>::value) {
+    o.add_options()(name.c_str(), po::value(&field)->multitoken()->default_value(row.fallback, param_default_text(row)),
+                    row.help);
+  } else {
+    o.add_options()(name.c_str(), po::value(&field)->default_value(row.fallback, param_default_text(row)),
+                    row.help);
+  }
+}
+}  // namespace
+
 po::options_description model_options(Params& p) {
   po::options_description o("Model options (srse-model(7))");
-  o.add_options()
-    ("alpha", po::value(&p.alpha)->default_value(p.alpha, "0.5"), "reinforcement rate α (eqn 2a)")
-    ("beta", po::value(&p.beta)->default_value(p.beta, "0.2"), "extinction rate β (eqn 2b)")
-    ("lambda", po::value(&p.lambda)->default_value(p.lambda, "0.25"),
-     "learning probability rate λ")
-    ("cm-initial", po::value(&p.cm_initial)->default_value(p.cm_initial, "0.5"),
-     "Cm of a new hypothesis")
-    ("trace-length", po::value(&p.trace_length)->default_value(p.trace_length),
-     "steps kept in the traces")
-    ("creation-delays", po::value(&p.creation_delays)->multitoken()->default_value(
-                            p.creation_delays, "1"),
-     "delays t tried when creating a hypothesis")
-    ("dpm-epsilon", po::value(&p.dpm_rebuild_epsilon)->default_value(p.dpm_rebuild_epsilon),
-     "rebuild the DPM when an arc's Ce changed by more than this")
-    ("dpm-budget", po::value(&p.dpm_budget)->default_value(p.dpm_budget),
-     "arcs the DPM examines per cycle while under construction (0: unlimited)")
-    ("vlpb", po::bool_switch(&p.vlpb), "enable valence level pre-bias (paper §4)")
-    ("vlpb-gain", po::value(&p.vlpb_gain)->default_value(p.vlpb_gain, "0.5"), "VLPB gain")
-    ("reward-alpha", po::value(&p.reward_alpha)->notifier([&p](double) { p.reward_boost = true; }),
-     "enable reward-boosted α with this value at a rewarded goal")
-    ("goal-priority", po::value(&p.goal_priority)->default_value(p.goal_priority),
-     "priority of the goal the trial protocol asserts")
-    // The CLI's default is on; the core's (Params::differentiation) stays off, so that an
-    // agent built without the CLI, a saved state and its hash are as before management.
-    ("differentiation",
-     po::value<std::string>()
-         ->default_value("on")
-         ->notifier([&p](const std::string& v) {
-           if (v != "on" && v != "off")
-             throw UsageError("--differentiation: expected on or off, got '" + v + "'");
-           p.differentiation = v == "on";
-         }),
-     "judge hypotheses: discard those at chance, differentiate partial ones (on|off)")
-    ("max-hypotheses", po::value(&p.max_hypotheses)->default_value(p.max_hypotheses),
-     "the most live hypotheses, evicting the lowest-ranked past it (0: no cap)")
-    ("min-evidence", po::value(&p.min_evidence)->default_value(p.min_evidence),
-     "predictions a hypothesis makes before it is judged")
-    ("reliable-rate", po::value(&p.reliable_rate)->default_value(p.reliable_rate, "0.9"),
-     "success rate from which a judged hypothesis is reliable")
-    ("chance-margin", po::value(&p.chance_margin)->default_value(p.chance_margin, "0"),
-     "a success rate at most chance plus this is at chance")
-    ("differentiation-depth",
-     po::value(&p.differentiation_depth)->default_value(p.differentiation_depth),
-     "steps back a temporal token may look")
-    ("max-sign-items", po::value(&p.max_sign_items)->default_value(p.max_sign_items),
-     "the most tokens in a sign made by differentiation");
+  for_each_param([&](const auto& row) {
+    if (row.kind != OptionKind::kNone) add_model_option(o, p, row);
+  });
   return o;
 }
 

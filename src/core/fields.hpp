@@ -142,7 +142,7 @@ namespace detail {
 // Every field of x, parts expanded in place, each as fn(name, field, Since).
 template <class T, class Fn>
 void walk_flat(T& x, Fn& fn) {
-  for_each_field(x, [&fn](const char* name, auto&& f, auto... extra) {
+  for_each_field(x, [&fn](const char* name, auto&& f, const auto&... extra) {
     using F = std::remove_reference_t<decltype(f)>;
     using Plain = std::remove_cv_t<F>;
     if constexpr (IsPart<Plain>::value) {
@@ -153,9 +153,13 @@ void walk_flat(T& x, Fn& fn) {
       fn(name, f, Since<Plain>{static_cast<std::uint32_t>(extra)...});
     } else {
       static_assert(sizeof...(extra) == 2, "a field is v(name, field[, since[, before]])");
-      const auto [version, before] = std::tuple(extra...);
-      const Plain value = static_cast<Plain>(before);
-      fn(name, f, Since<Plain>{static_cast<std::uint32_t>(version), &value});
+      const auto& [version, before] = std::forward_as_tuple(extra...);
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(before)>, Plain>) {
+        fn(name, f, Since<Plain>{static_cast<std::uint32_t>(version), &before});
+      } else {
+        const Plain value = static_cast<Plain>(before);
+        fn(name, f, Since<Plain>{static_cast<std::uint32_t>(version), &value});
+      }
     }
   });
 }

@@ -1,47 +1,42 @@
 #include "core/params.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 namespace srse {
 
-namespace {
-bool unit_interval(double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; }
-}  // namespace
+Params::Params() {
+  for_each_param([this](const auto& p) { this->*p.member = p.fallback; });
+}
 
-std::string Params::validate() const {
-  if (!unit_interval(alpha)) return "alpha: must be in [0, 1]";
-  if (!unit_interval(beta)) return "beta: must be in [0, 1]";
-  if (!unit_interval(lambda)) return "lambda: must be in [0, 1]";
-  if (!unit_interval(cm_initial) || cm_initial == 0.0) return "cm-initial: must be in (0, 1]";
-  if (trace_length < 1 || trace_length > 64) return "trace-length: must be in 1..64";
-  if (creation_delays.empty()) return "creation-delays: at least one delay is needed";
-  for (std::size_t i = 0; i < creation_delays.size(); ++i) {
-    const auto t = creation_delays[i];
-    if (t < 1 || t > trace_length) return "creation-delays: each delay must be in 1..trace-length";
-    for (std::size_t j = 0; j < i; ++j)
-      if (creation_delays[j] == t) return "creation-delays: a delay is given twice";
+std::string param_number(double x) {
+  if (x == std::floor(x) && std::fabs(x) < 1e18) return std::to_string(static_cast<long long>(x));
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, x).ptr;
+  return std::string(buf, end);
+}
+
+bool ParamRange::contains(double x) const {
+  switch (kind) {
+    case Kind::kNone: return true;
+    case Kind::kFinite: return std::isfinite(x);
+    case Kind::kAtLeast: return std::isfinite(x) && x >= low;
+    case Kind::kInterval: return std::isfinite(x) && (above ? x > low : x >= low) && x <= high;
   }
-  if (!std::isfinite(dpm_rebuild_epsilon) || dpm_rebuild_epsilon < 0.0)
-    return "dpm-epsilon: must be >= 0";
-  if (dpm_budget > kMaxDpmBudget) return "dpm-budget: must be in 0..1000000000000";
-  if (!unit_interval(vlpb_gain)) return "vlpb-gain: must be in [0, 1]";
-  if (!unit_interval(reward_alpha)) return "reward-alpha: must be in [0, 1]";
-  if (!std::isfinite(goal_priority)) return "goal-priority: must be finite";
-  if (min_evidence < 1 || min_evidence > 1'000'000) return "min-evidence: must be in 1..1000000";
-  if (!unit_interval(reliable_rate) || reliable_rate == 0.0) return "reliable-rate: must be in (0, 1]";
-  if (!unit_interval(chance_margin)) return "chance-margin: must be in [0, 1]";
-  std::uint32_t longest = 0;
-  for (auto t : creation_delays) longest = std::max(longest, t);
-  // The trace must still hold the step before an activation when its prediction falls due.
-  if (differentiation_depth < 1) return "differentiation-depth: must be at least 1";
-  if (differentiation && differentiation_depth + longest > trace_length)
-    return "differentiation-depth: " + std::to_string(differentiation_depth) +
-           " steps before a creation delay of " + std::to_string(longest) + " need trace-length " +
-           std::to_string(differentiation_depth + longest) + " or more (give --trace-length, a smaller " +
-           "--differentiation-depth, or --differentiation off)";
-  if (max_sign_items < 1 || max_sign_items > 64) return "max-sign-items: must be in 1..64";
-  if (max_hypotheses > kMaxHypothesisCap) return "max-hypotheses: must be in 0..4000000000";
+  return false;
+}
+
+std::string ParamRange::requirement(bool integer) const {
+  switch (kind) {
+    case Kind::kNone: return {};
+    case Kind::kFinite: return "must be finite";
+    case Kind::kAtLeast: return (integer ? "must be at least " : "must be >= ") + param_number(low);
+    case Kind::kInterval:
+      if (integer) return "must be in " + param_number(low) + ".." + param_number(high);
+      return std::string("must be in ") + (above ? "(" : "[") + param_number(low) + ", " +
+             param_number(high) + "]";
+  }
   return {};
 }
 
@@ -52,6 +47,57 @@ std::string Params::change_problem(const Params& next) const {
   if (next.max_hypotheses != max_hypotheses) return fixed("max-hypotheses");
   if (next.dpm_budget != dpm_budget) return fixed("dpm-budget");
   return {};
+}
+
+std::string ParamRange::text() const {
+  switch (kind) {
+    case Kind::kNone: return {};
+    case Kind::kFinite: return "any finite number";
+    case Kind::kAtLeast: return "at least " + param_number(low);
+    case Kind::kInterval:
+      return (above ? "above " : "") + param_number(low) + " to " + param_number(high);
+  }
+  return {};
+}
+
+std::string check_creation_delays(const Params& p) {
+  const auto& delays = p.creation_delays;
+  if (delays.empty()) return "at least one delay is needed";
+  for (std::size_t i = 0; i < delays.size(); ++i) {
+    const auto t = delays[i];
+    if (t < 1 || t > p.trace_length) return "each delay must be in 1..trace-length";
+    for (std::size_t j = 0; j < i; ++j)
+      if (delays[j] == t) return "a delay is given twice";
+  }
+  return {};
+}
+
+// The trace must still hold the step before an activation when its prediction falls due.
+std::string check_differentiation_depth(const Params& p) {
+  if (p.differentiation_depth < 1) return "must be at least 1";
+  std::uint32_t longest = 0;
+  for (auto t : p.creation_delays) longest = std::max(longest, t);
+  if (p.differentiation && p.differentiation_depth + longest > p.trace_length)
+    return std::to_string(p.differentiation_depth) + " steps before a creation delay of " +
+           std::to_string(longest) + " need trace-length " +
+           std::to_string(p.differentiation_depth + longest) + " or more (give --trace-length, a smaller " +
+           "--differentiation-depth, or --differentiation off)";
+  return {};
+}
+
+std::string Params::validate() const {
+  std::string why;
+  for_each_param([&](const auto& p) {
+    if (!why.empty()) return;
+    using T = std::remove_cvref_t<decltype(this->*p.member)>;
+    if (p.check != nullptr) {
+      if (std::string bad = p.check(*this); !bad.empty()) why = p.option_name() + ": " + bad;
+    } else if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      if (!p.range.contains(static_cast<double>(this->*p.member)))
+        why = p.option_name() + ": " + p.range.requirement(std::is_integral_v<T>);
+    }
+  });
+  return why;
 }
 
 }  // namespace srse

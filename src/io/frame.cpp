@@ -124,21 +124,17 @@ FrameHeader decode_header(std::string_view image, std::string_view magic) {
     throw FormatError("version: format version " + std::to_string(h.format_version) +
                       " is newer than this srse (reads " + std::to_string(kFormatVersion) + ")");
   if (h.format_version == 0) throw FormatError("version: format version 0 is not valid");
-  // Format 4 added hypothesis management to the saved state and made it srse run's default;
+  // Format 4 added hypothesis management to the saved state and made it the model's default;
   // format 3 changed a replay's payload (marks per event, budgeted seek points) and format 2
-  // what its hashes cover. An older file of either kind is refused: a run made before
-  // management is the same run with --differentiation off (where signs do not alias places of
-  // different available responses: valenced choices now respect the mask), so that is the
-  // remedy named.
+  // what its hashes cover. An older file of either kind is refused; srse-files(5) says which
+  // options give the same run again.
   if (h.format_version < kFormatVersion)
     throw FormatError("version: " + std::string(magic == kReplayMagic ? "replay" : "checkpoint") +
                       " format version " + std::to_string(h.format_version) + ", this srse reads " +
                       std::to_string(kFormatVersion) +
-                      (magic == kReplayMagic
-                           ? ": re-record it with srse run ... --record --differentiation off "
-                             "(the same run without aliasing)"
-                           : ": resume it with the srse that wrote it, or run it again with "
-                             "--differentiation off (the same run without aliasing)"));
+                      (magic == kReplayMagic ? ": re-record it (srse-files(5), format version: the same run)"
+                                             : ": resume it with the srse that wrote it, or run it again "
+                                               "(srse-files(5), format version: the same run)"));
   h.header_length = static_cast<std::uint32_t>(r.get(4, "header length"));
   if (h.header_length < kMinHeader || h.header_length > kMaxHeader)
     throw FormatError("header: header length " + std::to_string(h.header_length) + " is impossible");
