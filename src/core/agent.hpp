@@ -309,7 +309,7 @@ class Agent {
   bool dpm_dirty_ = true;
   SignId dpm_goal_ = kNone;            // the top goal the DPM was built for
   std::vector<std::vector<Due>> due_;  // pending predictions, ring by due step
-  std::vector<std::pair<Step, HypothesisId>> loading_pending_;  // a saved state's, until restored
+  LoadingSlot<std::vector<std::pair<Step, HypothesisId>>> loading_pending_;  // a saved state's
   std::vector<std::uint32_t> best_level_;       // per sign (VLPB)
   // per sign: last step it was predicted for + 1 (a record for inspection; whether s2 was
   // expected is judged per delay, from due_now_)
@@ -355,7 +355,7 @@ SRSE_FIELDS(Agent, "agent") {
   v("signs", part(s.signs_)), v("hypotheses", part(s.store_)), v("goals", part(s.goals_));
   v("rules", s.rules_), v("trace", part(s.trace_)), v("dpm", s.dpm_);
   v("dpm_dirty", s.dpm_dirty_), v("dpm_goal", s.dpm_goal_);
-  v("pending", saved(s.pending_predictions(), s.loading_pending_));
+  v("pending", saved(s.pending_predictions(), s.loading_pending_.get()));
   v("best_level", s.best_level_), v("predicted_at", s.predicted_at_), v("active_at", s.active_at_);
   v("step", s.step_), v("in_step", s.in_step_);
   v("tokens_now", s.tokens_), v("active", s.active_), v("novel", s.novel_);

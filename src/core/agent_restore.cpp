@@ -44,8 +44,7 @@ void Agent::restore_loaded() {
 // The predictions awaiting validation go back to the ring of the saved trace length.
 void Agent::restore_pending() {
   due_.assign(params_.trace_length + 1, {});
-  const std::vector<std::pair<Step, HypothesisId>> pending = std::move(loading_pending_);
-  loading_pending_.clear();
+  const std::vector<std::pair<Step, HypothesisId>> pending = loading_pending_.take();
   Step last_due = step_;
   for (const auto& [due, h] : pending) {
     if (due < last_due || due >= step_ + due_.size()) bad("pending prediction due out of range");

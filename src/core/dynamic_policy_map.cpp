@@ -485,9 +485,7 @@ DynamicPolicyMap::Snapshot DynamicPolicyMap::snapshot() const {
 
 void DynamicPolicyMap::restore_loaded(const HypothesisStore& store,
                                       const std::vector<double>& response_cost, std::size_t sign_count) {
-  const Snapshot loaded = std::move(loading_);
-  loading_ = Snapshot{};
-  restore(loaded, store, response_cost, sign_count);
+  restore(loading_.take(), store, response_cost, sign_count);
 }
 
 void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -232,7 +233,7 @@ class DynamicPolicyMap {
   std::vector<SignId> scratch_;  // update(): the signs it changed
   std::vector<SignId> lost_, merged_;
   std::vector<HypothesisId> changed_arcs_;
-  Snapshot loading_;  // what a saved state gave, until restore_loaded() (else empty)
+  LoadingSlot<Snapshot> loading_;  // what a saved state gave, until restore_loaded()
 
   // The saved form, without a copy (snapshot() collects the same).
   auto settled_nodes() const {
@@ -271,13 +272,14 @@ SRSE_FIELDS(DynamicPolicyMap::Node, "DPM node") {
 /// A nested class of the agent's saved state (its own class version: the frontier came in 2).
 SRSE_FIELDS(DynamicPolicyMap, "DPM") {
   const bool built = s.built();
-  v("goal", saved(s.goal_, s.loading_.goal));
-  v("settled", saved(s.settled_nodes(), s.loading_.settled));
-  v("arcs", saved(s.examined_arcs(), s.loading_.arcs));
-  v("max_level", saved(built ? s.max_level_ : 0, s.loading_.max_level));
-  v("arcs_examined", saved(std::uint64_t{built ? s.arcs_examined_ : 0}, s.loading_.arcs_examined));
-  v("builds", saved(std::uint64_t{s.builds_}, s.loading_.builds));
-  v("frontier", saved(s.frontier_nodes(), s.loading_.frontier), 2);
+  auto& loading = s.loading_.get();
+  v("goal", saved(s.goal_, loading.goal));
+  v("settled", saved(s.settled_nodes(), loading.settled));
+  v("arcs", saved(s.examined_arcs(), loading.arcs));
+  v("max_level", saved(built ? s.max_level_ : 0, loading.max_level));
+  v("arcs_examined", saved(std::uint64_t{built ? s.arcs_examined_ : 0}, loading.arcs_examined));
+  v("builds", saved(std::uint64_t{s.builds_}, loading.builds));
+  v("frontier", saved(s.frontier_nodes(), loading.frontier), 2);
 }
 
 }  // namespace srse

@@ -19,7 +19,8 @@
 //   - saved(view, into): a field whose saved form is not a member (the store's hypotheses,
 //     assembled from its indices): `view` is what is hashed, saved and shown — a value, or a
 //     sequence(n, each) that yields its n elements without copying the state — and a loaded
-//     value goes `into` a member of the loading form, or to a setter<T>(f).
+//     value goes `into` a member of the component's loading form (a LoadingSlot, below), or
+//     to a setter<T>(f).
 //
 // A field added to a class that files already hold is written v("name", s.name, N), where N is
 // the class's new version (CEREAL_CLASS_VERSION, raised to N in io/state_archive.hpp), or
@@ -38,6 +39,7 @@
 #include <array>
 #include <concepts>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -97,6 +99,41 @@ struct Saved {
 };
 template <class View, class Into>
 Saved<View, Into> saved(View view, Into&& into) { return {std::move(view), std::forward<Into>(into)}; }
+
+/// Where a component keeps what a saved state gave until it is checked (a loading form for
+/// saved(view, into)): made when a state is loaded, else only a null pointer, so that a
+/// component made often (a map set aside at every decision) does not pay for it. A copy is empty.
+template <class T>
+class LoadingSlot {
+ public:
+  LoadingSlot() = default;
+  LoadingSlot(const LoadingSlot&) {}
+  LoadingSlot& operator=(const LoadingSlot&) {
+    value_.reset();
+    return *this;
+  }
+  LoadingSlot(LoadingSlot&&) noexcept = default;
+  LoadingSlot& operator=(LoadingSlot&&) noexcept = default;
+  /// For loading: made on first use.
+  T& get() {
+    if (!value_) value_ = std::make_unique<T>();
+    return *value_;
+  }
+  /// For saving (not read): an empty one.
+  const T& get() const {
+    static const T none{};
+    return value_ ? *value_ : none;
+  }
+  /// What was loaded (an empty T if nothing was), leaving the slot empty.
+  T take() {
+    T v = value_ ? std::move(*value_) : T{};
+    value_.reset();
+    return v;
+  }
+
+ private:
+  std::unique_ptr<T> value_;
+};
 
 template <class T>
 struct IsVector : std::false_type {};

@@ -179,7 +179,7 @@ std::vector<Hypothesis> HypothesisStore::all() const {
 }
 
 void HypothesisStore::restore_loaded(const Limits& limits) {
-  const Loading loaded = std::move(loading_);
+  const Loading loaded = loading_.take();
   *this = HypothesisStore{};
   const auto bad = [](const char* what) { throw std::invalid_argument(what); };
   const std::vector<HypothesisId>& free = loaded.free;

@@ -200,18 +200,20 @@ class HypothesisStore {
   std::vector<std::pair<HypothesisId, HypothesisId>> parents_;  // (id, parent), ids ascending
   std::vector<HypothesisId> free_;     // free ids, descending (the lowest is taken first)
   std::vector<HypothesisId> removed_;  // removed since the last release_removed()
-  // What a saved state gave, until restore_loaded() builds the store from it (else empty).
+  // What a saved state gave, until restore_loaded() builds the store from it.
   struct Loading {
     std::vector<Hypothesis> live;
     std::vector<HypothesisId> free;
-  } loading_;
+  };
+  LoadingSlot<Loading> loading_;
   SRSE_FIELDS_ACCESS(HypothesisStore);
 };
 
 /// Part of the agent's saved state (class versions are the agent's: free ids came in 2).
 SRSE_FIELDS(HypothesisStore, "hypotheses") {
-  v("hypotheses", saved(s.live(), s.loading_.live));
-  v("free_hypotheses", saved(s.gaps(), s.loading_.free), 2);
+  auto& loading = s.loading_.get();
+  v("hypotheses", saved(s.live(), loading.live));
+  v("free_hypotheses", saved(s.gaps(), loading.free), 2);
 }
 
 }  // namespace srse
