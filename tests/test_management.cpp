@@ -385,4 +385,8 @@ TEST_CASE("a loaded state with inconsistent management state is refused") {
                   std::invalid_argument);
   // Unchanged, the same fields load.
   CHECK_NOTHROW(test::tampered<std::vector<Study>>(good, "studies", [](auto&) {}));
+  // The check is for what a loader read: on a running agent it refuses, changing nothing.
+  Agent running = good;
+  CHECK_THROWS_AS(loaded(running), std::logic_error);
+  CHECK(running.state_hash() == good.state_hash());
 }

@@ -230,7 +230,8 @@ class Agent {
   /// Checks an agent whose fields a saved state gave and builds its indices: afterwards it is
   /// identical to the agent the state was saved from (the same state_hash, a bit-identical
   /// continuation). Throws std::invalid_argument, naming what is inconsistent, for a state no
-  /// agent could have had. Called by the loader (core/fields.hpp).
+  /// agent could have had, and std::logic_error for an agent whose fields no loader read.
+  /// Called by the loader (core/fields.hpp).
   friend void loaded(Agent& agent) { agent.restore_loaded(); }
 
  private:

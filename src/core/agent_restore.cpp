@@ -22,6 +22,8 @@ void check_ids(const std::vector<T>& ids, std::size_t limit, const char* what) {
 }  // namespace
 
 void Agent::restore_loaded() {
+  // (On a running agent this would rebuild its store from nothing.)
+  if (!loading_pending_.made()) throw std::logic_error("loaded: the agent was not read from a saved state");
   params_ = checked(params_);
   check_costs(response_cost_);
   const std::uint32_t max_lag = params_.trace_length;

@@ -124,6 +124,8 @@ class LoadingSlot {
     static const T none{};
     return value_ ? *value_ : none;
   }
+  /// Whether a loader has filled it since the last take().
+  bool made() const { return value_ != nullptr; }
   /// What was loaded (an empty T if nothing was), leaving the slot empty.
   T take() {
     T v = value_ ? std::move(*value_) : T{};
