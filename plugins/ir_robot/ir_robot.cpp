@@ -488,10 +488,13 @@ void IrRobotWorld::place(double x, double y, double heading_deg) {
   record_pose();
 }
 
+namespace {
+constexpr int kCellW = 4, kCellH = 2;  // characters a maze cell is drawn in
+}  // namespace
+
 // The map at kCellW x kCellH characters a cell (srse-robot(7), VIEWER), the IR ray endpoints,
 // the robot's heading, and a sensor panel: under the map, or inside the window the viewer shows.
 void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
-  constexpr int kCellW = 4, kCellH = 2;
   const auto to_cx = [&](double x) { return static_cast<int>(std::floor(x / cell_ * kCellW)); };
   const auto to_cy = [&](double y) {
     return static_cast<int>(std::floor((geometry_.height - y) / cell_ * kCellH));
@@ -535,7 +538,10 @@ void IrRobotWorld::render(Canvas& canvas, const Overlay& overlay) const {
   const int octant = static_cast<int>(std::floor(heading_ / 90.0 + 0.5)) % 4;
   const int rx = to_cx(x_), ry = to_cy(y_);
   canvas.put(rx, ry, arrows[octant], CellStyle::kRobot);
+  render_panel(canvas, overlay, rx, ry);
+}
 
+void IrRobotWorld::render_panel(Canvas& canvas, const Overlay& overlay, int rx, int ry) const {
   // The sensor panel, 22 x 6: right under the map, beneath the robot's column; or, when the
   // viewer shows a window of the drawing (Overlay::view_w) that does not hold that place, inside
   // the window, in the corner away from the robot, over the map.

@@ -133,6 +133,8 @@ class IrRobotWorld : public World, public TrueState {
   double cast(int sensor);              // one reading, with noise drawn if noise_ > 0
   double cast_exact(double ox, double oy, double dx, double dy) const;
   void sense_all();
+  // render()'s sensor panel, placed from the robot's cell (rx, ry) of the drawing.
+  void render_panel(Canvas& canvas, const Overlay& overlay, int rx, int ry) const;
   bool wall(int row, int col) const { return !maze_.is_open(row, col); }
   void record_pose();
   void step_tick(double v_cmd, double omega_cmd);
