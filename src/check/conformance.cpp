@@ -1060,88 +1060,89 @@ struct Entry {
 
 std::string declared_choices(const Context& cx);
 
-const std::vector<Entry>& entries() {
-  static const std::vector<Entry> table = {
-      {{"info stable",
-        "info().name is the plugin's name (its file name, '_' read as '-'), info().version the exported "
-        "srse_world_version, there is a token and a response, and info() does not change after reset, act, "
-        "render or load, nor between two worlds made alike"},
-       info_stable},
-      {{"token names unique", "no two tokens have the same name (srse refuses such a world)"}, token_names_unique},
-      {{"end token in range", "info().end_token is an index into info().tokens"}, end_token_in_range},
-      {{"response costs > 0", "every response's cost is finite and greater than 0"}, costs_positive},
-      {{"parameters passed through",
-        "the world is made with the given --param pairs, and refuses an unknown key, alone and before or after "
-        "the given ones, and a given key twice, with a message that names it"},
-       parameters_passed_through},
-      {{"parameters declared",
-        "the parameters the plugin declares (srse_world_parameters) are well formed, every declared choice, "
-        "range end and default is accepted alone, and a value outside each is refused with a message that names it"},
-       parameters_declared},
-      {{"observe sorted/unique/in range",
-        "in 20 random trials of up to 2000 responses, every observation is sorted, without duplicates, below "
-        "the number of tokens, replaces what the vector held, and is the same when asked twice"},
-       observe_valid},
-      {{"end token observed when done", "whenever done() is true, the observation contains info().end_token"},
-       end_observed_when_done},
-      {{"availability mask consistent",
-        "legal_responses() is sorted, without duplicates, in range, replaces what the vector held, is not "
-        "empty while done() is false, is the same when asked twice and in another world loaded with the same "
-        "state; acting on each response it leaves out does not throw and gives a valid observation and mask"},
-       mask_consistent},
-      {{"counters consistent",
-        "counters() names are non-empty, unique, replace what the vector held and are the same in every state "
-        "of 20 random trials; the values are the same when asked twice, in another world loaded with the same "
-        "state, and after reset(seed) in a used world as in a new one"},
-       counters_consistent},
-      {{"geometry consistent",
-        "geometry() is valid (finite, extent and radius >= 0, walls non-empty boxes inside the extent), "
-        "replaces what it was handed and is the same on every call and in another world; in 20 random "
-        "trials poses() replaces the vector, is the same when asked twice, lists nothing without metric "
-        "geometry and otherwise one pose after reset(), at least one after act(), each finite, inside the "
-        "extent and no earlier than the one before in the trial; after load() of a save() it lists the one "
-        "pose the saved world was at"},
-       geometry_consistent},
-      {{"true state consistent",
-        "where the world offers its true state (srse.true-state/1), in 20 random trials key() is not empty, "
-        "replaces what it was handed and is the same when asked twice and in another world loaded with the "
-        "same state; states with one key show one observation, mask, done() and route; route_names() are "
-        "unique, non-empty, the same in every state, and route() indexes them"},
-       true_state_consistent},
-      {{"out-of-range response rejected", "act() of a response the world does not declare throws WorldError"},
-       out_of_range_rejected},
-      {{"reset independence",
-        "reset(seed) gives the same state (hash, bytes, observation, mask, true state) and the same next 300 "
-        "random steps whatever came before: a new world, a used one, reset twice, after load(); and in one world "
-        "through 500 resets among random responses, saves and loads, every reset matches a new world's"},
-       reset_independence},
-      {{"save/load round trip",
-        "at 200 random states, save() loaded into a new, a new and reset, or a used world gives the same hash, "
-        "bytes, observation, mask and done(), and the same next random steps"},
-       save_load_round_trip},
-      {{"bad saved bytes rejected",
-        "load() of no bytes, or of a save() cut short (half, all but the last byte), throws WorldError and "
-        "leaves the state unchanged"},
-       bad_bytes_rejected},
-      {{"concurrent worlds deterministic",
-        "4 worlds with their own seeds give the same sequence of hashes, observations and masks run one after "
-        "another, interleaved on one thread, and on 4 threads at once (each made on its thread)"},
-       concurrent_deterministic},
-      {{"render never throws",
-        "render() does not throw into canvases of 256 x 256 down to 0 x 0, with overlays that name tokens the "
-        "world does not have"},
-       render_never_throws},
-      {{"render independent of canvas size",
-        "a 256 x 256 canvas has exactly one robot cell, every smaller canvas holds the same cells, and 80 x 24 "
-        "is not blank"},
-       render_size_independent},
-      {{"declared choices",
-        "every property above but 'parameters declared' holds again with each choice of each declared parameter "
-        "(the others as given); a combination the world refuses with the given parameters is listed"},
-       declared_choices},
-  };
-  return table;
-}
+// The properties, in the order they are checked and listed (a table, not a function, so that
+// a property is a row).
+const std::vector<Entry> kEntries = {
+    {{"info stable",
+      "info().name is the plugin's name (its file name, '_' read as '-'), info().version the exported "
+      "srse_world_version, there is a token and a response, and info() does not change after reset, act, "
+      "render or load, nor between two worlds made alike"},
+     info_stable},
+    {{"token names unique", "no two tokens have the same name (srse refuses such a world)"}, token_names_unique},
+    {{"end token in range", "info().end_token is an index into info().tokens"}, end_token_in_range},
+    {{"response costs > 0", "every response's cost is finite and greater than 0"}, costs_positive},
+    {{"parameters passed through",
+      "the world is made with the given --param pairs, and refuses an unknown key, alone and before or after "
+      "the given ones, and a given key twice, with a message that names it"},
+     parameters_passed_through},
+    {{"parameters declared",
+      "the parameters the plugin declares (srse_world_parameters) are well formed, every declared choice, "
+      "range end and default is accepted alone, and a value outside each is refused with a message that names it"},
+     parameters_declared},
+    {{"observe sorted/unique/in range",
+      "in 20 random trials of up to 2000 responses, every observation is sorted, without duplicates, below "
+      "the number of tokens, replaces what the vector held, and is the same when asked twice"},
+     observe_valid},
+    {{"end token observed when done", "whenever done() is true, the observation contains info().end_token"},
+     end_observed_when_done},
+    {{"availability mask consistent",
+      "legal_responses() is sorted, without duplicates, in range, replaces what the vector held, is not "
+      "empty while done() is false, is the same when asked twice and in another world loaded with the same "
+      "state; acting on each response it leaves out does not throw and gives a valid observation and mask"},
+     mask_consistent},
+    {{"counters consistent",
+      "counters() names are non-empty, unique, replace what the vector held and are the same in every state "
+      "of 20 random trials; the values are the same when asked twice, in another world loaded with the same "
+      "state, and after reset(seed) in a used world as in a new one"},
+     counters_consistent},
+    {{"geometry consistent",
+      "geometry() is valid (finite, extent and radius >= 0, walls non-empty boxes inside the extent), "
+      "replaces what it was handed and is the same on every call and in another world; in 20 random "
+      "trials poses() replaces the vector, is the same when asked twice, lists nothing without metric "
+      "geometry and otherwise one pose after reset(), at least one after act(), each finite, inside the "
+      "extent and no earlier than the one before in the trial; after load() of a save() it lists the one "
+      "pose the saved world was at"},
+     geometry_consistent},
+    {{"true state consistent",
+      "where the world offers its true state (srse.true-state/1), in 20 random trials key() is not empty, "
+      "replaces what it was handed and is the same when asked twice and in another world loaded with the "
+      "same state; states with one key show one observation, mask, done() and route; route_names() are "
+      "unique, non-empty, the same in every state, and route() indexes them"},
+     true_state_consistent},
+    {{"out-of-range response rejected", "act() of a response the world does not declare throws WorldError"},
+     out_of_range_rejected},
+    {{"reset independence",
+      "reset(seed) gives the same state (hash, bytes, observation, mask, true state) and the same next 300 "
+      "random steps whatever came before: a new world, a used one, reset twice, after load(); and in one world "
+      "through 500 resets among random responses, saves and loads, every reset matches a new world's"},
+     reset_independence},
+    {{"save/load round trip",
+      "at 200 random states, save() loaded into a new, a new and reset, or a used world gives the same hash, "
+      "bytes, observation, mask and done(), and the same next random steps"},
+     save_load_round_trip},
+    {{"bad saved bytes rejected",
+      "load() of no bytes, or of a save() cut short (half, all but the last byte), throws WorldError and "
+      "leaves the state unchanged"},
+     bad_bytes_rejected},
+    {{"concurrent worlds deterministic",
+      "4 worlds with their own seeds give the same sequence of hashes, observations and masks run one after "
+      "another, interleaved on one thread, and on 4 threads at once (each made on its thread)"},
+     concurrent_deterministic},
+    {{"render never throws",
+      "render() does not throw into canvases of 256 x 256 down to 0 x 0, with overlays that name tokens the "
+      "world does not have"},
+     render_never_throws},
+    {{"render independent of canvas size",
+      "a 256 x 256 canvas has exactly one robot cell, every smaller canvas holds the same cells, and 80 x 24 "
+      "is not blank"},
+     render_size_independent},
+    {{"declared choices",
+      "every property above but 'parameters declared' holds again with each choice of each declared parameter "
+      "(the others as given); a combination the world refuses with the given parameters is listed"},
+     declared_choices},
+};
+
+const std::vector<Entry>& entries() { return kEntries; }
 
 std::string declared_choices(const Context& cx) {
   if (!cx.target.each_choice) return "not run (--no-choices)";
