@@ -387,6 +387,6 @@ TEST_CASE("a loaded state with inconsistent management state is refused") {
   CHECK_NOTHROW(test::tampered<std::vector<Study>>(good, "studies", [](auto&) {}));
   // The check is for what a loader read: on a running agent it refuses, changing nothing.
   Agent running = good;
-  CHECK_THROWS_AS(loaded(running), std::logic_error);
+  CHECK_THROWS_WITH(loaded(running), Catch::Matchers::Contains("the agent was not read from a saved state"));
   CHECK(running.state_hash() == good.state_hash());
 }
