@@ -100,6 +100,11 @@ install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze', 'worlds/latent
              'worlds/aliased-corridors.maze',
              'worlds/tolman-honzik-14.tmaze', 'worlds/tolman-honzik-14-aliased.tmaze',
              install_dir : sdk_data_dir / 'worlds')
+# The shipped experiments (srse-protocol(5)): `srse experiment NAME` finds them there, and
+# they name their worlds relative to themselves (../worlds/).
+install_data('experiments/latent-learning.protocol', 'experiments/vlpb.protocol',
+             'experiments/tolman-honzik.protocol', 'experiments/tolman-honzik-detour.protocol',
+             install_dir : sdk_data_dir / 'experiments')
 # The ABI number, read from the header that defines it, so that the .pc can never disagree.
 world_abi = import('fs').read('src/srse/world.hpp').split('inline constexpr std::uint32_t kWorldAbi = ')[1].split(';')[0].strip()
 pkg = import('pkgconfig')

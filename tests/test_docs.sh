@@ -26,7 +26,7 @@ man_version() {  # the version after ".B NAME" (the next "at version N")
   awk -v name="$1" '$0 == ".B " name { on = 1; next } on && match($0, /at version [0-9]+/) {
     print substr($0, RSTART + 11, RLENGTH - 11); exit }' "$src/man/srse-files.5"
 }
-for pair in "agent AgentState" "DPM DynamicPolicyMap::Snapshot" "parameter Params" "trial result TrialResult"; do
+for pair in "agent Agent" "DPM DynamicPolicyMap" "parameter Params" "trial result TrialResult"; do
   name=${pair% *} type=${pair##* }
   want=$(version_of "$type")
   got=$(man_version "$name")

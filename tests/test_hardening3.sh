@@ -238,6 +238,9 @@ item7() {  # the installed srse runs every experiment, and names a directory onc
   for f in "$src"/worlds/*; do
     [ -f "$(dirname "$bin")/../share/srse/worlds/$(basename "$f")" ] || fail "worlds/$(basename "$f") is not installed"
   done
+  for f in "$src"/experiments/*; do
+    [ -f "$(dirname "$bin")/../share/srse/experiments/$(basename "$f")" ] || fail "experiments/$(basename "$f") is not installed"
+  done
   mkdir -p "$tmp/empty"
   # The staged (relocated) install, from a directory without worlds/.
   (cd "$tmp/empty" && SRSE_PLUGIN_PATH=$plugins expect 0 "" -- "$bin" experiment tolman-honzik \
@@ -255,7 +258,7 @@ item7() {  # the installed srse runs every experiment, and names a directory onc
     >"$tmp/out" 2>"$tmp/err" || fail "the installed srse at $prefix: $(cat "$tmp/err")"
   rm "$stage$prefix/share/srse/worlds/tolman-honzik-14.tmaze"
   at_prefix experiment tolman-honzik --no-plot --out "$tmp/th3" >"$tmp/out" 2>"$tmp/err"
-  local line="srse: --world: worlds/tolman-honzik-14.tmaze (the default) is not in the current directory nor in $prefix/share/srse/worlds; give --world FILE"
+  local line="srse: --world: $prefix/share/srse/worlds/tolman-honzik-14.tmaze (the default, $prefix/share/srse/experiments/tolman-honzik.protocol:8) does not exist; give --world FILE"
   [ "$(cat "$tmp/err")" = "$line" ] && ok "the missing default names $prefix/share/srse/worlds once" ||
     fail "the missing default world: '$(cat "$tmp/err")', expected '$line'"
 }

@@ -252,6 +252,10 @@ struct ExperimentCommand final : Command {
     if (!option_given(args, "world")) {
       if (spec.world.empty()) throw ProtocolError(spec.file + ":1: no 'world = FILE' in [experiment], and no --world");
       config_.world_file = (file.parent_path() / spec.world).lexically_normal().string();
+      std::error_code ec;
+      if (!fs::exists(config_.world_file, ec))
+        throw std::runtime_error("--world: " + config_.world_file + " (the default, " + spec.file + ":" +
+                         std::to_string(spec.world_line) + ") does not exist; give --world FILE");
     }
     if (!option_given(args, "plugin")) config_.plugin = spec.plugin;
     config_.world_params = spec.world_params;

@@ -171,6 +171,7 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
       } else if (key == "world") {
         if (value.empty()) throw error("world: must not be empty");
         spec.world = value;
+        spec.world_line = number;
       } else if (key == "plugin") {
         if (value.empty()) throw error("plugin: must not be empty");
         spec.plugin = value;
@@ -265,7 +266,8 @@ std::uint64_t trial_bound(const std::string& text, std::uint32_t trials, std::op
   if ((rest[0] != '+' && rest[0] != '-') || !whole_number(rest.substr(1), offset))
     throw bad("'" + text + "' is not a trial (reward-trial+N or reward-trial-N)");
   if (rest[0] == '+') return *reward_trial + offset;
-  if (offset >= *reward_trial) throw bad("'" + text + "' is before trial 1 (reward-trial is " + std::to_string(*reward_trial) + ")");
+  // reward-trial-N may be 0 as a phase's last trial: the phase is then empty (reward from trial 1).
+  if (offset > *reward_trial) throw bad("'" + text + "' is before trial 0 (reward-trial is " + std::to_string(*reward_trial) + ")");
   return *reward_trial - offset;
 }
 
@@ -354,6 +356,8 @@ static std::vector<Group> protocol_groups_once(const ProtocolSpec& spec, std::ui
       const std::uint64_t first = trial_bound(pp.first, trials, reward_trial, where);
       const std::uint64_t last = trial_bound(pp.last, trials, reward_trial, where);
       const std::string range = "[phase " + std::to_string(first) + ".." + std::to_string(last) + "]";
+      if (first == 0) throw ProtocolError(where + ": " + range + ": trials are numbered from 1");
+      if (last + 1 == first && first == next) continue;  // an empty phase (e.g. 1..reward-trial-1 with reward-trial 1)
       if (first > last) throw ProtocolError(where + ": " + range + ": its first trial is after its last");
       if (first < next) throw ProtocolError(where + ": " + range + ": overlaps the phase before it (trials to " + std::to_string(next - 1) + ")");
       if (first > next) throw ProtocolError(where + ": " + range + ": trial " + std::to_string(next) + " is in no phase");

@@ -64,6 +64,7 @@ struct ProtocolSpec {
   std::vector<std::pair<std::string, std::vector<std::string>>> variants;
   std::vector<ProtocolGroup> groups;
   int reward_trial_line = 0;
+  int world_line = 0;  ///< the line of `world =` (0: none)
 };
 
 /// Parses a protocol file's text (`file` names it in messages). Throws ProtocolError
