@@ -107,6 +107,8 @@ unit_tests = {
   'params' : ['quick', 30, [srse_exe]],
   'hypothesis_store' : ['quick', 30, []],
   'management' : ['quick', 30, []],
+  # perceptual aliasing: the response-conditioned chance rate and the fallback, hand-driven
+  'aliasing' : ['quick', 30, []],
   'differentiation' : ['slow', 900, worlds],
   'inspect' : ['quick', 60, worlds + [srse_exe]],
   'world_file' : ['quick', 30, worlds],

@@ -99,13 +99,16 @@ std::size_t check_every_leaf(const T& base) {
   return leaves;
 }
 
-// A rich agent: hypothesis management and a cap on an aliased world (free ids, temporal
-// tokens, studies, removals), a behaviour rule, stopped in the middle of a rewarded trial.
+// A rich agent: hypothesis management with the response-conditioned rate and a cap on an
+// aliased world (free ids, temporal tokens, studies, removals, response statistics), the
+// fallback on, a behaviour rule, stopped in the middle of a rewarded trial.
 Animat rich_animat() {
   Params p;
   p.differentiation = true;
   p.max_hypotheses = 60;
   p.trace_length = 8;
+  p.chance_rate = ChanceRate::kResponse;
+  p.fallback = true;
   Animat a(WorldSource::open(test::source_dir() / "worlds" / "aliased-corridors.maze")->create(3), p, 3);
   for (int t = 0; t < 12; ++t) a.run_trial(TrialSpec{});
   a.agent().add_behaviour_rule(BehaviourRule{0, 0});
@@ -143,15 +146,17 @@ struct PerturbingLoad {
 TEST_CASE("every field of the plain structs of the saved state is hashed and saved") {
   Params params;
   params.creation_delays = {1, 2};
-  CHECK(check_every_leaf(params) == 21);
+  CHECK(check_every_leaf(params) == 23);
   CHECK(check_every_leaf(Hypothesis{1, 2, 3, 1, 0.5, 4, 2, 9, 0}) == 9);
   CHECK(check_every_leaf(Goal{1, 2.0, 3, true}) == 4);
   CHECK(check_every_leaf(TraceEntry{5, {1, 2}, {3}, 1}) == 6);
   CHECK(check_every_leaf(TemporalToken{3, 1, 2}) == 3);
-  CHECK(check_every_leaf(Study{4, 1, 2, {Candidate{1, 0, 1, 0}}}) == 8);
+  CHECK(check_every_leaf(Study{4, 1, 2, {Candidate{1, 0, 1, 0}}}) == 10);
   CHECK(check_every_leaf(Removal{2, Hypothesis{1, 0, 2}, true}) == 11);
   CHECK(check_every_leaf(Corroboration{1, true, 0.5, 0.75}) == 4);
-  CHECK(check_every_leaf(DynamicPolicyMap::Node{1, 2.0, 3, 4}) == 4);
+  CHECK(check_every_leaf(ValencedAttempt{1, 2, 3, 4}) == 4);
+  CHECK(check_every_leaf(Suspension{{1, 2}, 3}) == 3);
+  CHECK(check_every_leaf(DynamicPolicyMap::Node{1, 2.0, 3, 4}) == 5);
   TrialResult r;
   CHECK(check_every_leaf(r) == 13);
   CHECK(check_every_leaf(TrialSpec{}) == 3);
@@ -162,6 +167,7 @@ TEST_CASE("every field a saved agent gives reaches the loaded agent, or is refus
   const Agent& good = a.agent();
   REQUIRE(good.hypotheses().free_ids().size() > 0);
   REQUIRE(good.signs().temporal_tokens().size() > 0);
+  REQUIRE_FALSE(cli::state_json(good)["response_taken"].empty());
   const std::uint64_t hash = good.state_hash();
   const std::string bytes = payload::encode(good);
   std::size_t leaves = 0, refused = 0;
@@ -337,20 +343,14 @@ struct Golden {
 const Golden kCheckpoints[] = {{"tests/data/ecd4358/latent.srck", 0xa1e3b48a2af41ba7ull},
                                {"tests/data/ecd4358/aliased.srck", 0x827e6755c8e65f0cull},
                                {"tests/data/ecd4358/tmaze.srck", 0xfed79c86083727beull}};
-// Replays, with the FNV-1a 64 of ecd4358's encoding of each stored state (initial first) and of
-// the whole file re-encoded from what it decoded (the README's oracle). The shipped replays
-// were written before the agent's class version 3 (kept arcs), so re-saving them is not their
-// bytes but ecd4358's version-3 bytes, which these pin; aliased.srr is ecd4358's own.
+// Replays written by ecd4358 (aliased.srr) or before it (the shipped replays), with the number
+// of states each holds (the initial one first).
 struct GoldenReplay {
   const char* file;
-  std::vector<std::uint64_t> states;
-  std::uint64_t file_fnv;
+  std::size_t states;
 };
 const GoldenReplay kReplays[] = {
-    {"tests/data/ecd4358/aliased.srr", {0xd6e5cc29014cfbb0ull, 0x775a997dab5c9584ull, 0x86730e608e111e44ull},
-     0xa7b9030db9525998ull},
-    {"replays/explore.srr", {0x15622ff46854fe57ull, 0x325f6e937c341118ull}, 0x8449453d32dc0a81ull},
-    {"replays/valenced.srr", {0xae1946ce657af0e8ull, 0xd1ad48313c4ec047ull}, 0x0782d7f2c93e2f1bull}};
+    {"tests/data/ecd4358/aliased.srr", 3}, {"replays/explore.srr", 2}, {"replays/valenced.srr", 2}};
 
 // The lists of the agent's saved state that hold something, by name.
 void note_filled(const Agent& agent, std::set<std::string>& filled) {
@@ -363,40 +363,46 @@ void note_filled(const Agent& agent, std::set<std::string>& filled) {
 
 }  // namespace
 
-TEST_CASE("states written by ecd4358 load, hash as then, and save again byte for byte") {
+// ecd4358 wrote the agent at class version 3. A later version saves its new fields too, so
+// the bytes saved again are not ecd4358's; what must hold is that they hold the same state
+// (the same hash), and that the running agent saves what was loaded.
+TEST_CASE("states written by ecd4358 load, hash as then, and save again as the same state") {
   std::set<std::string> filled;
   for (const Golden& g : kCheckpoints) {
     INFO(g.file);
     const std::string image = read_file(test::source_dir() / g.file);
-    std::string_view payload_bytes;
-    decode_frame(image, kCheckpointMagic, payload_bytes);
     const Checkpoint c = decode_checkpoint(image);
-    CHECK(payload::encode(CheckpointPayload{c.run, c.animat}) == payload_bytes);
     CHECK(hash_fields(c.animat) == g.hash);
     note_filled(c.animat.agent, filled);
+    const std::string again = payload::encode(CheckpointPayload{c.run, c.animat});
+    CHECK(hash_fields(payload::decode<CheckpointPayload>(again, "checkpoint").animat) == g.hash);
     // Restored into a running animat, it saves the same bytes again.
     const auto animat = restore_animat(c, test::source_dir() / c.run.world_file);
     CHECK(animat->state_hash() == g.hash);
-    CHECK(payload::encode(CheckpointPayloadView{c.run, animat->snapshot()}) == payload_bytes);
+    CHECK(payload::encode(CheckpointPayloadView{c.run, animat->snapshot()}) == again);
   }
   for (const GoldenReplay& g : kReplays) {
     INFO(g.file);
     const std::string image = read_file(test::source_dir() / g.file);
     FrameHeader header;
     const ReplayData d = decode_replay(image, &header);
-    REQUIRE(d.checkpoints.size() + 1 == g.states.size());
-    CHECK(fnv1a(payload::encode(d.initial)) == g.states[0]);
-    for (std::size_t i = 0; i < d.checkpoints.size(); ++i) {
-      CHECK(fnv1a(payload::encode(d.checkpoints[i].state)) == g.states[i + 1]);
-      note_filled(d.checkpoints[i].state.agent, filled);
-    }
-    // The whole file, re-encoded from what was decoded.
+    REQUIRE(d.checkpoints.size() + 1 == g.states);
+    for (const SeekPoint& s : d.checkpoints) note_filled(s.state.agent, filled);
+    // The whole file, re-encoded from what was decoded, holds the same states, and saves as
+    // itself from then on.
     ReplayData again = d;
     again.initial_bytes.clear();
     for (SeekPoint& s : again.checkpoints) s.bytes = payload::encode(s.state);
     const std::string saved = encode_replay(again, header);
-    CHECK(fnv1a(saved) == g.file_fnv);
-    if (std::string_view(g.file).starts_with("tests/data/ecd4358/")) CHECK(saved == image);
+    FrameHeader header2;
+    ReplayData back = decode_replay(saved, &header2);
+    CHECK(hash_fields(back.initial) == hash_fields(d.initial));
+    REQUIRE(back.checkpoints.size() == d.checkpoints.size());
+    for (std::size_t i = 0; i < d.checkpoints.size(); ++i)
+      CHECK(hash_fields(back.checkpoints[i].state) == hash_fields(d.checkpoints[i].state));
+    back.initial_bytes.clear();
+    for (SeekPoint& s : back.checkpoints) s.bytes = payload::encode(s.state);
+    CHECK(encode_replay(back, header2) == saved);
   }
   // The files between them exercise every list of the agent's state.
   for (const char* name : {"pending", "corroborations", "temporal_tokens", "free_hypotheses", "studies",

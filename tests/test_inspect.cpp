@@ -73,7 +73,9 @@ TEST_CASE("inspect --json is well-formed and shows every field of the state") {
                                  "novel", "corroborations", "created", "predicted_now", "temporal_tokens",
                                  "free_hypotheses", "active_count", "studies", "study_marks",
                                  "differentiated_count", "discarded_count", "evicted_count",
-                                 "differentiated_now", "removed_now", "kept_arcs"});
+                                 "differentiated_now", "removed_now", "kept_arcs", "response_taken",
+                                 "response_followed", "chance_base", "attempts", "progress", "suspended",
+                                 "episode_goal"});
   CHECK(keys(j["state"]["agent"]["params"]) == field_names<Params>());
   CHECK(keys(j["state"]["agent"]["hypotheses"][0]) == field_names<Hypothesis>());
   CHECK(keys(j["run"]) == field_names<RunConfig>());

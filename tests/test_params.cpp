@@ -72,12 +72,12 @@ std::string page_entry(const std::string& page, const std::string& option) {
 TEST_CASE("the table gives Params its defaults and its field list") {
   const Params p;
   std::vector<std::string> names;
-  std::vector<std::string> rows_in_saved_order[4];
+  std::vector<std::string> rows_in_saved_order[5];
   for_each_param([&](const auto& row) {
     INFO(row.name);
     CHECK((p.*row.member == row.fallback));
     REQUIRE(row.since >= 1);
-    REQUIRE(row.since <= 3);
+    REQUIRE(row.since <= 4);
     rows_in_saved_order[row.since].push_back(row.name);
     names.push_back(row.name);
   });
@@ -158,7 +158,7 @@ TEST_CASE("--help gives each option of the table with its default and its help")
     REQUIRE(std::regex_search(model, m, std::regex("\n  --" + name + "( arg)?( \\(=([^)]*)\\))?( +)")));
     const bool has_arg = m[1].matched;
     CHECK(has_arg == (row.kind != OptionKind::kFlag));
-    if (row.kind == OptionKind::kValue || row.kind == OptionKind::kOnOff) {
+    if (row.kind == OptionKind::kValue || row.kind == OptionKind::kOnOff || row.kind == OptionKind::kChoice) {
       REQUIRE(m[3].matched);
       CHECK(m[3].str() == param_default_text(row));
     } else {
@@ -187,7 +187,8 @@ TEST_CASE("srse-run(1) and srse-experiment(1) state each option's default as the
   for (const char* name : {"srse-run.1", "srse-experiment.1"}) {
     const std::string page = read_text(test::source_dir() / "man" / name);
     for_each_param([&](const auto& row) {
-      if (row.kind != OptionKind::kValue && row.kind != OptionKind::kOnOff) return;
+      if (row.kind != OptionKind::kValue && row.kind != OptionKind::kOnOff && row.kind != OptionKind::kChoice)
+        return;
       INFO(name << " --" << row.option_name());
       const std::string entry = page_entry(page, row.option_name());
       REQUIRE_FALSE(entry.empty());

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <iostream>
 #include <string>
 #include <type_traits>
@@ -34,6 +35,19 @@ void add_model_option(po::options_description& o, Params& p, const Param<T>& row
                           }),
                       row.help);
     }
+  } else if constexpr (std::is_enum_v<T>) {
+    const std::vector<std::string> names = param_choices(row.choices);
+    const std::string expected = param_choice_list(row.choices);
+    o.add_options()(name.c_str(),
+                    po::value<std::string>()
+                        ->default_value(param_default_text(row))
+                        ->notifier([&field, name, names, expected](const std::string& v) {
+                          const auto at = std::find(names.begin(), names.end(), v);
+                          if (at == names.end())
+                            throw UsageError("--" + name + ": expected " + expected + ", got '" + v + "'");
+                          field = static_cast<T>(at - names.begin());
+                        }),
+                    row.help);
   } else if (row.kind == OptionKind::kEnables) {
     bool& enabled = p.*row.enables;
     o.add_options()(name.c_str(), po::value(&field)->notifier([&enabled](const T&) { enabled = true; }),

@@ -37,6 +37,12 @@ inline std::string parameters_roff() {
       case OptionKind::kEnables:
       case OptionKind::kFlag: given = option; break;
       case OptionKind::kOnOff: given = "\\fB\\-\\-" + roff_escaped(p.option_name()) + " on\\fP|\\fBoff\\fP"; break;
+      case OptionKind::kChoice: {
+        const auto names = param_choices(p.choices);
+        given = "\\fB\\-\\-" + roff_escaped(p.option_name()) + " " + roff_escaped(names[0]) + "\\fP";
+        for (std::size_t i = 1; i < names.size(); ++i) given += "|\\fB" + roff_escaped(names[i]) + "\\fP";
+        break;
+      }
       case OptionKind::kNone: {
         // The option of the row that turns this one on, if any.
         for_each_param([&](const auto& other) {

@@ -63,6 +63,8 @@ void Agent::start_trial() {
   predicted_now_.clear();
   novel_.clear();
   active_.clear();
+  // A trial is a goal episode of its own (the protocol asserts its goal anew).
+  fallback_.clear();
 }
 
 void Agent::perceive(const std::vector<TokenId>& tokens) {
@@ -95,13 +97,17 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
   signs_.activate(derive_temporal_tokens(n), active_);
   for (SignId s : active_) active_at_[s] = n + 1;
-  if (params_.keeps_statistics()) manager_.count_activity(active_, signs_.size());
+  if (params_.keeps_statistics()) {
+    manager_.count_activity(active_, signs_.size());
+    if (params_.keeps_response_statistics()) count_response_statistics(n);
+  }
 
   // decide() will read the hypotheses of the signs active now: start fetching them while
   // validation and creation work on what is already in cache.
   for (SignId s : active_) store_.prefetch(s);
 
   validate_predictions(n);
+  if (params_.fallback) review_attempts(n);
   goals_.satisfy(active_);
   create_hypotheses(n);
   if (manager_.has_decisions() || params_.max_hypotheses > 0) manage(n);
@@ -211,7 +217,8 @@ void Agent::check_choice(const char* who, std::optional<ResponseId> operator_com
 }
 
 Decision Agent::select_response(std::optional<ResponseId> operator_command,
-                                std::span<const ResponseId> available, Rng& rng) const {
+                                std::span<const ResponseId> available, Rng& rng,
+                                FallbackNote* note) const {
   const Step n = step_ - 1;
   Decision d;
   if (operator_command) {
@@ -230,12 +237,18 @@ Decision Agent::select_response(std::optional<ResponseId> operator_command,
   }
   if (d.response == kNone) {
     // A course whose next response no hypothesis names (response kNone) is kept by exploring.
-    if (const ValencedArc choice = valenced_choice(available);
-        choice.arc != kNone && choice.response != kNone) {
+    DynamicPolicyMap aside;
+    bool setback = false;
+    const DynamicPolicyMap* map = next_dpm(aside);
+    const ValencedArc choice = map == nullptr ? ValencedArc{} : choose(*map, available, setback);
+    if (note != nullptr) note->setback = setback;
+    if (choice.arc != kNone && choice.response != kNone) {
       d.via_sign = choice.sign;
       d.via_arc = choice.arc;
       d.response = choice.response;
       d.mode = Mode::kValenced;
+      if (note != nullptr && params_.fallback && !choice.course)
+        note->attempt = ValencedAttempt{n, choice.arc, map->next(choice.node), n + store_[choice.arc].delay};
     }
   }
   if (d.response == kNone) {
@@ -253,7 +266,10 @@ Decision Agent::decide(std::optional<ResponseId> operator_command,
   // The map is kept up to date at every decision, whoever chooses the response, so that it (and
   // the VLPB levels it records) is a function of the run alone; with no goal it is discarded.
   rebuild_dpm_if_needed();
-  const Decision d = select_response(operator_command, available, rng_);
+  if (params_.fallback) begin_episode();
+  FallbackNote note;
+  const Decision d = select_response(operator_command, available, rng_, &note);
+  if (params_.fallback) note_fallback(note);
 
   // Every hypothesis whose s1 is active and whose r1 is being performed predicts its s2.
   predicted_now_.clear();
@@ -285,7 +301,7 @@ Decision Agent::next_decision(std::optional<ResponseId> operator_command,
                               std::span<const ResponseId> available) const {
   check_choice("next_decision", operator_command, available);
   Rng copy = rng_;  // the draw decide() would make, on a copy: the run's own draws are untouched
-  return select_response(operator_command, available, copy);
+  return select_response(operator_command, available, copy, nullptr);
 }
 
 SignId Agent::make_sign(std::vector<TokenId> items) {
@@ -316,6 +332,7 @@ HypothesisId Agent::add_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uin
                                    double cm, Step created, HypothesisId parent) {
   const HypothesisId h = store_.add(s1, r1, s2, delay, cm, created, parent);
   if (h == kNone) return h;
+  if (params_.keeps_response_statistics()) note_chance_base(h);
   if (h < dpm_.synced()) {
     // A reused id: the map's copy of the graph does not have it where it belongs.
     dpm_.forget_graph();
@@ -335,9 +352,10 @@ void Agent::note_cost_change(HypothesisId h) {
   dpm_.note_cost_change(h);  // the map reads this arc's Ce again at its next construction
   if (dpm_dirty_ || !dpm_.built()) return;
   const Hypothesis& hyp = store_[h];
-  if (!dpm_.reached(hyp.s2)) return;  // an arc into a sign the DPM never reached cannot matter
+  // An arc into a node the DPM never reached cannot matter.
+  if (!dpm_.reached(hyp.s2) && !dpm_.arc_reached(h)) return;
   const double built = dpm_.built_cost(h);
-  const double now = hyp.cm > 0.0 ? cost_estimate(hyp, response_cost_) : DynamicPolicyMap::kUnreached;
+  const double now = hyp.cm > 0.0 ? dpm_.arc_cost(hyp, response_cost_) : DynamicPolicyMap::kUnreached;
   if (std::isnan(built) || !(std::fabs(now - built) <= params_.dpm_rebuild_epsilon))
     dpm_dirty_ = true;
 }
@@ -350,12 +368,12 @@ void Agent::bring_up_to_date(DynamicPolicyMap& map, SignId goal, bool up_to_date
   const std::uint64_t budget = params_.dpm_budget;
   if (budget == 0) {
     if (up_to_date) return;
-    map.update(goal, store_, response_cost_, signs_.size());
+    map.update(goal, store_, response_cost_, signs_.size(), dpm_signs());
     return;
   }
-  if (!up_to_date) map.start(goal, store_, response_cost_, signs_.size());
+  if (!up_to_date) map.start(goal, store_, response_cost_, signs_.size(), dpm_signs());
   else if (map.complete()) return;
-  map.advance(store_, response_cost_, signs_.size(), budget);
+  map.advance(store_, response_cost_, signs_.size(), budget, dpm_signs());
 }
 
 void Agent::rebuild_dpm_if_needed() {
@@ -371,7 +389,8 @@ void Agent::rebuild_dpm_if_needed() {
   dpm_goal_ = top->sign;
   dpm_dirty_ = false;
   grow_per_sign();
-  for (SignId s : dpm_.settled()) best_level_[s] = std::min(best_level_[s], dpm_.level(s));
+  for (SignId s : dpm_.settled())
+    if (s < best_level_.size()) best_level_[s] = std::min(best_level_[s], dpm_.level(s));
 }
 
 const DynamicPolicyMap& Agent::plan() {
@@ -382,7 +401,7 @@ const DynamicPolicyMap& Agent::plan() {
 // The map is kept while it is for the top goal and nothing has marked it for rebuilding (a map
 // under construction is kept too, and advanced).
 bool Agent::dpm_up_to_date(const Goal& top) const {
-  return top.sign == dpm_goal_ && !dpm_dirty_ && dpm_.built();
+  return top.sign == dpm_goal_ && !dpm_dirty_ && dpm_.built() && !dpm_.stale(store_, dpm_signs());
 }
 
 const DynamicPolicyMap* Agent::next_dpm(DynamicPolicyMap& aside) const {
@@ -396,24 +415,65 @@ const DynamicPolicyMap* Agent::next_dpm(DynamicPolicyMap& aside) const {
 }
 
 namespace {
-ValencedArc link(const DynamicPolicyMap& map, const HypothesisStore& store, SignId s) {
-  const HypothesisId arc = map.best_arc(s);
-  return {s, arc, map.pv(s), map.level(s), arc == kNone ? kNone : store[arc].r1};
+ValencedArc link(const DynamicPolicyMap& map, const HypothesisStore& store, SignId node) {
+  const HypothesisId arc = map.best_arc(node);
+  return {map.node_sign(node), arc, map.pv(node), map.level(node), arc == kNone ? kNone : store[arc].r1,
+          false, node};
 }
 }  // namespace
 
-ValencedArc Agent::least_cost(const DynamicPolicyMap& map, std::span<const ResponseId> available) const {
+void Agent::active_nodes(const DynamicPolicyMap& map, std::vector<SignId>& out) const {
+  out.assign(active_.begin(), active_.end());
+  if (!map.regression()) return;
+  const std::size_t signs = out.size();
+  const Step n = step_ - 1;
+  for (SignId s : active_)
+    for (SignId v : map.planning_nodes_of(s)) {
+      if (!map.reached(v)) continue;
+      bool holds = true;
+      for (const DynamicPolicyMap::Item& item : map.node_items(v)) {
+        if (item.lag == 0) continue;  // its current items are sign s's
+        const TraceEntry* past = item.lag <= n ? trace_.at_step(n - item.lag) : nullptr;
+        if (past == nullptr || !std::binary_search(past->tokens.begin(), past->tokens.end(), item.base)) {
+          holds = false;
+          break;
+        }
+      }
+      if (holds) out.push_back(v);
+    }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(signs), out.end());
+}
+
+ValencedArc Agent::least_cost(const DynamicPolicyMap& map, std::span<const ResponseId> available,
+                              HypothesisId also_barred) const {
   const auto allowed = [&](ResponseId r) {
     return available.empty() || r == kNone || std::find(available.begin(), available.end(), r) != available.end();
   };
+  // A valenced choice that failed at this perception in this episode is passed over.
+  const std::span<const Suspension> here = suspended_here();
+  const auto barred = [&](HypothesisId arc) {
+    if (arc == also_barred) return true;
+    for (const Suspension& s : here)
+      if (s.arc == arc) return true;
+    return false;
+  };
   ValencedArc choice;
-  // active ascends and only a strictly lower Pv replaces the choice: ties go to the lower id.
+  // The nodes ascend and only a strictly lower Pv replaces the choice: ties go to the lower id.
   double best = DynamicPolicyMap::kUnreached;
-  for (SignId s : active_)
-    if (map.best_arc(s) != kNone && map.pv(s) < best && allowed(store_[map.best_arc(s)].r1)) {
+  const auto consider = [&](SignId s) {
+    if (map.best_arc(s) != kNone && map.pv(s) < best && allowed(store_[map.best_arc(s)].r1) &&
+        !barred(map.best_arc(s))) {
       best = map.pv(s);
       choice = link(map, store_, s);
     }
+  };
+  if (!map.regression()) {
+    for (SignId s : active_) consider(s);
+  } else {
+    std::vector<SignId> nodes;
+    active_nodes(map, nodes);
+    for (SignId s : nodes) consider(s);
+  }
   // A course in progress: a pending prediction s1 + r1 ->t s2 made at step m is still an arc
   // towards the goal until it falls due at m + t. Keeping it costs the Ce of the d = m + t − n
   // steps left, d · response_cost(r1) / Cm, plus Pv(s2). It is taken only if strictly cheaper
@@ -430,7 +490,7 @@ ValencedArc Agent::least_cost(const DynamicPolicyMap& map, std::span<const Respo
       if (!allowed(course_response(hyp, static_cast<std::uint32_t>(d)))) continue;
       best = rest;
       choice = {hyp.s1, h, rest, map.level(hyp.s2) + 1,
-                course_response(hyp, static_cast<std::uint32_t>(d))};
+                course_response(hyp, static_cast<std::uint32_t>(d)), true, hyp.s1};
     }
   }
   return choice;
@@ -464,7 +524,8 @@ ValencedArc Agent::valenced_choice(std::span<const ResponseId> available) const 
   if (goals_.top() == nullptr) return {};  // no goal, no map (and no map set aside, made per step)
   DynamicPolicyMap aside;
   const DynamicPolicyMap* map = next_dpm(aside);
-  return map == nullptr ? ValencedArc{} : least_cost(*map, available);
+  bool setback = false;
+  return map == nullptr ? ValencedArc{} : choose(*map, available, setback);
 }
 
 std::vector<ValencedArc> Agent::valenced_path() const {
@@ -477,7 +538,7 @@ std::vector<ValencedArc> Agent::valenced_path() const {
   for (ValencedArc at = least_cost(*map);
        at.arc != kNone && path.size() < map->settled().size();) {
     path.push_back(at);
-    at = link(*map, store_, store_[at.arc].s2);
+    at = link(*map, store_, at.course ? store_[at.arc].s2 : map->next(at.node));
     if (at.arc == kNone) path.push_back(at);
   }
   return path;

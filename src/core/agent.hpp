@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/dynamic_policy_map.hpp"
+#include "core/fallback.hpp"
 #include "core/goal_list.hpp"
 #include "core/hypothesis.hpp"
 #include "core/hypothesis_manager.hpp"
@@ -60,6 +61,10 @@ struct ValencedArc {
   double pv = 0.0;
   std::uint32_t level = 0;
   ResponseId response = kNone;  ///< the valenced response (kNone at the goal)
+  bool course = false;          ///< a course in progress, not an active sign's own path
+  /// The map's node the link is at: `sign` itself, or a planning node whose current items are
+  /// `sign` (srse-model(7), "Conjunctive and temporal signs").
+  SignId node = kNone;
 };
 
 /// A behaviour rule: when `sign` is active, take `response` (paper §2.1).
@@ -142,6 +147,13 @@ class Agent {
 
   // --- building by hand (tests, benchmarks, differentiation later) ---------------------------
   TokenId intern_token(std::string_view name) { return signs_.intern_token(name); }
+  /// The temporal token of world token `base` as it was `lag` steps before, made if it is new
+  /// (as differentiation makes it).
+  TokenId temporal_token(TokenId base, std::uint32_t lag) {
+    const TokenId t = signs_.temporal_token(base, lag);
+    signs_.cover_perceived();
+    return t;
+  }
   /// The sign of these tokens (sorted, unique), made if it is new (a goal may name a sign the
   /// agent has not seen active yet).
   /// Throws std::invalid_argument for no items or a token the agent does not know.
@@ -220,6 +232,8 @@ class Agent {
   /// With a cap: the arcs of the valenced paths of the last decision, which the cap keeps at
   /// the next perception (ascending ids).
   const std::vector<HypothesisId>& kept_arcs() const { return manager_.kept_arcs(); }
+  /// The valenced choices suspended in this goal episode (ascending).
+  const std::vector<Suspension>& suspended() const { return fallback_.suspended(); }
   /// Perceptions at which sign s was active (kept when Params::keeps_statistics()).
   std::uint64_t activity(SignId s) const { return manager_.activity(s); }
   /// FNV-1a 64 over the whole canonical state (signs, hypotheses, pending predictions, traces,
@@ -260,8 +274,15 @@ class Agent {
                     std::span<const ResponseId> available) const;
   /// decide()'s choice of the response (operator > rule > valenced > exploration, drawing
   /// from `rng`); changes nothing else.
+  // What a decision's valenced choice leaves for the fallback's records (core/fallback.cpp).
+  struct FallbackNote {
+    bool setback = false;      // the choice that led here made no progress
+    ValencedAttempt attempt;   // the valenced choice made (arc kNone: none)
+  };
+  /// The response decide() takes; `note` (nullptr in a preview) receives the fallback's records.
   Decision select_response(std::optional<ResponseId> operator_command,
-                           std::span<const ResponseId> available, Rng& rng) const;
+                           std::span<const ResponseId> available, Rng& rng, FallbackNote* note) const;
+  void note_fallback(const FallbackNote& note);
   void validate_predictions(Step n);
   void create_hypotheses(Step n);
   void rebuild_dpm_if_needed();
@@ -272,13 +293,38 @@ class Agent {
   const DynamicPolicyMap* next_dpm(DynamicPolicyMap& aside) const;
   /// The valenced choice in `map`: the active sign of least Pv, or a course in progress that
   /// is cheaper still.
-  ValencedArc least_cost(const DynamicPolicyMap& map, std::span<const ResponseId> available = {}) const;
+  ValencedArc least_cost(const DynamicPolicyMap& map, std::span<const ResponseId> available = {},
+                         HypothesisId also_barred = kNone) const;
+  // The fallback from failed valenced choices (core/fallback.cpp).
+  ValencedArc choose(const DynamicPolicyMap& map, std::span<const ResponseId> available,
+                     bool& setback) const;
+  bool in_episode() const;
+  void begin_episode();
+  void review_attempts(Step n);
+  void suspend(Step at, HypothesisId arc);
+  /// The suspended arcs of the current perception (a range of suspended_).
+  std::span<const Suspension> suspended_here() const;
   ResponseId course_response(const Hypothesis& course, std::uint32_t d) const;
+  /// The map's nodes active now, ascending: the active signs, then (chaining through
+  /// conjunctive signs) the planning nodes whose items hold now and in the trace.
+  void active_nodes(const DynamicPolicyMap& map, std::vector<SignId>& out) const;
+  /// The signs the DPM chains through (with differentiation and the response-conditioned
+  /// management), else nullptr: the map of one-token arcs alone.
+  const SignTable* dpm_signs() const {
+    return params_.differentiation && params_.conditioned() ? &signs_ : nullptr;
+  }
   void note_cost_change(HypothesisId h);
   /// store_.add, keeping the DPM consistent (marked for rebuild, its copy dropped for a reused id).
   HypothesisId add_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
                               Step created, HypothesisId parent = kNone);
-  HypothesisClass classify_counts(std::uint32_t activations, std::uint32_t successes, SignId s2) const;
+  HypothesisClass classify_counts(HypothesisId h, std::uint32_t activations, std::uint32_t successes,
+                                  SignId s2, ResponseId r1, std::uint32_t delay) const;
+  double chance_of(HypothesisId h, std::uint32_t activations, std::uint32_t successes, SignId s2,
+                   ResponseId r1, std::uint32_t delay) const;
+  std::array<std::uint64_t, 2> response_counts(SignId s2, ResponseId r1, std::uint32_t delay) const;
+  std::uint32_t delay_index(std::uint32_t t) const;
+  void count_response_statistics(Step n);
+  void note_chance_base(HypothesisId h);
   double perceptions_counted() const;
   const std::vector<TokenId>& derive_temporal_tokens(Step n);
   void judge(HypothesisId h, HypothesisStore::Location at, bool success, Step activated);
@@ -335,13 +381,15 @@ class Agent {
   // Scratch of one perception: the tokens that activate signs (world and temporal).
   std::vector<TokenId> sign_tokens_;
   bool perceiving_ = false;  // inside perceive() (never true in a saved state)
+  // The fallback from failed valenced choices (Params::fallback; core/fallback.cpp).
+  FallbackRecord fallback_;
 };
 
 /// The agent's saved state: its components and its own members. A component's list
-/// (SignTable, HypothesisStore, GoalList, Trace, HypothesisManager) stands in place, in its
-/// version order (core/fields.hpp: the saved order is version 1's fields, then version 2's,
-/// ...); the DPM is a class of its own. What is listed is hashed, saved, loaded and shown
-/// without more code; a member left out is neither hashed nor saved (and is scratch: it must
+/// (SignTable, HypothesisStore, GoalList, Trace, HypothesisManager, FallbackRecord) stands in
+/// place, in its version order (core/fields.hpp: the saved order is version 1's fields, then
+/// version 2's, ...); the DPM is a class of its own. What is listed is hashed, saved, loaded
+/// and shown without more code; a member left out is neither hashed nor saved (and is scratch: it must
 /// not affect what the agent does next). Its check goes in the component's restore_loaded or
 /// check_loaded, called from Agent::restore_loaded (core/agent_restore.cpp).
 SRSE_FIELDS(Agent, "agent") {
@@ -362,7 +410,7 @@ SRSE_FIELDS(Agent, "agent") {
   v("tokens_now", s.tokens_), v("active", s.active_), v("novel", s.novel_);
   v("corroborations", s.corroborations_), v("created", s.created_);
   v("predicted_now", s.predicted_now_);
-  v("management", part(s.manager_));
+  v("management", part(s.manager_)), v("fallback", part(s.fallback_));
 }
 
 }  // namespace srse

@@ -35,12 +35,13 @@ void Agent::restore_loaded() {
   for (const BehaviourRule& r : rules_)
     if (r.sign >= n_signs || r.response >= responses) bad("behaviour rule out of range");
   trace_.restore_loaded(params_.trace_length, step_, signs_, responses);
-  dpm_.restore_loaded(store_, response_cost_, n_signs);
+  dpm_.restore_loaded(store_, response_cost_, n_signs, dpm_signs());
   if (dpm_goal_ != kNone && dpm_goal_ >= n_signs) bad("DPM goal out of range");
   restore_pending();
   check_per_sign();
   check_events();
-  manager_.check_loaded(store_, signs_, responses, max_lag);
+  manager_.check_loaded(store_, signs_, responses, params_.creation_delays.size(), max_lag);
+  fallback_.check_loaded(store_, n_signs, step_);
 }
 
 // The predictions awaiting validation go back to the ring of the saved trace length.

@@ -1,6 +1,8 @@
 #include "core/dynamic_policy_map.hpp"
 
 #include <algorithm>
+
+#include "core/sign_table.hpp"
 #include <cmath>
 #include <stdexcept>
 
@@ -26,10 +28,24 @@ void DynamicPolicyMap::clear() {
 
 double DynamicPolicyMap::built_cost(HypothesisId h) const {
   if (!built() || h >= synced_) return std::nan("");
-  const SignId s2 = target_[h];
-  if (!reached(s2) || slot_[h] >= cold_[s2].examined) return std::nan("");
-  const double ce = arc_of(h).ce;
+  // Every arc of h holds the same Ce (a construction reads them together, see apply_changes).
+  double ce = std::nan("");
+  for_each_arc_of(h, [&](ArcRef a) {
+    if (std::isnan(ce) && examined(a)) ce = pool_[seg_[a.node].begin + a.slot].ce;
+  });
   return std::isfinite(ce) ? ce : std::nan("");
+}
+
+bool DynamicPolicyMap::arc_reached(HypothesisId h) const {
+  if (!built() || h >= synced_) return false;
+  bool any = false;
+  for_each_arc_of(h, [&](ArcRef a) { any = any || reached(a.node); });
+  return any;
+}
+
+bool DynamicPolicyMap::stale(const HypothesisStore& store, const SignTable* signs) const {
+  if (signs == nullptr || !signs->has_conjunctions()) return regression_;
+  return !regression_ || synced_ != store.id_end() || signs_synced_ != signs->size();
 }
 
 void DynamicPolicyMap::note_cost_change(HypothesisId h) {
@@ -85,8 +101,20 @@ std::uint32_t DynamicPolicyMap::append(SignId s2, const InArc& arc) {
   return g.size++;
 }
 
-void DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<double>& response_cost,
-                            std::size_t sign_count) {
+bool DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<double>& response_cost,
+                            std::size_t sign_count, const SignTable* signs) {
+  if (stale(store, signs)) {
+    // Hypotheses added (ids past the copy's): their arcs are added where that needs no new
+    // node; otherwise, as after new signs, the copy is made afresh.
+    if (regression_ && signs != nullptr && signs_synced_ == signs->size() && synced_ < store.id_end() &&
+        regress_added(store, response_cost, *signs))
+      return false;
+    forget_graph();
+    if (signs != nullptr && signs->has_conjunctions()) {
+      regress(store, response_cost, *signs);
+      return true;
+    }
+  }
   // Ids below synced_ are copied (or were free when the copy was made: a hypothesis added under
   // a reused id is announced by forget_graph(), see Agent); the copy skips free ids.
   const std::size_t n = store.id_end();
@@ -98,7 +126,7 @@ void DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<doub
     cold_.resize(sign_count);
     seg_.resize(sign_count, Segment{static_cast<std::uint32_t>(pool_.size()), 0, 0});
   }
-  if (synced_ >= n) return;
+  if (synced_ >= n) return false;
   slot_.resize(n, kNone);
   target_.resize(n, kNone);
   changed_.resize(n, 0);
@@ -118,9 +146,10 @@ void DynamicPolicyMap::sync(const HypothesisStore& store, const std::vector<doub
     if (!store.alive(static_cast<HypothesisId>(h))) continue;
     const Hypothesis& hyp = store[static_cast<HypothesisId>(h)];
     target_[h] = hyp.s2;
-    slot_[h] = append(hyp.s2, InArc{hyp.s1, static_cast<HypothesisId>(h), cost_estimate(hyp, response_cost)});
+    slot_[h] = append(hyp.s2, InArc{hyp.s1, static_cast<HypothesisId>(h), arc_cost(hyp, response_cost)});
   }
   synced_ = n;
+  return false;
 }
 
 void DynamicPolicyMap::forget_graph() {
@@ -135,18 +164,32 @@ void DynamicPolicyMap::forget_graph() {
   changed_.clear();
   changes_.clear();
   synced_ = 0;
+  regression_ = false;
+  signs_synced_ = 0;
+  node_items_.clear();
+  planning_sign_.clear();
+  planning_by_sign_.clear();
+  extra_.clear();
+  out_.clear();
+  nodes_by_current_.clear();
+  signs_by_current_.clear();
+  node_of_.clear();
 }
 
 void DynamicPolicyMap::apply_changes(const HypothesisStore& store,
                                      const std::vector<double>& response_cost, bool settled_too) {
   std::size_t keep = 0;
   for (HypothesisId h : changes_) {
-    const SignId s2 = target_[h];
-    if (!settled_too && reached(s2)) {
+    // An arc into a settled sign keeps its Ce; so, that a hypothesis has one Ce in a map, do
+    // its other arcs (they are all read at the next construction).
+    bool into_settled = false;
+    if (!settled_too) for_each_arc_of(h, [&](ArcRef a) { into_settled = into_settled || reached(a.node); });
+    if (into_settled) {
       changes_[keep++] = h;
       continue;
     }
-    arc_of(h).ce = cost_estimate(store[h], response_cost);
+    const double ce = arc_cost(store[h], response_cost);
+    for_each_arc_of(h, [&](ArcRef a) { pool_[seg_[a.node].begin + a.slot].ce = ce; });
     changed_[h] = 0;
   }
   changes_.resize(keep);
@@ -211,20 +254,22 @@ SignId DynamicPolicyMap::heap_pop() {
 
 // ---- construction -------------------------------------------------------------------------
 
-void DynamicPolicyMap::reach(SignId s, double pv, std::uint32_t level, HypothesisId arc) {
+void DynamicPolicyMap::reach(SignId s, double pv, std::uint32_t level, HypothesisId arc, SignId next) {
   hot_[s] = Hot{pv, open_tag(), arc};
   cold_[s].level = level;
+  cold_[s].next = next;
 }
 
 void DynamicPolicyMap::start(SignId goal, const HypothesisStore& store,
-                             const std::vector<double>& response_cost, std::size_t sign_count) {
+                             const std::vector<double>& response_cost, std::size_t sign_count,
+                             const SignTable* signs) {
   clear();
   ++builds_;
-  goal_ = goal;
-  sync(store, response_cost, sign_count);
+  sync(store, response_cost, sign_count, signs);
   apply_changes(store, response_cost, true);
+  goal_ = goal;
   strictly_increasing_ = true;
-  reach(goal, 0.0, 0, kNone);
+  reach(goal, 0.0, 0, kNone, kNone);
   heap_push_or_decrease(goal);
 }
 
@@ -263,13 +308,19 @@ void DynamicPolicyMap::settle_next() {
     if ((t.tag >> 1) != epoch_) {
       t = Hot{candidate, open, in.id};
       cold_[in.s1].level = next_level;
+      cold_[in.s1].next = s2;
       heap_.push_back(Entry{candidate, in.s1});
       sift_up(static_cast<std::uint32_t>(heap_.size() - 1));
-    } else if (t.tag == open && (candidate < t.pv || (candidate == t.pv && in.id < t.arc))) {
+    } else if (t.tag == open &&
+               (candidate < t.pv ||
+                (candidate == t.pv && (in.id < t.arc || (in.id == t.arc && s2 < cold_[in.s1].next))))) {
+      // (An arc of the same hypothesis into another node: only when chaining through
+      // conjunctive signs, where one prediction makes several nodes true.)
       const bool cheaper = candidate < t.pv;
       t.pv = candidate;
       t.arc = in.id;
       cold_[in.s1].level = next_level;
+      cold_[in.s1].next = s2;
       if (cheaper) {
         const std::uint32_t pos = cold_[in.s1].heap_pos;
         heap_[pos].pv = candidate;
@@ -281,9 +332,12 @@ void DynamicPolicyMap::settle_next() {
 }
 
 bool DynamicPolicyMap::advance(const HypothesisStore& store, const std::vector<double>& response_cost,
-                               std::size_t sign_count, std::uint64_t budget) {
+                               std::size_t sign_count, std::uint64_t budget, const SignTable* signs) {
   if (!built()) return false;
-  sync(store, response_cost, sign_count);
+  // A copy made afresh (chaining through conjunctive signs) numbers its nodes anew: the
+  // construction begins again.
+  if (const SignId goal = goal_; sync(store, response_cost, sign_count, signs))
+    start(goal, store, response_cost, sign_count, signs);
   apply_changes(store, response_cost, false);  // settled signs keep the Ce they were examined with
   const std::size_t before_call = arcs_examined_;
   while (!heap_.empty()) {
@@ -294,9 +348,10 @@ bool DynamicPolicyMap::advance(const HypothesisStore& store, const std::vector<d
 }
 
 void DynamicPolicyMap::build(SignId goal, const HypothesisStore& store,
-                             const std::vector<double>& response_cost, std::size_t sign_count) {
-  start(goal, store, response_cost, sign_count);
-  advance(store, response_cost, sign_count, 0);
+                             const std::vector<double>& response_cost, std::size_t sign_count,
+                             const SignTable* signs) {
+  start(goal, store, response_cost, sign_count, signs);
+  advance(store, response_cost, sign_count, 0, signs);
 }
 
 // ---- the incremental update -----------------------------------------------------------------
@@ -337,15 +392,18 @@ void DynamicPolicyMap::repair_mark(SignId s) {
   }
 }
 
-// Offers x the path through arc h at `candidate` with `level`.
-void DynamicPolicyMap::repair_offer(SignId x, double candidate, std::uint32_t level, HypothesisId h) {
+// Offers x the path through arc h into node `to` at `candidate` with `level`.
+void DynamicPolicyMap::repair_offer(SignId x, double candidate, std::uint32_t level, HypothesisId h,
+                                    SignId to) {
   const Hot& t = hot_[x];
   const bool fresh = !on_map(x);
   if (t.tag == settled_tag() && cold_[x].mark == mark_epoch_) return;  // settled again already: final
-  const bool better = fresh || candidate < t.pv || (candidate == t.pv && h < t.arc);
-  const bool relevel = !better && h == t.arc && candidate == t.pv && level != cold_[x].level;
+  const bool better = fresh || candidate < t.pv ||
+                      (candidate == t.pv && (h < t.arc || (h == t.arc && to < cold_[x].next)));
+  const bool relevel = !better && h == t.arc && to == cold_[x].next && candidate == t.pv &&
+                       level != cold_[x].level;
   if (!better && !relevel) return;
-  reach(x, candidate, level, h);
+  reach(x, candidate, level, h, to);
   repair_mark(x);
   heap_push_or_decrease(x);
 }
@@ -360,13 +418,14 @@ bool DynamicPolicyMap::repair_lose(std::size_t limit) {
     hot_[s].tag = 0;
     lost.push_back(s);
   };
-  for (HypothesisId h : changed_arcs_) {
-    const SignId s1 = arc_of(h).s1;
-    if (on_map(s1) && hot_[s1].arc == h) lose(s1);
-  }
+  for (HypothesisId h : changed_arcs_)
+    for_each_arc_of(h, [&](ArcRef a) {
+      const SignId s1 = pool_[seg_[a.node].begin + a.slot].s1;
+      if (on_map(s1) && hot_[s1].arc == h && cold_[s1].next == a.node) lose(s1);
+    });
   for (std::size_t i = 0; i < lost.size(); ++i) {
     for (const InArc& in : arcs_into(lost[i])) {
-      if (on_map(in.s1) && hot_[in.s1].arc == in.id) lose(in.s1);
+      if (on_map(in.s1) && hot_[in.s1].arc == in.id && cold_[in.s1].next == lost[i]) lose(in.s1);
     }
     if (lost.size() > limit) return false;
   }
@@ -375,29 +434,35 @@ bool DynamicPolicyMap::repair_lose(std::size_t limit) {
 
 // 2. Offers from the signs still settled: to each lost sign its arcs into them, and to the
 // source of each changed arc into them that arc. False where a path would not rise strictly.
+// An arc (source, hypothesis, Ce) into node `to`, offered to its source; false where the
+// premise fails (an unreached `to` is offered if it is settled below).
+bool DynamicPolicyMap::repair_offer_arc(const InArc& in, SignId to) {
+  if (!reached(to) || !std::isfinite(in.ce)) return true;
+  const double pv2 = hot_[to].pv;
+  const double candidate = pv2 + in.ce;
+  if (!strict(pv2, candidate)) return false;
+  repair_offer(in.s1, candidate, cold_[to].level + 1, in.id, to);
+  return true;
+}
+
 bool DynamicPolicyMap::repair_offer_settled(const HypothesisStore& store) {
   const std::size_t lost_count = lost_.size();
   for (std::size_t i = 0; i < lost_count; ++i) {
     const SignId x = lost_[i];
+    if (regression_) {
+      for (const ArcRef& a : out_[x])
+        if (!repair_offer_arc(pool_[seg_[a.node].begin + a.slot], a.node)) return false;
+      continue;
+    }
     for (const OutArc& out : store.from(x)) {
-      if (!reached(out.s2) || out.id >= synced_) continue;
-      const double ce = arc_of(out.id).ce;
-      if (!std::isfinite(ce)) continue;
-      const double pv2 = hot_[out.s2].pv;
-      const double candidate = pv2 + ce;
-      if (!strict(pv2, candidate)) return false;
-      repair_offer(x, candidate, cold_[out.s2].level + 1, out.id);
+      if (out.id >= synced_) continue;
+      if (!repair_offer_arc(arc_of(out.id), out.s2)) return false;
     }
   }
   for (HypothesisId h : changed_arcs_) {
-    const SignId s2 = target_[h];
-    if (!reached(s2)) continue;  // offered when (if) it is settled below
-    const InArc& in = arc_of(h);
-    if (!std::isfinite(in.ce)) continue;
-    const double pv2 = hot_[s2].pv;
-    const double candidate = pv2 + in.ce;
-    if (!strict(pv2, candidate)) return false;
-    repair_offer(in.s1, candidate, cold_[s2].level + 1, h);
+    bool holds = true;
+    for_each_arc_of(h, [&](ArcRef a) { holds = holds && repair_offer_arc(pool_[seg_[a.node].begin + a.slot], a.node); });
+    if (!holds) return false;
   }
   return true;
 }
@@ -413,7 +478,7 @@ bool DynamicPolicyMap::repair_search(std::size_t limit) {
       if (!std::isfinite(in.ce)) continue;
       const double candidate = pv + in.ce;
       if (!strict(pv, candidate)) return false;
-      repair_offer(in.s1, candidate, next_level, in.id);
+      repair_offer(in.s1, candidate, next_level, in.id, u);
     }
     if (scratch_.size() > limit) return false;
   }
@@ -449,19 +514,20 @@ void DynamicPolicyMap::repair_order() {
 }
 
 bool DynamicPolicyMap::update(SignId goal, const HypothesisStore& store,
-                              const std::vector<double>& response_cost, std::size_t sign_count) {
-  if (!complete() || goal != goal_ || !strictly_increasing_) {
-    build(goal, store, response_cost, sign_count);
+                              const std::vector<double>& response_cost, std::size_t sign_count,
+                              const SignTable* signs) {
+  if (!complete() || goal != goal_ || !strictly_increasing_ || stale(store, signs)) {
+    build(goal, store, response_cost, sign_count, signs);
     return false;
   }
   const std::size_t first_new = synced_;
-  sync(store, response_cost, sign_count);
+  sync(store, response_cost, sign_count, signs);
   changed_arcs_.assign(changes_.begin(), changes_.end());
   for (std::size_t h = first_new; h < synced_; ++h)
     if (target_[h] != kNone) changed_arcs_.push_back(static_cast<HypothesisId>(h));  // not free
   apply_changes(store, response_cost, true);
   if (changed_arcs_.size() > settled_.size() / 8 + 16 || !repair(store)) {
-    build(goal, store, response_cost, sign_count);
+    build(goal, store, response_cost, sign_count, signs);
     return false;
   }
   ++builds_;
@@ -484,13 +550,22 @@ DynamicPolicyMap::Snapshot DynamicPolicyMap::snapshot() const {
 }
 
 void DynamicPolicyMap::restore_loaded(const HypothesisStore& store,
-                                      const std::vector<double>& response_cost, std::size_t sign_count) {
-  restore(loading_.take(), store, response_cost, sign_count);
+                                      const std::vector<double>& response_cost, std::size_t sign_count,
+                                      const SignTable* signs) {
+  restore(loading_.take(), store, response_cost, sign_count, signs);
 }
 
 void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
-                               const std::vector<double>& response_cost, std::size_t sign_count) {
-  // Check everything first: a rejected snapshot leaves the map as it was.
+                               const std::vector<double>& response_cost, std::size_t sign_count,
+                               const SignTable* signs) {
+  // The copy of the graph is made afresh from the store (current Ce), aside: everything is
+  // checked against it first, so that a rejected snapshot leaves the map as it was. The arcs
+  // the map examined get back the Ce they were examined with, and are read again at the next
+  // build.
+  DynamicPolicyMap m;
+  m.clear();  // tags of a fresh map's epoch: no node is on it
+  m.sync(store, response_cost, sign_count, signs);
+  const std::size_t nodes = std::max(m.node_count(), sign_count);
   const std::size_t hypothesis_count = store.id_end();
   const bool has_goal = s.goal != kNone;
   if (has_goal && s.goal >= sign_count) throw std::invalid_argument("DPM goal out of range");
@@ -498,19 +573,31 @@ void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
     throw std::invalid_argument("DPM without a goal has nodes");
   if (has_goal && (s.settled.empty() || s.settled[0].sign != s.goal))
     throw std::invalid_argument("DPM does not start at its goal");
-  std::vector<std::uint8_t> seen(sign_count, 0);
+  // A node's arc and the node it leads to (before this field, an arc led to its s2).
+  const auto next_of = [&](const Node& n) {
+    return n.next != kNone || n.arc == kNone ? n.next : store[n.arc].s2;
+  };
+  // Only a map that chains through conjunctive signs saves where an arc leads, and only for a
+  // node with an arc.
+  const auto check_next = [&](const Node& n) {
+    if (n.next != kNone && (!m.regression_ || n.arc == kNone))
+      throw std::invalid_argument("DPM node leads where it has no arc");
+  };
+  for (const Node& n : s.settled) check_next(n);
+  for (const Node& n : s.frontier) check_next(n);
+  std::vector<std::uint8_t> seen(nodes, 0);
   for (const Node& n : s.settled) {
-    if (n.sign >= sign_count || seen[n.sign]) throw std::invalid_argument("DPM node out of range");
+    if (n.sign >= nodes || seen[n.sign]) throw std::invalid_argument("DPM node out of range");
     seen[n.sign] = 1;
-    if (n.arc != kNone && (n.arc >= hypothesis_count || !store.alive(n.arc)))
+    if (n.arc != kNone && (n.arc >= hypothesis_count || !store.alive(n.arc) || next_of(n) >= nodes))
       throw std::invalid_argument("DPM arc out of range");
   }
   SignId last_sign = kNone;
   for (const Node& n : s.frontier) {
-    if (n.sign >= sign_count || seen[n.sign] == 1 || (last_sign != kNone && n.sign <= last_sign))
+    if (n.sign >= nodes || seen[n.sign] == 1 || (last_sign != kNone && n.sign <= last_sign))
       throw std::invalid_argument("DPM frontier out of range or order");
     last_sign = n.sign;
-    if (n.arc == kNone || n.arc >= hypothesis_count || !store.alive(n.arc))
+    if (n.arc == kNone || n.arc >= hypothesis_count || !store.alive(n.arc) || next_of(n) >= nodes)
       throw std::invalid_argument("DPM frontier arc out of range");
   }
   HypothesisId last = kNone;
@@ -518,40 +605,45 @@ void DynamicPolicyMap::restore(const Snapshot& s, const HypothesisStore& store,
     if (h >= hypothesis_count || !store.alive(h) || (last != kNone && h <= last))
       throw std::invalid_argument("DPM arc list out of range or order");
     if (std::isnan(cost)) throw std::invalid_argument("DPM arc cost is not a number");
-    if (seen[store[h].s2] != 1) throw std::invalid_argument("DPM arc into an unsettled sign");
+    bool into_settled = false;
+    if (h < m.synced_) m.for_each_arc_of(h, [&](ArcRef a) { into_settled = into_settled || seen[a.node] == 1; });
+    if (!into_settled) throw std::invalid_argument("DPM arc into an unsettled sign");
     last = h;
   }
-  // The copy of the graph is made afresh from the store (current Ce); the arcs the map
-  // examined get back the Ce they were examined with, and are read again at the next build.
-  forget_graph();
-  builds_ = s.builds;
-  sync(store, response_cost, sign_count);
-  if (!has_goal) return;
-  goal_ = s.goal;
-  for (const Node& n : s.settled) {
-    reach(n.sign, n.pv, n.level, n.arc);
-    hot_[n.sign].tag = settled_tag();
-    settled_.push_back(n.sign);
-  }
-  for (const Node& n : s.frontier) reach(n.sign, n.pv, n.level, n.arc);
-  for (const Node& n : s.frontier) heap_push_or_decrease(n.sign);
-  std::vector<double> examined_cost(hypothesis_count, std::nan(""));
-  for (const auto& [h, cost] : s.arcs) examined_cost[h] = cost;
-  for (SignId sign : settled_) {
-    const std::span<InArc> into = arcs_into(sign);
-    std::uint32_t examined = 0;
-    for (std::uint32_t i = 0; i < into.size(); ++i)
-      if (!std::isnan(examined_cost[into[i].id])) examined = i + 1;
-    // Arcs examined but not listed had no finite Ce then.
-    for (std::uint32_t i = 0; i < examined; ++i) {
-      const double cost = examined_cost[into[i].id];
-      into[i].ce = std::isnan(cost) ? kUnreached : cost;
-      note_cost_change(into[i].id);
+  m.builds_ = s.builds;
+  m.hot_.resize(nodes);
+  m.cold_.resize(nodes);
+  if (has_goal) {
+    m.goal_ = s.goal;
+    for (const Node& n : s.settled) {
+      m.reach(n.sign, n.pv, n.level, n.arc, next_of(n));
+      m.hot_[n.sign].tag = m.settled_tag();
+      m.settled_.push_back(n.sign);
     }
-    cold_[sign].examined = examined;
+    for (const Node& n : s.frontier) m.reach(n.sign, n.pv, n.level, n.arc, next_of(n));
+    for (const Node& n : s.frontier) m.heap_push_or_decrease(n.sign);
+    std::vector<double> examined_cost(hypothesis_count, std::nan(""));
+    for (const auto& [h, cost] : s.arcs) examined_cost[h] = cost;
+    for (SignId sign : m.settled_) {
+      const std::span<InArc> into = m.arcs_into(sign);
+      std::uint32_t examined = 0;
+      for (std::uint32_t i = 0; i < into.size(); ++i)
+        if (!std::isnan(examined_cost[into[i].id])) examined = i + 1;
+      // Arcs examined but not listed had no finite Ce then.
+      for (std::uint32_t i = 0; i < examined; ++i) {
+        const double cost = examined_cost[into[i].id];
+        into[i].ce = std::isnan(cost) ? kUnreached : cost;
+        m.note_cost_change(into[i].id);
+      }
+      m.cold_[sign].examined = examined;
+    }
+    m.max_level_ = s.max_level;
+    m.arcs_examined_ = s.arcs_examined;
   }
-  max_level_ = s.max_level;
-  arcs_examined_ = s.arcs_examined;
+  // The epoch and tags of this map go with it; its counters of repairs stay.
+  const std::size_t repairs = repairs_;
+  *this = std::move(m);
+  repairs_ = repairs;
 }
 
 }  // namespace srse

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <memory>
 #include <span>
 #include <vector>
@@ -45,6 +46,8 @@
 #include "core/fields.hpp"
 
 namespace srse {
+
+class SignTable;
 
 /// Ce of hypothesis `h` (eqn 4 over its t steps): t · response_cost(r1) / Cm; infinite for
 /// Cm = 0. For t = 1 the product is exact, so Ce is bit for bit response_cost(r1) / Cm.
@@ -61,11 +64,22 @@ class DynamicPolicyMap {
   /// hypotheses, so it is saved). The map's field list (below) saves it without a copy; a
   /// Snapshot is what a saved state loads into, and a copy to compare maps by.
   struct Node {
-    SignId sign;
+    SignId sign;         ///< the node: a sign, or a planning node (see node_count())
     double pv;
     std::uint32_t level;
     HypothesisId arc;
+    SignId next = kNone;  ///< the node the arc leads to on the valenced path (kNone at the goal)
     friend bool operator==(const Node&, const Node&) = default;
+  };
+  /// An item of a node: token `base` (a world token) as it was `lag` steps before (0: now).
+  /// Ordered by lag, then base, so that a node's current items come first.
+  struct Item {
+    TokenId base = 0;
+    std::uint32_t lag = 0;
+    friend bool operator==(const Item&, const Item&) = default;
+    friend bool operator<(const Item& a, const Item& b) {
+      return a.lag < b.lag || (a.lag == b.lag && a.base < b.base);
+    }
   };
   struct Snapshot {
     SignId goal = kNone;
@@ -82,29 +96,37 @@ class DynamicPolicyMap {
   /// Restores a snapshot taken from a map over the signs and hypotheses of `store` (and
   /// `sign_count` signs). Throws std::invalid_argument (and changes nothing) if it does not fit.
   void restore(const Snapshot& s, const HypothesisStore& store,
-               const std::vector<double>& response_cost, std::size_t sign_count);
+               const std::vector<double>& response_cost, std::size_t sign_count,
+               const SignTable* signs = nullptr);
   /// The same for the map a saved state gave (its field list loads into a Snapshot).
   void restore_loaded(const HypothesisStore& store, const std::vector<double>& response_cost,
-                      std::size_t sign_count);
+                      std::size_t sign_count, const SignTable* signs = nullptr);
 
   /// Builds the map towards `goal` from every hypothesis in `store`; `response_cost[r]` is
   /// response_cost(r). Hypotheses whose Ce is not finite (Cm = 0) are not arcs.
+  /// `signs`, when given and holding a conjunction, makes the map chain through conjunctive and
+  /// temporal signs (srse-model(7), "Conjunctive and temporal signs"); without it every arc
+  /// is its hypothesis, s1 to s2.
   void build(SignId goal, const HypothesisStore& store, const std::vector<double>& response_cost,
-             std::size_t sign_count);
+             std::size_t sign_count, const SignTable* signs = nullptr);
   /// The same map as build(goal, ...) now; repaired incrementally when this is a complete map
   /// towards `goal` that can be repaired exactly. Returns true if it was repaired.
   bool update(SignId goal, const HypothesisStore& store, const std::vector<double>& response_cost,
-              std::size_t sign_count);
+              std::size_t sign_count, const SignTable* signs = nullptr);
   /// Begins a construction towards `goal` (the goal is reached; nothing is settled yet).
   void start(SignId goal, const HypothesisStore& store, const std::vector<double>& response_cost,
-             std::size_t sign_count);
+             std::size_t sign_count, const SignTable* signs = nullptr);
   /// Continues the construction: settles signs until at least `budget` arcs were examined in
   /// this call (a settled sign's arcs are examined together), or all is settled; budget 0 is
   /// unlimited. Returns complete().
   bool advance(const HypothesisStore& store, const std::vector<double>& response_cost,
-               std::size_t sign_count, std::uint64_t budget);
+               std::size_t sign_count, std::uint64_t budget, const SignTable* signs = nullptr);
   /// Hypothesis h's Cm changed in the store: its Ce is read again at the next construction.
   void note_cost_change(HypothesisId h);
+  /// The Ce the map gives hypothesis h (eqn 4).
+  static double arc_cost(const Hypothesis& h, const std::vector<double>& response_cost) {
+    return cost_estimate(h, response_cost);
+  }
   /// Discards the map (the top goal was satisfied or withdrawn).
   void clear();
   /// Clears the map and drops its copy of the graph, which the next construction makes afresh
@@ -112,6 +134,24 @@ class DynamicPolicyMap {
   void forget_graph();
   /// Ids below this are in the map's copy of the graph (or were free when it was made).
   std::size_t synced() const { return synced_; }
+  /// The copy chains through conjunctive and temporal signs: a hypothesis is an arc into every
+  /// node its prediction makes true, and the map has planning nodes besides the signs.
+  bool regression() const { return regression_; }
+  /// Nodes of the copy: the signs (ids below the sign count), then the planning nodes.
+  std::size_t node_count() const { return hot_.size(); }
+  /// The first planning node (the copy's sign count).
+  std::size_t first_planning_node() const { return hot_.size() - planning_sign_.size(); }
+  /// The items of node n (a copy that chains through conjunctive signs).
+  const std::vector<Item>& node_items(SignId n) const { return node_items_[n]; }
+  /// The sign of node n's current items: n itself for a sign.
+  SignId node_sign(SignId n) const {
+    return n < first_planning_node() ? n : planning_sign_[n - first_planning_node()];
+  }
+  /// The planning nodes whose current items are sign s (ascending).
+  std::span<const SignId> planning_nodes_of(SignId s) const {
+    if (s >= planning_by_sign_.size()) return {};
+    return planning_by_sign_[s];
+  }
 
   bool built() const { return goal_ != kNone; }
   /// Built, and no construction in progress.
@@ -124,10 +164,17 @@ class DynamicPolicyMap {
   std::uint32_t level(SignId s) const { return reached(s) ? cold_[s].level : kNone; }
   /// The first arc of s's valenced path (kNone for the goal itself and unreached signs).
   HypothesisId best_arc(SignId s) const { return reached(s) ? hot_[s].arc : kNone; }
+  /// The node the best arc of s leads to (its s2, or a node its prediction makes true).
+  SignId next(SignId s) const { return reached(s) && hot_[s].arc != kNone ? cold_[s].next : kNone; }
   /// Signs in the order they were settled (goal first, Pv non-decreasing).
   const std::vector<SignId>& settled() const { return settled_; }
   /// Ce of hypothesis h as it was when the map examined it; NaN if h is not an arc of it.
   double built_cost(HypothesisId h) const;
+  /// Some arc of h (copied) leads into a node of this map.
+  bool arc_reached(HypothesisId h) const;
+  /// The copy no longer follows the store and the signs: a copy that chains through conjunctive
+  /// signs is made afresh when hypotheses or signs were added (see sync()).
+  bool stale(const HypothesisStore& store, const SignTable* signs) const;
   /// The highest valence level reached (V of eqn 5) and the arcs examined in the construction.
   std::uint32_t max_level() const { return max_level_; }
   std::size_t arcs_examined() const { return arcs_examined_; }
@@ -155,6 +202,12 @@ class DynamicPolicyMap {
     std::uint32_t heap_pos = kNone;
     std::uint32_t examined = 0;  // arcs of its segment examined when it was settled
     std::uint32_t mark = 0;      // scratch of update()
+    SignId next = kNone;         // the node its best arc leads to
+  };
+  /// An arc of the copy: pool_[seg_[node].begin + slot], an arc into `node`.
+  struct ArcRef {
+    SignId node;
+    std::uint32_t slot;
   };
   /// A frontier entry: its key inline, so that the heap compares without looking elsewhere.
   struct Entry {
@@ -180,8 +233,28 @@ class DynamicPolicyMap {
   /// Lays the pool out again in sign order, with `room` for sign `roomy`.
   void lay_out(SignId roomy, std::uint32_t room);
   /// Follows the store: sizes the per-sign arrays and appends the hypotheses not yet copied.
-  void sync(const HypothesisStore& store, const std::vector<double>& response_cost,
-            std::size_t sign_count);
+  /// Returns true when it made the copy afresh (a copy that chains through conjunctive signs is
+  /// made afresh whenever hypotheses or signs were added: its planning nodes are then numbered
+  /// as a copy made from nothing numbers them).
+  bool sync(const HypothesisStore& store, const std::vector<double>& response_cost,
+            std::size_t sign_count, const SignTable* signs);
+  /// Makes the copy that chains through conjunctive and temporal signs (core/dpm_regression.cpp).
+  void regress(const HypothesisStore& store, const std::vector<double>& response_cost,
+               const SignTable& signs);
+  /// Adds the arcs of the hypotheses added since (synced_ on) to that copy; false, and nothing
+  /// changed, when they would need a node it does not have.
+  bool regress_added(const HypothesisStore& store, const std::vector<double>& response_cost,
+                     const SignTable& signs);
+  /// Calls f(ArcRef) for every arc of hypothesis h.
+  template <class F>
+  void for_each_arc_of(HypothesisId h, F&& f) const {
+    if (slot_[h] != kNone) f(ArcRef{target_[h], slot_[h]});
+    if (h < extra_.size())
+      for (const ArcRef& a : extra_[h]) f(a);
+  }
+  bool examined(const ArcRef& a) const {
+    return reached(a.node) && a.slot < cold_[a.node].examined;
+  }
   /// Reads again the Ce of changed arcs; with `settled_too` false, leaves (still pending) those
   /// into settled signs, which keep the Ce they were examined with.
   void apply_changes(const HypothesisStore& store, const std::vector<double>& response_cost,
@@ -189,13 +262,14 @@ class DynamicPolicyMap {
   bool repair(const HypothesisStore& store);
   // The steps of repair() (dynamic_policy_map.cpp says why it is exact).
   void repair_mark(SignId s);
-  void repair_offer(SignId x, double candidate, std::uint32_t level, HypothesisId h);
+  void repair_offer(SignId x, double candidate, std::uint32_t level, HypothesisId h, SignId to);
+  bool repair_offer_arc(const InArc& in, SignId to);
   bool repair_lose(std::size_t limit);
   bool repair_offer_settled(const HypothesisStore& store);
   bool repair_search(std::size_t limit);
   void repair_order();
   /// Puts s on this map, unsettled, with these values.
-  void reach(SignId s, double pv, std::uint32_t level, HypothesisId arc);
+  void reach(SignId s, double pv, std::uint32_t level, HypothesisId arc, SignId next);
   void settle_next();
   bool before(SignId a, SignId b) const {
     return hot_[a].pv < hot_[b].pv || (hot_[a].pv == hot_[b].pv && a < b);
@@ -220,6 +294,22 @@ class DynamicPolicyMap {
   std::vector<std::uint8_t> changed_;   // per hypothesis: listed in changes_
   std::vector<HypothesisId> changes_;   // hypotheses whose Cm changed since their Ce was read
   std::size_t synced_ = 0;              // hypotheses copied into in_
+  // Chaining through conjunctive and temporal signs (regression_): the planning nodes (by node
+  // id − the sign count) with their items and the sign of their current items; the planning
+  // nodes by that sign (CSR); per hypothesis its arcs but the one into its s2 (CSR); per node
+  // the arcs out of it (CSR, for update()).
+  bool regression_ = false;
+  std::size_t signs_synced_ = 0;
+  std::vector<std::vector<Item>> node_items_;                // per node
+  std::vector<SignId> planning_sign_;                        // per planning node
+  std::vector<std::vector<SignId>> planning_by_sign_;        // per sign
+  std::vector<std::vector<ArcRef>> extra_;                   // per hypothesis
+  std::vector<std::vector<ArcRef>> out_;                     // per node
+  // The nodes and the signs by their current items (the signs a hypothesis into a node may
+  // predict, the nodes a new hypothesis may be an arc into).
+  std::vector<std::pair<std::vector<Item>, std::vector<SignId>>> nodes_by_current_;
+  std::vector<std::pair<std::vector<Item>, std::vector<SignId>>> signs_by_current_;
+  std::map<std::vector<Item>, SignId> node_of_;  // items → node
   std::vector<Entry> heap_;
   std::vector<SignId> settled_;
   std::uint32_t max_level_ = 0;
@@ -235,39 +325,49 @@ class DynamicPolicyMap {
   std::vector<HypothesisId> changed_arcs_;
   LoadingSlot<Snapshot> loading_;  // what a saved state gave, until restore_loaded()
 
-  // The saved form, without a copy (snapshot() collects the same).
+  // The saved form, without a copy (snapshot() collects the same). Without chaining through
+  // conjunctive signs an arc leads to its s2: a node's `next` is left at kNone (restore reads
+  // s2), so that such a map saves and hashes as before the field.
+  SignId saved_next(SignId s) const { return regression_ ? cold_[s].next : kNone; }
   auto settled_nodes() const {
     return sequence(built() ? settled_.size() : 0, [this](auto&& f) {
-      for (SignId s : settled_) f(Node{s, hot_[s].pv, cold_[s].level, hot_[s].arc});
+      for (SignId s : settled_) f(Node{s, hot_[s].pv, cold_[s].level, hot_[s].arc, regression_ ? next(s) : kNone});
     });
   }
-  /// The arcs examined into settled signs with a finite Ce, ascending id, with that Ce.
-  bool examined(HypothesisId h) const {
-    const SignId s2 = target_[h];
-    return s2 != kNone && reached(s2) && slot_[h] < cold_[s2].examined && std::isfinite(arc_of(h).ce);
+  /// An arc of h examined into a settled node with a finite Ce, or nullptr. A hypothesis that
+  /// is an arc into several nodes (chaining through conjunctive signs) holds one Ce.
+  const InArc* examined_arc(HypothesisId h) const {
+    const InArc* found = nullptr;
+    for_each_arc_of(h, [&](ArcRef a) {
+      if (found == nullptr && examined(a)) found = &pool_[seg_[a.node].begin + a.slot];
+    });
+    return found != nullptr && std::isfinite(found->ce) ? found : nullptr;
   }
+  /// The arcs examined into settled nodes with a finite Ce, ascending id, each once, with that Ce.
   auto examined_arcs() const {
     std::size_t n = 0;
     if (built())
-      for (std::size_t h = 0; h < synced_; ++h) n += examined(static_cast<HypothesisId>(h));
+      for (std::size_t h = 0; h < synced_; ++h) n += examined_arc(static_cast<HypothesisId>(h)) != nullptr;
     return sequence(n, [this, n](auto&& f) {
       for (std::size_t h = 0; n > 0 && h < synced_; ++h)
-        if (examined(static_cast<HypothesisId>(h))) f(std::make_pair(static_cast<HypothesisId>(h), arc_of(static_cast<HypothesisId>(h)).ce));
+        if (const InArc* in = examined_arc(static_cast<HypothesisId>(h)))
+          f(std::make_pair(static_cast<HypothesisId>(h), in->ce));
     });
   }
-  /// The signs reached but not settled, ascending sign.
+  /// The nodes reached but not settled, ascending node.
   auto frontier_nodes() const {
     return sequence(heap_.size(), [this](auto&& f) {
       for (std::size_t s = 0; s < cold_.size() && !heap_.empty(); ++s)
         if (const std::uint32_t at = cold_[s].heap_pos; at != kNone)
-          f(Node{static_cast<SignId>(s), heap_[at].pv, cold_[s].level, hot_[s].arc});
+          f(Node{static_cast<SignId>(s), heap_[at].pv, cold_[s].level, hot_[s].arc,
+                 saved_next(static_cast<SignId>(s))});
     });
   }
   SRSE_FIELDS_ACCESS(DynamicPolicyMap);
 };
 
 SRSE_FIELDS(DynamicPolicyMap::Node, "DPM node") {
-  v("sign", s.sign), v("pv", s.pv), v("level", s.level), v("arc", s.arc);
+  v("sign", s.sign), v("pv", s.pv), v("level", s.level), v("arc", s.arc), v("next", s.next, 2, kNone);
 }
 /// A nested class of the agent's saved state (its own class version: the frontier came in 2).
 SRSE_FIELDS(DynamicPolicyMap, "DPM") {

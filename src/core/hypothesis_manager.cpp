@@ -58,7 +58,8 @@ void HypothesisManager::forget(std::span<const HypothesisId> gone, bool evicted)
 }
 
 void HypothesisManager::check_loaded(const HypothesisStore& store, const SignTable& signs,
-                                     std::size_t responses, std::uint32_t max_lag) const {
+                                     std::size_t responses, std::size_t delays,
+                                     std::uint32_t max_lag) const {
   const std::size_t n_hyps = store.id_end();
   const auto live = [&](HypothesisId h) { return store.alive(h); };
   for (HypothesisId h : differentiated_now_)
@@ -78,12 +79,22 @@ void HypothesisManager::check_loaded(const HypothesisStore& store, const SignTab
         bad(std::string(what) + " out of range or order");
   };
   check_live_ascending(studies_, [](const Study& st) { return st.hypothesis; }, "study of a hypothesis");
+  const auto world_token = [&](TokenId t, std::uint32_t lag) {
+    return t < signs.token_count() && signs.temporal(t) == nullptr && lag <= max_lag;
+  };
   for (const Study& st : studies_) {
     for (const Candidate& c : st.candidates)
-      if (c.token >= signs.token_count() || signs.temporal(c.token) != nullptr || c.lag > max_lag ||
+      if (!world_token(c.token, c.lag) || (c.token2 != kNone && !world_token(c.token2, c.lag2)) ||
           c.successes > st.successes || c.failures > st.failures)
         bad("study candidate out of range");
   }
+  const std::size_t per_response = responses * delays;
+  if (!response_taken_.empty() && response_taken_.size() != per_response)
+    bad("response statistics of the wrong size");
+  if (response_followed_.size() > signs.size() * per_response ||
+      (per_response > 0 && response_followed_.size() % per_response != 0))
+    bad("response statistics of the wrong size");
+  if (chance_base_.size() > n_hyps) bad("more chance bases than hypotheses");
   check_live_ascending(study_marks_, [](const auto& m) { return m.first; }, "study mark");
   check_live_ascending(kept_, [](HypothesisId h) { return h; }, "kept arc");
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -23,17 +24,21 @@ namespace srse {
 class SignTable;
 
 /// A feature a partial hypothesis's successes are tested against: token `token` (a world
-/// token) active `lag` steps before the activation (0: at the activation, with s1), counted in
-/// the studied predictions it was present at.
+/// token) active `lag` steps before the activation (0: at the activation, with s1), and with
+/// it, for a pair of features, `token2` at `lag2` (kNone: a single feature); counted in the
+/// studied predictions it was present at.
 struct Candidate {
   TokenId token = 0;
   std::uint32_t lag = 0;
   std::uint32_t successes = 0;
   std::uint32_t failures = 0;
+  TokenId token2 = kNone;
+  std::uint32_t lag2 = 0;
   friend bool operator==(const Candidate&, const Candidate&) = default;
 };
 SRSE_FIELDS(Candidate, "candidate") {
   v("token", s.token), v("lag", s.lag), v("successes", s.successes), v("failures", s.failures);
+  v("token2", s.token2, 2, kNone), v("lag2", s.lag2, 2);
 }
 
 /// A partial hypothesis under study for differentiation: its next min_evidence validated
@@ -73,6 +78,19 @@ class HypothesisManager {
     for (SignId s : active) ++active_count_[s];
   }
 
+  // --- the response-conditioned chance rate (Params::keeps_response_statistics) -------------
+  // All empty without it. The Agent counts them (core/management.cpp, count_response_statistics).
+  /// Per (response, delay index): the perceptions t steps after the response.
+  std::vector<std::uint64_t>& response_taken() { return response_taken_; }
+  const std::vector<std::uint64_t>& response_taken() const { return response_taken_; }
+  /// Per (sign, response, delay index): those at which the sign was active.
+  std::vector<std::uint64_t>& response_followed() { return response_followed_; }
+  const std::vector<std::uint64_t>& response_followed() const { return response_followed_; }
+  /// Per hypothesis id: those two counts for its (r1, s2, t) when it was made, so that its
+  /// chance rate counts only what followed since (before, its own context was not told apart).
+  std::vector<std::pair<std::uint64_t, std::uint64_t>>& chance_base() { return chance_base_; }
+  const std::vector<std::pair<std::uint64_t, std::uint64_t>>& chance_base() const { return chance_base_; }
+
   // --- studies ------------------------------------------------------------------------------
   /// Ascending hypothesis id.
   const std::vector<Study>& studies() const { return studies_; }
@@ -92,9 +110,14 @@ class HypothesisManager {
   /// h is judged at chance: its study ends, and it is removed at the end of the perception.
   void discard(HypothesisId h);
   std::vector<HypothesisId>& to_discard() { return to_discard_; }
-  /// A competitor to make: (the studied hypothesis, the token its s1 gains).
-  void differentiate(HypothesisId parent, TokenId token) { to_differentiate_.emplace_back(parent, token); }
-  const std::vector<std::pair<HypothesisId, TokenId>>& to_differentiate() const { return to_differentiate_; }
+  /// A competitor to make: (the studied hypothesis, the tokens its s1 gains; the second kNone
+  /// for a single feature).
+  void differentiate(HypothesisId parent, std::array<TokenId, 2> tokens) {
+    to_differentiate_.emplace_back(parent, tokens);
+  }
+  const std::vector<std::pair<HypothesisId, std::array<TokenId, 2>>>& to_differentiate() const {
+    return to_differentiate_;
+  }
   bool has_decisions() const { return !to_differentiate_.empty() || !to_discard_.empty(); }
 
   // --- this step's events and the totals -------------------------------------------------------
@@ -123,14 +146,18 @@ class HypothesisManager {
 
   /// What a loaded state must satisfy: the studies, marks and kept arcs name live hypotheses in
   /// ascending order, candidates name world tokens within `max_lag` and counts within their
-  /// study's, the removed are not live and name known signs and responses. Throws
-  /// std::invalid_argument naming the first that does not.
+  /// study's, the removed are not live and name known signs and responses, the response
+  /// statistics are sized by `responses` and `delays` (the creation delays) and the chance
+  /// bases by the hypothesis ids. Throws std::invalid_argument naming the first that does not.
   void check_loaded(const HypothesisStore& store, const SignTable& signs, std::size_t responses,
-                    std::uint32_t max_lag) const;
+                    std::size_t delays, std::uint32_t max_lag) const;
 
  private:
   SRSE_FIELDS_ACCESS(HypothesisManager);
   std::vector<std::uint64_t> active_count_;  // per sign, when keeping statistics
+  std::vector<std::uint64_t> response_taken_;     // per (response, delay index)
+  std::vector<std::uint64_t> response_followed_;  // per (sign, response, delay index)
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> chance_base_;  // per hypothesis id
   std::vector<Study> studies_;               // ascending hypothesis id
   // (id, activations when its last study ended), ascending id: the next study waits until
   // activations have doubled.
@@ -140,18 +167,21 @@ class HypothesisManager {
   std::vector<Removal> removed_now_;
   std::vector<HypothesisId> kept_;  // the valenced arcs the cap keeps at the next perception
   // Scratch of one perception: the hypotheses judged at chance, the competitors to make
-  // ((parent, token of the feature)).
+  // ((parent, tokens of the feature; the second kNone for one token)).
   std::vector<HypothesisId> to_discard_;
-  std::vector<std::pair<HypothesisId, TokenId>> to_differentiate_;
+  std::vector<std::pair<HypothesisId, std::array<TokenId, 2>>> to_differentiate_;
 };
 
-/// Part of the agent's saved state (class versions are the agent's: management came in 2).
+/// Part of the agent's saved state (class versions are the agent's: management came in 2, the
+/// response-conditioned statistics in 4).
 SRSE_FIELDS(HypothesisManager, "management") {
   v("active_count", s.active_count_, 2), v("studies", s.studies_, 2);
   v("study_marks", s.study_marks_, 2), v("differentiated_count", s.differentiated_count_, 2);
   v("discarded_count", s.discarded_count_, 2), v("evicted_count", s.evicted_count_, 2);
   v("differentiated_now", s.differentiated_now_, 2), v("removed_now", s.removed_now_, 2);
   v("kept_arcs", s.kept_, 3);
+  v("response_taken", s.response_taken_, 4), v("response_followed", s.response_followed_, 4);
+  v("chance_base", s.chance_base_, 4);
 }
 
 }  // namespace srse

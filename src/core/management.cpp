@@ -71,38 +71,100 @@ double Agent::perceptions_counted() const {
 
 double Agent::chance_rate(HypothesisId h) const {
   const OutArc& a = store_.at(store_.location(h));
+  return chance_of(h, a.activations, a.successes, a.s2, a.r1, a.delay);
+}
+
+// The index of delay t among the creation delays (the per-response counts are kept per delay
+// tried), or kNone.
+std::uint32_t Agent::delay_index(std::uint32_t t) const {
+  const auto& d = params_.creation_delays;
+  const auto at = std::find(d.begin(), d.end(), t);
+  return at == d.end() ? kNone : static_cast<std::uint32_t>(at - d.begin());
+}
+
+// Counts, at perception n, what followed each response taken t steps before (for each delay t
+// tried): the perceptions after it, and at how many of them each active sign was active.
+void Agent::count_response_statistics(Step n) {
+  const std::size_t responses = response_cost_.size(), delays = params_.creation_delays.size();
+  std::vector<std::uint64_t>& taken = manager_.response_taken();
+  std::vector<std::uint64_t>& followed = manager_.response_followed();
+  if (taken.empty()) taken.assign(responses * delays, 0);
+  if (followed.size() < signs_.size() * responses * delays) followed.resize(signs_.size() * responses * delays, 0);
+  for (std::size_t d = 0; d < delays; ++d) {
+    const std::uint32_t t = params_.creation_delays[d];
+    if (n < t) continue;
+    const TraceEntry* past = trace_.at_step(n - t);
+    if (past == nullptr || past->response == kNone) continue;
+    const std::size_t r = past->response;
+    ++taken[r * delays + d];
+    for (SignId s : active_) ++followed[(s * responses + r) * delays + d];
+  }
+}
+
+// The response statistics of (r1, s2, t): {perceptions t steps after r1, those with s2 active}.
+std::array<std::uint64_t, 2> Agent::response_counts(SignId s2, ResponseId r1, std::uint32_t delay) const {
+  const std::uint32_t d = delay_index(delay);
+  const std::vector<std::uint64_t>& taken = manager_.response_taken();
+  const std::vector<std::uint64_t>& followed = manager_.response_followed();
+  if (d == kNone || taken.empty()) return {0, 0};
+  const std::size_t delays = params_.creation_delays.size(), responses = response_cost_.size();
+  const std::size_t at = (static_cast<std::size_t>(s2) * responses + r1) * delays + d;
+  return {taken[r1 * delays + d], at < followed.size() ? followed[at] : 0};
+}
+
+void Agent::note_chance_base(HypothesisId h) {
+  auto& bases = manager_.chance_base();
+  if (bases.size() <= h) bases.resize(h + std::size_t{1}, {0, 0});
+  const OutArc& a = store_.at(store_.location(h));
+  const auto counts = response_counts(a.s2, a.r1, a.delay);
+  bases[h] = {counts[0], counts[1]};
+}
+
+// The chance rate of hypothesis h with these counts (srse-model(7), Statistics).
+double Agent::chance_of(HypothesisId h, std::uint32_t activations, std::uint32_t successes, SignId s2,
+                        ResponseId r1, std::uint32_t delay) const {
   if (!params_.keeps_statistics()) return 0.0;
-  const double others = perceptions_counted() - a.activations;
+  double others = 0.0, seen = 0.0;
+  if (params_.chance_rate == ChanceRate::kResponse) {
+    const auto now = response_counts(s2, r1, delay);
+    const auto& bases = manager_.chance_base();
+    const auto base = h < bases.size() ? bases[h] : std::pair<std::uint64_t, std::uint64_t>{0, 0};
+    others = static_cast<double>(now[0] - base.first) - activations;
+    seen = static_cast<double>(now[1] - base.second) - successes;
+  } else {
+    others = perceptions_counted() - activations;
+    seen = static_cast<double>(activity(s2)) - successes;
+  }
   if (!(others > 0.0)) return 0.0;
-  const double seen = static_cast<double>(activity(a.s2)) - a.successes;
   return std::clamp(seen / others, 0.0, 1.0);
 }
 
-HypothesisClass Agent::classify_counts(std::uint32_t activations, std::uint32_t successes,
-                                       SignId s2) const {
+HypothesisClass Agent::classify_counts(HypothesisId h, std::uint32_t activations, std::uint32_t successes,
+                                       SignId s2, ResponseId r1, std::uint32_t delay) const {
   if (activations < params_.min_evidence) return HypothesisClass::kUnjudged;
   const double p = static_cast<double>(successes) / activations;
   if (p >= params_.reliable_rate) return HypothesisClass::kReliable;
-  double chance = 0.0;
-  if (params_.keeps_statistics()) {
-    const double others = perceptions_counted() - activations;
-    if (others > 0.0)
-      chance = std::clamp((static_cast<double>(activity(s2)) - successes) / others, 0.0, 1.0);
-  }
-  if (p <= chance + params_.chance_margin) return HypothesisClass::kAtChance;
+  // Against the response-conditioned rate, which counts what followed r1 since the perception
+  // that made the hypothesis, that perception counts as the hypothesis's: s1 was active, r1
+  // taken and s2 followed.
+  const double q = params_.chance_rate == ChanceRate::kResponse
+                       ? static_cast<double>(successes + 1) / (activations + 1.0)
+                       : p;
+  if (q <= chance_of(h, activations, successes, s2, r1, delay) + params_.chance_margin)
+    return HypothesisClass::kAtChance;
   return HypothesisClass::kPartial;
 }
 
 HypothesisClass Agent::classify(HypothesisId h) const {
   const OutArc& a = store_.at(store_.location(h));
-  return classify_counts(a.activations, a.successes, a.s2);
+  return classify_counts(a.id, a.activations, a.successes, a.s2, a.r1, a.delay);
 }
 
 Census Agent::census() const {
   Census c;
   for (SignId s = 0; s < signs_.size(); ++s)
     for (const OutArc& a : store_.from(s))
-      ++c.count[static_cast<std::size_t>(classify_counts(a.activations, a.successes, a.s2))];
+      ++c.count[static_cast<std::size_t>(classify_counts(a.id, a.activations, a.successes, a.s2, a.r1, a.delay))];
   return c;
 }
 
@@ -135,17 +197,23 @@ void Agent::judge(HypothesisId h, HypothesisStore::Location at, bool success, St
   OutArc a = store_.at(at);
   if (a.delay > 1) a.activations -= still_pending(at.s1, a.r1, activated);
   Study* study = manager_.study(h);
-  const HypothesisClass c = classify_counts(a.activations, a.successes, a.s2);
+  const HypothesisClass c = classify_counts(a.id, a.activations, a.successes, a.s2, a.r1, a.delay);
   if (c == HypothesisClass::kAtChance) {
     manager_.discard(h);
     return;
   }
-  if (study == nullptr && c == HypothesisClass::kPartial &&
+  // A study begins at a corroborated prediction, whose features are the candidates (with the
+  // unconditional rate, as before it: at any prediction).
+  if (study == nullptr && (success || !params_.conditioned()) && c == HypothesisClass::kPartial &&
       signs_.items(at.s1).size() < params_.max_sign_items)
     study = manager_.begin_study(h, a.activations);
   if (study == nullptr) return;
   observe_study(*study, at.s1, success, activated);
-  if (study->successes + study->failures < params_.min_evidence) return;
+  // It lasts min_evidence predictions, and until it has seen the two successes a feature needs
+  // (with the unconditional rate, as before it: min_evidence predictions).
+  if (study->successes + study->failures < params_.min_evidence ||
+      (params_.conditioned() && study->successes < 2))
+    return;
   conclude_study(*study, activated);
   manager_.end_study(h, a.activations);
 }
@@ -164,19 +232,30 @@ void Agent::observe_study(Study& study, SignId s1, bool success, Step activated)
     return activated >= lag ? trace_.at_step(activated - lag) : nullptr;
   };
   if (success && study.successes == 0) {
-    // The first corroborated prediction names the candidates: every feature present at it.
+    // The first corroborated prediction names the candidates: every feature present at it,
+    // and (with the response-conditioned rate) where s1 can take two more tokens, every pair.
     for (std::uint32_t lag = 0; lag <= params_.differentiation_depth; ++lag)
       if (const TraceEntry* e = entry(lag))
         for (TokenId t : e->tokens) {
           if (lag == 0 ? in_s1(t) : in_s1_at(t, lag)) continue;
-          // Failures so far were not looked at: they count against every candidate.
           study.candidates.push_back(Candidate{t, lag, 0, study.failures});
         }
+    if (params_.conditioned() && items.size() + 2 <= params_.max_sign_items) {
+      const std::size_t singles = study.candidates.size();
+      for (std::size_t i = 0; i < singles; ++i)
+        for (std::size_t j = i + 1; j < singles; ++j) {
+          Candidate pair = study.candidates[i];
+          pair.token2 = study.candidates[j].token;
+          pair.lag2 = study.candidates[j].lag;
+          study.candidates.push_back(pair);
+        }
+    }
   }
   if (success) ++study.successes;
   else ++study.failures;
   for (Candidate& c : study.candidates)
-    if (holds(entry(c.lag), c.token)) ++(success ? c.successes : c.failures);
+    if (holds(entry(c.lag), c.token) && (c.token2 == kNone || holds(entry(c.lag2), c.token2)))
+      ++(success ? c.successes : c.failures);
 }
 
 // The end of a study: the competitor to make, if a feature makes a reliable one.
@@ -186,9 +265,13 @@ void Agent::conclude_study(const Study& study, Step /*n*/) {
   const std::uint32_t support = std::max<std::uint32_t>(2, (study.successes + 3) / 4);
   const Candidate* best = nullptr;
   double best_rate = 0.0;
-  // Ranked by (temporal?, −p_f, lag, −successes, token): the smallest wins.
+  // Ranked by (a pair?, temporal features, −p_f, the longest lag, −successes, tokens): the
+  // smallest wins; a pair only where no single feature qualifies.
   const auto key = [](const Candidate& c, double rate) {
-    return std::make_tuple(c.lag > 0, -rate, c.lag, -static_cast<std::int64_t>(c.successes), c.token);
+    const bool pair = c.token2 != kNone;
+    const int temporal = (c.lag > 0 ? 1 : 0) + (pair && c.lag2 > 0 ? 1 : 0);
+    return std::make_tuple(pair, temporal, -rate, std::max(c.lag, pair ? c.lag2 : 0u),
+                           -static_cast<std::int64_t>(c.successes), c.token, c.token2);
   };
   for (const Candidate& c : study.candidates) {
     if (c.successes < support) continue;
@@ -200,18 +283,23 @@ void Agent::conclude_study(const Study& study, Step /*n*/) {
     }
   }
   if (best == nullptr) return;
-  const TokenId token = best->lag == 0 ? best->token : signs_.temporal_token(best->token, best->lag);
+  const auto feature = [&](TokenId t, std::uint32_t lag) {
+    return lag == 0 ? t : signs_.temporal_token(t, lag);
+  };
+  std::array<TokenId, 2> tokens{feature(best->token, best->lag), kNone};
+  if (best->token2 != kNone) tokens[1] = feature(best->token2, best->lag2);
   signs_.cover_perceived();
-  manager_.differentiate(study.hypothesis, token);
+  manager_.differentiate(study.hypothesis, tokens);
 }
 
 // The end of a perception that made decisions (or with a cap): the competitors are made, the
 // hypotheses judged at chance removed, and the cap enforced.
 void Agent::manage(Step n) {
-  for (const auto& [parent, token] : manager_.to_differentiate()) {
+  for (const auto& [parent, tokens] : manager_.to_differentiate()) {
     const Hypothesis p = store_[parent];
     std::vector<TokenId> items = signs_.items(p.s1);
-    items.push_back(token);
+    for (TokenId token : tokens)
+      if (token != kNone) items.push_back(token);
     const SignId s1 = make_sign(std::move(items));
     grow_per_sign();
     const HypothesisId h = add_hypothesis(s1, p.r1, p.s2, p.delay, params_.cm_initial, n, parent);
@@ -239,6 +327,7 @@ void Agent::remove_hypotheses(std::vector<HypothesisId>& ids, bool evicted) {
   std::erase_if(corroborations_, [&](const Corroboration& c) { return gone(c.hypothesis); });
   std::erase_if(created_, gone);
   manager_.forget(ids, evicted);
+  fallback_.forget(gone);
   dpm_.forget_graph();
   dpm_dirty_ = true;
   ids.clear();
@@ -250,14 +339,16 @@ void Agent::note_valenced_arcs() {
   std::vector<HypothesisId>& kept = manager_.kept_arcs();
   kept.clear();
   if (!dpm_.built()) return;
-  for (SignId s : active_)
-    // At most one link per settled sign (a built map holds no cycle; see valenced_path).
+  std::vector<SignId> nodes;
+  active_nodes(dpm_, nodes);
+  for (SignId s : nodes)
+    // At most one link per settled node (a built map holds no cycle; see valenced_path).
     for (std::size_t links = 0, at = s;
          dpm_.best_arc(static_cast<SignId>(at)) != kNone && links < dpm_.settled().size(); ++links) {
       const HypothesisId arc = dpm_.best_arc(static_cast<SignId>(at));
       if (!store_.alive(arc)) break;
       kept.push_back(arc);
-      at = store_[arc].s2;
+      at = dpm_.next(static_cast<SignId>(at));
     }
   std::sort(kept.begin(), kept.end());
   kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
@@ -277,7 +368,7 @@ void Agent::enforce_cap() {
   for (SignId s = 0; s < signs_.size(); ++s)
     for (const OutArc& a : store_.from(s))
       if (!std::binary_search(kept.begin(), kept.end(), a.id))
-        ranks.push_back(Rank{classify_counts(a.activations, a.successes, a.s2) != HypothesisClass::kAtChance,
+        ranks.push_back(Rank{classify_counts(a.id, a.activations, a.successes, a.s2, a.r1, a.delay) != HypothesisClass::kAtChance,
                              a.cm, a.id});
   const std::uint64_t target = cap - cap / 32;
   const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(store_.size() - target, ranks.size()));

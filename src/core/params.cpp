@@ -17,6 +17,23 @@ std::string param_number(double x) {
   return std::string(buf, end);
 }
 
+std::vector<std::string> param_choices(const char* choices) {
+  std::vector<std::string> names(1);
+  for (const char* c = choices; *c != '\0'; ++c) {
+    if (*c == '|') names.emplace_back();
+    else names.back() += *c;
+  }
+  return names;
+}
+
+std::string param_choice_list(const char* choices) {
+  const auto names = param_choices(choices);
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return text;
+}
+
 bool ParamRange::contains(double x) const {
   switch (kind) {
     case Kind::kNone: return true;
@@ -46,6 +63,7 @@ std::string Params::change_problem(const Params& next) const {
   if (next.differentiation != differentiation) return fixed("differentiation");
   if (next.max_hypotheses != max_hypotheses) return fixed("max-hypotheses");
   if (next.dpm_budget != dpm_budget) return fixed("dpm-budget");
+  if (next.chance_rate != chance_rate) return fixed("chance-rate");
   return {};
 }
 
@@ -92,6 +110,9 @@ std::string Params::validate() const {
     using T = std::remove_cvref_t<decltype(this->*p.member)>;
     if (p.check != nullptr) {
       if (std::string bad = p.check(*this); !bad.empty()) why = p.option_name() + ": " + bad;
+    } else if constexpr (std::is_enum_v<T>) {
+      if (static_cast<std::size_t>(this->*p.member) >= param_choices(p.choices).size())
+        why = p.option_name() + ": must be " + param_choice_list(p.choices);
     } else if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       if (!p.range.contains(static_cast<double>(this->*p.member)))
         why = p.option_name() + ": " + p.range.requirement(std::is_integral_v<T>);

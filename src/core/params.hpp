@@ -23,6 +23,11 @@ inline constexpr std::uint64_t kMaxDpmBudget = 1'000'000'000'000;
 /// The largest --max-hypotheses (hypothesis ids are 32-bit, kNone excluded).
 inline constexpr std::uint64_t kMaxHypothesisCap = 4'000'000'000;
 
+/// What a hypothesis's success rate is judged against (srse-model(7), HYPOTHESIS MANAGEMENT,
+/// Statistics): how often its s2 appears when it does not predict it, over every perception
+/// (kUnconditional), or over the perceptions t steps after its r1 was taken (kResponse).
+enum class ChanceRate : std::uint8_t { kUnconditional, kResponse };
+
 struct Params {
   /// Every field at its row's default.
   Params();
@@ -48,16 +53,28 @@ struct Params {
   std::uint32_t differentiation_depth;  ///< steps back a temporal token looks (1..)
   std::uint32_t max_sign_items; ///< the most tokens of a sign made by differentiation
   std::uint64_t max_hypotheses; ///< the most live hypotheses (0: no cap)
+  ChanceRate chance_rate;       ///< the circumstances a hypothesis's chance rate is counted in
+  /// Fall back on the default behaviour where a valenced choice failed (srse-model(7),
+  /// RESPONSE SELECTION, "Failed valenced choices").
+  bool fallback;
 
   /// Whether the per-sign activity counts behind the chance rate are kept.
   bool keeps_statistics() const { return differentiation || max_hypotheses > 0; }
+  /// Whether the per-response counts behind the response-conditioned chance rate are kept.
+  bool keeps_response_statistics() const {
+    return keeps_statistics() && chance_rate == ChanceRate::kResponse;
+  }
+  /// The response-conditioned management: its chance rate, studies that begin at a success and
+  /// see two, and pairs of features (the unconditional rate keeps the management before them).
+  bool conditioned() const { return chance_rate == ChanceRate::kResponse; }
 
   /// Empty when every field is in range; otherwise "<option>: <why>" for the first bad field.
   std::string validate() const;
   /// Empty when an agent with these parameters may go on with `next` (a protocol's phase,
   /// srse-protocol(5)); otherwise "<option>: cannot change during a run" for the first field
-  /// that lays out the agent's state: the trace length, and whether statistics are kept
-  /// (differentiation, max-hypotheses) or the map is built over several cycles (dpm-budget).
+  /// that lays out the agent's state: the trace length, whether statistics are kept
+  /// (differentiation, max-hypotheses) and which (chance-rate: the response statistics, and a
+  /// DPM through conjunctive signs), or whether the map is built over several cycles (dpm-budget).
   std::string change_problem(const Params& next) const;
 
   friend bool operator==(const Params&, const Params&) = default;
@@ -83,6 +100,7 @@ enum class OptionKind : std::uint8_t {
   kFlag,     ///< --name turns it on (a bool, default off)
   kOnOff,    ///< --name on|off (a bool)
   kEnables,  ///< --name VALUE, which also turns the bool `enables` on (no default shown)
+  kChoice,   ///< --name A|B|...: an enum, its values named by `choices` in order
   kNone,     ///< no option of its own
 };
 
@@ -102,6 +120,8 @@ struct Param {
   std::string (*check)(const Params&) = nullptr;
   const char* range_text = "";
   const char* doc = "";  ///< srse-model(7)'s description, in roff (help when empty)
+  /// kChoice: the names of the enum's values, in the order of their numbers, '|' between them.
+  const char* choices = "";
   std::uint32_t since = 1;  ///< the Params class version it came in
   T before;              ///< what a state of before `since` holds (the default unless given)
 
@@ -138,6 +158,11 @@ struct Param {
     enables = flag;
     return *this;
   }
+  Param& choosing(const char* names) {
+    kind = OptionKind::kChoice;
+    choices = names;
+    return *this;
+  }
   Param& documented(const char* d) {
     doc = d;
     return *this;
@@ -161,6 +186,11 @@ struct Param {
   }
 };
 
+/// The names of a kChoice row's values ("unconditional|response": {"unconditional", "response"}).
+std::vector<std::string> param_choices(const char* choices);
+/// The names as a message gives them: "unconditional or response", "a, b or c".
+std::string param_choice_list(const char* choices);
+
 /// A number as the table's texts give it: an integer without a point, else the shortest form
 /// that reads back as the same double ("0.2", not 0.20000000000000001).
 std::string param_number(double x);
@@ -169,6 +199,10 @@ template <class T>
 std::string param_default_text(const Param<T>& p) {
   if constexpr (std::is_same_v<T, bool>) {
     return p.fallback ? "on" : "off";
+  } else if constexpr (std::is_enum_v<T>) {
+    const auto names = param_choices(p.choices);
+    const auto at = static_cast<std::size_t>(p.fallback);
+    return at < names.size() ? names[at] : std::string();
   } else if constexpr (std::is_same_v<T, std::vector<std::uint32_t>>) {
     std::string text;
     for (auto t : p.fallback) text += (text.empty() ? "" : " ") + std::to_string(t);
@@ -189,6 +223,7 @@ void for_each_param(F&& f) {
   using U = Param<std::uint32_t>;
   using L = Param<std::uint64_t>;
   using B = Param<bool>;
+  using C = Param<ChanceRate>;
   f(D("alpha", &P::alpha, 0.5, "reinforcement rate α (eqn 2a)").in(0, 1)
         .documented("Reinforcement rate \\(*a of eqn 2a."));
   f(D("beta", &P::beta, 0.2, "extinction rate β (eqn 2b)").in(0, 1)
@@ -254,6 +289,23 @@ void for_each_param(F&& f) {
       "the most live hypotheses, evicting the lowest-ranked past it (0: no cap)")
         .in(0, static_cast<double>(kMaxHypothesisCap)).since_version(3)
         .documented("The most live hypotheses; past it the lowest-ranked are evicted (0: no cap)."));
+  // Both default to the model before them, so that a run, its state and its hash are as they were.
+  f(C("chance_rate", &P::chance_rate, ChanceRate::kUnconditional,
+      "what a hypothesis is judged against: how often its s2 follows its r1 without it "
+      "(response) or appears at all without it (unconditional)")
+        .choosing("unconditional|response").since_version(4)
+        .documented("What a hypothesis is judged against\n"
+                    ".RB ( Statistics ,\nunder\n.BR \"HYPOTHESIS MANAGEMENT\" ):\n"
+                    "how often its\n.I s2\nfollows its\n.I r1\n"
+                    "without it (response), or appears at all without it (unconditional, the\n"
+                    "rule of earlier versions; it also keeps their studies of single features\n"
+                    "and their DPM of one-token arcs, so that their results reproduce)."));
+  f(B("fallback", &P::fallback, false,
+      "use the default behaviour where a valenced choice failed in this episode (on|off)")
+        .as(OptionKind::kOnOff).since_version(4)
+        .documented("Fall back on the default behaviour where a valenced choice failed in this\n"
+                    "goal episode\n.RB ( \"Failed valenced choices\" ,\nunder\n"
+                    ".BR \"RESPONSE SELECTION\" )."));
 }
 
 /// The field list: a row each, in saved order (a later version's rows after the earlier's).

@@ -51,8 +51,10 @@ SignId SignTable::make_sign(std::vector<TokenId> items) {
   const auto id = static_cast<SignId>(items_.size());
   if (items.size() == 1)
     token_sign_[items[0]] = id;
-  else
+  else {
     for (TokenId t : items) conjunctions_with_token_[t].push_back(id);  // ids ascend: sorted
+    ++conjunctions_;
+  }
   sign_ids_.emplace(items, id);
   tally_.push_back(Tally{0, 0, static_cast<std::uint32_t>(items.size())});
   items_.push_back(std::move(items));

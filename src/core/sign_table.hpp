@@ -73,6 +73,10 @@ class SignTable {
   SignId find_sign(const std::vector<TokenId>& items) const;
   /// The one-token sign of t, or kNone.
   SignId token_sign(TokenId t) const { return t < token_sign_.size() ? token_sign_[t] : kNone; }
+  /// The signs of two or more items that contain token t (ascending).
+  const std::vector<SignId>& conjunctions_with(TokenId t) const { return conjunctions_with_token_[t]; }
+  /// Whether any sign has two or more items (a conjunction, or a sign with a temporal token).
+  bool has_conjunctions() const { return conjunctions_ > 0; }
   const std::vector<TokenId>& items(SignId s) const { return items_[s]; }
   std::size_t size() const { return items_.size(); }
   /// "loc:1,4" for a one-token sign, "a&b" for a conjunction.
@@ -104,6 +108,7 @@ class SignTable {
   // Per token: the signs of two or more items containing it (a one-token sign is active with
   // its token and needs no count, so a step of one-token signs reads no per-sign record).
   std::vector<std::vector<SignId>> conjunctions_with_token_;
+  std::size_t conjunctions_ = 0;  // signs of two or more items
   // Activation scratch, one record per sign so that counting a sign touches one cache line:
   // hits is valid only where stamp == epoch_; items is the sign's item count.
   struct Tally {
