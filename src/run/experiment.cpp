@@ -49,24 +49,24 @@ std::vector<GroupPhase> rewarded_from(std::uint32_t first, Settings model = {}) 
 
 std::vector<Group> latent_learning_groups(std::uint32_t reward_trial) {
   return {
-      Group{"group 1", "rewarded every trial", rewarded_from(1)},
-      Group{"group 2", "no reward until trial " + std::to_string(reward_trial), rewarded_from(reward_trial)},
-      Group{"group 3", "never rewarded", rewarded_from(0)},
+      Group{"group 1", "rewarded every trial", rewarded_from(1), {}},
+      Group{"group 2", "no reward until trial " + std::to_string(reward_trial), rewarded_from(reward_trial), {}},
+      Group{"group 3", "never rewarded", rewarded_from(0), {}},
   };
 }
 
 std::vector<Group> tolman_honzik_groups(std::uint32_t reward_day) {
   return {
-      Group{"group 1", "rewarded every day", rewarded_from(1)},
-      Group{"group 2", "no reward until day " + std::to_string(reward_day), rewarded_from(reward_day)},
-      Group{"group 3", "never rewarded", rewarded_from(0)},
+      Group{"group 1", "rewarded every day", rewarded_from(1), {}},
+      Group{"group 2", "no reward until day " + std::to_string(reward_day), rewarded_from(reward_day), {}},
+      Group{"group 3", "never rewarded", rewarded_from(0), {}},
   };
 }
 
 std::vector<Group> vlpb_groups() {
   return {
-      Group{"without VLPB", "rewarded every trial", rewarded_from(1)},
-      Group{"with VLPB", "rewarded every trial, valence level pre-bias", rewarded_from(1, {{"vlpb", "on"}})},
+      Group{"without VLPB", "rewarded every trial", rewarded_from(1), {}},
+      Group{"with VLPB", "rewarded every trial, valence level pre-bias", rewarded_from(1, {{"vlpb", "on"}}), {}},
   };
 }
 
@@ -139,7 +139,7 @@ std::vector<Phase> resolve_phases(const ExperimentConfig& c, const Group& g) {
     p.world_params = c.world_params;
     for (const auto& [key, value] : gp.world) {
       auto at = std::find_if(p.world_params.begin(), p.world_params.end(),
-                             [&](const auto& kv) { return kv.first == key; });
+                             [&name = key](const auto& kv) { return kv.first == name; });
       if (at == p.world_params.end()) p.world_params.emplace_back(key, value);
       else at->second = value;
     }
