@@ -206,7 +206,7 @@ TEST_CASE("seeking to any event gives the state stepping there gives, within the
     const auto [state, from] = nearest_state(d, k);
     const std::uint64_t bytes = from == 0 ? d.initial_bytes.size()
         : std::find_if(d.checkpoints.begin(), d.checkpoints.end(),
-                       [&](const SeekPoint& c) { return c.at == from; })->bytes.size();
+                       [at = from](const SeekPoint& c) { return c.at == at; })->bytes.size();
     CHECK(k - from < next_seek(from, bytes, d.seek_budget) - from);
   }
 }

@@ -258,13 +258,7 @@ struct ExperimentCommand final : Command {
                          std::to_string(spec.world_line) + ") does not exist; give --world FILE");
     }
     if (!option_given(args, "plugin")) config_.plugin = spec.plugin;
-    config_.world_params = spec.world_params;
-    for (const auto& [key, value] : world_params(params_)) {  // --param over world.KEY, by key
-      auto at = std::find_if(config_.world_params.begin(), config_.world_params.end(),
-                             [&](const auto& kv) { return kv.first == key; });
-      if (at == config_.world_params.end()) config_.world_params.emplace_back(key, value);
-      else at->second = value;
-    }
+    config_.world_params = layered(spec.world_params, world_params(params_));  // --param over world.KEY
   }
 
   void check_counts(const std::vector<std::string>& args, const ProtocolSpec& spec) {

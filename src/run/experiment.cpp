@@ -127,6 +127,15 @@ std::string phase_name(const Group& g, std::size_t i) {
 
 }  // namespace
 
+Settings layered(Settings under, const Settings& over) {
+  for (const auto& [key, value] : over) {
+    auto at = std::find_if(under.begin(), under.end(), [&name = key](const auto& kv) { return kv.first == name; });
+    if (at == under.end()) under.emplace_back(key, value);
+    else at->second = value;
+  }
+  return under;
+}
+
 std::vector<Phase> resolve_phases(const ExperimentConfig& c, const Group& g) {
   std::vector<Phase> out;
   for (std::size_t i = 0; i < g.phases.size(); ++i) {
@@ -136,13 +145,7 @@ std::vector<Phase> resolve_phases(const ExperimentConfig& c, const Group& g) {
     p.last = gp.last == 0 ? c.trials : gp.last;
     p.goal = gp.goal;
     p.reward = gp.reward.value_or(c.protocol);
-    p.world_params = c.world_params;
-    for (const auto& [key, value] : gp.world) {
-      auto at = std::find_if(p.world_params.begin(), p.world_params.end(),
-                             [&name = key](const auto& kv) { return kv.first == name; });
-      if (at == p.world_params.end()) p.world_params.emplace_back(key, value);
-      else at->second = value;
-    }
+    p.world_params = layered(c.world_params, gp.world);
     p.params = c.params;
     try {
       for (const auto& [key, value] : gp.model) set_model_param(p.params, key, value);

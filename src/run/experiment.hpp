@@ -39,6 +39,10 @@ AgentKind parse_agent(const std::string& name);
 /// Settings KEY=VALUE laid over others by key (a group's or a phase's, srse-protocol(5)).
 using Settings = std::vector<std::pair<std::string, std::string>>;
 
+/// `under` with `over` laid on it by key: a key of `over` replaces the value of the same key in
+/// place, a new key is appended (so the order of first mention is kept).
+Settings layered(Settings under, const Settings& over);
+
 /// One phase of a group, as a protocol states it: trials first..last and what it changes over
 /// the experiment's settings. Resolved against the experiment (resolve_phases) it is a Phase.
 struct GroupPhase {

@@ -761,7 +761,7 @@ void Viewer::draw_map(Canvas& s, Rect r, const Ahead& ahead) const {
     // of the panel each way, the one that shows the robot and most of the next steps of its
     // path (the path cells nearest it), then of the goal, uncovered; ties: the most centred.
     const MapMarks marks = map_marks(full, map_w, map_h);
-    const auto window = [&](int x, int y) {
+    const auto window = [&, map_w = map_w, map_h = map_h](int x, int y) {
       srse::Overlay w = ov;
       w.view_x = x, w.view_y = y, w.view_w = std::min(iw, map_w), w.view_h = std::min(ih, map_h);
       Canvas c(full.width(), full.height());
