@@ -101,6 +101,8 @@ unit_tests = {
   'determinism' : ['quick', 60, worlds],
   'latent' : ['quick', 60, worlds],
   'experiment' : ['slow', 300, worlds + [counting_plugin, metric_plugin]],
+  # every counter summarised, --per-animat's rows, routes in the table, a phase's measure =
+  'measures' : ['quick', 60, worlds + [counting_plugin]],
   'checkpoint' : ['quick', 60, worlds],
   'replay' : ['quick', 60, worlds + [srse_exe]],
   'fields' : ['quick', 30, worlds],
@@ -242,6 +244,11 @@ test('sweep-grid', sweep_grid_exe, suite : 'quick', timeout : 30)
 test('compat', find_program('bash'),
      args : [files('test_compat.sh'), srse_exe.full_path(), meson.project_source_root(), meson.project_build_root()],
      suite : 'slow', depends : [srse_exe] + compat_plugins + bad_plugins, timeout : 120)
+
+# The measurements on the command line: --per-animat, the counters of run, replay and inspect.
+test('measures-cli', find_program('bash'), args : [files('test_measures.sh'), srse_exe.full_path(),
+                                                   meson.project_source_root(), meson.current_build_dir()],
+     depends : [srse_exe, counting_plugin] + world_plugins, suite : 'quick', timeout : 60)
 
 # Protocol files (srse-protocol(5)): the shipped experiments' designs, phases, refusals.
 test_protocol_exe = executable('test_protocol', 'test_protocol.cpp', include_directories : unit_test_inc,

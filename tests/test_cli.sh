@@ -102,7 +102,8 @@ grep -q "simulated seconds" "$tmp/out" && fail "grid-maze: the table shows simul
 metric=("--world" "$src/tests/metric-4.world" "--plugin" "$build_tests/metric.so")
 expect 0 "" -- "$srse" experiment latent-learning "${metric[@]}" --animats 3 --trials 3 --reward-trial 2 --no-plot --out "$tmp/sec"
 grep -qF "(s: mean simulated seconds per trial, the world's time_ms)" "$tmp/out" || fail "metric: the table lacks the seconds: $(cat "$tmp/out")"
-awk -F, 'NR > 1 { if ($18 != "" || $22 == "" || $22 + 0 <= 0 || $24 > $22 + 0 || $25 < $22 + 0 || NF != 25) bad++ } END { exit bad > 0 || NR != 10 }' \
+# Then the world's bumps counter, summarised in four more columns.
+awk -F, 'NR > 1 { if ($18 != "" || $22 == "" || $22 + 0 <= 0 || $24 > $22 + 0 || $25 < $22 + 0 || NF != 29 || $26 == "") bad++ } END { exit bad > 0 || NR != 10 }' \
   "$tmp/sec/latent-learning.csv" || fail "metric: the seconds columns: $(head -3 "$tmp/sec/latent-learning.csv")"
 [ "$(wc -l <"$tmp/exp1/latent-learning.csv")" -eq $((1 + 3 * 3 * 12)) ] || { echo "FAIL: CSV rows"; fails=$((fails + 1)); }
 expect 0 "" -- "$srse" experiment latent-learning --animats 4 --trials 12 --world "$maze" --agent all --out "$tmp/exp2" --jobs 2

@@ -608,13 +608,17 @@ TEST_CASE("seconds: a world's time_ms per trial, in seconds, like errors; the sa
         CHECK(got.ci_low == Approx(want.ci_low / 1000));
         CHECK(got.ci_high == Approx(want.ci_high / 1000));
       }
-  // The CSV: the errors columns empty, then the four seconds columns of the row's trial.
+  // The CSV: the errors columns empty, then the four seconds columns of the row's trial, then
+  // the four of the world's other counter, bumps (srse-experiment(1), COUNTERS).
+  REQUIRE(r.counters == std::vector<std::string>{"time_ms", "bumps"});
   const std::string csv = results_csv(r);
   const std::size_t first = csv.find('\n') + 1;
   const std::string row = csv.substr(first, csv.find('\n', first) - first);
   const Spread& s = r.stats[0][0][0].seconds;
-  char tail[160];
-  std::snprintf(tail, sizeof tail, ",3,,,,,%.4f,%.4f,%.4f,%.4f", s.mean, s.median, s.ci_low, s.ci_high);
+  const Spread& b = r.stats[0][0][0].counters[1];
+  char tail[240];
+  std::snprintf(tail, sizeof tail, ",3,,,,,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,%.4f,%.4f", s.mean, s.median, s.ci_low,
+                s.ci_high, b.mean, b.median, b.ci_low, b.ci_high);
   CHECK(row.substr(row.size() - std::strlen(tail)) == tail);
   CHECK(s.mean > 0);
   // The table: each entry's mean seconds, and the line that says what they are.

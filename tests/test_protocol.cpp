@@ -170,7 +170,7 @@ model.vlpb = on
 
 TEST_CASE("protocol: a bad protocol is refused with FILE:LINE") {
   CHECK(refusal(kHead + "[group g]\n[phase 1..last]\ncolour = red\n") ==
-        "p.protocol:6: unknown key 'colour' in [phase] (goal, reward, world.KEY, model.KEY)");
+        "p.protocol:6: unknown key 'colour' in [phase] (goal, reward, measure, world.KEY, model.KEY)");
   CHECK(refusal(kHead + "frobs = 3\n[group g]\n[phase 1..last]\n").rfind("p.protocol:4: unknown key 'frobs' in [experiment]", 0) == 0);
   CHECK(refusal(kHead + "[group g]\n[phase 1..10]\n[phase 8..last]\n") ==
         "p.protocol:6: [phase 8..20]: overlaps the phase before it (trials to 10)");

@@ -129,6 +129,7 @@ struct ExperimentCommand final : Command {
     if (experiment_.empty())
       throw UsageError("missing experiment (" + listed(shipped_experiments()) + ", or a protocol file)");
     const fs::path file = protocol_file(experiment_);
+    protocol_path_ = file;
     const ProtocolSpec spec = parse_protocol_file(
         read_sweep_file(file, kMaxProtocolBytes, "a protocol file"), file.string());
     apply_protocol(spec, file, args);
@@ -163,6 +164,7 @@ struct ExperimentCommand final : Command {
     probe_output_directory(out_, "--out");
     if (!no_plot_) check_plotter();
     FileRoles roles;
+    roles.input("the protocol file", protocol_path_);
     roles.input("--world", config_.world_file);
     if (config_.plugin.find('/') != std::string::npos) roles.input("--plugin", config_.plugin);
     // Whether the world reports time_ms (and so gets a seconds plot) is known once it runs, and
@@ -170,6 +172,10 @@ struct ExperimentCommand final : Command {
     for (const auto& f : results_files(config_.name, out_, /*plot=*/true, /*seconds=*/true, config_.errors_per_day)) {
       check_existing_output(f, "--out");
       roles.output("--out", f);
+    }
+    if (!per_animat_.empty()) {
+      check_output_file(per_animat_, "--per-animat");
+      roles.output("--per-animat", per_animat_);
     }
     roles.check();
     ProgressBar bar(config_.name);
@@ -179,10 +185,13 @@ struct ExperimentCommand final : Command {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fputs(results_table(result).c_str(), stdout);
+    // The animats' own rows first: the raw numbers are kept even if a plot then fails.
+    if (!per_animat_.empty()) write_file_atomically(per_animat_, per_animat_csv(result));
     const auto files = write_results(result, out_, !no_plot_);
     std::printf("%u animats x %zu groups x %zu agents in %.2f s on %u job(s)\n", config_.animats,
                 config_.groups.size(), config_.agents.size(), seconds, config_.jobs);
     for (const auto& f : files) std::printf("wrote %s\n", f.c_str());
+    if (!per_animat_.empty()) std::printf("wrote %s\n", per_animat_.c_str());
     return 0;
   }
 
@@ -214,6 +223,9 @@ struct ExperimentCommand final : Command {
        "cap on steps per trial (default: the protocol's, else 10000)")
       ("out", po::value(&out_)->default_value(out_), "directory for the CSV and the plots")
       ("no-plot", po::bool_switch(&no_plot_), "write the CSV only (no gnuplot)")
+      ("per-animat", po::value(&per_animat_),
+       "also write FILE, a CSV of one row per agent, group, animat and trial: steps, the world's "
+       "counters, the routes")
       ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
       ("q-alpha", po::value(&config_.q.alpha)->default_value(config_.q.alpha, "0.1"),
        "Q-learning/Dyna-Q learning rate")
@@ -277,6 +289,7 @@ struct ExperimentCommand final : Command {
     require_range("max-steps", config_.max_steps, 1, kMaxStepsPerTrial);
     require_range("jobs", config_.jobs, 1, 256);
     require_nonempty(args, "out", out_);
+    require_nonempty(args, "per-animat", per_animat_);
     if (out_.empty()) throw UsageError("--out: must not be empty");
     require_nonempty(args, "world", config_.world_file);
     require_nonempty(args, "plugin", config_.plugin);
@@ -322,6 +335,8 @@ struct ExperimentCommand final : Command {
   std::string agent_ = "srse";
   std::string protocol_ = "found";
   std::string out_ = "results";
+  std::string per_animat_;   // --per-animat FILE; empty: none
+  fs::path protocol_path_;
   bool no_plot_ = false;
 };
 

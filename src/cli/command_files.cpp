@@ -96,7 +96,7 @@ struct ReplayCommand final : Command {
       if (kind == EventKind::kStep) ++steps;
       if (kind == EventKind::kEndTrial) {
         ++trials;
-        if (!quiet_ && !verify_) print_trial_line(player->animat().trial_result(), management);
+        if (!quiet_ && !verify_) print_trial_line(player->animat().trial_result(), management, player->animat());
       }
     }
     // The step it ends at is numbered as srse view numbers steps: the newest perception's.

@@ -9,7 +9,9 @@
 
 #include "cli/command.hpp"
 #include "cli/state_json.hpp"
+#include "io/checkpoint.hpp"
 #include "io/replay.hpp"
+#include "run/world_calls.hpp"
 
 namespace srse::cli {
 
@@ -31,7 +33,23 @@ struct Contents {
   RunConfig run;
   AnimatState state;  // the checkpoint's, or the replay's last stored state (checked as read)
   std::size_t events = 0, checkpoints = 0;
+  /// The world's counters in the saved state (World::counters()), read from the world restored
+  /// from it; when it cannot be (its file moved or changed, its plugin not found), `no_counters`
+  /// says why.
+  std::vector<std::pair<std::string, std::uint64_t>> counters;
+  std::string no_counters;
 };
+
+// The saved world's counters: the world restored as srse resume restores it, then asked.
+void read_counters(Contents& c) {
+  try {
+    const std::unique_ptr<Animat> animat = restore_animat(Checkpoint{c.header, c.run, c.state});
+    WorldCalls(animat->world()).counters(c.counters, animat->agent().step());
+  } catch (const std::exception& e) {
+    c.counters.clear();
+    c.no_counters = e.what();
+  }
+}
 
 // A sign as its token names joined with '&' (temporal tokens as base@-lag).
 std::string sign_name(const Agent& agent, SignId s) {
@@ -101,6 +119,11 @@ void print_text(const std::string& file, const Contents& c) {
               c.replay ? "last stored state:" : "state:",
               static_cast<unsigned long long>(c.state.trials_done), static_cast<unsigned long long>(agent.step()),
               agent.signs().size(), agent.hypotheses().size(), agent.goals().goals().size());
+  std::string counts;
+  for (const auto& [name, value] : c.counters) counts += (counts.empty() ? "" : ", ") + name + " " + std::to_string(value);
+  std::printf("world counters:  %s\n", !c.no_counters.empty() ? ("(not read: " + c.no_counters + ")").c_str()
+                                        : counts.empty()        ? "(none)"
+                                                                : counts.c_str());
   const Census census = agent.census();
   std::printf("management:      differentiation %s, %llu differentiated, %llu discarded, %llu evicted\n",
               agent.params().differentiation ? "on" : "off",
@@ -152,6 +175,11 @@ ordered_json to_json(const std::string& file, const Contents& c) {
                  {"tokens", agent.signs().token_count()}, {"signs", agent.signs().size()},
                  {"hypotheses", agent.hypotheses().size()}, {"goals", agent.goals().goals().size()},
                  {"pending", agent.pending().size()}};
+  // The world's counters in the saved state, by name in the world's order; null when the world
+  // cannot be restored (srse-inspect(1)).
+  ordered_json counters = ordered_json::object();
+  for (const auto& [name, value] : c.counters) counters[name] = value;
+  j["world_counters"] = c.no_counters.empty() ? counters : ordered_json(nullptr);
   ordered_json hyps = ordered_json::array();
   for (HypothesisId id : live_ids(agent)) {
     const Hypothesis x = agent.hypotheses()[id];
@@ -213,7 +241,8 @@ struct InspectCommand final : Command {
     return true;
   }
   int run() override {
-    const Contents c = read_contents(file_);
+    Contents c = read_contents(file_);
+    read_counters(c);
     // Bytes that are not UTF-8 (a file name, a token) become U+FFFD: the output stays JSON.
     if (json_)
       std::printf("%s\n", to_json(file_, c).dump(2, ' ', false, ordered_json::error_handler_t::replace).c_str());

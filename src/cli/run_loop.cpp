@@ -17,7 +17,7 @@ void print_trial_header(bool management) {
   std::printf("\n");
 }
 
-void print_trial_line(const TrialResult& r, bool management) {
+void print_trial_line(const TrialResult& r, bool management, Animat& animat) {
   std::printf("%6llu %8llu %11zu %6zu %-10s %9llu", static_cast<unsigned long long>(r.trial),
               static_cast<unsigned long long>(r.steps), r.hypotheses, r.signs,
               r.mode_summary().c_str(),
@@ -26,7 +26,12 @@ void print_trial_line(const TrialResult& r, bool management) {
     std::printf(" %8zu %7zu %9zu %6llu %9llu %7llu", r.reliable, r.partial, r.at_chance,
                 static_cast<unsigned long long>(r.differentiated),
                 static_cast<unsigned long long>(r.discarded), static_cast<unsigned long long>(r.evicted));
-  std::printf("%s\n", r.reached_end ? "" : "  (step cap)");
+  std::vector<std::pair<std::string, std::uint64_t>> counters;
+  WorldCalls(animat.world()).counters(counters, animat.agent().step());  // through the host's checks
+  std::string counts;
+  for (const auto& [name, value] : counters)
+    counts += (counts.empty() ? "  " : ", ") + name + " " + std::to_string(value);
+  std::printf("%s%s\n", counts.c_str(), r.reached_end ? "" : "  (step cap)");
 }
 
 namespace {
@@ -159,7 +164,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
       e.kind = EventKind::kEndTrial;
       events.apply(e);
       stats.add(animat.trial_result(), rewarded);
-      if (!o.quiet) print_trial_line(animat.trial_result(), animat.agent().params().keeps_statistics());
+      if (!o.quiet) print_trial_line(animat.trial_result(), animat.agent().params().keeps_statistics(), animat);
     } else {
       events.apply(kModelStep);
       if (trajectory) trajectory->add(animat);

@@ -25,8 +25,9 @@ struct RunLoopOptions {
 /// Prints the column header of the per-trial lines; `management`: with the hypothesis
 /// management columns (the agent judges hypotheses or has a cap).
 void print_trial_header(bool management);
-/// Prints one per-trial line.
-void print_trial_line(const TrialResult& r, bool management);
+/// Prints one per-trial line; then, for a world with counters (World::counters()), their values
+/// at the trial's end, read from `animat`'s world as "  NAME VALUE, NAME VALUE".
+void print_trial_line(const TrialResult& r, bool management, Animat& animat);
 
 /// Runs `animat` until `options.run.trials` trials are done (or the stop step), and writes the
 /// trajectory if asked (its world must have metric geometry: check_trajectory()). Returns 0.

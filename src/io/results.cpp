@@ -42,6 +42,27 @@ std::string spread_columns(const Spread& s, int median_digits) {
   return format("%.4f,%.*f,%.4f,%.4f", s.mean, median_digits, s.median, s.ci_low, s.ci_high);
 }
 
+// The indices in ExperimentResult::counters of the counters with columns of their own after the
+// seconds': every one but errors and time_ms, which have theirs.
+std::vector<std::size_t> own_counters(const ExperimentResult& r) {
+  std::vector<std::size_t> own;
+  for (std::size_t k = 0; k < r.counters.size(); ++k)
+    if (r.counters[k] != kErrorsCounter && r.counters[k] != kTimeCounter) own.push_back(k);
+  return own;
+}
+
+// `value` with `decimals` in `width` characters, or "-" there for a measure its phase leaves out.
+std::string cell(bool shown, int width, int decimals, double value) {
+  return shown ? format("%*.*f", width, decimals, value) : format("%*s", width, "-");
+}
+
+// The shares of the animats by route as whole percentages, "40/35/25".
+std::string route_shares(const std::vector<double>& shares) {
+  std::string out;
+  for (const double share : shares) out += (out.empty() ? "" : "/") + format("%.0f", 100 * share);
+  return out;
+}
+
 // Runs gnuplot on the script pending[script] with the files to draw as its arguments:
 // pending[data]'s temporary first, then each image's (in the order of `images`, the order of
 // the script's gnuplot_file_variable lines), and checks that every image was written. When it
@@ -92,10 +113,48 @@ void commit_set(const std::vector<std::unique_ptr<PendingFile>>& pending,
   commit_all(files, not_in(all, written));
 }
 
+// The table's second part: per agent, the mean of each counter without a place in the first
+// (own_counters), and on a world with routes the shares of first choices and of arrivals by
+// route; one row per trial, one column per group. Empty when there is none of them.
+std::string measures_table(const ExperimentResult& r) {
+  const char* unit = r.config.errors_per_day ? "day" : "trial";
+  std::string routes;
+  for (const std::string& route : r.routes) routes += (routes.empty() ? "" : "/") + route;
+  // A block: its title, then per trial and group value(stats), or "-" where the trial's phase
+  // leaves `measure` out.
+  const auto block = [&](std::size_t a, const std::string& title, const std::string& measure, auto value) {
+    std::string out = format("%s animats, %s\n%5s", agent_name(r.config.agents[a]), title.c_str(), unit);
+    for (const Group& g : r.config.groups) out += format(" %20s", g.shown_name(r.config.variants).c_str());
+    out += "\n";
+    for (std::uint32_t t = 0; t < r.config.trials; ++t) {
+      out += format("%5u", t + 1);
+      for (std::size_t g = 0; g < r.stats[a].size(); ++g)
+        out += format(" %20s", measured(r.config.groups[g], t + 1, measure) ? value(r.stats[a][g][t]).c_str() : "-");
+      out += "\n";
+    }
+    return out;
+  };
+  std::string out;
+  for (std::size_t a = 0; a < r.stats.size(); ++a) {
+    for (const std::size_t k : own_counters(r))
+      out += block(a, "mean " + r.counters[k] + " per " + unit + " (the world's counter)", r.counters[k],
+                   [&](const TrialStats& s) { return format("%.2f", s.counters[k].mean); });
+    if (r.routes.empty()) continue;
+    out += block(a, "first choice by route, % of animats (" + routes + ")", kChoiceMeasure,
+                 [](const TrialStats& s) { return route_shares(s.choice); });
+    out += block(a, "route of arrival, % of animats (" + routes + ")", kArrivalMeasure,
+                 [](const TrialStats& s) { return route_shares(s.arrival); });
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string results_csv(const ExperimentResult& r) {
   std::string out = kResultsCsvHeader;
+  // The world's other counters (own_counters), each summarised as the errors are.
+  for (const std::size_t k : own_counters(r))
+    for (const char* column : {"_mean", "_median", "_ci95_low", "_ci95_high"}) out += "," + csv_field(r.counters[k] + column);
   // A world with routes: the share of first choices and of arrivals by each route.
   for (const std::string& route : r.routes) out += ",choice_" + route;
   for (const std::string& route : r.routes) out += ",arrival_" + route;
@@ -106,22 +165,56 @@ std::string results_csv(const ExperimentResult& r) {
       const Group& group = r.config.groups[g];
       for (const TrialStats& s : r.stats[a][g]) {
         const TrialPlan plan = trial_plan(r.schedules[g], s.trial);
-        out += format("%s,%s,%s,\"%s\",%u,%d,%d,%u,%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%llu,",
-                      r.config.name.c_str(), agent_name(r.config.agents[a]), group.name.c_str(),
-                      group.label.c_str(), s.trial, plan.rewarded ? 1 : 0, plan.asserted ? 1 : 0, s.animats,
-                      s.mean, s.median, s.ci_low, s.ci_high, s.p025, s.p975, s.optimal,
-                      s.reached, static_cast<unsigned long long>(r.shortest[g][s.trial - 1]));
+        // A measure the trial's phase leaves out (srse-protocol(5), MEASURES) has empty fields.
+        const auto shown = [&](const std::string& measure) { return measured(group, s.trial, measure); };
+        out += format("%s,%s,%s,\"%s\",%u,%d,%d,%u,", r.config.name.c_str(), agent_name(r.config.agents[a]),
+                      group.name.c_str(), group.label.c_str(), s.trial, plan.rewarded ? 1 : 0,
+                      plan.asserted ? 1 : 0, s.animats);
+        out += shown(kStepsCounter) ? format("%.4f,%.1f,%.4f,%.4f,%.1f,%.1f,%.4f,", s.mean, s.median, s.ci_low,
+                                             s.ci_high, s.p025, s.p975, s.optimal)
+                                    : std::string(",,,,,,,");
+        out += format("%.4f,%llu,", s.reached, static_cast<unsigned long long>(r.shortest[g][s.trial - 1]));
         // The world's errors counter, or nothing when it has none (the columns stay in place).
-        out += r.has_errors ? spread_columns(s.errors, 1) : std::string(",,,");
+        out += r.has_errors && shown(kErrorsCounter) ? spread_columns(s.errors, 1) : std::string(",,,");
         // The world's time_ms in simulated seconds, or nothing when it has none.
-        out += "," + (r.has_seconds ? spread_columns(s.seconds, 4) : std::string(",,,"));
-        for (const double share : s.choice) out += format(",%.4f", share);
-        for (const double share : s.arrival) out += format(",%.4f", share);
+        out += "," + (r.has_seconds && shown(kTimeCounter) ? spread_columns(s.seconds, 4) : std::string(",,,"));
+        for (const std::size_t k : own_counters(r))
+          out += "," + (shown(r.counters[k]) ? spread_columns(s.counters[k], 1) : std::string(",,,"));
+        for (const double share : s.choice) out += shown(kChoiceMeasure) ? format(",%.4f", share) : ",";
+        for (const double share : s.arrival) out += shown(kArrivalMeasure) ? format(",%.4f", share) : ",";
         for (const std::string& value : group.variant) out += "," + value;
         out += "\n";
       }
     }
   }
+  return out;
+}
+
+std::string per_animat_csv(const ExperimentResult& r) {
+  std::string out = "agent,group,animat,trial,steps,reached";
+  for (const std::string& name : r.counters) out += "," + csv_field(name);
+  out += ",choice,route";
+  for (const std::string& v : r.config.variants) out += "," + v;
+  out += "\n";
+  // A route's name, or nothing for none (no route entered, not arrived, a world without routes).
+  const auto route = [&](const std::vector<std::uint32_t>& routes, std::uint32_t t, bool arrived) {
+    return t < routes.size() && arrived && routes[t] < r.routes.size() ? r.routes[routes[t]] : std::string();
+  };
+  for (std::size_t a = 0; a < r.runs.size(); ++a)
+    for (std::size_t g = 0; g < r.runs[a].size(); ++g) {
+      const Group& group = r.config.groups[g];
+      for (std::size_t i = 0; i < r.runs[a][g].size(); ++i) {
+        const AnimatRun& run = r.runs[a][g][i];
+        for (std::uint32_t t = 0; t < run.steps.size(); ++t) {
+          out += format("%s,%s,%zu,%u,%llu,%d", agent_name(r.config.agents[a]), group.name.c_str(), i, t + 1,
+                        static_cast<unsigned long long>(run.steps[t]), run.reached[t] ? 1 : 0);
+          for (const std::uint64_t value : run.counters[t]) out += format(",%llu", static_cast<unsigned long long>(value));
+          out += "," + route(run.first_route, t, true) + "," + route(run.arrival_route, t, run.reached[t] != 0);
+          for (const std::string& value : group.variant) out += "," + value;
+          out += "\n";
+        }
+      }
+    }
   return out;
 }
 
@@ -157,11 +250,13 @@ std::string results_table(const ExperimentResult& r) {
         const TrialStats& s = r.stats[a][g][t];
         const TrialPlan plan = trial_plan(r.schedules[g], t + 1);
         const char* mark = plan.asserted ? "*" : plan.rewarded ? "o" : " ";
-        out += errors                  ? format(" %9.2f%s[%7.1f]", s.errors.mean, mark, s.mean)
-               : r.shortest_route > 0 || r.phase_routes_differ
-                   ? format(" %12.1f%s[%3.0f%%]", s.mean, mark, 100 * s.optimal)
-                                      : format(" %12.1f%s      ", s.mean, mark);
-        if (r.has_seconds) out += format(" %9.2fs", s.seconds.mean);
+        const bool steps = measured(r.config.groups[g], t + 1, kStepsCounter);
+        out += errors ? " " + cell(measured(r.config.groups[g], t + 1, kErrorsCounter), 9, 2, s.errors.mean) + mark +
+                            "[" + cell(steps, 7, 1, s.mean) + "]"
+               : " " + cell(steps, 12, 1, s.mean) + mark +
+                     (steps && (r.shortest_route > 0 || r.phase_routes_differ) ? format("[%3.0f%%]", 100 * s.optimal)
+                                                                               : std::string(6, ' '));
+        if (r.has_seconds) out += " " + cell(measured(r.config.groups[g], t + 1, kTimeCounter), 9, 2, s.seconds.mean) + "s";
       }
       out += "\n";
     }
@@ -170,7 +265,12 @@ std::string results_table(const ExperimentResult& r) {
   out += r.config.protocol == RewardProtocol::kFound
              ? "(o reward found on arrival; * goal asserted at the start of the trial)\n"
              : "(* rewarded: goal asserted at the start of the trial)\n";
-  return out;
+  const auto names_measures = [](const Group& g) {
+    return std::any_of(g.phases.begin(), g.phases.end(), [](const GroupPhase& p) { return !p.measure.empty(); });
+  };
+  if (std::any_of(r.config.groups.begin(), r.config.groups.end(), names_measures))
+    out += "(-: a measure the trial's phase leaves out, srse-protocol(5) measure)\n";
+  return out + measures_table(r);
 }
 
 void check_plotter() {

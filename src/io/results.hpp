@@ -19,8 +19,16 @@ namespace srse {
 /// The CSV header line (without newline).
 extern const char* const kResultsCsvHeader;
 std::string results_csv(const ExperimentResult& result);
+/// One row per agent, group, animat and trial (srse experiment --per-animat, srse-experiment(1)):
+/// agent, group, animat (from 0), trial, steps, reached (0 or 1), each of the world's counters
+/// the experiment records (ExperimentResult::counters) at the trial's end, the route of the
+/// first choice and the route of arrival (empty: none, or a world without routes), then the
+/// variants; in the order of the summary's rows, animats within each group.
+std::string per_animat_csv(const ExperimentResult& result);
 /// The compact table: per agent, a row per trial with each group's mean steps and the share of
-/// animats on the shortest route (tolman-honzik: mean errors and mean steps).
+/// animats on the shortest route (tolman-honzik: mean errors and mean steps); then a block per
+/// counter without a column there and, on a world with routes, the shares of first choices
+/// and of arrivals by route.
 std::string results_table(const ExperimentResult& result);
 /// Throws std::runtime_error "plot: gnuplot: not found in PATH ..." unless an executable gnuplot
 /// is on the PATH: checked before an experiment runs, not after.

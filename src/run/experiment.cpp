@@ -196,9 +196,11 @@ std::uint64_t shortest_route(World& world) {
   return 0;  // unreachable or too large to search
 }
 
-// Which counters the world reports, of those an experiment summarises.
+// What the runs record besides steps: the world's counters (ExperimentResult::counters), and
+// the routes of each trial on a world with routes.
 struct Counted {
-  bool errors = false, seconds = false, routes = false;
+  const std::vector<std::string>& counters;
+  bool routes = false;
 };
 
 // The routes of one trial: the first one entered and the last one left for the end.
@@ -217,15 +219,21 @@ struct RouteTrack {
 };
 
 // At the end of every trial, for every agent: the world's counters, through the host's checks,
-// and the errors and time counters in the run when the world has them.
-void record_counters(const WorldCalls& calls, std::uint64_t step, Counted counted, AnimatRun& run) {
-  if (counted.errors) run.errors.push_back(calls.required_counter(kErrorsCounter, step));
-  if (counted.seconds) run.time_ms.push_back(calls.required_counter(kTimeCounter, step));
-  if (!counted.errors && !counted.seconds) (void)calls.counter(kErrorsCounter, step);
+// each one the experiment records (the errors and time counters also on their own).
+void record_counters(const WorldCalls& calls, std::uint64_t step, const Counted& counted, AnimatRun& run) {
+  std::vector<std::pair<std::string, std::uint64_t>> all;
+  calls.counters(all, step);
+  std::vector<std::uint64_t>& values = run.counters.emplace_back();
+  for (const std::string& name : counted.counters) {
+    const auto at = std::find_if(all.begin(), all.end(), [&](const auto& kv) { return kv.first == name; });
+    values.push_back(at != all.end() ? at->second : calls.required_counter(name, step));  // throws: gone
+    if (name == kErrorsCounter) run.errors.push_back(values.back());
+    if (name == kTimeCounter) run.time_ms.push_back(values.back());
+  }
 }
 
 AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
-                   std::shared_ptr<const PhasedWorlds> phases, Counted counted) {
+                   std::shared_ptr<const PhasedWorlds> phases, const Counted& counted) {
   const std::vector<Phase>& schedule = phases->phases;
   Animat animat(std::move(world), schedule.front().params, phases->seed, phases);
   AnimatRun run;
@@ -254,7 +262,7 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
 // end: a protocol with another goal runs the SRS/E animat only); their world is made anew at a
 // phase whose world parameters differ, as the SRS/E animat's.
 AnimatRun run_q(std::shared_ptr<World> world, const ExperimentConfig& c, const PhasedWorlds& phases,
-                bool planning, Counted counted) {
+                bool planning, const Counted& counted) {
   const std::uint64_t seed = phases.seed;
   QAgent agent(c.q, static_cast<std::uint32_t>(world->info().responses.size()), seed, planning);
   AnimatRun run;
@@ -348,7 +356,7 @@ namespace {
 // `counted`: the world's counters to record at the end of every trial.
 AnimatRun run_animat(const ExperimentConfig& c, const std::shared_ptr<const WorldSource>& source,
                      std::size_t agent, const std::vector<Phase>& schedule, std::uint64_t seed,
-                     Counted counted) {
+                     const Counted& counted) {
   auto phases = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, schedule});
   auto world = phases->make(1);
   switch (c.agents[agent]) {
@@ -366,17 +374,21 @@ void summarise_runs(ExperimentResult& result) {
   for (std::size_t a = 0; a < c.agents.size(); ++a) {
     for (std::size_t g = 0; g < c.groups.size(); ++g) {
       for (std::uint32_t t = 0; t < c.trials; ++t) {
-        std::vector<std::uint64_t> steps, errors, time_ms;
+        std::vector<std::uint64_t> steps;
+        std::vector<std::vector<std::uint64_t>> counters(result.counters.size());
         std::vector<std::uint8_t> reached;
         for (const AnimatRun& run : result.runs[a][g]) {
           steps.push_back(run.steps[t]);
           reached.push_back(run.reached[t]);
-          if (result.has_errors) errors.push_back(run.errors[t]);
-          if (result.has_seconds) time_ms.push_back(run.time_ms[t]);
+          for (std::size_t k = 0; k < counters.size(); ++k) counters[k].push_back(run.counters[t][k]);
         }
         TrialStats s = summarise(std::move(steps), result.shortest[g][t], reached);
         s.trial = t + 1;
-        if (result.has_errors) s.errors = spread(errors);
+        for (const auto& sample : counters) s.counters.push_back(spread(sample));
+        const auto counter = [&](const char* name) -> const Spread& {
+          return s.counters[std::find(result.counters.begin(), result.counters.end(), name) - result.counters.begin()];
+        };
+        if (result.has_errors) s.errors = counter(kErrorsCounter);
         if (!result.routes.empty()) {  // shares of the animats by route
           s.choice.assign(result.routes.size(), 0.0);
           s.arrival.assign(result.routes.size(), 0.0);
@@ -387,7 +399,7 @@ void summarise_runs(ExperimentResult& result) {
           }
         }
         if (result.has_seconds) {  // milliseconds to seconds
-          const Spread ms = spread(time_ms);
+          const Spread& ms = counter(kTimeCounter);
           s.seconds = {ms.mean / 1000, ms.median / 1000, ms.ci_low / 1000, ms.ci_high / 1000};
         }
         result.stats[a][g].push_back(s);
@@ -402,6 +414,7 @@ struct ProbedWorld {
   std::shared_ptr<const WorldSource> source;
   std::shared_ptr<World> probe;
   bool has_errors = false, has_seconds = false;
+  std::vector<std::string> counters;  // every one but "steps", in the world's order
   std::vector<std::string> routes;
 };
 
@@ -411,8 +424,13 @@ ProbedWorld probe_world(const ExperimentConfig& c) {
   w.probe = w.source->create(0, c.world_params);
   WorldCalls calls(*w.probe);
   calls.reset(0, 0);
-  w.has_errors = calls.counter(kErrorsCounter, 0).has_value();
-  w.has_seconds = calls.counter(kTimeCounter, 0).has_value();
+  std::vector<std::pair<std::string, std::uint64_t>> all;
+  calls.counters(all, 0);
+  for (const auto& [name, value] : all)
+    if (name != kStepsCounter) w.counters.push_back(name);
+  const auto has = [&](const char* name) { return std::find(w.counters.begin(), w.counters.end(), name) != w.counters.end(); };
+  w.has_errors = has(kErrorsCounter);
+  w.has_seconds = has(kTimeCounter);
   w.routes = calls.true_state_route_names(0);
   if (!w.has_errors && c.errors_per_day)
     throw std::runtime_error("experiment: " + c.world_file + " reports no '" + kErrorsCounter +
@@ -463,12 +481,37 @@ void check_phase_worlds(const ExperimentConfig& c, const WorldSource& source,
   }
 }
 
+// Each phase's measures, named by the world: "steps", one of its counters, or on a world with
+// routes "choice" and "arrival".
+void check_measures(const ExperimentConfig& c, const ProbedWorld& world) {
+  std::vector<std::string> known = {kStepsCounter};
+  known.insert(known.end(), world.counters.begin(), world.counters.end());
+  if (!world.routes.empty()) known.insert(known.end(), {kChoiceMeasure, kArrivalMeasure});
+  for (const Group& g : c.groups)
+    for (std::size_t i = 0; i < g.phases.size(); ++i)
+      for (const std::string& m : g.phases[i].measure)
+        if (std::find(known.begin(), known.end(), m) == known.end()) {
+          std::string names;
+          for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+          throw std::runtime_error(phase_name(g, i) + "measure: '" + m + "' is not a measure of " + c.world_file +
+                                   " (" + names + ")");
+        }
+}
+
 }  // namespace
+
+bool measured(const Group& group, std::uint32_t trial, const std::string& measure) {
+  for (const GroupPhase& p : group.phases)
+    if (p.first <= trial && (trial <= p.last || p.last == 0))
+      return p.measure.empty() || std::find(p.measure.begin(), p.measure.end(), measure) != p.measure.end();
+  return true;
+}
 
 std::shared_ptr<const WorldSource> check_experiment_world(const ExperimentConfig& c) {
   const std::vector<std::vector<Phase>> schedules = check_schedules(c);
   ProbedWorld world = probe_world(c);
   check_phase_worlds(c, *world.source, schedules);
+  check_measures(c, world);
   return world.source;
 }
 
@@ -481,11 +524,13 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
   const std::vector<std::vector<Phase>> schedules = check_schedules(c);
   ProbedWorld world = probe_world(c);
   check_phase_worlds(c, *world.source, schedules);
+  check_measures(c, world);
   const auto& source = world.source;
   ExperimentResult result;
   result.config = c;
   result.has_errors = world.has_errors;
   result.has_seconds = world.has_seconds;
+  result.counters = world.counters;
   result.routes = world.routes;
   result.schedules = schedules;
   result.shortest_route = shortest_route(*world.probe);
@@ -523,7 +568,7 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
       try {
         result.runs[agent][group][animat] =
             run_animat(c, source, agent, schedules[group], seed,
-                       Counted{result.has_errors, result.has_seconds, !result.routes.empty()});
+                       Counted{result.counters, !result.routes.empty()});
       } catch (...) {
         std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();

@@ -10,12 +10,13 @@
 // group, animat) run is independent; runs are spread over `jobs` threads and their results
 // written into fixed slots, so the results are bit-identical for any number of jobs.
 //
-// Besides steps, every run records the world's counter named "errors" (World::counters()) at the
-// end of each trial, read through WorldCalls for every agent; a world without one leaves the
-// errors statistics out (ExperimentResult::has_errors), and an experiment of errors per day
-// (tolman-honzik) refuses it. Likewise
-// the counter "time_ms" (simulated milliseconds since the trial's reset, which a robot world
-// such as ir-robot reports), summarised in simulated seconds (ExperimentResult::has_seconds).
+// Besides steps, every run records the world's counters (World::counters()) at the end of each
+// trial, read through WorldCalls for every agent: every one the world declares but "steps" (the
+// host's own measure of that name), summarised like steps (ExperimentResult::counters). Two
+// have their own places: "errors", which an experiment of errors per day (tolman-honzik)
+// needs and refuses a world without (ExperimentResult::has_errors), and "time_ms" (simulated
+// milliseconds since the trial's reset, which a robot world such as ir-robot reports),
+// summarised in simulated seconds (ExperimentResult::has_seconds).
 #pragma once
 
 #include <cstdint>
@@ -48,6 +49,9 @@ struct GroupPhase {
   std::optional<RewardProtocol> reward;  ///< unset: the experiment's (--reward-protocol)
   Settings world;  ///< world parameters laid over the experiment's (and the group's)
   Settings model;  ///< model parameters by srse-model(7) name laid over the experiment's
+  /// The summaries its trials report (srse-protocol(5), MEASURES): "steps", a counter's name,
+  /// "choice" or "arrival"; empty: every one.
+  std::vector<std::string> measure;
   std::string where;  ///< "FILE:LINE" of a phase read from a protocol file, for messages
 };
 
@@ -92,6 +96,17 @@ inline constexpr const char* kErrorsCounter = "errors";
 /// in seconds besides steps when the world reports it.
 inline constexpr const char* kTimeCounter = "time_ms";
 
+/// A world's counter of this name is the host's own measure, the responses of the trial (the
+/// steps columns): it is not recorded twice (srse-experiment(1), COUNTERS).
+inline constexpr const char* kStepsCounter = "steps";
+/// The measures a phase may name besides "steps" and the world's counters
+/// (GroupPhase::measure): the routes' two, for a world with routes.
+inline constexpr const char* kChoiceMeasure = "choice";
+inline constexpr const char* kArrivalMeasure = "arrival";
+/// Whether the summaries of trial `trial` of `group` include `measure` (GroupPhase::measure):
+/// true unless the trial's phase names measures and not this one.
+bool measured(const Group& group, std::uint32_t trial, const std::string& measure);
+
 /// A group's schedule resolved against the experiment: each phase's goal and reward protocol,
 /// every world parameter and every model parameter of its trials. Throws
 /// std::invalid_argument naming the phase for a bad setting (an unknown model parameter, a
@@ -103,11 +118,14 @@ std::vector<Phase> resolve_phases(const ExperimentConfig& config, const Group& g
 /// value that is not of its kind; the range is Params::validate's.
 void set_model_param(Params& params, const std::string& name, const std::string& value);
 
-/// One animat's run: steps per trial, whether each trial reached the end, the world's "errors"
-/// and "time_ms" counters at the end of each trial (each empty when the world has none), and
-/// the animat's state hash after each trial (the SRS/E animat; the baselines report 0).
+/// One animat's run: steps per trial, whether each trial reached the end, the world's counters
+/// at the end of each trial ("errors" and "time_ms" also on their own, each empty when the
+/// world has none), and the animat's state hash after each trial (the SRS/E animat; the
+/// baselines report 0).
 struct AnimatRun {
   std::vector<std::uint64_t> steps;
+  /// counters[trial - 1][k]: ExperimentResult::counters[k] at the trial's end.
+  std::vector<std::vector<std::uint64_t>> counters;
   std::vector<std::uint64_t> errors;
   std::vector<std::uint64_t> time_ms;
   std::vector<std::uint8_t> reached;
@@ -137,6 +155,7 @@ struct TrialStats {
   double reached = 0;              ///< fraction that reached the end within max_steps
   Spread errors;                   ///< of the "errors" counter at trial end (if has_errors)
   Spread seconds;                  ///< of "time_ms" at trial end, in seconds (if has_seconds)
+  std::vector<Spread> counters;    ///< of each of ExperimentResult::counters at trial end
   /// Per route of the world (ExperimentResult::routes): the share of the animats whose first
   /// choice was it, and of those that arrived by it.
   std::vector<double> choice, arrival;
@@ -149,6 +168,9 @@ struct ExperimentResult {
   bool phase_routes_differ = false;
   bool has_errors = false;           ///< the world reports an "errors" counter
   bool has_seconds = false;          ///< the world reports a "time_ms" counter
+  /// The world's counters the runs record, in the world's order: every one it declares but
+  /// "steps" (kStepsCounter).
+  std::vector<std::string> counters;
   /// The world's routes (TrueState::route_names(), srse-maze(5) ROUTES); empty: none.
   std::vector<std::string> routes;
   /// runs[agent][group][animat]

@@ -39,6 +39,16 @@ void add_setting(Settings& settings, const std::string& key, const std::string& 
   settings.emplace_back(key, value);
 }
 
+// A phase's `measure = NAME, ...` (srse-protocol(5), MEASURES): the names, each once. Whether
+// the world has them is known once it is opened (run_experiment checks them then).
+std::vector<std::string> measure_names(const std::string& value) {
+  std::vector<std::string> names = list_words(value);
+  if (names.empty()) throw std::invalid_argument("measure: expected steps, a counter of the world, choice or arrival");
+  for (auto at = names.begin(); at != names.end(); ++at)
+    if (std::find(names.begin(), at, *at) != at) throw std::invalid_argument("measure: '" + *at + "' given twice");
+  return names;
+}
+
 }  // namespace
 
 ProtocolSpec parse_protocol_file(const std::string& text, const std::string& file) {
@@ -229,8 +239,14 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
         p.goal = value;
       } else if (key == "reward") {
         p.reward = reward();
+      } else if (key == "measure") {
+        try {
+          p.measure = measure_names(value);
+        } catch (const std::invalid_argument& e) {
+          throw error(e.what());
+        }
       } else {
-        throw error("unknown key '" + key + "' in [phase] (goal, reward, world.KEY, model.KEY)");
+        throw error("unknown key '" + key + "' in [phase] (goal, reward, measure, world.KEY, model.KEY)");
       }
     }
   }

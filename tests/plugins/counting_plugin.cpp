@@ -8,7 +8,9 @@
 // where it is, and F or B in a cul does too. Every entry into a cul is an error: counters() are
 // {"errors", entries this trial} and {"steps", responses this trial}, both reset by reset().
 // The parameter `errors-name=NAME` renames the errors counter (a world without one for the
-// experiments' refusal).
+// experiments' refusal); `more-counters=on` adds two more, {"cell", the corridor cell the
+// robot is at or beside} and {"in-cul", 1 in a cul, else 0}, for the experiments' summaries of
+// every counter a world declares (tests/test_measures.cpp).
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -31,6 +33,10 @@ class Counting final : public srse::World {
  public:
   explicit Counting(const srse::WorldConfig& config) {
     for (const auto& [key, value] : config.params) {
+      if (key == "more-counters" && (value == "on" || value == "off")) {
+        more_counters_ = value == "on";
+        continue;
+      }
       if (key != "errors-name" || value.empty())
         throw srse::WorldError("counting: unknown parameter '" + key + "'");
       errors_name_ = value;
@@ -98,6 +104,7 @@ class Counting final : public srse::World {
   void poses(std::vector<srse::Pose>& p) const override { p.clear(); }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override {
     c = {{errors_name_, errors_}, {"steps", steps_}};
+    if (more_counters_) c.insert(c.end(), {{"cell", pos_}, {"in-cul", in_cul_}});
   }
   // Saved as text (saved_text.hpp), "counting POS IN-CUL ERRORS STEPS.".
   std::vector<std::uint8_t> save() const override { return srse_test::saved_text("counting", fields()); }
@@ -137,6 +144,7 @@ class Counting final : public srse::World {
 
   srse::WorldInfo info_;
   std::string errors_name_ = "errors";
+  bool more_counters_ = false;
   std::uint32_t length_ = 2;
   std::vector<std::uint32_t> cul_of_;  // per cell: its cul's token, 0 for none
   std::uint32_t pos_ = 0, in_cul_ = 0;
