@@ -273,7 +273,7 @@ struct ExperimentCommand final : Command {
     config_.world_params = spec.world_params;
     for (const auto& [key, value] : world_params(params_)) {  // --param over world.KEY, by key
       auto at = std::find_if(config_.world_params.begin(), config_.world_params.end(),
-                             [&](const auto& kv) { return kv.first == key; });
+                             [&name = key](const auto& kv) { return kv.first == name; });
       if (at == config_.world_params.end()) config_.world_params.emplace_back(key, value);
       else at->second = value;
     }

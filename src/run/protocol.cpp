@@ -317,7 +317,7 @@ Settings with_variants(Settings settings, const ProtocolSpec& spec, const std::v
 // `under` with `over` laid on it by key.
 Settings layered(Settings under, const Settings& over) {
   for (const auto& [key, value] : over) {
-    auto at = std::find_if(under.begin(), under.end(), [&](const auto& kv) { return kv.first == key; });
+    auto at = std::find_if(under.begin(), under.end(), [&name = key](const auto& kv) { return kv.first == name; });
     if (at == under.end()) under.emplace_back(key, value);
     else at->second = value;
   }
