@@ -48,6 +48,11 @@ mkdir "$tmp/r6"
 expect 1 "srse: --per-animat $tmp/r6/latent-learning.csv: is the same file as --out" -- "$srse" experiment latent-learning "${counting[@]}" "${small[@]}" --out "$tmp/r6" --per-animat "$tmp/r6/latent-learning.csv"
 [ -n "$(ls -A "$tmp/r6")" ] && fail "a refused --per-animat wrote into $tmp/r6"
 
+# Not in a sweep: every point would write the same file.
+printf 'experiment = latent-learning\n[options]\nper-animat = %s\n' "$tmp/pa2.csv" >"$tmp/s.ini"
+expect 1 "srse: $tmp/s.ini:3: --per-animat: not an option of a sweep (every point would write the same file)" -- "$srse" sweep "$tmp/s.ini" --out "$tmp/s"
+[ -e "$tmp/pa2.csv" ] && fail "a refused sweep wrote $tmp/pa2.csv"
+
 # A protocol's measure = naming what the world lacks: FILE:LINE, before any run.
 printf '[experiment]\nworld = %s\n[group g]\n[phase 1..last]\nmeasure = steps, bumps\n' "$src/tests/counting-6.world" >"$tmp/m.protocol"
 expect 1 "srse: $tmp/m.protocol:4: g, phase 1: measure: 'bumps' is not a measure of $src/tests/counting-6.world (steps, errors, cell, in-cul)" -- \

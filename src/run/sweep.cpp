@@ -82,6 +82,7 @@ namespace {
 const char* reserved_reason(const std::string& name) {
   if (name == "out") return "set by srse sweep --out";
   if (name == "no-plot") return "set by srse sweep (each point writes its CSV only)";
+  if (name == "per-animat") return "not an option of a sweep (every point would write the same file)";
   if (name == "help" || name == "h") return "not an option of a run";
   return nullptr;
 }
