@@ -25,6 +25,15 @@ namespace {
 // Plugins that read another plugin's world files: ir-robot reads the grid maze's (srse-robot(7)).
 const std::map<std::string, std::string> kReadsWorldsOf = {{"ir-robot", "grid-maze"}};
 
+// Whether a world file says `moves: 8` (srse-maze(5)): a grid of eight moves is grid-maze's
+// alone; ir-robot, whose robot turns and drives in four directions, refuses it.
+bool eight_moves(const fs::path& file) {
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("moves:", 0) == 0) return line.find('8') != std::string::npos;
+  return false;
+}
+
 // Every plugin built into the build tree, with the shipped world files that it reads.
 std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
   std::map<fs::path, std::vector<fs::path>> out;
@@ -40,7 +49,8 @@ std::map<fs::path, std::vector<fs::path>> plugins_and_worlds() {
     for (const auto& w : worlds) {
       try {
         const fs::path owner = find_plugin(plugin_for_world_file(w));
-        if (owner == so || (reads != kReadsWorldsOf.end() && Plugin::load(owner)->name() == reads->second))
+        if (owner == so || (reads != kReadsWorldsOf.end() && Plugin::load(owner)->name() == reads->second &&
+                            !eight_moves(w)))
           list.push_back(w);
       } catch (const PluginError&) {
       }

@@ -6,15 +6,20 @@
 #include <string_view>
 #include <utility>
 
+#include <srse/rng.hpp>
 #include <srse/saved_bytes.hpp>
 
 namespace srse {
 namespace {
 
 constexpr std::string_view kMagic = "GMZ1";
-constexpr std::array<const char*, 4> kResponseNames = {"N", "E", "S", "W"};
-constexpr std::array<int, 4> kDeltaRow = {-1, 0, 1, 0};
-constexpr std::array<int, 4> kDeltaCol = {0, 1, 0, -1};
+// The four moves, then (moves 8) the four diagonal ones: the first four keep their indices.
+constexpr std::array<const char*, 8> kResponseNames = {"N", "E", "S", "W", "NE", "SE", "SW", "NW"};
+constexpr std::array<int, 8> kDeltaRow = {-1, 0, 1, 0, -1, 1, 1, -1};
+constexpr std::array<int, 8> kDeltaCol = {0, 1, 0, -1, 1, 1, -1, -1};
+// The eight neighbours in the order a neigh8 token names them: N, NE, E, SE, S, SW, W, NW
+// (indices into kDeltaRow/kDeltaCol).
+constexpr std::array<std::size_t, 8> kNeighbourOrder = {0, 4, 1, 5, 2, 6, 3, 7};
 
 [[noreturn]] void fail(const std::string& reason) {
   throw WorldError(std::string(GridMazeWorld::kPluginName) + ": " + reason);
@@ -30,9 +35,18 @@ const ParamSpec& parameters() {
                    "the responses available: walls, the moves that do not run into a wall or off the grid; "
                    "none, all four",
                    ParamInfo::kBoth),
-      choice_param("perception", {"place", "walls"}, "place",
+      choice_param("perception", {"place", "walls", "neigh8"}, "place",
                    "what the robot perceives on a cell: place, its location (loc:ROW,COL); walls, which of "
-                   "its sides are walls (walls:N-S-, aliased)",
+                   "its sides are walls (walls:N-S-, aliased); neigh8, its eight neighbours N to NW as wall, "
+                   "open or end (n8:#.#..#G.)",
+                   ParamInfo::kBoth),
+      choice_param("moves", {"4", "8"}, "4",
+                   "the responses: 4, N E S W; 8, also NE SE SW NW (a diagonal move goes to its cell if that "
+                   "is open, whatever the cells beside it)",
+                   ParamInfo::kBoth),
+      choice_param("start", {"fixed", "random"}, "fixed",
+                   "where a trial starts: fixed, the 'S' cell; random, any open cell but the end location, "
+                   "drawn from the reset's seed",
                    ParamInfo::kBoth),
       text_param("block", "none",
                  "the block of the file switched on: none, or the letter of a block-X line (A for block-a); "
@@ -43,13 +57,17 @@ const ParamSpec& parameters() {
 
 Mask mask_of(const ParamValues& v) { return v.text("mask") == "walls" ? Mask::kWalls : Mask::kNone; }
 Perception perception_of(const ParamValues& v) {
-  return v.text("perception") == "walls" ? Perception::kWalls : Perception::kPlace;
+  const std::string& p = v.text("perception");
+  return p == "walls" ? Perception::kWalls : p == "neigh8" ? Perception::kNeigh8 : Perception::kPlace;
 }
+int moves_of(const ParamValues& v) { return v.text("moves") == "8" ? 8 : 4; }
+bool random_start_of(const ParamValues& v) { return v.text("start") == "random"; }
 
 namespace {
 
-GridFormat format() {
+GridFormat format(int moves) {
   GridFormat f;
+  f.moves = moves;  // the end reachable from the start by the file's moves
   f.plugins = {GridMazeWorld::kPluginName};
   f.max_bytes = kMaxFileBytes;
   f.routes = true;  // route labels 1..9 (srse-maze(5), ROUTES)
@@ -61,15 +79,29 @@ GridFormat format() {
 MazeFile with_settings(MazeFile m) {
   m.mask = mask_of(m.values);
   m.perception = perception_of(m.values);
+  m.moves = moves_of(m.values);
+  m.random_start = random_start_of(m.values);
   return m;
 }
 
 }  // namespace
 
 MazeFile parse_maze(std::string_view text, const std::string& filename) {
+  // Whether the end must be reachable by 4 moves or by 8 is the file's `moves:` line, known only
+  // once the header is read: a first parse that checks no reachability finds it, and the parse
+  // that counts checks it. A file without the line is read exactly as it always was: by 4 moves,
+  // with every message where it always was (a file the first parse refuses is refused by the
+  // second with the same line).
   MazeFile m;
   m.values = parameters().defaults();
-  static_cast<GridFile&>(m) = parse_grid_file(text, filename, format(), parameters(), m.values);
+  int moves = 4;
+  try {
+    ParamValues header = parameters().defaults();
+    parse_grid_file(text, filename, format(0), parameters(), header);
+    moves = moves_of(header);
+  } catch (const WorldError&) {
+  }
+  static_cast<GridFile&>(m) = parse_grid_file(text, filename, format(moves), parameters(), m.values);
   return with_settings(std::move(m));
 }
 
@@ -88,15 +120,20 @@ GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
   maze::parameters().read_params(values, config.params);
   mask_ = maze::mask_of(values);
   perception_ = maze::perception_of(values);
+  moves_ = maze::moves_of(values);
+  random_start_ = maze::random_start_of(values);
   block_ = select_block(values.text("block"));
+  // `--param moves=4` over a file of `moves: 8` is taken as asked, even where four moves cannot
+  // reach the end (Woods14): every declared value is a world, and such a trial meets its cap.
 
   info_.name = kPluginName;
   info_.version = srse_world_version;  // SRSE_WORLD_PLUGIN below: the version, written once
   info_.world_name = maze_.name;
-  for (const char* r : kResponseNames) info_.responses.push_back(ResponseInfo{r, 1.0});
+  for (int r = 0; r < moves_; ++r) info_.responses.push_back(ResponseInfo{kResponseNames[static_cast<std::size_t>(r)], 1.0});
   build_tokens();
-  row_ = maze_.start_row;
-  col_ = maze_.start_col;
+  for (const auto& [r, c] : maze_.open_cells)
+    if (r != maze_.end_row || c != maze_.end_col) start_cells_.emplace_back(r, c);
+  place_at_start();
 }
 
 // The tokens are the distinct names of the open cells in the row-major order of the first cell
@@ -136,10 +173,20 @@ std::string GridMazeWorld::cell_token_name(int row, int col) const {
   if (perception_ == maze::Perception::kPlace)
     return "loc:" + std::to_string(row) + "," + std::to_string(col);
   if (row == maze_.end_row && col == maze_.end_col) return "end";  // the food box is recognisable
+  if (perception_ == maze::Perception::kNeigh8) {
+    // For N, NE, E, SE, S, SW, W and NW in turn: '#' a wall (or beyond the grid's edge), 'G'
+    // the end location, '.' any other open cell.
+    std::string name = "n8:";
+    for (const std::size_t d : kNeighbourOrder) {
+      const int r = row + kDeltaRow[d], c = col + kDeltaCol[d];
+      name += !maze_.is_open(r, c) ? '#' : (r == maze_.end_row && c == maze_.end_col) ? 'G' : '.';
+    }
+    return name;
+  }
   // For N, E, S and W in turn, the direction's letter if that side is a wall (or the grid's
   // edge), '-' if it is open.
   std::string name = "walls:";
-  for (std::size_t d = 0; d < kResponseNames.size(); ++d)
+  for (std::size_t d = 0; d < 4; ++d)
     name += maze_.is_open(row + kDeltaRow[d], col + kDeltaCol[d]) ? '-' : kResponseNames[d][0];
   return name;
 }
@@ -152,9 +199,23 @@ std::uint32_t GridMazeWorld::token_at(int row, int col) const {
 
 void GridMazeWorld::reset(std::uint64_t seed) {
   seed_ = seed;
-  row_ = maze_.start_row;
-  col_ = maze_.start_col;
+  place_at_start();
   steps_ = 0;
+}
+
+// The 'S' cell, or under start random one of start_cells_ drawn from the seed alone (a
+// generator of its own, made here and dropped: the state after reset depends on nothing that
+// came before, so nothing of it is saved).
+void GridMazeWorld::place_at_start() {
+  if (!random_start_ || start_cells_.empty()) {
+    row_ = maze_.start_row;
+    col_ = maze_.start_col;
+    return;
+  }
+  Rng rng(seed_, kWorldStream);
+  const auto& [r, c] = start_cells_[uniform_below(rng, static_cast<std::uint32_t>(start_cells_.size()))];
+  row_ = r;
+  col_ = c;
 }
 
 void GridMazeWorld::observe(std::vector<std::uint32_t>& tokens) const {
@@ -163,8 +224,9 @@ void GridMazeWorld::observe(std::vector<std::uint32_t>& tokens) const {
 }
 
 void GridMazeWorld::act(std::uint32_t response) {
-  if (response >= kResponseNames.size()) {
-    fail("response " + std::to_string(response) + " is out of range (0..3: N, E, S, W)");
+  if (response >= static_cast<std::uint32_t>(moves_)) {
+    fail("response " + std::to_string(response) +
+         (moves_ == 8 ? " is out of range (0..7: N, E, S, W, NE, SE, SW, NW)" : " is out of range (0..3: N, E, S, W)"));
   }
   const int r = row_ + kDeltaRow[response];
   const int c = col_ + kDeltaCol[response];
@@ -179,16 +241,17 @@ bool GridMazeWorld::done() const { return row_ == maze_.end_row && col_ == maze_
 
 void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
   // Asked at every step: each neighbour is looked at once.
+  const auto n = static_cast<std::uint32_t>(moves_);
   std::array<bool, kResponseNames.size()> open{};
   bool any_open = false;
-  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r) {
+  for (std::uint32_t r = 0; r < n; ++r) {
     open[r] = maze_.is_open(row_ + kDeltaRow[r], col_ + kDeltaCol[r]);
     any_open = any_open || open[r];
   }
   // On a cell with no open neighbour every move leaves the robot there: all are listed.
   const bool all = mask_ == maze::Mask::kNone || !any_open;
   responses.clear();
-  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r)
+  for (std::uint32_t r = 0; r < n; ++r)
     if (all || open[r]) responses.push_back(r);
 }
 

@@ -15,10 +15,27 @@
 //          `walls:-E-W` is a north-south corridor and `walls:N---` a T-junction open to E, S and
 //          W; the end location is `end` (the food box is recognisable, as in tmaze's aliased
 //          mode). Cells alike look alike: the perceptual aliasing of §2.3.
+//   neigh8 a cell is known by its eight neighbours, as in the mazes of the anticipatory
+//          classifier literature (Lanzi's mazes, gym-maze): `n8:` and for N, NE, E, SE, S, SW, W,
+//          NW in turn '#' for a wall (or beyond the grid's edge), 'G' for the end location and
+//          '.' for any other open cell, so `n8:#G#...##` has the end location to its north-east;
+//          the end location itself is `end`.
 // The tokens are the distinct names in the row-major order of the first open cell with each
 // (so under place, token i is open cell i); under walls only the configurations that occur.
 // The end token is the end location's. Like the mask, the setting is configuration, neither
 // saved nor hashed: the state is the robot's cell, whatever it perceives there.
+//
+// Moves (the `moves` parameter, else the file's `moves:` line, else 4): 4, the responses N, E,
+// S, W; 8, also NE, SE, SW and NW (indices 4..7, after the four). As in the literature's mazes
+// (Wilson's woods, gym-maze), a diagonal move goes to its cell if that cell is open, whatever
+// the two cells beside it are: the robot may pass between two walls that touch at a corner. A
+// move into a wall leaves the robot in place, diagonal or not. A block bars only the moves
+// side by side it lists.
+//
+// Start (the `start` parameter, else the file's `start:` line, else fixed): fixed, the 'S' cell;
+// random, any open cell but the end location, drawn at each reset(seed) with the project's
+// bounded draw (srse/rng.hpp, uniform_below) from a pcg32 seeded with the reset's seed alone on
+// the world stream: the same seed, the same cell; nothing of the draw is state.
 //
 // Availability (legal_responses(), the ABI's action mask) is the `mask` setting: `none` (the
 // default) lists all four responses always, exactly as before the mask existed; `walls` lists
@@ -98,7 +115,7 @@ enum class Mask { kNone, kWalls };
 /// What the robot perceives on a cell (World::observe): its location (kPlace, one token per cell),
 /// or which of its four sides are walls (kWalls, one token per wall configuration; `end` on the
 /// end location).
-enum class Perception { kPlace, kWalls };
+enum class Perception { kPlace, kWalls, kNeigh8 };
 
 /// grid-maze's parameters: mask and perception, each also a header key of its files.
 const ParamSpec& parameters();
@@ -108,11 +125,16 @@ struct MazeFile : GridFile {
   ParamValues values;                          ///< of parameters(), as the header sets them
   Mask mask = Mask::kNone;                     ///< the `mask` header, kNone when absent
   Perception perception = Perception::kPlace;  ///< the `perception` header, kPlace when absent
+  int moves = 4;                               ///< the `moves` header (4 or 8), 4 when absent
+  bool random_start = false;                   ///< the `start` header is random
 };
 
 /// The mask and the perception a set of values of parameters() says.
 Mask mask_of(const ParamValues& values);
 Perception perception_of(const ParamValues& values);
+/// The number of moves (4 or 8) and whether the start is random, as `moves` and `start` say.
+int moves_of(const ParamValues& values);
+bool random_start_of(const ParamValues& values);
 
 /// Parses the text of a maze file. `filename` is used only in error messages. Throws
 /// srse::WorldError (`filename:line:col: reason`) if the text breaks a rule of the format.
@@ -129,6 +151,8 @@ class GridMazeWorld : public World, public TrueState {
   static constexpr const char* kPluginName = "grid-maze";
   /// Response indices, in the order of info().responses.
   static constexpr std::uint32_t kNorth = 0, kEast = 1, kSouth = 2, kWest = 3;
+  /// Under moves 8, the diagonal moves follow the four.
+  static constexpr std::uint32_t kNorthEast = 4, kSouthEast = 5, kSouthWest = 6, kNorthWest = 7;
   static constexpr std::size_t kSavedSize = 20;
 
   /// Loads `config.world_file` and checks `config.params`. Throws WorldError on a bad file
@@ -179,6 +203,10 @@ class GridMazeWorld : public World, public TrueState {
   /// The perception in force: the `perception` parameter if given, else the file's
   /// `perception:` line, else place.
   maze::Perception perception() const { return perception_; }
+  /// The moves in force (4 or 8): the `moves` parameter, else the file's `moves:` line, else 4.
+  int moves() const { return moves_; }
+  /// Whether a trial starts on a random open cell (`start random`) rather than on 'S'.
+  bool random_start() const { return random_start_; }
   /// The token of an open cell, or kNone for walls and cells outside the grid.
   std::uint32_t token_at(int row, int col) const;
   /// The block in force (the `block` parameter), or nullptr for none.
@@ -186,6 +214,8 @@ class GridMazeWorld : public World, public TrueState {
 
  private:
   void build_tokens();
+  /// Puts the robot on its start cell for seed_: 'S', or under start random a drawn one.
+  void place_at_start();
   std::optional<GridBlock> select_block(const std::string& name) const;
   /// Whether the block in force bars the move from the robot's cell to (row, col).
   bool barred(int row, int col) const;
@@ -202,6 +232,9 @@ class GridMazeWorld : public World, public TrueState {
   std::uint64_t seed_ = 0;
   maze::Mask mask_ = maze::Mask::kNone;
   maze::Perception perception_ = maze::Perception::kPlace;
+  int moves_ = 4;
+  bool random_start_ = false;
+  std::vector<std::pair<int, int>> start_cells_;  // under start random: open cells but the end, row-major
   std::optional<GridBlock> block_;
 };
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -198,9 +199,9 @@ TEST_CASE("parse_maze rejects malformed files with file:line:col: reason", "[maz
       {"duplicate key", "name: a\n; c\nname: b\nSG\n",
        "t.maze:3:1: duplicate header key 'name' (first given on line 1)"},
       {"unknown key", "name: a\ncolour: red\nSG\n",
-       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask, perception, block-a..block-z)"},
+       "t.maze:2:1: unknown header key 'colour' (allowed: name, plugin, description, mask, perception, moves, start, block-a..block-z)"},
       {"keys are case-sensitive", "Name: a\nSG\n",
-       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask, perception, block-a..block-z)"},
+       "t.maze:1:1: unknown header key 'Name' (allowed: name, plugin, description, mask, perception, moves, start, block-a..block-z)"},
       {"another plugin's file", "name: a\nplugin: t-maze\nSG\n",
        "t.maze:2:9: plugin must be 'grid-maze', not 't-maze'"},
       {"bad mask", "name: a\nmask:  wall\nSG\n",
@@ -664,12 +665,12 @@ TEST_CASE("parse_maze: the perception header", "[maze][perception]") {
   CHECK(walls.perception == srse::maze::Perception::kWalls);
   CHECK((walls.header.back().key == "perception" && walls.header.back().value == "walls"));
   const std::pair<std::string, std::string> bad[] = {
-      {"name: a\nperception: wall\nSG\n", "t.maze:2:13: perception must be 'place' or 'walls', not 'wall'"},
+      {"name: a\nperception: wall\nSG\n", "t.maze:2:13: perception must be 'place', 'walls' or 'neigh8', not 'wall'"},
       {"name: a\nperception:   Walls\nSG\n",
-       "t.maze:2:15: perception must be 'place' or 'walls', not 'Walls'"},
-      {"name: a\nperception:\nSG\n", "t.maze:2:12: perception must be 'place' or 'walls', not ''"},
+       "t.maze:2:15: perception must be 'place', 'walls' or 'neigh8', not 'Walls'"},
+      {"name: a\nperception:\nSG\n", "t.maze:2:12: perception must be 'place', 'walls' or 'neigh8', not ''"},
       {"name: a\nperception: aliased\nSG\n",
-       "t.maze:2:13: perception must be 'place' or 'walls', not 'aliased'"},
+       "t.maze:2:13: perception must be 'place', 'walls' or 'neigh8', not 'aliased'"},
       {"name: a\nperception: walls\n; c\nperception: walls\nSG\n",
        "t.maze:4:1: duplicate header key 'perception' (first given on line 2)"},
       {"name: a\nSG\nperception: walls\n", "t.maze:3:1: header line after the grid (header lines come first)"},
@@ -781,9 +782,9 @@ TEST_CASE("grid-maze: the perception parameter overrides the header; bad ones ar
     INFO(message);
     CHECK_THROWS_MATCHES(with(plain, std::move(params)), srse::WorldError, Message(message));
   };
-  rejects({{"perception", "wall"}}, "grid-maze: parameter perception: 'wall' is not place or walls");
-  rejects({{"perception", ""}}, "grid-maze: parameter perception: '' is not place or walls");
-  rejects({{"perception", "Walls"}}, "grid-maze: parameter perception: 'Walls' is not place or walls");
+  rejects({{"perception", "wall"}}, "grid-maze: parameter perception: 'wall' is not place, walls or neigh8");
+  rejects({{"perception", ""}}, "grid-maze: parameter perception: '' is not place, walls or neigh8");
+  rejects({{"perception", "Walls"}}, "grid-maze: parameter perception: 'Walls' is not place, walls or neigh8");
   rejects({{"perception", "walls"}, {"perception", "walls"}}, "grid-maze: parameter 'perception' given twice");
   rejects({{"perception", "walls"}, {"mask", "walls"}, {"mask", "none"}}, "grid-maze: parameter 'mask' given twice");
   rejects({{"perception", "walls"}, {"perceptions", "walls"}}, "grid-maze: unknown parameter 'perceptions'");
@@ -1086,7 +1087,7 @@ TEST_CASE("parse_maze: route labels and blocks, and their errors", "[maze][route
       {"name: a\nblock-b: 1,1 1,2 1,1 2,1\n" + grid, "t.maze:2:10: with block B on, the end location is not reachable from the start"},
       {"name: a\nblock-a: 1,1 1,2\nblock-a: 1,1 2,1\n" + grid, "t.maze:3:1: duplicate header key 'block-a' (first given on line 2)"},
       {"name: a\nblock-1: 1,1 1,2\n" + grid,
-       "t.maze:2:1: unknown header key 'block-1' (allowed: name, plugin, description, mask, perception, block-a..block-z)"},
+       "t.maze:2:1: unknown header key 'block-1' (allowed: name, plugin, description, mask, perception, moves, start, block-a..block-z)"},
       {"name: a\n#S0G#\n", "t.maze:2:3: unexpected character '0' in the grid (expected '#', '.', 'S', 'G' or a route label '1' to '9')"},
   };
   for (const auto& c : cases) {
@@ -1113,4 +1114,173 @@ TEST_CASE("grid-maze: the block parameter names a block of the file", "[maze][wo
   CHECK(error(kLatentPath, "none") == "(no error)");
   CHECK(detour_world("B").block()->name == "B");
   CHECK(detour_world("none").block() == nullptr);
+}
+
+// --------------------------------------------------------------------------------------------
+// The literature's conventions: eight neighbours perceived, eight moves, a random start
+// --------------------------------------------------------------------------------------------
+
+namespace {
+
+// The names of the tokens the world shows now.
+std::string observed_name(const srse::World& w) {
+  const auto tokens = observed(w);
+  REQUIRE(tokens.size() == 1);
+  return w.info().tokens.at(tokens[0]);
+}
+
+// The mean, over every open cell but the end, of the fewest moves to the end, found by acting in
+// the world itself (breadth first over robot cells, each expanded through load()).
+double mean_moves_to_end(GridMazeWorld& w) {
+  const MazeFile& m = w.maze();
+  std::map<Cell, int> dist{{{m.end_row, m.end_col}, 0}};
+  // Backwards from the end: a cell is at d+1 if some move takes it to a cell at d. The world's
+  // moves are searched forwards from every cell until nothing changes (the mazes are small).
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& [r, c] : m.open_cells) {
+      if (r == m.end_row && c == m.end_col) continue;
+      for (std::uint32_t a = 0; a < w.info().responses.size(); ++a) {
+        put_robot(w, r, c);
+        w.act(a);
+        const auto it = dist.find({w.robot_row(), w.robot_col()});
+        if (it == dist.end()) continue;
+        auto [mine, is_new] = dist.emplace(Cell{r, c}, it->second + 1);
+        if (!is_new && mine->second > it->second + 1) mine->second = it->second + 1, changed = true;
+        changed = changed || is_new;
+      }
+    }
+  }
+  double sum = 0;
+  int n = 0;
+  for (const auto& [r, c] : m.open_cells) {
+    if (r == m.end_row && c == m.end_col) continue;
+    REQUIRE(dist.count({r, c}) == 1);  // every cell can reach the end
+    sum += dist[{r, c}];
+    ++n;
+  }
+  return sum / n;
+}
+
+GridMazeWorld literature_world(const std::string& file) {
+  srse::WorldConfig config;
+  config.world_file = std::string(SRSE_SOURCE_DIR) + "/worlds/" + file;
+  return GridMazeWorld(config);
+}
+
+}  // namespace
+
+TEST_CASE("grid-maze: neigh8 names the eight neighbours N to NW: wall, open or end", "[maze][world][neigh8]") {
+  //   #####
+  //   #S.G#      (1,1): N # NE # E . SE # S . SW # W # NW #
+  //   #.#.#      (1,2): N # NE # E G SE . S # SW . W . NW #
+  //   #####
+  GridMazeWorld w = world_from_text("name: n8\nperception: neigh8\n#####\n#S.G#\n#.#.#\n#####\n");
+  CHECK(w.perception() == srse::maze::Perception::kNeigh8);
+  CHECK(observed_name(w) == "n8:##.#.###");
+  w.act(GridMazeWorld::kEast);
+  CHECK(observed_name(w) == "n8:##G.#..#");
+  w.act(GridMazeWorld::kEast);
+  CHECK(w.done());
+  CHECK(observed_name(w) == "end");
+  CHECK(w.info().tokens[w.info().end_token] == "end");
+  // Beyond the grid's edge is a wall.
+  GridMazeWorld edge = world_from_text("name: e\nperception: neigh8\nSG\n");
+  CHECK(observed_name(edge) == "n8:##G#####");
+  // The state is the cell, whatever is perceived: the saved bytes and the hash are place's.
+  GridMazeWorld place = world_from_text("name: n8\n#####\n#S.G#\n#.#.#\n#####\n");
+  GridMazeWorld n8 = world_from_text("name: n8\nperception: neigh8\n#####\n#S.G#\n#.#.#\n#####\n");
+  CHECK(place.save() == n8.save());
+  CHECK(place.state_hash() == n8.state_hash());
+}
+
+TEST_CASE("grid-maze: moves 8 adds NE SE SW NW; a diagonal passes corners, a wall stops it", "[maze][world][moves8]") {
+  // S's east and south are walls; the end is its south-east neighbour.
+  const std::string diagonal = "name: d\nmoves: 8\nS#\n#G\n";
+  GridMazeWorld w = world_from_text(diagonal);
+  REQUIRE(w.moves() == 8);
+  const std::vector<std::string> names = {"N", "E", "S", "W", "NE", "SE", "SW", "NW"};
+  REQUIRE(w.info().responses.size() == 8);
+  for (std::size_t i = 0; i < 8; ++i) CHECK(w.info().responses[i].name == names[i]);
+  for (const auto r : {GridMazeWorld::kNorthEast, GridMazeWorld::kSouthWest, GridMazeWorld::kNorthWest,
+                       GridMazeWorld::kEast, GridMazeWorld::kSouth}) {
+    w.act(r);  // off the grid or into a wall: in place, and a step
+    CHECK(w.robot_row() == 0);
+    CHECK(w.robot_col() == 0);
+  }
+  CHECK(w.steps() == 5);
+  w.act(GridMazeWorld::kSouthEast);  // between the two walls that touch at the corner
+  CHECK(w.done());
+  CHECK_THROWS_MATCHES(w.act(8), srse::WorldError,
+                       Message("grid-maze: response 8 is out of range (0..7: N, E, S, W, NE, SE, SW, NW)"));
+  // Under mask walls only the diagonal is listed.
+  GridMazeWorld masked = world_from_text("name: d\nmoves: 8\nmask: walls\nS#\n#G\n");
+  CHECK(legal(masked) == std::vector<std::uint32_t>{GridMazeWorld::kSouthEast});
+  // The file is checked by its moves: by four the end is out of reach.
+  CHECK(parse_error("name: d\nS#\n#G\n") == "t.maze:3:2: end location is not reachable from the start");
+  CHECK(parse_error(diagonal) == "(no error)");
+  // Four moves over a file of eight is four moves, even where they cannot reach the end.
+  GridMazeWorld asked(srse::maze::parse_maze(diagonal, "t.maze"), srse::WorldConfig{.params = {{"moves", "4"}}});
+  CHECK(asked.info().responses.size() == 4);
+  asked.act(GridMazeWorld::kSouth);
+  CHECK_FALSE(asked.done());
+  // Without the line: four responses, as always.
+  GridMazeWorld four = world_from_text("name: f\nS.G\n");
+  CHECK(four.info().responses.size() == 4);
+  CHECK_THROWS_MATCHES(four.act(4), srse::WorldError,
+                       Message("grid-maze: response 4 is out of range (0..3: N, E, S, W)"));
+}
+
+TEST_CASE("grid-maze: start random covers every open cell but the end, the same for the same seed", "[maze][world][start]") {
+  //   S..#
+  //   .#.G
+  const std::string text = "name: r\nstart: random\nS..#\n.#.G\n";
+  GridMazeWorld w = world_from_text(text), again = world_from_text(text);
+  REQUIRE(w.random_start());
+  std::map<Cell, int> seen;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    w.reset(seed);
+    again.reset(seed);
+    const Cell at{w.robot_row(), w.robot_col()};
+    CHECK(w.maze().is_open(at.first, at.second));
+    CHECK_FALSE(w.done());
+    CHECK(at == Cell{again.robot_row(), again.robot_col()});  // a function of the seed
+    w.act(GridMazeWorld::kNorth);
+    w.reset(seed);  // and of nothing that came before
+    CHECK(at == Cell{w.robot_row(), w.robot_col()});
+    CHECK(w.steps() == 0);
+    ++seen[at];
+  }
+  CHECK(seen.size() == 5);  // (0,0) (0,1) (0,2) (1,0) (1,2): all five, never the end (1,3)
+  for (const auto& [cell, n] : seen) CHECK(n >= 20);  // about 40 each of 200
+  // The default start is the 'S' cell, for every seed.
+  GridMazeWorld fixed = world_from_text("name: r\nS..#\n.#.G\n");
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    fixed.reset(seed);
+    CHECK(Cell{fixed.robot_row(), fixed.robot_col()} == Cell{0, 0});
+  }
+}
+
+TEST_CASE("literature mazes: each loads as published, and the stated optima hold", "[maze][world][literature]") {
+  struct Case {
+    const char* file;
+    std::size_t open;  // open cells, the end included
+    std::size_t tokens;
+    double optimum;    // mean fewest moves to the end over the start cells (0: the paper states none)
+  };
+  // Maze4 3.5 (Butz, Goldberg and Stolzmann's ACS2 papers) and Woods14 9.5 (Cliff and Ross).
+  // Eight neighbours tell every cell apart, but for MazeF4's (1,3) and (3,3): one token less.
+  for (const Case& c : {Case{"maze4.maze", 27, 27, 3.5}, Case{"woods14.maze", 19, 19, 9.5},
+                        Case{"woods1.maze", 9, 9, 0}, Case{"mazef1.maze", 6, 6, 0}, Case{"mazef2.maze", 7, 7, 0},
+                        Case{"mazef3.maze", 9, 9, 0}, Case{"mazef4.maze", 11, 10, 0}}) {
+    INFO(c.file);
+    GridMazeWorld w = literature_world(c.file);
+    CHECK(w.perception() == srse::maze::Perception::kNeigh8);
+    CHECK(w.moves() == 8);
+    CHECK(w.random_start());
+    CHECK(w.maze().open_cells.size() == c.open);
+    CHECK(w.info().tokens.size() == c.tokens);
+    const double mean = mean_moves_to_end(w);
+    if (c.optimum > 0) CHECK(mean == c.optimum);
+  }
 }
