@@ -114,6 +114,7 @@ unit_tests = {
   'world_file' : ['quick', 30, worlds],
   'sdk_helpers' : ['quick', 30, worlds],
   'true_state' : ['quick', 60, worlds + bad_plugins + compat_plugins + [metric_plugin]],
+  'knowledge' : ['quick', 30, worlds + [srse_exe]],
   'world_open' : ['quick', 60, worlds + [dup_tokens_plugin, srse_exe]],
   'world_calls' : ['quick', 30, worlds + [metric_plugin]],
   'ir_robot_latent' : ['slow', 300, worlds],

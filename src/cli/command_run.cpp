@@ -32,7 +32,10 @@ struct RunCommand final : Command {
       ("trajectory", po::value(&loop_.trajectory_path),
        "write the robot's pose at every tick to FILE.csv, and its path over the map's walls to "
        "FILE.png (and FILE.gp); the world must have metric geometry")
-      ("no-plot", po::bool_switch(&no_plot_), "with --trajectory, write the CSV only (no gnuplot)");
+      ("no-plot", po::bool_switch(&no_plot_), "with --trajectory, write the CSV only (no gnuplot)")
+      ("knowledge", po::bool_switch(&knowledge_),
+       "print the knowledge measure at each trial's end: the share of the world's transitions a "
+       "reliable hypothesis predicts (srse-model(7), KNOWLEDGE)");
     o.add(model_options(params_));
     if (!parse_with_file("run", "WORLD-FILE", o, run.world_file, args)) return false;
     if (run.world_file.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
@@ -75,11 +78,14 @@ struct RunCommand final : Command {
       if (loop_.plot) check_plotter();
     }
     files.check();
-    auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
+    const auto source = WorldSource::open(run.world_file, run.plugin);
+    auto world = source->create(run.seed, run.world_params);
     if (!loop_.trajectory_path.empty()) check_trajectory(*world, run.world_file);
     const auto& info = world->info();
     check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)
+    // The knowledge measure works on a world of its own, so that the animat's is never touched.
+    if (knowledge_) loop_.knowledge_world = source->create(run.seed, run.world_params);
     Animat animat(world, params_, run.seed);
     if (!loop_.quiet) {
       std::printf("# srse run %s (%s %s), seed %llu, %llu trials%s\n", info.world_name.c_str(),
@@ -87,7 +93,7 @@ struct RunCommand final : Command {
                   static_cast<unsigned long long>(run.trials),
                   run.goal.empty() ? ", no goal" : (", goal " + run.goal + " from trial " +
                                                     std::to_string(run.goal_from_trial)).c_str());
-      print_trial_header(params_.keeps_statistics());
+      print_trial_header(params_.keeps_statistics(), knowledge_);
     }
     return run_loop(animat, loop_);
   }
@@ -102,6 +108,7 @@ struct RunCommand final : Command {
   Params params_;
   RunLoopOptions loop_;
   bool no_plot_ = false;
+  bool knowledge_ = false;
 };
 
 }  // namespace

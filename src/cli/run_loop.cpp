@@ -8,16 +8,17 @@
 
 namespace srse::cli {
 
-void print_trial_header(bool management) {
+void print_trial_header(bool management, bool knowledge) {
   std::printf("%6s %8s %11s %6s %-10s %9s", "trial", "steps", "hypotheses", "signs", "mode",
               "valenced");
   if (management)
     std::printf(" %8s %7s %9s %6s %9s %7s", "reliable", "partial", "at-chance", "differ",
                 "discarded", "evicted");
+  if (knowledge) std::printf(" %9s", "knowledge");
   std::printf("\n");
 }
 
-void print_trial_line(const TrialResult& r, bool management) {
+void print_trial_line(const TrialResult& r, bool management, const std::optional<Knowledge>& knowledge) {
   std::printf("%6llu %8llu %11zu %6zu %-10s %9llu", static_cast<unsigned long long>(r.trial),
               static_cast<unsigned long long>(r.steps), r.hypotheses, r.signs,
               r.mode_summary().c_str(),
@@ -26,6 +27,7 @@ void print_trial_line(const TrialResult& r, bool management) {
     std::printf(" %8zu %7zu %9zu %6llu %9llu %7llu", r.reliable, r.partial, r.at_chance,
                 static_cast<unsigned long long>(r.differentiated),
                 static_cast<unsigned long long>(r.discarded), static_cast<unsigned long long>(r.evicted));
+  if (knowledge) std::printf(" %8.1f%%", 100.0 * knowledge->share());
   std::printf("%s\n", r.reached_end ? "" : "  (step cap)");
 }
 
@@ -129,6 +131,49 @@ class TrajectoryRecorder {
   std::vector<Pose> poses_;
 };
 
+// --knowledge: the measure at each trial's end, and the first trial it was complete.
+class KnowledgeProgress {
+ public:
+  KnowledgeProgress(std::shared_ptr<World> copy, std::uint64_t seed) : copy_(std::move(copy)), seed_(seed) {}
+
+  std::optional<Knowledge> measure(const Animat& animat) {
+    if (!copy_) return std::nullopt;
+    // The table is made anew each time, from the world's state now, on the copy alone.
+    const auto table = enumerate_transitions(*copy_, seed_, animat.world().save());
+    if (!table) {
+      unavailable_ = true;
+      return Knowledge{};
+    }
+    const Knowledge k = measure_knowledge(animat.agent(), copy_->info().tokens, *table,
+                                          animat.agent().params().reliable_rate);
+    last_ = k;
+    if (k.total > 0 && k.known == k.total && !complete_at_)
+      complete_at_ = std::pair{animat.trial_result().trial, animat.agent().step()};
+    return k;
+  }
+  void print() const {
+    if (!copy_) return;
+    if (unavailable_) {
+      std::printf("knowledge: not measured (the world offers no true state, or more than %zu states)\n",
+                  kMaxKnowledgeStates);
+      return;
+    }
+    std::printf("knowledge: %zu of %zu transitions at the end", last_.known, last_.total);
+    if (complete_at_)
+      std::printf("; all known first at the end of trial %llu (agent step %llu)",
+                  static_cast<unsigned long long>(complete_at_->first),
+                  static_cast<unsigned long long>(complete_at_->second));
+    std::printf("\n");
+  }
+
+ private:
+  std::shared_ptr<World> copy_;
+  std::uint64_t seed_;
+  Knowledge last_;
+  bool unavailable_ = false;
+  std::optional<std::pair<std::uint64_t, std::uint64_t>> complete_at_;
+};
+
 }  // namespace
 
 void check_trajectory(World& world, const std::string& world_file) {
@@ -147,6 +192,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
   std::optional<TrajectoryRecorder> trajectory;
   if (!o.trajectory_path.empty()) trajectory.emplace(animat, o);
   TrialStatistics stats;
+  KnowledgeProgress knowledge(o.knowledge_world, run.seed);
   bool stopped = false;
   while (!stopped) {
     if (!animat.in_trial()) {
@@ -159,7 +205,8 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
       e.kind = EventKind::kEndTrial;
       events.apply(e);
       stats.add(animat.trial_result(), rewarded);
-      if (!o.quiet) print_trial_line(animat.trial_result(), animat.agent().params().keeps_statistics());
+      const std::optional<Knowledge> known = knowledge.measure(animat);
+      if (!o.quiet) print_trial_line(animat.trial_result(), animat.agent().params().keeps_statistics(), known);
     } else {
       events.apply(kModelStep);
       if (trajectory) trajectory->add(animat);
@@ -169,6 +216,7 @@ int run_loop(Animat& animat, const RunLoopOptions& o) {
     }
   }
   stats.print();
+  knowledge.print();
   checkpoint();  // the final (or stopping) state, whenever a checkpoint file was given
   if (stopped)
     std::printf("stopped at agent step %llu in trial %llu%s%s\n",

@@ -3,11 +3,14 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "io/checkpoint.hpp"
 #include "io/replay.hpp"
 #include "run/animat.hpp"
+#include "run/knowledge.hpp"
 
 namespace srse::cli {
 
@@ -20,13 +23,17 @@ struct RunLoopOptions {
   bool quiet = false;
   std::string trajectory_path;        ///< empty: no trajectory (srse-run(1), TRAJECTORY)
   bool plot = true;                   ///< with a trajectory, its plot too (gnuplot)
+  /// --knowledge: a copy of the world (same source and parameters, never the animat's) on which
+  /// the knowledge measure enumerates transitions at each trial's end (run/knowledge.hpp).
+  std::shared_ptr<World> knowledge_world;
 };
 
 /// Prints the column header of the per-trial lines; `management`: with the hypothesis
 /// management columns (the agent judges hypotheses or has a cap).
-void print_trial_header(bool management);
-/// Prints one per-trial line.
-void print_trial_line(const TrialResult& r, bool management);
+void print_trial_header(bool management, bool knowledge = false);
+/// Prints one per-trial line, with the knowledge column if given.
+void print_trial_line(const TrialResult& r, bool management,
+                      const std::optional<Knowledge>& knowledge = std::nullopt);
 
 /// Runs `animat` until `options.run.trials` trials are done (or the stop step), and writes the
 /// trajectory if asked (its world must have metric geometry: check_trajectory()). Returns 0.

@@ -1,5 +1,5 @@
 run_lib = static_library('srse_run',
-  'plugin_loader.cpp', 'world_compat.cpp', 'animat.cpp', 'experiment.cpp', 'sweep.cpp', 'run_config.cpp', 'phase.cpp', 'protocol.cpp',
+  'plugin_loader.cpp', 'world_compat.cpp', 'animat.cpp', 'experiment.cpp', 'sweep.cpp', 'run_config.cpp', 'phase.cpp', 'protocol.cpp', 'knowledge.cpp',
   include_directories : public_inc,
   cpp_args : [
     '-DSRSE_BUILD_PLUGIN_DIR="@0@"'.format(plugin_build_dir),
