@@ -33,3 +33,18 @@ soak_exe = executable('srse-soak', 'soak.cpp',
   dependencies : [run_dep],
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+# ACS2's knowledge measure (run/knowledge.hpp): ns per step with and without it on latent-33 and the
+# aliased T-maze, and the cost of one measure.
+bench_knowledge_exe = executable('srse-bench-knowledge', 'bench_knowledge.cpp',
+  dependencies : [run_dep, benchmark_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+benchmark('knowledge', bench_knowledge_exe, depends : world_plugins, timeout : 1800)
+# The mazes of the anticipatory classifier literature (worlds/woods1.maze ...): exploring steps until
+# knowledge reaches 100%, and steps to the goal after learning against the optimum. A report that
+# prints two tables (doc/reproduction.md quotes them).
+literature_exe = executable('srse-literature', 'literature.cpp',
+  dependencies : [run_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+benchmark('literature', literature_exe, depends : world_plugins, timeout : 1800)
