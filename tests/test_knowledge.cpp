@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "core/agent.hpp"
 #include "run/knowledge.hpp"
@@ -148,4 +149,39 @@ TEST_CASE("knowledge: srse run --knowledge prints it and runs exactly the run wi
   CHECK(with.find("knowledge: ") != std::string::npos);            // the summary line
   CHECK(with.find(" of 37 transitions at the end") != std::string::npos);
   CHECK(without.find("knowledge") == std::string::npos);
+}
+
+TEST_CASE("knowledge: srse experiment --knowledge adds one last CSV column and changes nothing else", "[knowledge]") {
+  test::PrivateDir dir;
+  const std::string args = "experiment latent-learning --world " +
+                           (test::source_dir() / "worlds" / "woods1.maze").string() +
+                           " --animats 2 --trials 3 --reward-trial 2 --agent all --no-plot --out ";
+  test::srse_output(args + dir.path + "/off > /dev/null");
+  test::srse_output(args + dir.path + "/on --knowledge > /dev/null");
+  const auto lines = [](const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  const auto off = lines(dir.path + "/off/latent-learning.csv");
+  const auto on = lines(dir.path + "/on/latent-learning.csv");
+  REQUIRE(off.size() == on.size());
+  REQUIRE(off.size() > 1);
+  CHECK(on[0] == off[0] + ",knowledge_mean");
+  std::size_t srse_rows = 0;
+  for (std::size_t i = 1; i < on.size(); ++i) {
+    INFO(on[i]);
+    REQUIRE(on[i].rfind(off[i] + ",", 0) == 0);  // the row as it was, then the column
+    const std::string value = on[i].substr(off[i].size() + 1);
+    if (on[i].rfind("latent-learning,srse,", 0) == 0) {
+      ++srse_rows;
+      REQUIRE_FALSE(value.empty());
+      CHECK(std::stod(value) >= 0.0);
+      CHECK(std::stod(value) <= 1.0);
+    } else {
+      CHECK(value.empty());  // the baselines have no hypotheses
+    }
+  }
+  CHECK(srse_rows == 9);  // three groups, three trials
 }

@@ -214,6 +214,9 @@ struct ExperimentCommand final : Command {
        "cap on steps per trial (default: the protocol's, else 10000)")
       ("out", po::value(&out_)->default_value(out_), "directory for the CSV and the plots")
       ("no-plot", po::bool_switch(&no_plot_), "write the CSV only (no gnuplot)")
+      ("knowledge", po::bool_switch(&config_.knowledge),
+       "add the column knowledge_mean to the CSV: the SRS/E animats' mean knowledge at each "
+       "trial's end (srse-model(7), KNOWLEDGE)")
       ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
       ("q-alpha", po::value(&config_.q.alpha)->default_value(config_.q.alpha, "0.1"),
        "Q-learning/Dyna-Q learning rate")

@@ -100,6 +100,7 @@ std::string results_csv(const ExperimentResult& r) {
   for (const std::string& route : r.routes) out += ",choice_" + route;
   for (const std::string& route : r.routes) out += ",arrival_" + route;
   for (const std::string& v : r.config.variants) out += "," + v;  // a protocol's variants
+  if (r.config.knowledge) out += ",knowledge_mean";  // only when asked: the CSV is as it was
   out += "\n";
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
@@ -118,6 +119,7 @@ std::string results_csv(const ExperimentResult& r) {
         for (const double share : s.choice) out += format(",%.4f", share);
         for (const double share : s.arrival) out += format(",%.4f", share);
         for (const std::string& value : group.variant) out += "," + value;
+        if (r.config.knowledge) out += s.knowledge >= 0 ? format(",%.4f", s.knowledge) : std::string(",");
         out += "\n";
       }
     }

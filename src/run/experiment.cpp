@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "run/animat.hpp"
+#include "run/knowledge.hpp"
 #include "run/plugin_loader.hpp"
 #include "core/sign_table.hpp"
 #include "run/world_calls.hpp"
@@ -246,6 +247,14 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
     run.reached.push_back(r.reached_end);
     record_counters(WorldCalls(animat.world()), animat.agent().step(), counted, run);
     run.hashes.push_back(animat.state_hash());
+    if (c.knowledge) {
+      // On a world of its own, made for the trial's phase: the animat's is never touched.
+      const auto copy = phases->make(t);
+      const auto table = enumerate_transitions(*copy, phases->seed, animat.world().save());
+      run.knowledge.push_back(table ? measure_knowledge(animat.agent(), copy->info().tokens, *table,
+                                                        animat.agent().params().reliable_rate).share()
+                                    : -1.0);
+    }
   }
   return run;
 }
@@ -385,6 +394,13 @@ void summarise_runs(ExperimentResult& result) {
             if (run.first_route[t] < s.choice.size()) s.choice[run.first_route[t]] += 1 / n;
             if (run.reached[t] && run.arrival_route[t] < s.arrival.size()) s.arrival[run.arrival_route[t]] += 1 / n;
           }
+        }
+        if (c.knowledge) {
+          double sum = 0;
+          std::size_t n = 0;
+          for (const AnimatRun& run : result.runs[a][g])
+            if (t < run.knowledge.size() && run.knowledge[t] >= 0) sum += run.knowledge[t], ++n;
+          if (n > 0) s.knowledge = sum / static_cast<double>(n);
         }
         if (result.has_seconds) {  // milliseconds to seconds
           const Spread ms = spread(time_ms);

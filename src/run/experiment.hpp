@@ -80,6 +80,9 @@ struct ExperimentConfig {
   /// The table and the first plot show the world's kErrorsCounter per day (tolman-honzik,
   /// figure 1 of the paper); the world must report it.
   bool errors_per_day = false;
+  /// --knowledge: the SRS/E animats' knowledge (run/knowledge.hpp) at each trial's end, summarised
+  /// in a last CSV column; off, the CSV is as it was.
+  bool knowledge = false;
   /// The names of the experiment's variants (a protocol's vary.NAME, srse-protocol(5)): each
   /// group runs once per value, and the CSV has a column of each after the others.
   std::vector<std::string> variants;
@@ -116,6 +119,9 @@ struct AnimatRun {
   /// entered (its first choice at the start) and the last it was on before the end (the route
   /// by which it arrived); TrueState::kNoRoute for none. Empty on a world without routes.
   std::vector<std::uint32_t> first_route, arrival_route;
+  /// With ExperimentConfig::knowledge, the SRS/E animat's knowledge share at each trial's end;
+  /// empty otherwise (and for the baselines).
+  std::vector<double> knowledge;
 };
 
 /// Mean, median and the 95% confidence interval of the mean (normal approximation) of a sample.
@@ -140,6 +146,9 @@ struct TrialStats {
   /// Per route of the world (ExperimentResult::routes): the share of the animats whose first
   /// choice was it, and of those that arrived by it.
   std::vector<double> choice, arrival;
+  /// With ExperimentConfig::knowledge, the mean knowledge share of the SRS/E animats (-1: not
+  /// measured, the baselines or a world without a true state).
+  double knowledge = -1;
 };
 
 struct ExperimentResult {
