@@ -226,6 +226,9 @@ struct ExperimentCommand final : Command {
       ("per-animat", po::value(&per_animat_),
        "also write FILE, a CSV of one row per agent, group, animat and trial: steps, the world's "
        "counters, the routes")
+      ("knowledge", po::bool_switch(&config_.knowledge),
+       "add the column knowledge_mean to the CSV: the SRS/E animats' mean knowledge at each "
+       "trial's end (srse-model(7), KNOWLEDGE)")
       ("jobs,j", po::value(&config_.jobs)->default_value(config_.jobs), "threads to use")
       ("q-alpha", po::value(&config_.q.alpha)->default_value(config_.q.alpha, "0.1"),
        "Q-learning/Dyna-Q learning rate")
