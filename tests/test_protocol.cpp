@@ -37,7 +37,7 @@ ExperimentConfig config_of(const ProtocolSpec& spec, std::optional<std::uint32_t
   c.name = spec.name;
   c.trials = trials.value_or(spec.trials.value_or(20));
   c.errors_per_day = spec.errors_per_day;
-  c.groups = protocol_groups(spec, c.trials, spec.reward_trial);
+  c.groups = protocol_groups(spec, c.trials, c.animats, spec.reward_trial);
   return c;
 }
 
@@ -66,7 +66,7 @@ void same_design(const ExperimentConfig& file, const std::vector<Group>& compile
 std::string refusal(const std::string& text, std::uint32_t trials = 20) {
   try {
     const ProtocolSpec spec = parse_protocol_file(text, "p.protocol");
-    (void)protocol_groups(spec, spec.trials.value_or(trials), spec.reward_trial);
+    (void)protocol_groups(spec, spec.trials.value_or(trials), spec.animats.value_or(100), spec.reward_trial);
   } catch (const ProtocolError& e) {
     return e.what();
   }
@@ -86,7 +86,7 @@ TEST_CASE("protocol: the shipped experiments are the designs srse compiled") {
   same_design(config_of(latent), latent_learning_groups(11));
   // --reward-trial moves group 2's reward, and its label says so.
   ExperimentConfig moved = config_of(latent);
-  moved.groups = protocol_groups(latent, 20, 4);
+  moved.groups = protocol_groups(latent, 20, 100, 4);
   same_design(moved, latent_learning_groups(4));
   CHECK(moved.groups[1].label == "no reward until trial 4");
 
@@ -301,4 +301,69 @@ TEST_CASE("protocol: the detour's runs are the same for --jobs 1 and 2; the bloc
   CHECK(one.shortest[0][14] == 13);
   CHECK(one.shortest[3][14] == 17);
   CHECK(one.phase_routes_differ);
+}
+
+TEST_CASE("protocol: a group's animats and whose clones they are") {
+  const std::string groups = R"([group a]
+[phase 1..last]
+goal = end
+[group b]
+animats = 3
+clones = none
+[phase 1..last]
+goal = end
+[group c]
+animats = 3
+clones = b
+[phase 1..last]
+goal = end
+[group d]
+clones = a
+[phase 1..last]
+goal = end
+)";
+  const ProtocolSpec spec = parse_protocol_file("[experiment]\nworld = w.maze\ntrials = 3\nanimats = 2\n" + groups, "p.protocol");
+  const std::vector<Group> g = protocol_groups(spec, 3, 2, {});
+  REQUIRE(g.size() == 4);
+  CHECK(g[0].animats == 0);  // the experiment's
+  CHECK(g[0].seeds == 0);    // the experiment's animats, as every group's by default
+  CHECK(g[1].animats == 3);
+  CHECK(g[1].seeds == 2);    // a set of its own
+  CHECK(g[2].animats == 3);
+  CHECK(g[2].seeds == 2);    // b's
+  CHECK(g[3].seeds == 0);    // a's, the experiment's
+
+  // Run: clones of b are b's animats (the same runs under the same phases); b's are not a's.
+  ExperimentConfig c;
+  c.world_file = test::latent_maze();
+  c.trials = 3;
+  c.animats = 2;
+  c.max_steps = 400;
+  c.groups = g;
+  const ExperimentResult r = run_experiment(c);
+  REQUIRE(r.runs[0].size() == 4);
+  CHECK(r.runs[0][0].size() == 2);
+  CHECK(r.runs[0][1].size() == 3);
+  CHECK(r.stats[0][1][0].animats == 3);
+  for (std::size_t i = 0; i < 3; ++i) CHECK(r.runs[0][2][i].hashes == r.runs[0][1][i].hashes);
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(r.runs[0][3][i].hashes == r.runs[0][0][i].hashes);
+    CHECK(r.runs[0][1][i].hashes != r.runs[0][0][i].hashes);
+  }
+  CHECK(c.animat_seed(0, 1) == mix_seed(c.seed, 1));  // the seeds of every experiment so far
+
+  // Inconsistent clones are refused at their line.
+  const std::string head = "[experiment]\nworld = w.maze\ntrials = 20\nanimats = 2\n";
+  CHECK(refusal(head + "[group a]\nanimats = 3\n[phase 1..last]\n") ==
+        "p.protocol:6: group 'a': animats = 3, but its animats are clones of the experiment's 2 "
+        "(say clones = none, or clones = GROUP of as many)");
+  CHECK(refusal(head + "[group a]\nclones = none\nanimats = 3\n[phase 1..last]\n[group b]\nclones = a\n[phase 1..last]\n") ==
+        "p.protocol:10: group 'b': clones of group 'a' are as many as its 3 animats, not 2");
+  CHECK(refusal(head + "[group a]\nclones = z\n[phase 1..last]\n") == "p.protocol:6: clones: no group 'z' in the file");
+  CHECK(refusal(head + "[group a]\nclones = b\n[phase 1..last]\n[group b]\nclones = a\n[phase 1..last]\n") ==
+        "p.protocol:6: group 'a': clones: a cycle (group 'a' is, through its clones, a clone of it)");
+  CHECK(refusal(head + "[group a]\nclones = a\n[phase 1..last]\n") ==
+        "p.protocol:6: clones: group 'a' cannot be a clone of itself");
+  CHECK(refusal(head + "[group a]\nanimats = 0\n[phase 1..last]\n") ==
+        "p.protocol:6: animats: expected a whole number >= 1, got '0'");
 }

@@ -144,7 +144,12 @@ struct ExperimentCommand final : Command {
         throw UsageError(std::string("--reward-protocol: ") + e.what());
       }
     }
-    config_.groups = protocol_groups(spec, config_.trials, reward_trial_);
+    config_.groups = protocol_groups(spec, config_.trials, config_.animats, reward_trial_);
+    for (std::size_t g = 0; g < config_.groups.size(); ++g)  // a group's own count, as --animats'
+      if (config_.animats_of(g) > kMaxAnimats || std::uint64_t(config_.animats_of(g)) * config_.trials > kMaxAnimatTrials)
+        throw UsageError(config_.groups[g].name + ": " + std::to_string(config_.animats_of(g)) + " animats x " +
+                         std::to_string(config_.trials) + " trials: at most " + std::to_string(kMaxAnimats) +
+                         " animats and " + std::to_string(kMaxAnimatTrials) + " animat-trials per group");
     for (const Group& g : config_.groups) {
       try {
         (void)resolve_phases(config_, g);  // each phase's model parameters, before any run

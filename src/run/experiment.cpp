@@ -70,6 +70,11 @@ std::vector<Group> vlpb_groups() {
   };
 }
 
+std::uint64_t ExperimentConfig::animat_seed(std::size_t g, std::uint64_t animat) const {
+  const std::uint64_t common = mix_seed(seed, animat);
+  return groups[g].seeds == 0 ? common : mix_seed(common, groups[g].seeds);
+}
+
 std::string Group::shown_name(const std::vector<std::string>& variants) const {
   std::string shown;
   for (std::size_t i = 0; i < variants.size() && i < variant.size(); ++i)
@@ -477,6 +482,12 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   if (c.animats == 0 || c.trials == 0 || c.groups.empty() || c.agents.empty())
     throw std::invalid_argument("an experiment needs animats, trials, groups and agents");
+  for (std::size_t g = 0; g < c.groups.size(); ++g)
+    for (std::size_t h = 0; h < g; ++h)
+      if (c.groups[g].seeds == c.groups[h].seeds && c.animats_of(g) != c.animats_of(h))
+        throw std::invalid_argument(c.groups[g].name + ": its animats are clones of " + c.groups[h].name +
+                                    "'s, but it has " + std::to_string(c.animats_of(g)) + " and " +
+                                    c.groups[h].name + " " + std::to_string(c.animats_of(h)));
   // The world file is read once; every animat's world is made from those bytes.
   const std::vector<std::vector<Phase>> schedules = check_schedules(c);
   ProbedWorld world = probe_world(c);
@@ -505,9 +516,14 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
     }
   }
   const std::size_t n_agents = c.agents.size(), n_groups = c.groups.size();
-  result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(
-                                   n_groups, std::vector<AnimatRun>(c.animats)));
-  const std::size_t total = n_agents * n_groups * c.animats;
+  // The (group, animat) of each job of one agent, group-major; the agents' jobs follow in turn.
+  std::vector<std::pair<std::size_t, std::size_t>> slots;
+  result.runs.assign(n_agents, std::vector<std::vector<AnimatRun>>(n_groups));
+  for (std::size_t g = 0; g < n_groups; ++g) {
+    for (std::size_t i = 0; i < c.animats_of(g); ++i) slots.emplace_back(g, i);
+    for (auto& agent_runs : result.runs) agent_runs[g].resize(c.animats_of(g));
+  }
+  const std::size_t total = n_agents * slots.size();
 
   // Jobs are handed out in order; each writes only its own slot, so the result does not depend
   // on the number of threads.
@@ -516,10 +532,9 @@ ExperimentResult run_experiment(const ExperimentConfig& c,
   std::exception_ptr failure;
   auto worker = [&] {
     for (std::size_t job = next++; job < total; job = next++) {
-      const std::size_t animat = job % c.animats;
-      const std::size_t group = (job / c.animats) % n_groups;
-      const std::size_t agent = job / (c.animats * n_groups);
-      const std::uint64_t seed = mix_seed(c.seed, animat);  // the same in every group: clones
+      const auto [group, animat] = slots[job % slots.size()];
+      const std::size_t agent = job / slots.size();
+      const std::uint64_t seed = c.animat_seed(group, animat);  // clones share their seeds
       try {
         result.runs[agent][group][animat] =
             run_animat(c, source, agent, schedules[group], seed,

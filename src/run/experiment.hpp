@@ -59,6 +59,12 @@ struct Group {
   /// The group's value of each of the experiment's variants (ExperimentConfig::variants), in
   /// their order; empty without variants.
   std::vector<std::string> variant;
+  /// Its number of animats; 0: the experiment's (ExperimentConfig::animats).
+  std::uint32_t animats = 0;
+  /// Whose clones its animats are (srse-protocol(5), CLONES): 0, the experiment's animats,
+  /// animat i seeded mix_seed(seed, i) as in every group that says 0; k > 0, a set of its own
+  /// (and of the groups that are its clones), animat i seeded mix_seed(mix_seed(seed, i), k).
+  std::uint32_t seeds = 0;
   /// The name shown in tables and plots: "group 1", or "group 1 (block A)" with a variant.
   std::string shown_name(const std::vector<std::string>& variants) const;
 };
@@ -83,7 +89,11 @@ struct ExperimentConfig {
   /// The names of the experiment's variants (a protocol's vary.NAME, srse-protocol(5)): each
   /// group runs once per value, and the CSV has a column of each after the others.
   std::vector<std::string> variants;
-  QParams q;                   ///< Q-learning and Dyna-Q parameters
+  QParams q;
+  /// Group g's number of animats (its own, else `animats`).
+  std::uint32_t animats_of(std::size_t g) const { return groups[g].animats != 0 ? groups[g].animats : animats; }
+  /// The seed of animat `animat` of group g (Group::seeds).
+  std::uint64_t animat_seed(std::size_t g, std::uint64_t animat) const;                   ///< Q-learning and Dyna-Q parameters
 };
 
 /// The counter an experiment summarises besides steps (World::counters()).

@@ -78,7 +78,8 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
           if (g.name == rest) throw error("group '" + rest + "' given twice (also line " + std::to_string(g.line) + ")");
         if (!spec.groups.empty() && spec.groups.back().phases.empty())
           throw error("group '" + spec.groups.back().name + "' (line " + std::to_string(spec.groups.back().line) + ") has no [phase]");
-        spec.groups.push_back(ProtocolGroup{rest, {}, number, {}, {}, {}});
+        spec.groups.emplace_back().name = rest;
+        spec.groups.back().line = number;
         section = kGroup;
       } else if (word == "phase") {
         if (spec.groups.empty()) throw error("[phase " + rest + "] before any [group NAME]");
@@ -215,11 +216,20 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
                     "max-steps, agents, reward, reward-trial, errors-per-day, world.KEY, vary.NAME)");
       }
     } else if (section == kGroup) {
+      ProtocolGroup& g = spec.groups.back();
       if (key == "label") {
         if (value.find('"') != std::string::npos) throw error("label: holds no double quote (it is a CSV field)");
-        spec.groups.back().label = value;
+        g.label = value;
+      } else if (key == "animats") {
+        count(g.animats);
+        g.animats_line = number;
+      } else if (key == "clones") {
+        if (value.empty()) throw error("clones: 'none' or a group's name");
+        if (value == g.name) throw error("clones: group '" + value + "' cannot be a clone of itself");
+        g.clones = value;
+        g.clones_line = number;
       } else {
-        throw error("unknown key '" + key + "' in [group] (label, world.KEY, model.KEY)");
+        throw error("unknown key '" + key + "' in [group] (label, animats, clones, world.KEY, model.KEY)");
       }
     } else {
       GroupPhase& p = spec.groups.back().phases.back().phase;
@@ -313,9 +323,56 @@ Settings layered(Settings under, const Settings& over) {
 static std::vector<Group> protocol_groups_once(const ProtocolSpec& spec, std::uint32_t trials,
                                                std::optional<std::uint32_t> reward_trial);
 
-std::vector<Group> protocol_groups(const ProtocolSpec& spec, std::uint32_t trials,
+namespace {
+
+// Each group's count and seed set (Group::animats, ::seeds): a group of clones has the seeds of
+// the group it names, followed to one that names none (the experiment's seeds) or says `none`
+// (its own set, numbered by its place in the file from 1); a cycle, an unknown group or a count
+// other than the seeds' owner's is refused at the `clones` (or `animats`) line.
+void assign_seeds(const ProtocolSpec& spec, std::uint32_t animats, std::vector<Group>& groups) {
+  const auto index_of = [&](const std::string& name) {
+    for (std::size_t i = 0; i < spec.groups.size(); ++i)
+      if (spec.groups[i].name == name) return i;
+    return spec.groups.size();
+  };
+  const auto count_of = [&](const ProtocolGroup& g) { return g.animats.value_or(animats); };
+  for (std::size_t i = 0; i < spec.groups.size(); ++i) {
+    const ProtocolGroup& g = spec.groups[i];
+    const auto at = [&](int line) { return spec.file + ":" + std::to_string(line) + ": group '" + g.name + "': "; };
+    // Follow the chain of clones to the group that owns the seeds.
+    std::size_t owner = i;
+    std::vector<std::size_t> seen = {i};
+    while (!spec.groups[owner].clones.empty() && spec.groups[owner].clones != "none") {
+      const std::string& name = spec.groups[owner].clones;
+      const std::size_t next = index_of(name);
+      if (next == spec.groups.size())
+        throw ProtocolError(spec.file + ":" + std::to_string(spec.groups[owner].clones_line) + ": clones: no group '" +
+                            name + "' in the file");
+      if (std::find(seen.begin(), seen.end(), next) != seen.end())
+        throw ProtocolError(at(g.clones_line) + "clones: a cycle (group '" + name + "' is, through its clones, a clone of it)");
+      seen.push_back(next);
+      owner = next;
+    }
+    const ProtocolGroup& o = spec.groups[owner];
+    groups[i].animats = g.animats.value_or(0);
+    groups[i].seeds = o.clones == "none" ? static_cast<std::uint32_t>(owner + 1) : 0;
+    if (owner != i && count_of(o) != count_of(g))
+      throw ProtocolError(at(g.animats_line ? g.animats_line : g.clones_line) + "clones of group '" + o.name +
+                          "' are as many as its " + std::to_string(count_of(o)) + " animats, not " +
+                          std::to_string(count_of(g)));
+    if (owner == i && o.clones.empty() && count_of(g) != animats)
+      throw ProtocolError(at(g.animats_line) + "animats = " + std::to_string(count_of(g)) +
+                          ", but its animats are clones of the experiment's " + std::to_string(animats) +
+                          " (say clones = none, or clones = GROUP of as many)");
+  }
+}
+
+}  // namespace
+
+std::vector<Group> protocol_groups(const ProtocolSpec& spec, std::uint32_t trials, std::uint32_t animats,
                                    std::optional<std::uint32_t> reward_trial) {
   std::vector<Group> plain = protocol_groups_once(spec, trials, reward_trial);
+  assign_seeds(spec, animats, plain);
   if (spec.variants.empty()) return plain;
   // Every combination of the variants' values, the first variant's outermost.
   std::vector<std::vector<std::string>> combinations = {{}};

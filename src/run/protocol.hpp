@@ -8,6 +8,8 @@
 //   trials = 20
 //   reward-trial = 11                 a named trial, for the phases and labels below
 //   [group group 2]                   a group; its animats are clones of every other group's
+//   animats = 50                      (optional) its own count ...
+//   clones = none                     ... and whose clones they are: none, or a group's name
 //   label = no reward until trial {reward-trial}
 //   [phase 1..reward-trial-1]         a phase of the group above: trials first..last
 //   [phase reward-trial..last]
@@ -45,6 +47,9 @@ struct ProtocolGroup {
   int line = 0;
   Settings world, model;  ///< laid under each of its phases' own
   std::vector<ProtocolPhase> phases;
+  std::optional<std::uint32_t> animats;  ///< unset: the experiment's
+  std::string clones;                    ///< "": the experiment's animats; "none"; or a group's name
+  int animats_line = 0, clones_line = 0;
 };
 
 /// A parsed protocol file: the [experiment] section's values (unset: srse experiment's
@@ -72,13 +77,16 @@ struct ProtocolSpec {
 /// the wrong kind, a key given twice, a phase outside a group, a group without phases.
 ProtocolSpec parse_protocol_file(const std::string& text, const std::string& file);
 
-/// The groups of `spec` for an experiment of `trials` trials whose named trial is
-/// `reward_trial` (the file's, or --reward-trial's): each phase's bounds worked out and checked
-/// (in order, disjoint, covering 1..trials, none past the last), each label's {reward-trial}
-/// filled in, the group's settings laid under its phases'; with variants, each group once per
-/// combination of their values (the first variant's values outermost), {NAME} replaced. Each
-/// GroupPhase's `where` is "FILE:LINE" of its phase. Throws ProtocolError "FILE:LINE: why".
-std::vector<Group> protocol_groups(const ProtocolSpec& spec, std::uint32_t trials,
+/// The groups of `spec` for an experiment of `trials` trials and `animats` animats a group
+/// (the file's, or --animats') whose named trial is `reward_trial` (the file's, or
+/// --reward-trial's): each phase's bounds worked out and checked (in order, disjoint, covering
+/// 1..trials, none past the last), each label's {reward-trial} filled in, the group's settings
+/// laid under its phases', its animats and whose clones they are (Group::animats, ::seeds)
+/// checked: a group's clones are of a group that exists, not through a cycle, and as many;
+/// with variants, each group once per combination of their values (the first variant's values
+/// outermost; the copies of a group are clones), {NAME} replaced. Each GroupPhase's `where` is
+/// "FILE:LINE" of its phase. Throws ProtocolError "FILE:LINE: why".
+std::vector<Group> protocol_groups(const ProtocolSpec& spec, std::uint32_t trials, std::uint32_t animats,
                                    std::optional<std::uint32_t> reward_trial);
 
 }  // namespace srse
