@@ -250,6 +250,10 @@ test('protocol', test_protocol_exe, kwargs : unit_test_run_kwargs)
 test('protocol-cli', find_program('bash'), args : [files('test_protocol.sh'), srse_exe.full_path(),
                                                    meson.project_source_root()],
      depends : [srse_exe] + world_plugins, suite : 'quick', timeout : 60)
+# srse run --protocol: the experiment's animat, a checkpoint in a phase resumed in it, refusals.
+test('run-protocol', find_program('bash'), args : [files('test_run_protocol.sh'), srse_exe.full_path(),
+                                                   meson.project_source_root()],
+     depends : [srse_exe] + world_plugins, suite : 'quick', timeout : 60)
 
 # The numbers and lists the documents quote that the code defines (tests/test_docs.sh), and
 # doc/reproduction.md's tables against what srse gives now (scripts/reproduce --check, minutes of

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "io/checkpoint.hpp"
 #include "io/results.hpp"
 #include "run/animat.hpp"
 #include "run/experiment.hpp"
@@ -366,4 +367,45 @@ goal = end
         "p.protocol:6: clones: group 'a' cannot be a clone of itself");
   CHECK(refusal(head + "[group a]\nanimats = 0\n[phase 1..last]\n") ==
         "p.protocol:6: animats: expected a whole number >= 1, got '0'");
+}
+
+TEST_CASE("protocol: a checkpoint taken in a phase resumes in it, in the phase's world") {
+  const ExperimentConfig c = detour_config(1, 1);
+  const std::size_t block_b = 3;  // group 1 (block B)
+  REQUIRE(c.groups[block_b].variant == std::vector<std::string>{"B"});
+  RunConfig run;
+  run.world_file = c.world_file;
+  run.trials = c.trials;
+  run.max_steps = c.max_steps;
+  run.seed = c.animat_seed(block_b, 0);
+  run.protocol = "detour.protocol";
+  run.phases = resolve_phases(c, c.groups[block_b]);
+  const auto source = WorldSource::open(c.world_file);
+  auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, run.seed, run.phases});
+  Animat whole(schedule->make(1), run.phases.front().params, run.seed, schedule);
+  std::string image;
+  std::vector<std::uint64_t> hashes;
+  for (std::uint64_t t = 1; t <= run.trials; ++t) {
+    whole.begin_trial(trial_spec(run, t));
+    for (int i = 0; t == 16 && i < 40 && !whole.trial_over(); ++i) whole.step();
+    if (t == 16) image = encode_checkpoint(run, whole);  // 40 steps into trial 16
+    while (!whole.trial_over()) whole.step();
+    whole.end_trial();
+    hashes.push_back(whole.state_hash());
+  }
+  const Checkpoint saved = decode_checkpoint(image);
+  CHECK(saved.run.phases.size() == 2);
+  const std::unique_ptr<Animat> resumed = restore_animat(saved);
+  REQUIRE(resumed->in_trial());
+  CHECK(resumed->trials_done() == 15);
+  REQUIRE(resumed->world_params() != nullptr);
+  CHECK(*resumed->world_params() == WorldParams{{"block", "B"}});
+  CHECK(after_seven_north(resumed->world()) == "loc:4,5");  // the block is there
+  while (!resumed->trial_over()) resumed->step();
+  resumed->end_trial();
+  CHECK(resumed->state_hash() == hashes[15]);
+  for (std::uint64_t t = 17; t <= run.trials; ++t) {
+    resumed->run_trial(trial_spec(run, t));
+    CHECK(resumed->state_hash() == hashes[t - 1]);
+  }
 }

@@ -16,6 +16,7 @@
 #include "core/params.hpp"
 #include "io/atomic_file.hpp"
 #include "run/experiment.hpp"
+#include "run/protocol.hpp"
 #include "run/run_config.hpp"
 
 namespace srse::cli {
@@ -68,6 +69,14 @@ void check_sweep_outputs(const std::filesystem::path& dir, const std::vector<std
 std::string read_sweep_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
                             const std::string& what, const std::string& first = {},
                             const std::string& not_first = {});
+
+/// The protocol file `experiment` names as srse experiment takes it (a shipped experiment's
+/// name, or a file), read (at most 1 MiB) and parsed; `file` is set to its path. Throws
+/// UsageError for an unknown name, ProtocolError for a bad file, std::runtime_error otherwise.
+ProtocolSpec read_protocol(const std::string& experiment, std::filesystem::path& file);
+/// The world file a protocol names, relative to its directory (ProtocolError naming the
+/// protocol when it names none; std::runtime_error when it does not exist).
+std::string protocol_world(const ProtocolSpec& spec, const std::filesystem::path& file);
 
 /// `srse experiment ARGS` parsed as the command parses them (throws UsageError; ProtocolError
 /// for a bad protocol file), its protocol read and applied: what srse sweep checks of every

@@ -128,9 +128,8 @@ struct ExperimentCommand final : Command {
     if (!parse_options("experiment", "NAME|FILE [options]", o, pos, hidden, args)) return false;
     if (experiment_.empty())
       throw UsageError("missing experiment (" + listed(shipped_experiments()) + ", or a protocol file)");
-    const fs::path file = protocol_file(experiment_);
-    const ProtocolSpec spec = parse_protocol_file(
-        read_sweep_file(file, kMaxProtocolBytes, "a protocol file"), file.string());
+    fs::path file;
+    const ProtocolSpec spec = read_protocol(experiment_, file);
     apply_protocol(spec, file, args);
     check_counts(args, spec);
     check_model_options(config_.params);
@@ -254,22 +253,9 @@ struct ExperimentCommand final : Command {
     } else {
       reward_trial_ = spec.reward_trial;
     }
-    if (!option_given(args, "world")) {
-      if (spec.world.empty()) throw ProtocolError(spec.file + ":1: no 'world = FILE' in [experiment], and no --world");
-      config_.world_file = (file.parent_path() / spec.world).lexically_normal().string();
-      std::error_code ec;
-      if (!fs::exists(config_.world_file, ec))
-        throw std::runtime_error("--world: " + config_.world_file + " (the default, " + spec.file + ":" +
-                         std::to_string(spec.world_line) + ") does not exist; give --world FILE");
-    }
+    if (!option_given(args, "world")) config_.world_file = protocol_world(spec, file);
     if (!option_given(args, "plugin")) config_.plugin = spec.plugin;
-    config_.world_params = spec.world_params;
-    for (const auto& [key, value] : world_params(params_)) {  // --param over world.KEY, by key
-      auto at = std::find_if(config_.world_params.begin(), config_.world_params.end(),
-                             [&](const auto& kv) { return kv.first == key; });
-      if (at == config_.world_params.end()) config_.world_params.emplace_back(key, value);
-      else at->second = value;
-    }
+    config_.world_params = layered(spec.world_params, world_params(params_));  // --param over world.KEY
   }
 
   void check_counts(const std::vector<std::string>& args, const ProtocolSpec& spec) {
@@ -316,9 +302,6 @@ struct ExperimentCommand final : Command {
     }
   }
 
-  /// The largest protocol file read.
-  static constexpr std::uintmax_t kMaxProtocolBytes = 1 << 20;
-
   std::vector<std::string> params_;
   std::string experiment_;   // NAME or FILE
   ExperimentConfig config_;  // the protocol's values, then the command line's, in setup()
@@ -331,6 +314,22 @@ struct ExperimentCommand final : Command {
 };
 
 }  // namespace
+
+ProtocolSpec read_protocol(const std::string& experiment, fs::path& file) {
+  constexpr std::uintmax_t kMaxProtocolBytes = 1 << 20;  // the largest protocol file read
+  file = protocol_file(experiment);
+  return parse_protocol_file(read_sweep_file(file, kMaxProtocolBytes, "a protocol file"), file.string());
+}
+
+std::string protocol_world(const ProtocolSpec& spec, const fs::path& file) {
+  if (spec.world.empty()) throw ProtocolError(spec.file + ":1: no 'world = FILE' in [experiment], and no --world");
+  const std::string world = (file.parent_path() / spec.world).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::exists(world, ec))
+    throw std::runtime_error("--world: " + world + " (the default, " + spec.file + ":" +
+                             std::to_string(spec.world_line) + ") does not exist; give --world FILE");
+  return world;
+}
 
 std::unique_ptr<Command> make_experiment_command() { return std::make_unique<ExperimentCommand>(); }
 

@@ -19,6 +19,8 @@ struct ResumeCommand final : Command {
         ("trials", po::value(&trials_)->default_value(0), "run until this many trials are done in all "
                                         "(0: the run's own number)")
         ("world", po::value(&world_), "the world file, if it has moved (its hash must match)")
+        ("protocol", po::value(&protocol_),
+         "a run of a protocol (srse run --protocol): its file, if it has moved (its hash must match)")
         ("record", po::value(&loop_.record_path), "record the rest of the run as a replay")
         ("stop-at", po::value(&loop_.stop_at)->default_value(0),
          "stop again once the agent's step counter reaches N")
@@ -27,11 +29,20 @@ struct ResumeCommand final : Command {
     if (file_.empty()) throw UsageError("missing FILE.srck (see srse resume --help)");
     require_nonempty(args, "record", loop_.record_path);
     require_nonempty(args, "world", world_);
+    require_nonempty(args, "protocol", protocol_);
     if (trials_ != 0) require_range("trials", trials_, 1, kMaxTrials);
     return true;
   }
   int run() override {
     const Checkpoint c = read_checkpoint(file_);
+    try {
+      check_protocol_file(c.run, protocol_);  // the same protocol, or none
+    } catch (const FormatError& e) {
+      throw FormatError(file_ + ": " + e.what());
+    }
+    if (!c.run.phases.empty() && trials_ != 0 && trials_ != c.run.trials)
+      throw UsageError("--trials: the run follows " + c.run.protocol + ", whose phases end at trial " +
+                       std::to_string(c.run.trials));
     // The checkpoint resumed from is rewritten on purpose; nothing else may be overwritten.
     FileRoles files;
     files.input("the world file", world_.empty() ? c.run.world_file : world_);
@@ -49,6 +60,7 @@ struct ResumeCommand final : Command {
     loop_.run = c.run;
     loop_.run.checkpoint_path = file_;  // keep the file resumed from up to date
     if (!world_.empty()) loop_.run.world_file = world_;
+    if (!protocol_.empty()) loop_.run.protocol = protocol_;
     if (trials_ != 0) loop_.run.trials = trials_;
     if (!loop_.quiet) {
       std::printf("# srse resume %s: trial %llu, agent step %llu, state hash %016llx\n",
@@ -62,7 +74,7 @@ struct ResumeCommand final : Command {
   }
 
  private:
-  std::string file_, world_;
+  std::string file_, world_, protocol_;
   std::uint64_t trials_ = 0;
   RunLoopOptions loop_;
 };

@@ -9,6 +9,7 @@
 #include "io/scripts.hpp"
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
+#include "run/protocol.hpp"
 
 namespace srse::cli {
 
@@ -32,11 +33,22 @@ struct RunCommand final : Command {
       ("trajectory", po::value(&loop_.trajectory_path),
        "write the robot's pose at every tick to FILE.csv, and its path over the map's walls to "
        "FILE.png (and FILE.gp); the world must have metric geometry")
-      ("no-plot", po::bool_switch(&no_plot_), "with --trajectory, write the CSV only (no gnuplot)");
+      ("no-plot", po::bool_switch(&no_plot_), "with --trajectory, write the CSV only (no gnuplot)")
+      ("protocol", po::value(&protocol_),
+       "follow a group of this protocol (srse-protocol(5); a file, or a shipped experiment's name): "
+       "its world, trials and phases")
+      ("group", po::value(&group_), "with --protocol: the group to follow (default: its first)")
+      ("animat", po::value(&animat_),
+       "with --protocol: run the experiment's animat I of the group (its seed), not --seed's");
     o.add(model_options(params_));
     if (!parse_with_file("run", "WORLD-FILE", o, run.world_file, args)) return false;
-    if (run.world_file.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
+    if (protocol_.empty()) {
+      for (const char* option : {"group", "animat"})
+        if (option_given(args, option)) throw UsageError(std::string("--") + option + ": needs --protocol FILE");
+      if (run.world_file.empty()) throw UsageError("missing WORLD-FILE (see srse run --help)");
+    }
     check_run_options(run, world_params_, args);
+    if (!protocol_.empty()) follow_protocol(args);
     require_nonempty(args, "checkpoint", run.checkpoint_path);
     require_nonempty(args, "record", loop_.record_path);
     require_nonempty(args, "trajectory", loop_.trajectory_path);
@@ -75,18 +87,26 @@ struct RunCommand final : Command {
       if (loop_.plot) check_plotter();
     }
     files.check();
-    auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
+    std::shared_ptr<const PhasedWorlds> phases;
+    std::shared_ptr<World> world;
+    if (run.phases.empty()) {
+      world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
+    } else {  // each phase's world as srse experiment makes it, checked before the run
+      phases = std::make_shared<PhasedWorlds>(PhasedWorlds{check_experiment_world(protocol_config_), run.seed, run.phases});
+      world = phases->make(1);
+    }
     if (!loop_.trajectory_path.empty()) check_trajectory(*world, run.world_file);
     const auto& info = world->info();
     check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)
-    Animat animat(world, params_, run.seed);
+    Animat animat(world, phases ? run.phases.front().params : params_, run.seed, phases);
     if (!loop_.quiet) {
+      const std::string goal = !run.phases.empty() ? ", protocol " + run.protocol + ", " + run.group
+                               : run.goal.empty()  ? ", no goal"
+                                                   : ", goal " + run.goal + " from trial " + std::to_string(run.goal_from_trial);
       std::printf("# srse run %s (%s %s), seed %llu, %llu trials%s\n", info.world_name.c_str(),
                   info.name.c_str(), info.version.c_str(), static_cast<unsigned long long>(run.seed),
-                  static_cast<unsigned long long>(run.trials),
-                  run.goal.empty() ? ", no goal" : (", goal " + run.goal + " from trial " +
-                                                    std::to_string(run.goal_from_trial)).c_str());
+                  static_cast<unsigned long long>(run.trials), goal.c_str());
       print_trial_header(params_.keeps_statistics());
     }
     return run_loop(animat, loop_);
@@ -98,7 +118,60 @@ struct RunCommand final : Command {
       throw UsageError("--" + why);
   }
 
+  // --protocol: the protocol's values where the command line gives none, as srse experiment
+  // takes them (srse-protocol(5), PRECEDENCE), and the group's schedule resolved into the run.
+  void follow_protocol(const std::vector<std::string>& args) {
+    RunConfig& run = loop_.run;
+    for (const char* option : {"goal", "goal-from-trial"})
+      if (option_given(args, option))
+        throw UsageError(std::string("--") + option + ": with --protocol, its phases give the goals");
+    if (option_given(args, "animat") && option_given(args, "seed"))
+      throw UsageError("--animat: the seed is then the experiment's animat's; give --seed or --animat");
+    std::filesystem::path file;
+    const ProtocolSpec spec = read_protocol(protocol_, file);
+    ExperimentConfig& c = protocol_config_;
+    c.name = spec.name;
+    c.trials = option_given(args, "trials") ? static_cast<std::uint32_t>(run.trials) : spec.trials.value_or(20);
+    c.animats = spec.animats.value_or(100);
+    c.seed = spec.seed.value_or(1);
+    c.protocol = spec.reward.value_or(RewardProtocol::kFound);
+    c.params = params_;
+    c.world_params = layered(spec.world_params, run.world_params);  // --param over world.KEY
+    c.world_file = run.world_file.empty() ? protocol_world(spec, file) : run.world_file;
+    c.plugin = option_given(args, "plugin") ? run.plugin : spec.plugin;
+    for (const auto& [name, values] : spec.variants) c.variants.push_back(name);
+    if (spec.reward_trial && *spec.reward_trial > c.trials)
+      throw UsageError("--trials: " + std::to_string(c.trials) + " ends before the protocol's reward-trial, " +
+                       std::to_string(*spec.reward_trial) + " (" + spec.file + ":" + std::to_string(spec.reward_trial_line) + ")");
+    const std::vector<Group> groups = protocol_groups(spec, c.trials, c.animats, spec.reward_trial);
+    std::string names;
+    for (const Group& g : groups) {
+      names += (names.empty() ? "" : ", ") + std::string("'") + g.shown_name(c.variants) + "'";
+      if (c.groups.empty() && (group_.empty() || g.shown_name(c.variants) == group_)) c.groups = {g};
+    }
+    if (c.groups.empty()) throw UsageError("--group: no group '" + group_ + "' in " + spec.file + " (" + names + ")");
+    if (option_given(args, "animat") && animat_ >= c.animats_of(0))
+      throw UsageError("--animat: " + spec.file + "'s group has animats 0.." + std::to_string(c.animats_of(0) - 1));
+    try {
+      run.phases = resolve_phases(c, c.groups.front());
+    } catch (const std::invalid_argument& e) {
+      throw ProtocolError(e.what());
+    }
+    run.trials = c.trials;
+    if (!option_given(args, "max-steps")) run.max_steps = spec.max_steps.value_or(10000);
+    if (option_given(args, "animat")) run.seed = c.animat_seed(0, animat_);
+    run.world_file = c.world_file;
+    run.plugin = c.plugin;
+    run.world_params = c.world_params;
+    run.protocol = file.string();
+    run.protocol_hash = file_hash(file);
+    run.group = c.groups.front().shown_name(c.variants);
+  }
+
   std::vector<std::string> world_params_;
+  std::string protocol_, group_;
+  std::uint64_t animat_ = 0;
+  ExperimentConfig protocol_config_;  // with --protocol: the experiment of the one group followed
   Params params_;
   RunLoopOptions loop_;
   bool no_plot_ = false;

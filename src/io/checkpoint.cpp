@@ -70,7 +70,16 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
     throw FormatError("world: " + world_file.string() +
                       " has changed since the file was written (its hash differs" +
                       (world_override.empty() ? "; give --world FILE for the original)" : ")"));
-  auto world = source->create(c.run.seed, c.run.world_params);
+  // A run of a protocol's group follows its schedule, each phase's world made as srse
+  // experiment makes it (PhasedWorlds).
+  std::shared_ptr<const PhasedWorlds> phases;
+  if (!c.run.phases.empty()) phases = std::make_shared<PhasedWorlds>(PhasedWorlds{source, c.run.seed, c.run.phases});
+  std::shared_ptr<World> world;
+  try {
+    world = phases ? phases->make(1) : source->create(c.run.seed, c.run.world_params);
+  } catch (const std::exception& e) {
+    throw FormatError(std::string("payload: run settings: the world of trial 1: ") + e.what());
+  }
   if (world->info().name != c.header.plugin_name)
     throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " +
                       world->info().name);
@@ -78,7 +87,7 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
     throw FormatError("payload: run settings: " + why);
   std::unique_ptr<Animat> animat;
   try {
-    animat = std::make_unique<Animat>(world, c.animat.agent.params(), c.animat.seed);
+    animat = std::make_unique<Animat>(world, c.animat.agent.params(), c.animat.seed, phases);
     animat->restore(c.animat);
   } catch (const std::invalid_argument& e) {
     throw FormatError(std::string("payload: ") + e.what());
@@ -86,6 +95,27 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
     throw FormatError(std::string("payload: world state: ") + e.what());
   }
   return animat;
+}
+
+void check_protocol_file(const RunConfig& run, const std::filesystem::path& protocol_override) {
+  if (run.protocol.empty()) {
+    if (!protocol_override.empty())
+      throw FormatError("protocol: " + protocol_override.string() + ": the run follows no protocol");
+    return;
+  }
+  const std::filesystem::path file = protocol_override.empty() ? std::filesystem::path(run.protocol) : protocol_override;
+  std::uint64_t hash = 0;
+  try {
+    hash = file_hash(file);
+  } catch (const FormatError&) {
+    throw FormatError("protocol: " + file.string() + " cannot be read" +
+                      (protocol_override.empty() ? " (give --protocol FILE if it has moved)" : ""));
+  }
+  if (hash != run.protocol_hash)
+    throw FormatError("protocol: " + file.string() +
+                      (protocol_override.empty() ? " has changed since the file was written (its hash differs)"
+                                                 : " is not the protocol the run follows (its hash differs from " +
+                                                       run.protocol + "'s when the file was written)"));
 }
 
 }  // namespace srse

@@ -39,6 +39,12 @@ void write_checkpoint(const std::filesystem::path& path, std::string_view image)
 std::unique_ptr<Animat> restore_animat(const Checkpoint& checkpoint,
                                        const std::filesystem::path& world_override = {});
 
+/// For a run of a protocol's group (RunConfig::protocol): that the protocol file, or
+/// `protocol_override` when given, is the one the run was started with (its FNV-1a 64 is the
+/// recorded one); nothing for a run without one, unless an override is given. Throws
+/// FormatError "protocol: ...".
+void check_protocol_file(const RunConfig& run, const std::filesystem::path& protocol_override = {});
+
 /// The frame header fields for `animat` in `run` (payload length and checksum left 0).
 FrameHeader header_for(const RunConfig& run, const Animat& animat);
 

@@ -57,6 +57,7 @@ T decode(std::string_view bytes, const char* what) {
 
 }  // namespace srse
 
-CEREAL_CLASS_VERSION(srse::RunConfig, 1)
+CEREAL_CLASS_VERSION(srse::RunConfig, 2)
+CEREAL_CLASS_VERSION(srse::Phase, 1)
 CEREAL_CLASS_VERSION(srse::CheckpointPayload, 1)
 CEREAL_CLASS_VERSION(srse::CheckpointPayloadView, 1)

@@ -308,17 +308,16 @@ Settings with_variants(Settings settings, const ProtocolSpec& spec, const std::v
   return settings;
 }
 
-// `under` with `over` laid on it by key.
+}  // namespace
+
 Settings layered(Settings under, const Settings& over) {
   for (const auto& [key, value] : over) {
-    auto at = std::find_if(under.begin(), under.end(), [&](const auto& kv) { return kv.first == key; });
+    auto at = std::find_if(under.begin(), under.end(), [&key = key](const auto& kv) { return kv.first == key; });
     if (at == under.end()) under.emplace_back(key, value);
     else at->second = value;
   }
   return under;
 }
-
-}  // namespace
 
 static std::vector<Group> protocol_groups_once(const ProtocolSpec& spec, std::uint32_t trials,
                                                std::optional<std::uint32_t> reward_trial);

@@ -72,6 +72,10 @@ struct ProtocolSpec {
   int world_line = 0;  ///< the line of `world =` (0: none)
 };
 
+/// `under` with `over` laid on it by key: a key of both takes `over`'s value in `under`'s
+/// place, a key of `over` alone is added after (srse-protocol(5), PRECEDENCE).
+Settings layered(Settings under, const Settings& over);
+
 /// Parses a protocol file's text (`file` names it in messages). Throws ProtocolError
 /// "FILE:LINE: why" for anything not in srse-protocol(5): an unknown section or key, a value of
 /// the wrong kind, a key given twice, a phase outside a group, a group without phases.

@@ -23,15 +23,23 @@ std::string check_run_config(const RunConfig& run) {
     if (!why.empty()) return why;
   for (const auto& [key, value] : run.world_params)
     if (key.empty()) return "world_params: a parameter without a name";
+  if (run.protocol.empty() != run.phases.empty())
+    return run.protocol.empty() ? "phases: a schedule without a protocol file" : "protocol: a protocol file without phases";
+  if (!run.phases.empty() && !run.goal.empty()) return "goal: a run of a protocol takes its goals from its phases";
+  if (const std::string why = check_phases(run.phases, run.trials); !why.empty()) return "phases: " + why;
   return {};
 }
 
 std::string check_run_goal(const RunConfig& run, const std::vector<std::string>& tokens,
                            const std::string& world_name) {
-  if (run.goal.empty() || run.goal == "end") return {};
-  for (const std::string& part : split_sign_text(run.goal))
-    if (part.empty() || std::find(tokens.begin(), tokens.end(), part) == tokens.end())
-      return "goal: '" + part + "' is not a token of " + world_name;
+  std::vector<std::string> goals = {run.goal};
+  for (const Phase& p : run.phases) goals.push_back(p.goal);
+  for (const std::string& goal : goals) {
+    if (goal.empty() || goal == "end") continue;
+    for (const std::string& part : split_sign_text(goal))
+      if (part.empty() || std::find(tokens.begin(), tokens.end(), part) == tokens.end())
+        return "goal: '" + part + "' is not a token of " + world_name;
+  }
   return {};
 }
 

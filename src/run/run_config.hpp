@@ -23,6 +23,14 @@ struct RunConfig {
   std::uint64_t max_steps = 100000;
   std::uint64_t checkpoint_every = 0;  ///< steps; 0: no periodic checkpoints
   std::string checkpoint_path;
+  /// A run that follows a protocol's group (srse run --protocol, srse-protocol(5)): the file as
+  /// given, the FNV-1a 64 of its bytes, the group's shown name, and its schedule resolved
+  /// (covering trials 1..trials; goal, world and model parameters per phase). Empty: none, and
+  /// the goal above says which trials are rewarded.
+  std::string protocol;
+  std::uint64_t protocol_hash = 0;
+  std::string group;
+  std::vector<Phase> phases;
 };
 
 /// Saved in checkpoints and replays in this order (core/fields.hpp).
@@ -31,6 +39,8 @@ SRSE_FIELDS(RunConfig, "run") {
   v("seed", s.seed), v("trials", s.trials), v("goal", s.goal);
   v("goal_from_trial", s.goal_from_trial), v("max_steps", s.max_steps);
   v("checkpoint_every", s.checkpoint_every), v("checkpoint_path", s.checkpoint_path);
+  v("protocol", s.protocol, 2), v("protocol_hash", s.protocol_hash, 2), v("group", s.group, 2);
+  v("phases", s.phases, 2);
 }
 
 /// The largest counts a run may have, from the command line or a file (srse-run(1),
@@ -48,10 +58,18 @@ std::string check_run_config(const RunConfig& run);
 std::string check_run_goal(const RunConfig& run, const std::vector<std::string>& tokens,
                            const std::string& world_name);
 
-/// The protocol of trial `trial` (1-based) of `run`: rewarded from goal_from_trial on when the
-/// run has a goal, which is asserted at the trial's start.
+/// The protocol of trial `trial` (1-based) of `run`: with phases, what trial_plan() says of
+/// it; else rewarded from goal_from_trial on when the run has a goal, which is asserted at the
+/// trial's start.
 inline TrialSpec trial_spec(const RunConfig& run, std::uint64_t trial) {
   TrialSpec spec;
+  if (!run.phases.empty()) {
+    const TrialPlan plan = trial_plan(run.phases, trial);
+    spec.rewarded = plan.asserted;
+    if (plan.asserted) spec.goal = plan.goal;
+    spec.max_steps = run.max_steps;
+    return spec;
+  }
   spec.rewarded = !run.goal.empty() && trial >= run.goal_from_trial;
   spec.goal = run.goal.empty() ? "end" : run.goal;
   spec.max_steps = run.max_steps;
