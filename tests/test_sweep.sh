@@ -115,7 +115,37 @@ bad 3 "--out: set by srse sweep --out" "experiment = vlpb\n[options]\nout = x\n"
 bad 5 "--seed is both an axis and a fixed option (line 3)" "experiment = vlpb\n[options]\nseed = 1\n[axes]\nseed = 2, 3\n"
 bad 4 "axis seed given twice (also line 3)" "experiment = vlpb\n[axes]\nseed = 1\nseed = 2\n"
 bad 3 "point 0: $tmp/none.maze: no such file" "experiment = vlpb\n[options]\nworld = $tmp/none.maze\nanimats = 1\n"
+bad 5 "--param block is both swept and fixed (line 3): the fixed value would hold at no point" \
+  "experiment = vlpb\n[options]\nparam = block=A\n[axes]\nparam = block=none, block=B\n"
 [ -e "$tmp/b/sweep.csv" ] && fail "a bad spec wrote results"
+
+# A sweep of a protocol file of one's own (its CSV named by the protocol's name), a fixed
+# --param beside a swept one: block A at every point (the shortest route round it is 13, not 9),
+# the availability mask swept.
+cat >"$tmp/blocked.protocol" <<EOF
+[experiment]
+name = blocked
+world = $src/worlds/latent-33-detour.maze
+trials = 2
+animats = 2
+max-steps = 300
+[group g]
+[phase 1..last]
+goal = end
+EOF
+cat >"$tmp/protocol.ini" <<EOF
+experiment = $tmp/blocked.protocol
+[options]
+param = block=A
+[axes]
+param = mask=walls, mask=none
+EOF
+expect 0 "" -- "$srse" sweep "$tmp/protocol.ini" --out "$tmp/proto" --no-plot
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "shortest_route") col = i; next }
+         { n++; if ($3 != "blocked" || $col != 13) bad = 1; points[$1] = 1 }
+         END { exit !(col && n == 4 && length(points) == 2 && !bad) }' "$tmp/proto/sweep.csv" &&
+  ok "a protocol swept with a fixed --param beside a swept one: 2 points, block A at both" ||
+  fail "sweep.csv of a protocol with --param block=A fixed: $(cat "$tmp/proto/sweep.csv")"
 expect 1 "$tmp/none.ini: no such file" -- "$srse" sweep "$tmp/none.ini"
 head -c 1048577 /dev/zero >"$tmp/huge.ini"
 expect 1 "$tmp/huge.ini: 1048577 bytes, more than a sweep spec has (at most 1048576)" -- "$srse" sweep "$tmp/huge.ini"

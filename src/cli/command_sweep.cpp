@@ -21,6 +21,7 @@
 #include "io/results.hpp"
 #include "io/scripts.hpp"
 #include "run/sweep.hpp"
+#include "run/world_calls.hpp"
 #include "version.hpp"
 
 namespace srse::cli {
@@ -134,7 +135,8 @@ struct SweepCommand final : Command {
     const SweepSpec spec = parse_sweep_spec(read_sweep_file(spec_file_, kMaxSpecBytes, "a sweep spec"), spec_file_);
     FileRoles roles;
     roles.input("SPEC", spec_file_);
-    const std::uint64_t spec_hash = check_points(spec, roles);
+    std::string experiment_header;  // every point's CSV header, the same
+    const std::uint64_t spec_hash = check_points(spec, roles, experiment_header);
     if (!emit_.empty()) return emit_slurm(spec);
 
     const ShardId id = sharded_ ? shard_id_ : ShardId{0, 1};
@@ -152,13 +154,13 @@ struct SweepCommand final : Command {
     shard.indices = shard_points(id, spec.points());
     std::vector<std::string> axes;
     for (const auto& a : spec.axes) axes.push_back(a.name);
-    shard.header = sweep_header(axes, kResultsCsvHeader);
+    shard.header = sweep_header(axes, experiment_header);
     check_output_directory(dir, "--out");
     const ScratchDirectory scratch(dir);
     std::size_t done = 0;
     for (const std::uint64_t i : shard.indices) {
       const auto start = std::chrono::steady_clock::now();  // reported only
-      shard.rows.push_back(sweep_rows(i, spec.values(i), run_point(spec, i, scratch.path())));
+      shard.rows.push_back(sweep_rows(i, spec.values(i), run_point(spec, i, scratch.path(), experiment_header)));
       const std::string what = spec.axes.empty() ? "" : " " + spec.describe(i) + ":";
       std::printf("point %llu (%zu of %zu%s):%s %.2f s\n", static_cast<unsigned long long>(i), ++done,
                   shard.indices.size(), sharded_ ? (" in shard " + shard_).c_str() : "", what.c_str(),
@@ -197,8 +199,17 @@ struct SweepCommand final : Command {
   // shard: the grid (the spec's canonical text) and the bytes of the world files and the name
   // and version of the plugins the points read, so that shards run on other worlds or plugins
   // are not merged.
-  static std::uint64_t check_points(const SweepSpec& spec, FileRoles& roles) {
+  // `header` is set to the experiment's CSV header, which must be the same at every point (a
+  // world's routes are columns).
+  static std::uint64_t check_points(const SweepSpec& spec, FileRoles& roles, std::string& header) {
     std::string identity = spec.canonical();
+    try {  // the protocol's bytes: a shipped experiment's or a file's, wherever it is found
+      fs::path protocol;
+      (void)read_protocol(spec.experiment, protocol);
+      identity += "protocol " + hex(file_hash(protocol)) + "\n";
+    } catch (const std::exception& e) {
+      throw std::runtime_error(spec.file + ":" + std::to_string(spec.experiment_line) + ": " + e.what());
+    }
     using WorldKey = std::tuple<std::string, std::string, std::string,
                                 std::vector<std::pair<std::string, std::string>>>;
     std::set<WorldKey> checked;
@@ -225,6 +236,12 @@ struct SweepCommand final : Command {
         // The bytes, not the path: a default world found elsewhere on another machine is the same.
         identity += "world " + hex(source->hash()) + " plugin " + source->plugin().name() + " " +
                     source->plugin().version() + "\n";
+        const auto world = source->create(0, c.world_params);
+        WorldCalls(*world).reset(0, 0);
+        const std::string point_header = results_csv_header(WorldCalls(*world).true_state_route_names(0), c.variants);
+        if (!header.empty() && point_header != header)
+          throw std::runtime_error("its world's routes are not those of the points before it (the CSV's columns differ)");
+        header = point_header;
       } catch (const std::exception& e) {  // about the world, its plugin or its parameters
         throw std::runtime_error(at_point(spec, i, e.what(), {"world", "plugin", "param"}) + e.what());
       }
@@ -233,11 +250,12 @@ struct SweepCommand final : Command {
   }
 
   // Runs point i as `srse experiment` with its CSV in `scratch`; returns the CSV's rows.
-  std::string run_point(const SweepSpec& spec, std::uint64_t i, const fs::path& scratch) const {
+  std::string run_point(const SweepSpec& spec, std::uint64_t i, const fs::path& scratch,
+                        const std::string& experiment_header) const {
     auto args = spec.arguments(i);
     args.push_back("--out=" + scratch.string());
     args.push_back("--no-plot");
-    const fs::path csv = results_files(spec.experiment, scratch, false).at(0);
+    const fs::path csv = results_files(parse_experiment(args).name, scratch, false).at(0);  // a protocol's name
     const CleanupGuard remove_if_interrupted(CleanupGuard::TemporaryFile{}, csv.string());
     try {
       auto cmd = make_experiment_command();
@@ -249,7 +267,7 @@ struct SweepCommand final : Command {
     }
     std::string text = read_sweep_file(csv, std::uintmax_t(1) << 32, "a point's results");
     fs::remove(csv);
-    const std::string header = std::string(kResultsCsvHeader) + "\n";
+    const std::string header = experiment_header + "\n";
     if (text.compare(0, header.size(), header) != 0)
       throw std::runtime_error(csv.string() + ": not the CSV of srse experiment");
     return text.substr(header.size());

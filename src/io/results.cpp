@@ -94,13 +94,17 @@ void commit_set(const std::vector<std::unique_ptr<PendingFile>>& pending,
 
 }  // namespace
 
-std::string results_csv(const ExperimentResult& r) {
+std::string results_csv_header(const std::vector<std::string>& routes, const std::vector<std::string>& variants) {
   std::string out = kResultsCsvHeader;
   // A world with routes: the share of first choices and of arrivals by each route.
-  for (const std::string& route : r.routes) out += ",choice_" + route;
-  for (const std::string& route : r.routes) out += ",arrival_" + route;
-  for (const std::string& v : r.config.variants) out += "," + v;  // a protocol's variants
-  out += "\n";
+  for (const std::string& route : routes) out += ",choice_" + route;
+  for (const std::string& route : routes) out += ",arrival_" + route;
+  for (const std::string& v : variants) out += "," + v;  // a protocol's variants
+  return out;
+}
+
+std::string results_csv(const ExperimentResult& r) {
+  std::string out = results_csv_header(r.routes, r.config.variants) + "\n";
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
       const Group& group = r.config.groups[g];

@@ -18,6 +18,9 @@ namespace srse {
 
 /// The CSV header line (without newline).
 extern const char* const kResultsCsvHeader;
+/// The whole header of an experiment's CSV (without newline): kResultsCsvHeader, then on a
+/// world with routes a choice_ROUTE and an arrival_ROUTE column per route, then one per variant.
+std::string results_csv_header(const std::vector<std::string>& routes, const std::vector<std::string>& variants);
 std::string results_csv(const ExperimentResult& result);
 /// The compact table: per agent, a row per trial with each group's mean steps and the share of
 /// animats on the shortest route (tolman-honzik: mean errors and mean steps).

@@ -148,13 +148,21 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& file) {
   number = spec.experiment_line;
   if (spec.experiment.empty())
     throw SweepSpecError(file + ":1: no 'experiment = NAME' line (latent-learning, vlpb, ...)");
+  // A fixed --param beside a swept one is merged by key (srse experiment lays its --param
+  // over the protocol's world.KEY by key): both are passed, and a key set by both is refused,
+  // since the fixed value would hold at no point.
+  const auto key_of = [](const std::string& kv) { return kv.substr(0, kv.find('=')); };
   for (const auto& axis : spec.axes)
-    for (const auto& o : spec.options)
-      if (o.name == axis.name) {
-        number = axis.line;
-        throw error("--" + axis.name + " is both an axis and a fixed option (line " +
-                    std::to_string(o.line) + ")");
-      }
+    for (const auto& o : spec.options) {
+      if (o.name != axis.name) continue;
+      number = axis.line;
+      if (axis.name != "param")
+        throw error("--" + axis.name + " is both an axis and a fixed option (line " + std::to_string(o.line) + ")");
+      for (const std::string& v : axis.values)
+        if (key_of(v) == key_of(o.value))
+          throw error("--param " + key_of(v) + " is both swept and fixed (line " + std::to_string(o.line) +
+                      "): the fixed value would hold at no point");
+    }
   std::uint64_t points = 1;
   for (const auto& axis : spec.axes) {
     points *= axis.values.size();
