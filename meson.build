@@ -104,6 +104,7 @@ install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze', 'worlds/latent
 # they name their worlds relative to themselves (../worlds/).
 install_data('experiments/latent-learning.protocol', 'experiments/vlpb.protocol',
              'experiments/tolman-honzik.protocol', 'experiments/tolman-honzik-detour.protocol',
+             'experiments/moved-goal.protocol',
              install_dir : sdk_data_dir / 'experiments')
 # The ABI number, read from the header that defines it, so that the .pc can never disagree.
 world_abi = import('fs').read('src/srse/world.hpp').split('inline constexpr std::uint32_t kWorldAbi = ')[1].split(';')[0].strip()

@@ -106,5 +106,15 @@ printf 'experiment = tolman-honzik-detour\n[axes]\nseed = 1, 2\n' >"$tmp/detour.
 expect 1 "tolman-honzik-detour: a protocol with variants (vary.block) cannot be swept" -- \
   "$srse" sweep "$tmp/detour.sweep" --no-plot --out "$tmp/sweep-out"
 
+# The shipped moved-goal design (a goal that is a cell, loc:6,1): it runs small by its name, its
+# goal asserted in group 3 from trial 11 exactly (asserted, not found), in groups 1 and 2 (the
+# end box found in trial 1) from trial 2.
+expect 0 "" -- "$srse" experiment moved-goal --animats 3 --no-plot --out "$tmp/mg"
+sed 's/"[^"]*"//' "$tmp/mg/moved-goal.csv" >"$tmp/mg.csv"
+[ "$(grep -c '^moved-goal,srse,group [123],' "$tmp/mg.csv")" -eq 60 ] || fail "moved-goal.csv: expected 3 groups x 20 trials"
+awk -F, 'NR > 1 { g = $3; t = $5; a = $7; want = g == "group 3" ? (t >= 11) : (t >= 2); if (a != want) bad = 1 }
+         END { exit bad }' "$tmp/mg.csv" && ok "moved-goal: the goal asserted from trial 11 in group 3, from 2 in groups 1 and 2" ||
+  fail "moved-goal.csv: the goal column is not the phases'"
+
 echo "protocol: $fails failure(s)"
 [ "$fails" -eq 0 ]

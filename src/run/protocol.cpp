@@ -234,7 +234,8 @@ ProtocolSpec parse_protocol_file(const std::string& text, const std::string& fil
     } else {
       GroupPhase& p = spec.groups.back().phases.back().phase;
       if (key == "goal") {
-        if (value.empty() || value.find_first_of(" \t,\"") != std::string::npos)
+        // A token may hold a comma (a maze's loc:R,C); the goal is no CSV field.
+        if (value.empty() || value.find_first_of(" \t\"") != std::string::npos)
           throw error("goal: 'end' or a sign 'tok&tok', got '" + value + "'");
         p.goal = value;
       } else if (key == "reward") {
