@@ -3,6 +3,7 @@
 // and a bad protocol is refused with its FILE:LINE.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "run/experiment.hpp"
 #include "run/plugin_loader.hpp"
 #include "run/protocol.hpp"
+#include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 #include "test_support.hpp"
 
@@ -408,4 +410,107 @@ TEST_CASE("protocol: a checkpoint taken in a phase resumes in it, in the phase's
     resumed->run_trial(trial_spec(run, t));
     CHECK(resumed->state_hash() == hashes[t - 1]);
   }
+}
+
+namespace {
+
+// The arc "at FROM, response R, FROM's next cell TO" (delay 1) of `agent`, or kNone.
+HypothesisId arc_of(const Agent& agent, const std::string& from, ResponseId r, const std::string& to) {
+  const SignId s1 = agent.signs().token_sign(agent.signs().find_token(from));
+  const SignId s2 = agent.signs().token_sign(agent.signs().find_token(to));
+  const HypothesisStore& store = agent.hypotheses();
+  for (HypothesisId h = 0; s1 != kNone && s2 != kNone && h < store.id_end(); ++h)
+    if (store.alive(h) && store[h].s1 == s1 && store[h].r1 == r && store[h].s2 == s2 && store[h].delay == 1) return h;
+  return kNone;
+}
+
+std::string loc(int row, int col) { return "loc:" + std::to_string(row) + "," + std::to_string(col); }
+
+}  // namespace
+
+// The model's reason for insight (paper §2, eqns 2b and 4; doc/reproduction.md, the detour test).
+// In latent-33-detour.maze block B cuts the arc loc:4,5 --N--> loc:3,5 that paths 1 and 2 share.
+// An animat of group 2 (ten unrewarded trials of exploring, then rewarded) has corroborated it
+// on every trip, so its Cm is c0 (about 1). At trial 15 it follows its DPM up path 1 to loc:4,5
+// and moves N into the block: the prediction loc:3,5 fails, and eqn 2b makes the arc's Cm
+// c0(1-β) after one bump, c0(1-β)^n after n (the robot stays at loc:4,5, so the same arc is
+// chosen again while it is the cheapest). By eqn 4 the arc costs cost(N)/Cm (delay 1). From
+// loc:4,5 the DPM's path through the block costs cost(N)/Cm + C, C the cost from loc:3,5 to the
+// goal; the detour, back down path 1 to the start (6 arcs S), along path 3 to loc:3,5 (4 W, 7 N,
+// 4 E) and the same C, costs D + C, D the sum of those 21 arcs' cost(r)/Cm. The DPM (the least
+// cost path, eqn 3) re-plans onto the detour at the first n with
+//     cost(N) / (c0 (1-β)^n) > D,   n = floor(ln(c0 D / cost(N)) / ln(1/(1-β))) + 1.
+// Each Cm is at most 1 and each response costs 1 in the maze, so D >= 21: with c0 = 1 and
+// β = 0.2, n = floor(ln 21 / ln 1.25) + 1 = floor(13.64) + 1 = 14 bumps (Cm 0.8^13 = 0.055,
+// cost 18.2 < 21; 0.8^14 = 0.044, cost 22.7 > 21); β = 0.1 gives 29, β = 0.4 gives 6. The DPM may know a cheaper detour than this
+// one (D is the cost of one route, an upper bound on the least) but none under 21 arcs, so the
+// bumps before the first step onto path 3 lie between n for D = 21 and n for this route's D;
+// for a well-corroborated map the two are the same, 14.
+TEST_CASE("protocol: with block B an animat that knows path 3 re-plans onto it after the bumps eqn 2b predicts") {
+  // β as the paper's 0.2 and either side of it: the derivation's n is 29, 14 and 6 for c0 = 1.
+  const std::pair<double, int> generated = GENERATE(std::pair{0.2, 14}, std::pair{0.1, 29}, std::pair{0.4, 6});
+  const double beta = generated.first;
+  const int expected = generated.second;
+  CAPTURE(beta);
+  ExperimentConfig c = detour_config(1, 1);
+  c.params.beta = beta;
+  const std::size_t group = 4;  // group 2 (block B)
+  REQUIRE(c.groups[group].shown_name(c.variants) == "group 2 (block B)");
+  const std::vector<Phase> phases = resolve_phases(c, c.groups[group]);
+  REQUIRE(phases.back().params.beta == beta);
+  const auto source = WorldSource::open(c.world_file);
+  RunConfig run;
+  run.phases = phases;
+  run.max_steps = c.max_steps;
+  const ResponseId N = 0, E = 1, S = 2, W = 3;  // grid-maze's responses
+  // The 21 arcs of the detour from loc:4,5 to loc:3,5.
+  std::vector<std::tuple<std::string, ResponseId, std::string>> detour;
+  for (int row = 4; row < 10; ++row) detour.emplace_back(loc(row, 5), S, loc(row + 1, 5));
+  for (int col = 5; col > 1; --col) detour.emplace_back(loc(10, col), W, loc(10, col - 1));
+  for (int row = 10; row > 3; --row) detour.emplace_back(loc(row, 1), N, loc(row - 1, 1));
+  for (int col = 1; col < 5; ++col) detour.emplace_back(loc(3, col), E, loc(3, col + 1));
+  REQUIRE(detour.size() == 21);
+  const auto bumps_for = [&](double c0, double d, double cost_n) {  // the derivation's n
+    return static_cast<int>(std::floor(std::log(c0 * d / cost_n) / std::log(1 / (1 - beta)))) + 1;
+  };
+  int knowing = 0;
+  for (std::uint64_t animat = 0; animat < 30; ++animat) {
+    CAPTURE(animat);
+    const std::uint64_t seed = c.animat_seed(group, animat);
+    auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, phases});
+    Animat a(schedule->make(1), phases.front().params, seed, schedule);
+    for (std::uint64_t t = 1; t < 15; ++t) a.run_trial(trial_spec(run, t));
+    const Agent& agent = a.agent();
+    const std::vector<double> cost = response_costs(a.world().info());
+    const HypothesisId blocked = arc_of(agent, loc(4, 5), N, loc(3, 5));
+    double d = 0;  // the detour's cost, eqn 4 summed; infinite if the animat lacks an arc of it
+    for (const auto& [from, r, to] : detour) {
+      const HypothesisId h = arc_of(agent, from, r, to);
+      d += h == kNone || agent.hypotheses()[h].cm <= 0 ? HUGE_VAL : cost[r] / agent.hypotheses()[h].cm;
+    }
+    if (blocked == kNone || !std::isfinite(d)) continue;  // it does not know path 3 (or path 1)
+    ++knowing;
+    const double c0 = agent.hypotheses()[blocked].cm;
+    const int low = bumps_for(c0, 21 * std::min(cost[S], std::min(cost[W], std::min(cost[N], cost[E]))), cost[N]);
+    const int high = bumps_for(c0, d, cost[N]);
+    // Trial 15 (block B on): count the failures of the blocked arc until the first step onto path 3.
+    a.begin_trial(trial_spec(run, 15));
+    int bumps = 0;
+    bool on_path3 = false;
+    while (!a.trial_over() && !on_path3) {
+      a.step();
+      for (const Corroboration& k : a.agent().corroborations()) bumps += k.hypothesis == blocked && !k.success;
+      on_path3 = WorldCalls(a.world()).true_state_route(a.agent().step()) == 2;  // path3
+    }
+    CAPTURE(c0, d, low, high, bumps);
+    CHECK(on_path3);
+    CHECK(bumps >= low);
+    CHECK(bumps <= high);
+    if (c0 == 1.0) {  // the numbers the comment derives
+      CHECK(low == expected);
+      CHECK(high == expected);
+    }
+  }
+  CHECK(knowing > 0);
+  WARN("beta " << beta << ": " << knowing << " of 30 animats of group 2 know paths 1 and 3 before the block");
 }
