@@ -2,7 +2,8 @@
 # srse run --protocol (srse-run(1), PROTOCOL): one animat follows a protocol's group, its steps
 # those of the same animat in srse experiment; a checkpoint taken in a phase (in trial 16 of the
 # detour, block B present) resumes in it, the continuation hash-identical to the uninterrupted
-# run; and a resume under another protocol, or a changed one, is refused with one srse: line.
+# run; a replay across the phase change verifies; and a resume under another protocol, or a
+# changed one, is refused with one srse: line.
 # Usage: test_run_protocol.sh SRSE SOURCE-DIR
 set -u
 srse=$1
@@ -49,6 +50,11 @@ tail -5 "$tmp/run-steps" | cmp -s - "$tmp/resumed-steps" && ok "trials 16..20 af
 # srse inspect shows the schedule saved in the checkpoint, block B from trial 15.
 expect 0 "" -- "$srse" inspect "$tmp/c0.srck" --json
 grep -q '"block"' "$tmp/out" && grep -q '"B"' "$tmp/out" || fail "inspect --json shows no block B in the saved phases"
+
+# A replay recorded across the phase change (trials 14..20) re-executes hash for hash.
+expect 0 "" -- "${run[@]}" --record-from-trial 14 --record "$tmp/r.srr" --quiet
+expect 0 "" -- "$srse" replay "$tmp/r.srr" --verify
+grep -q "every hash matches; final state hash $final" "$tmp/out" || fail "the replay across trial 15: $(cat "$tmp/out")"
 
 # Another protocol, a changed one, and a moved one.
 cp "$tmp/c0.srck" "$tmp/c.srck"
