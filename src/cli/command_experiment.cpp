@@ -128,10 +128,9 @@ struct ExperimentCommand final : Command {
     if (!parse_options("experiment", "NAME|FILE [options]", o, pos, hidden, args)) return false;
     if (experiment_.empty())
       throw UsageError("missing experiment (" + listed(shipped_experiments()) + ", or a protocol file)");
-    const fs::path file = protocol_file(experiment_);
+    fs::path file;
+    const ProtocolSpec spec = read_protocol(experiment_, file);
     protocol_path_ = file;
-    const ProtocolSpec spec = parse_protocol_file(
-        read_sweep_file(file, kMaxProtocolBytes, "a protocol file"), file.string());
     apply_protocol(spec, file, args);
     check_counts(args, spec);
     check_model_options(config_.params);
@@ -145,7 +144,12 @@ struct ExperimentCommand final : Command {
         throw UsageError(std::string("--reward-protocol: ") + e.what());
       }
     }
-    config_.groups = protocol_groups(spec, config_.trials, reward_trial_);
+    config_.groups = protocol_groups(spec, config_.trials, config_.animats, reward_trial_);
+    for (std::size_t g = 0; g < config_.groups.size(); ++g)  // a group's own count, as --animats'
+      if (config_.animats_of(g) > kMaxAnimats || std::uint64_t(config_.animats_of(g)) * config_.trials > kMaxAnimatTrials)
+        throw UsageError(config_.groups[g].name + ": " + std::to_string(config_.animats_of(g)) + " animats x " +
+                         std::to_string(config_.trials) + " trials: at most " + std::to_string(kMaxAnimats) +
+                         " animats and " + std::to_string(kMaxAnimatTrials) + " animat-trials per group");
     for (const Group& g : config_.groups) {
       try {
         (void)resolve_phases(config_, g);  // each phase's model parameters, before any run
@@ -264,14 +268,7 @@ struct ExperimentCommand final : Command {
     } else {
       reward_trial_ = spec.reward_trial;
     }
-    if (!option_given(args, "world")) {
-      if (spec.world.empty()) throw ProtocolError(spec.file + ":1: no 'world = FILE' in [experiment], and no --world");
-      config_.world_file = (file.parent_path() / spec.world).lexically_normal().string();
-      std::error_code ec;
-      if (!fs::exists(config_.world_file, ec))
-        throw std::runtime_error("--world: " + config_.world_file + " (the default, " + spec.file + ":" +
-                         std::to_string(spec.world_line) + ") does not exist; give --world FILE");
-    }
+    if (!option_given(args, "world")) config_.world_file = protocol_world(spec, file);
     if (!option_given(args, "plugin")) config_.plugin = spec.plugin;
     config_.world_params = layered(spec.world_params, world_params(params_));  // --param over world.KEY
   }
@@ -321,9 +318,6 @@ struct ExperimentCommand final : Command {
     }
   }
 
-  /// The largest protocol file read.
-  static constexpr std::uintmax_t kMaxProtocolBytes = 1 << 20;
-
   std::vector<std::string> params_;
   std::string experiment_;   // NAME or FILE
   ExperimentConfig config_;  // the protocol's values, then the command line's, in setup()
@@ -338,6 +332,22 @@ struct ExperimentCommand final : Command {
 };
 
 }  // namespace
+
+ProtocolSpec read_protocol(const std::string& experiment, fs::path& file) {
+  constexpr std::uintmax_t kMaxProtocolBytes = 1 << 20;  // the largest protocol file read
+  file = protocol_file(experiment);
+  return parse_protocol_file(read_sweep_file(file, kMaxProtocolBytes, "a protocol file"), file.string());
+}
+
+std::string protocol_world(const ProtocolSpec& spec, const fs::path& file) {
+  if (spec.world.empty()) throw ProtocolError(spec.file + ":1: no 'world = FILE' in [experiment], and no --world");
+  const std::string world = (file.parent_path() / spec.world).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::exists(world, ec))
+    throw std::runtime_error("--world: " + world + " (the default, " + spec.file + ":" +
+                             std::to_string(spec.world_line) + ") does not exist; give --world FILE");
+  return world;
+}
 
 std::unique_ptr<Command> make_experiment_command() { return std::make_unique<ExperimentCommand>(); }
 

@@ -42,12 +42,12 @@ std::string spread_columns(const Spread& s, int median_digits) {
   return format("%.4f,%.*f,%.4f,%.4f", s.mean, median_digits, s.median, s.ci_low, s.ci_high);
 }
 
-// The indices in ExperimentResult::counters of the counters with columns of their own after the
-// seconds': every one but errors and time_ms, which have theirs.
-std::vector<std::size_t> own_counters(const ExperimentResult& r) {
+// The indices in `counters` (ExperimentResult::counters) of the counters with columns of their
+// own after the seconds': every one but errors and time_ms, which have theirs.
+std::vector<std::size_t> own_counters(const std::vector<std::string>& counters) {
   std::vector<std::size_t> own;
-  for (std::size_t k = 0; k < r.counters.size(); ++k)
-    if (r.counters[k] != kErrorsCounter && r.counters[k] != kTimeCounter) own.push_back(k);
+  for (std::size_t k = 0; k < counters.size(); ++k)
+    if (counters[k] != kErrorsCounter && counters[k] != kTimeCounter) own.push_back(k);
   return own;
 }
 
@@ -136,7 +136,7 @@ std::string measures_table(const ExperimentResult& r) {
   };
   std::string out;
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
-    for (const std::size_t k : own_counters(r))
+    for (const std::size_t k : own_counters(r.counters))
       out += block(a, "mean " + r.counters[k] + " per " + unit + " (the world's counter)", r.counters[k],
                    [&](const TrialStats& s) { return format("%.2f", s.counters[k].mean); });
     if (r.routes.empty()) continue;
@@ -150,17 +150,22 @@ std::string measures_table(const ExperimentResult& r) {
 
 }  // namespace
 
-std::string results_csv(const ExperimentResult& r) {
+std::string results_csv_header(const std::vector<std::string>& counters, const std::vector<std::string>& routes,
+                               const std::vector<std::string>& variants, bool knowledge) {
   std::string out = kResultsCsvHeader;
   // The world's other counters (own_counters), each summarised as the errors are.
-  for (const std::size_t k : own_counters(r))
-    for (const char* column : {"_mean", "_median", "_ci95_low", "_ci95_high"}) out += "," + csv_field(r.counters[k] + column);
+  for (const std::size_t k : own_counters(counters))
+    for (const char* column : {"_mean", "_median", "_ci95_low", "_ci95_high"}) out += "," + csv_field(counters[k] + column);
   // A world with routes: the share of first choices and of arrivals by each route.
-  for (const std::string& route : r.routes) out += ",choice_" + route;
-  for (const std::string& route : r.routes) out += ",arrival_" + route;
-  for (const std::string& v : r.config.variants) out += "," + v;  // a protocol's variants
-  if (r.config.knowledge) out += ",knowledge_mean";  // only when asked: the CSV is as it was
-  out += "\n";
+  for (const std::string& route : routes) out += ",choice_" + route;
+  for (const std::string& route : routes) out += ",arrival_" + route;
+  for (const std::string& v : variants) out += "," + v;  // a protocol's variants
+  if (knowledge) out += ",knowledge_mean";  // only when asked: the CSV is as it was
+  return out;
+}
+
+std::string results_csv(const ExperimentResult& r) {
+  std::string out = results_csv_header(r.counters, r.routes, r.config.variants, r.config.knowledge) + "\n";
   for (std::size_t a = 0; a < r.stats.size(); ++a) {
     for (std::size_t g = 0; g < r.stats[a].size(); ++g) {
       const Group& group = r.config.groups[g];
@@ -179,7 +184,7 @@ std::string results_csv(const ExperimentResult& r) {
         out += r.has_errors && shown(kErrorsCounter) ? spread_columns(s.errors, 1) : std::string(",,,");
         // The world's time_ms in simulated seconds, or nothing when it has none.
         out += "," + (r.has_seconds && shown(kTimeCounter) ? spread_columns(s.seconds, 4) : std::string(",,,"));
-        for (const std::size_t k : own_counters(r))
+        for (const std::size_t k : own_counters(r.counters))
           out += "," + (shown(r.counters[k]) ? spread_columns(s.counters[k], 1) : std::string(",,,"));
         for (const double share : s.choice) out += shown(kChoiceMeasure) ? format(",%.4f", share) : ",";
         for (const double share : s.arrival) out += shown(kArrivalMeasure) ? format(",%.4f", share) : ",";

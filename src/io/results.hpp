@@ -18,6 +18,12 @@ namespace srse {
 
 /// The CSV header line (without newline).
 extern const char* const kResultsCsvHeader;
+/// The whole header of an experiment's CSV (without newline): kResultsCsvHeader, then four
+/// summary columns of each of the world's `counters` (ExperimentResult::counters) but errors and
+/// time_ms, which have theirs; on a world with routes a choice_ROUTE and an arrival_ROUTE column
+/// per route; one per variant; and with --knowledge, knowledge_mean.
+std::string results_csv_header(const std::vector<std::string>& counters, const std::vector<std::string>& routes,
+                               const std::vector<std::string>& variants, bool knowledge);
 std::string results_csv(const ExperimentResult& result);
 /// One row per agent, group, animat and trial (srse experiment --per-animat, srse-experiment(1)):
 /// agent, group, animat (from 0), trial, steps, reached (0 or 1), each of the world's counters

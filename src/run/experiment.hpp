@@ -40,8 +40,8 @@ AgentKind parse_agent(const std::string& name);
 /// Settings KEY=VALUE laid over others by key (a group's or a phase's, srse-protocol(5)).
 using Settings = std::vector<std::pair<std::string, std::string>>;
 
-/// `under` with `over` laid on it by key: a key of `over` replaces the value of the same key in
-/// place, a new key is appended (so the order of first mention is kept).
+/// `under` with `over` laid on it by key: a key of both takes `over`'s value in `under`'s
+/// place, a key of `over` alone is added after (srse-protocol(5), PRECEDENCE).
 Settings layered(Settings under, const Settings& over);
 
 /// One phase of a group, as a protocol states it: trials first..last and what it changes over
@@ -67,6 +67,12 @@ struct Group {
   /// The group's value of each of the experiment's variants (ExperimentConfig::variants), in
   /// their order; empty without variants.
   std::vector<std::string> variant;
+  /// Its number of animats; 0: the experiment's (ExperimentConfig::animats).
+  std::uint32_t animats = 0;
+  /// Whose clones its animats are (srse-protocol(5), CLONES): 0, the experiment's animats,
+  /// animat i seeded mix_seed(seed, i) as in every group that says 0; k > 0, a set of its own
+  /// (and of the groups that are its clones), animat i seeded mix_seed(mix_seed(seed, i), k).
+  std::uint32_t seeds = 0;
   /// The name shown in tables and plots: "group 1", or "group 1 (block A)" with a variant.
   std::string shown_name(const std::vector<std::string>& variants) const;
 };
@@ -94,7 +100,11 @@ struct ExperimentConfig {
   /// The names of the experiment's variants (a protocol's vary.NAME, srse-protocol(5)): each
   /// group runs once per value, and the CSV has a column of each after the others.
   std::vector<std::string> variants;
-  QParams q;                   ///< Q-learning and Dyna-Q parameters
+  QParams q;
+  /// Group g's number of animats (its own, else `animats`).
+  std::uint32_t animats_of(std::size_t g) const { return groups[g].animats != 0 ? groups[g].animats : animats; }
+  /// The seed of animat `animat` of group g (Group::seeds).
+  std::uint64_t animat_seed(std::size_t g, std::uint64_t animat) const;                   ///< Q-learning and Dyna-Q parameters
 };
 
 /// The counter an experiment summarises besides steps (World::counters()).
@@ -204,9 +214,15 @@ ExperimentResult run_experiment(const ExperimentConfig& config,
 
 /// What run_experiment checks of the world before any animat runs, alone: the world file
 /// opened with its plugin, a world made with the parameters and reset, and the counters the
-/// experiment needs (tolman-honzik: errors). Returns the world source (its hash and plugin).
-/// Throws as run_experiment would (srse sweep checks every point with it before any runs).
-std::shared_ptr<const WorldSource> check_experiment_world(const ExperimentConfig& config);
+/// experiment needs (tolman-honzik: errors). Returns the world source (its hash and plugin) and
+/// the counters and routes the runs will record (ExperimentResult::counters, ::routes), which
+/// give the CSV's columns. Throws as run_experiment would (srse sweep checks every point with it
+/// before any runs).
+struct CheckedWorld {
+  std::shared_ptr<const WorldSource> source;
+  std::vector<std::string> counters, routes;
+};
+CheckedWorld check_experiment_world(const ExperimentConfig& config);
 
 /// The groups of paper §3.2: 1 rewarded every trial, 2 from `reward_trial` on, 3 never (the
 /// shipped experiments/latent-learning.protocol states the same).
