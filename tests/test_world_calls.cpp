@@ -1,11 +1,13 @@
 // tests/test_world_calls.cpp — the host's checks of geometry() and poses() (ABI 5,
 // run/world_calls.hpp): each rule of the contract refused by itself with its one-line reason,
-// and the metric test plugin's poses read through them as srse run --trajectory reads them.
+// and the metric test plugin's poses read through them as srse run --trajectory reads them;
+// render(), save() and load() through the same checks.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,8 @@ class Scripted final : public World {
   Geometry geometry_;
   std::vector<Pose> poses_;
   bool throws = false;
+  enum class Render { kFine, kThrows, kTwoRobots, kNewCanvas } render_ = Render::kFine;
+  bool load_throws_int = false;
 
   Scripted() {
     info_.name = "scripted";
@@ -37,9 +41,17 @@ class Scripted final : public World {
   bool done() const override { return false; }
   void counters(std::vector<std::pair<std::string, std::uint64_t>>& c) const override { c.clear(); }
   std::vector<std::uint8_t> save() const override { return {}; }
-  void load(const std::vector<std::uint8_t>&) override {}
+  void load(const std::vector<std::uint8_t>& b) override {
+    if (load_throws_int) throw 7;
+    if (!b.empty()) throw WorldError("not a state of this world");
+  }
   std::uint64_t state_hash() const override { return 0; }
-  void render(Canvas&, const Overlay&) const override {}
+  void render(Canvas& c, const Overlay&) const override {
+    if (render_ == Render::kThrows) throw std::out_of_range("vector::at");
+    if (render_ == Render::kNewCanvas) c = Canvas(c.width() + 1, c.height());
+    c.put(0, 0, '@', CellStyle::kRobot);
+    if (render_ == Render::kTwoRobots) c.put(2, 0, '@', CellStyle::kRobot);
+  }
   void geometry(Geometry& g) const override {
     if (throws) throw WorldError("no map today");
     g = geometry_;
@@ -128,6 +140,35 @@ TEST_CASE("WorldCalls: geometry() and poses() through the checks, one line namin
   last.reset();  // a new trial: t starts again
   calls.poses(got, g, last, 4);
   CHECK(*last == 0.4);
+}
+
+TEST_CASE("WorldCalls: render() and load() through the checks, one line naming the plugin and step") {
+  Scripted w;
+  WorldCalls calls(w);
+  Canvas c(8, 2);
+  calls.render(c, {}, 4);
+  CHECK(c.at(0, 0).style == CellStyle::kRobot);
+  Canvas tiny(0, 0);
+  calls.render(tiny, {}, 4);  // a canvas too small for the robot: none drawn is no fault
+  w.render_ = Scripted::Render::kThrows;
+  CHECK_THROWS_MATCHES(calls.render(c, {}, 5), PluginError,
+                       Catch::Matchers::Message("plugin scripted: agent step 5: render(): vector::at"));
+  w.render_ = Scripted::Render::kTwoRobots;
+  CHECK_THROWS_MATCHES(calls.render(c, {}, 6), PluginError,
+                       Catch::Matchers::Message("plugin scripted: agent step 6: render() drew 2 cells in the style "
+                                                "CellStyle::kRobot (a world draws the robot once)"));
+  w.render_ = Scripted::Render::kNewCanvas;
+  CHECK_THROWS_MATCHES(calls.render(c, {}, 7), PluginError,
+                       Catch::Matchers::Message("plugin scripted: agent step 7: render() replaced the canvas of 8 x 2 "
+                                                "with one of 9 x 2 (a world draws into the canvas it is given)"));
+  // load(): the world's refusal of the bytes stays a WorldError (the caller names the file); any
+  // other throw is the plugin's fault.
+  calls.load({}, 8);
+  CHECK_THROWS_MATCHES(calls.load({1}, 8), WorldError, Catch::Matchers::Message("not a state of this world"));
+  w.load_throws_int = true;
+  CHECK_THROWS_MATCHES(calls.load({}, 9), PluginError,
+                       Catch::Matchers::Message("plugin scripted: agent step 9: load(): threw an unknown exception"));
+  CHECK(calls.save(9).empty());
 }
 
 TEST_CASE("WorldCalls: the metric test plugin's poses, one per tick, through the checks") {

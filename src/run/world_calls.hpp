@@ -4,7 +4,8 @@
 // contract (a token or response out of range, unsorted or repeated; no response available while
 // the trial is not over), reach the user as one PluginError naming the plugin, the
 // agent's step and the call: "plugin NAME: agent step N: act(): why". Both the SRS/E animat and
-// the Q-learning baselines go through here, so every agent sees the same checks. The contract
+// the Q-learning baselines go through here, so every agent sees the same checks, and so does the
+// viewer's render(); the message is the host's own, so it outlives the plugin's library. The contract
 // of geometry() and poses() (ABI 5) is stated once, in geometry_problem() and pose_problem(),
 // which `srse check-plugin` uses too.
 #pragma once
@@ -155,6 +156,41 @@ class WorldCalls {
         throw error(step, "poses(): " + why);
       last_t = p.t;
     }
+  }
+  /// render() into `canvas`, then the contract: the canvas keeps the size it was given (the
+  /// viewer reads it by its own sizes) and at most one cell has the style CellStyle::kRobot (one
+  /// where the whole drawing fits; a canvas too small may show none).
+  void render(Canvas& canvas, const Overlay& overlay, std::uint64_t step) const {
+    const int width = canvas.width(), height = canvas.height();
+    call("render()", step, [&] { world_.render(canvas, overlay); });
+    if (canvas.width() != width || canvas.height() != height)
+      throw error(step, "render() replaced the canvas of " + std::to_string(width) + " x " +
+                            std::to_string(height) + " with one of " + std::to_string(canvas.width()) +
+                            " x " + std::to_string(canvas.height()) + " (a world draws into the canvas it is given)");
+    int robots = 0;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) robots += canvas.at(x, y).style == CellStyle::kRobot;
+    if (robots > 1)
+      throw error(step, "render() drew " + std::to_string(robots) +
+                            " cells in the style CellStyle::kRobot (a world draws the robot once)");
+  }
+  /// save(): the world's state as bytes.
+  std::vector<std::uint8_t> save(std::uint64_t step) const {
+    return call("save()", step, [&] { return world_.save(); });
+  }
+  /// load(): a WorldError (the world refuses the bytes, which the caller reports as a bad file)
+  /// passes through as it is; anything else the plugin throws is its fault, reported as the
+  /// other calls'.
+  void load(const std::vector<std::uint8_t>& bytes, std::uint64_t step) {
+    std::optional<WorldError> refused;
+    call("load()", step, [&] {
+      try {
+        world_.load(bytes);
+      } catch (const WorldError& e) {
+        refused.emplace(e);
+      }
+    });
+    if (refused) throw *refused;
   }
   /// Whether the world offers its true state (srse::TrueState, capability srse.true-state/1).
   bool has_true_state() const { return truth() != nullptr; }
