@@ -84,7 +84,7 @@ TrialSpec warm_up(Animat& animat, int phase) {
 }
 
 void run_steps(benchmark::State& state, const WorldCase& w, int phase, Params params) {
-  Animat animat(WorldSource::open(world_path(w))->create(kSeed), params, kSeed);
+  Animat animat(WorldSource::open(world_path(w)), {}, params, kSeed);
   const TrialSpec spec = warm_up(animat, phase);
   const Agent& agent = animat.agent();
   const std::uint64_t diff0 = agent.differentiated_count(), disc0 = agent.discarded_count(),

@@ -72,7 +72,7 @@ BENCHMARK(BM_RobotResponse_Noise);
 void BM_RobotAnimatStep(benchmark::State& state) {
   Params unmanaged;  // the model without hypothesis management, as these figures have always been
   unmanaged.differentiation = false;
-  Animat animat(robot(), unmanaged, 1);
+  Animat animat(WorldSource::open(latent_maze(), "ir-robot"), {}, unmanaged, 1);
   TrialSpec spec;
   spec.max_steps = 5000;
   std::uint64_t ticks = 0;

@@ -125,7 +125,7 @@ Params unmanaged() {
 }
 
 void BM_SrseStep_Exploring(benchmark::State& state) {
-  Animat animat(WorldSource::open(latent_maze())->create(kSeed), unmanaged(), kSeed);
+  Animat animat(WorldSource::open(latent_maze()), {}, unmanaged(), kSeed);
   TrialSpec spec;
   spec.max_steps = 5000;
   run_animat_steps(state, animat, spec);
@@ -135,7 +135,7 @@ BENCHMARK(BM_SrseStep_Exploring);
 void BM_SrseStep_Valenced(benchmark::State& state) {
   // The latent-learning protocol: 10 exploratory trials (not timed) teach the maze, then every
   // trial is rewarded and mostly valenced.
-  Animat animat(WorldSource::open(latent_maze())->create(kSeed), unmanaged(), kSeed);
+  Animat animat(WorldSource::open(latent_maze()), {}, unmanaged(), kSeed);
   TrialSpec spec;
   spec.max_steps = 5000;
   for (int t = 0; t < 10; ++t) animat.run_trial(spec);

@@ -283,7 +283,10 @@ void plot(const std::filesystem::path& csv, const std::filesystem::path& png,
 }
 
 int run(const Options& o) {
-  std::shared_ptr<World> world;
+  Params params;
+  params.differentiation = o.differentiation;
+  params.max_hypotheses = o.max_hypotheses;
+  std::unique_ptr<Animat> made;
   std::string what;
   if (o.world.empty()) {
     // A private directory for the world file, removed once the world has read it.
@@ -292,17 +295,14 @@ int run(const Options& o) {
     const std::filesystem::path dir = dir_template;
     const std::filesystem::path world_file = dir / "soak.maze";
     write_file(world_file, maze_text(o.size, o.seed));
-    world = WorldSource::open(world_file)->create(o.seed);
+    made = std::make_unique<Animat>(WorldSource::open(world_file), WorldParams{}, params, o.seed);
     std::filesystem::remove_all(dir);
     what = std::to_string(o.size) + "x" + std::to_string(o.size) + " maze";
   } else {
-    world = WorldSource::open(o.world)->create(o.seed);
+    made = std::make_unique<Animat>(WorldSource::open(o.world), WorldParams{}, params, o.seed);
     what = std::filesystem::path(o.world).filename().string();
   }
-  Params params;
-  params.differentiation = o.differentiation;
-  params.max_hypotheses = o.max_hypotheses;
-  Animat animat(std::move(world), params, o.seed);
+  Animat& animat = *made;
   const Agent& agent = animat.agent();
 
   TrialSpec spec;

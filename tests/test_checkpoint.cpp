@@ -10,11 +10,14 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <new>
 
 #include "io/checkpoint.hpp"
 #include "run/animat.hpp"
+#include "run/plugin_loader.hpp"
 #include "srse/rng.hpp"
+#include "srse/types.hpp"
 #include "test_support.hpp"
 
 using namespace srse;
@@ -69,7 +72,7 @@ struct Driver {
   explicit Driver(std::uint64_t seed, const Params& params = Params{},
                   const fs::path& world = test::latent_maze())
       : run(run_config(seed, world)) {
-    animat = std::make_unique<Animat>(WorldSource::open(world)->create(seed, {}), params, seed);
+    animat = std::make_unique<Animat>(WorldSource::open(world), WorldParams{}, params, seed);
   }
   TrialSpec spec_for(std::uint64_t trial) const {
     TrialSpec s;
@@ -341,6 +344,59 @@ TEST_CASE("a future format, another plugin or version, or a changed world: rejec
   FrameHeader replay = h;
   replay.magic = std::string(kReplayMagic);
   CHECK_THAT(rejection(reframed(replay)), Catch::Matchers::StartsWith("magic: this is a replay file"));
+}
+
+namespace {
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::uint64_t text_hash(const std::string& text) {
+  StateHasher h;
+  h.bytes(text.data(), text.size());
+  return h.value();
+}
+
+void write_text(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+}  // namespace
+
+// A world file edited between two runs in one process (the path the same, the bytes not): each
+// animat's checkpoints carry the hash of the bytes its own world was made from, whichever source
+// was opened last at that path, and a restored animat keeps the source it checked.
+TEST_CASE("each animat's checkpoint carries its own world file's hash, not the last opened at its path") {
+  const test::PrivateDir tmp;
+  const fs::path maze = fs::path(tmp.path) / "w.maze";
+  const std::string first = file_text(test::latent_maze());
+  const std::string second = file_text(test::source_dir() / "worlds" / "latent-33-detour.maze");
+  REQUIRE(text_hash(first) != text_hash(second));
+  write_text(maze, first);
+  Animat a(WorldSource::open(maze), {}, Params{}, 1);
+  write_text(maze, second);
+  Animat b(WorldSource::open(maze), {}, Params{}, 1);
+  CHECK(a.source().hash() == text_hash(first));
+  CHECK(header_for(a).world_hash == text_hash(first));
+  CHECK(header_for(b).world_hash == text_hash(second));
+  for (Animat* x : {&a, &b}) x->run_trial(TrialSpec{});
+
+  // a's checkpoint names w.maze, which holds the second maze now: refused; restored from a copy
+  // of the first, the animat's source is the copy, and what it writes keeps the copy's hash when
+  // the copy changes afterwards.
+  RunConfig run = run_config(1, maze);
+  const Checkpoint c = decode_checkpoint(encode_checkpoint(run, a));
+  CHECK(c.header.world_hash == text_hash(first));
+  CHECK_THROWS_WITH(restore_animat(c), Catch::Contains("has changed since the file was written"));
+  const fs::path copy = fs::path(tmp.path) / "copy.maze";
+  write_text(copy, first);
+  const std::unique_ptr<Animat> restored = restore_animat(c, copy);
+  CHECK(restored->source().world_file() == copy);
+  CHECK(restored->state_hash() == a.state_hash());
+  write_text(copy, second);
+  Animat other(WorldSource::open(copy), {}, Params{}, 1);
+  CHECK(header_for(*restored).world_hash == text_hash(first));
+  CHECK(header_for(other).world_hash == text_hash(second));
 }
 
 TEST_CASE("a checkpoint write that fails midway leaves the previous checkpoint intact") {

@@ -22,7 +22,7 @@ using namespace srse;
 namespace {
 
 std::vector<std::uint64_t> hash_sequence(std::uint64_t seed, Params params = {}) {
-  Animat animat(test::open_latent(seed), params, seed);
+  Animat animat(test::latent_source(), {}, params, seed);
   std::vector<std::uint64_t> hashes;
   auto record = [&](const Animat& a, const Decision&) { hashes.push_back(a.state_hash()); };
   for (int trial = 1; trial <= 6; ++trial) {

@@ -288,7 +288,7 @@ struct Run {
   std::size_t partial_steps = 0;
 };
 Run run(std::uint64_t seed, const Params& params) {
-  Animat animat(test::open_latent(seed), params, seed);
+  Animat animat(test::latent_source(), {}, params, seed);
   Run out;
   auto record = [&](const Animat& a, const Decision& d) {
     out.hashes.push_back(a.state_hash());
@@ -345,7 +345,7 @@ TEST_CASE("DPM: a budgeted run checkpointed mid-construction continues exactly")
   std::vector<std::uint64_t> full;
   std::vector<std::size_t> partial_at;  // protocol steps after which the map was partial
   {
-    Animat a(test::open_latent(seed), params, seed);
+    Animat a(test::latent_source(), {}, params, seed);
     while (advance(a)) {
       full.push_back(a.state_hash());
       if (a.agent().dpm().built() && !a.agent().dpm().complete()) partial_at.push_back(full.size());
@@ -359,7 +359,7 @@ TEST_CASE("DPM: a budgeted run checkpointed mid-construction continues exactly")
   config.trials = 4;
   for (std::size_t k : {partial_at.front(), partial_at[partial_at.size() / 2], partial_at.back()}) {
     INFO("k = " << k);
-    Animat a(test::open_latent(seed), params, seed);
+    Animat a(test::latent_source(), {}, params, seed);
     std::vector<std::uint64_t> hashes;
     for (std::size_t i = 0; i < k && advance(a); ++i) hashes.push_back(a.state_hash());
     REQUIRE_FALSE(a.agent().dpm().complete());

@@ -109,7 +109,7 @@ Animat rich_animat() {
   p.trace_length = 8;
   p.chance_rate = ChanceRate::kResponse;
   p.fallback = true;
-  Animat a(WorldSource::open(test::source_dir() / "worlds" / "aliased-corridors.maze")->create(3), p, 3);
+  Animat a(WorldSource::open(test::source_dir() / "worlds" / "aliased-corridors.maze"), {}, p, 3);
   for (int t = 0; t < 12; ++t) a.run_trial(TrialSpec{});
   a.agent().add_behaviour_rule(BehaviourRule{0, 0});
   TrialSpec rewarded;

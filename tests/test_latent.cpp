@@ -19,7 +19,7 @@ TEST_CASE("after unrewarded exploration, the first rewarded trial is near the sh
   constexpr std::uint64_t kNear = 15;  // the 13-step route plus a detour of one step each way
   std::vector<double> explore, goal;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    Animat animat(test::open_latent(seed), Params{}, seed);
+    Animat animat(test::latent_source(), {}, Params{}, seed);
     TrialSpec spec;
     spec.max_steps = 5000;
     for (int t = 0; t < kExploreTrials; ++t) {
@@ -70,7 +70,7 @@ ExploringSteps exploring_steps(const std::string& mask) {
   ExploringSteps count;
   std::vector<std::uint32_t> before, after;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    Animat animat(test::open_latent(seed, {{"mask", mask}}), Params{}, seed);
+    Animat animat(test::latent_source(), {{"mask", mask}}, Params{}, seed);
     for (int t = 0; t < 4; ++t) {
       TrialSpec spec;
       spec.rewarded = t == 3;  // the last trial has a goal: exploring steps between valenced ones

@@ -132,7 +132,6 @@ TEST_CASE("a world file that can be read only once (a pipe) is read once") {
   StateHasher h;
   h.bytes(text.data(), text.size());
   CHECK(source->hash() == h.value());
-  CHECK(world_file_hash(pipe_path) == h.value());
 }
 
 TEST_CASE("the tests, inside the build tree, search the build tree") {

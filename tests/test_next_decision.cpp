@@ -8,6 +8,7 @@
 
 #include "run/animat.hpp"
 #include "run/plugin_loader.hpp"
+#include "run/world_calls.hpp"
 #include "test_support.hpp"
 
 namespace srse {
@@ -26,7 +27,7 @@ void run_twins(const Setup& s, std::array<std::size_t, kModeCount>& seen) {
   Params params;
   params.differentiation = s.differentiation;
   const auto source = WorldSource::open(test::source_dir() / "worlds" / s.world);
-  Animat asked(source->create(5, {}), params, 5), plain(source->create(5, {}), params, 5);
+  Animat asked(source, {}, params, 5), plain(source, {}, params, 5);
   std::vector<ResponseId> available;
   std::uint64_t n = 0;
   for (std::uint64_t trial = 1; trial <= 6; ++trial) {
@@ -41,7 +42,7 @@ void run_twins(const Setup& s, std::array<std::size_t, kModeCount>& seen) {
     while (!asked.trial_over()) {
       const std::optional<ResponseId> command =
           ++n % 7 == 0 ? std::optional<ResponseId>(n % asked.world().info().responses.size()) : std::nullopt;
-      asked.world().legal_responses(available);
+      asked.calls().legal_responses(available, asked.agent().step());
       const Decision next = asked.agent().next_decision(command, available);
       const Decision a = asked.step(command), p = plain.step(command);
       REQUIRE(next.response == a.response);

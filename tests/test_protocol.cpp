@@ -12,6 +12,7 @@
 #include "run/experiment.hpp"
 #include "run/plugin_loader.hpp"
 #include "run/protocol.hpp"
+#include "run/world_calls.hpp"
 #include "srse/rng.hpp"
 #include "test_support.hpp"
 
@@ -148,7 +149,7 @@ model.vlpb = on
 
   const auto source = WorldSource::open(test::latent_maze());
   auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, 3, phases});
-  Animat animat(schedule->make(1), phases[0].params, 3, schedule);
+  Animat animat(schedule, phases[0].params);
   std::size_t hypotheses = 0;
   for (std::uint64_t t = 1; t <= 4; ++t) {
     CAPTURE(t);
@@ -207,15 +208,15 @@ namespace {
 
 // Where the robot is after seven moves north from the start of latent-33-detour.maze: up path 1,
 // through 5,5-4,5 (block A) and 4,5-3,5 (block B). The world is left as it was.
-std::string after_seven_north(World& world) {
-  const std::vector<std::uint8_t> saved = world.save();
-  world.reset(0);
-  for (int i = 0; i < 7; ++i) world.act(0);  // N
+std::string after_seven_north(WorldCalls world, const WorldInfo& info) {
+  const std::vector<std::uint8_t> saved = world.save(0);
+  world.reset(0, 0);
+  for (int i = 0; i < 7; ++i) world.act(0, 0);  // N
   std::vector<std::uint32_t> obs;
-  world.observe(obs);
-  world.load(saved);
+  world.observe(obs, 0);
+  world.load(saved, 0);
   std::string where;
-  for (const std::uint32_t t : obs) where += (where.empty() ? "" : " ") + world.info().tokens[t];
+  for (const std::uint32_t t : obs) where += (where.empty() ? "" : " ") + info.tokens[t];
   return where;
 }
 
@@ -245,7 +246,7 @@ TEST_CASE("protocol: the detour's block is in the world from trial 15 exactly, f
       const std::uint64_t seed = mix_seed(c.seed, i);
       auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, phases});
       // The SRS/E animat's world, trial by trial ...
-      Animat animat(schedule->make(1), phases.front().params, seed, schedule);
+      Animat animat(schedule, phases.front().params);
       // ... and the baselines' (run_q's path through the same schedule).
       std::shared_ptr<World> q_world = schedule->make(1);
       for (std::uint32_t t = 1; t <= c.trials; ++t) {
@@ -254,11 +255,11 @@ TEST_CASE("protocol: the detour's block is in the world from trial 15 exactly, f
         spec.max_steps = 1;
         animat.begin_trial(spec);
         const std::string expected = t >= 15 ? blocked : "loc:3,5";
-        REQUIRE(after_seven_north(animat.world()) == expected);
+        REQUIRE(after_seven_north(animat.calls(), animat.world().info()) == expected);
         animat.step();
         animat.end_trial();
         q_world = schedule->world_for(q_world, t == 1 ? 1 : t - 1, t);
-        REQUIRE(after_seven_north(*q_world) == expected);
+        REQUIRE(after_seven_north(WorldCalls(*q_world), q_world->info()) == expected);
       }
     }
   }

@@ -28,7 +28,7 @@ std::string record(std::uint64_t seed, std::uint64_t trials, std::uint64_t goal_
   run.trials = trials;
   run.goal = "end";
   run.goal_from_trial = goal_from;
-  Animat animat(test::open_latent(seed), Params{}, seed);
+  Animat animat(test::latent_source(), {}, Params{}, seed);
   ReplayRecorder rec = file.empty() ? ReplayRecorder(run, animat, seek_budget)
                                      : ReplayRecorder(run, animat, file, seek_budget);
   for (std::uint64_t t = 1; t <= trials; ++t) {
@@ -277,7 +277,7 @@ TEST_CASE("a recording streamed to a file is the image recorded in memory, byte 
     RunConfig run;
     run.world_file = test::latent_maze().string();
     run.plugin = "grid-maze";
-    Animat animat(test::open_latent(1), Params{}, 1);
+    Animat animat(test::latent_source(), {}, Params{}, 1);
     const std::string before = read_file(file);
     ReplayRecorder rec(run, animat, file);
     ReplayEvent begin;

@@ -57,9 +57,7 @@ struct PrivateDir {
   PrivateDir& operator=(const PrivateDir&) = delete;
 };
 
-inline std::shared_ptr<World> open_latent(
-    std::uint64_t seed = 1, std::vector<std::pair<std::string, std::string>> params = {}) {
-  return WorldSource::open(latent_maze())->create(seed, std::move(params));
-}
+/// worlds/latent-33.maze, opened: what a test's animat is made from.
+inline std::shared_ptr<const WorldSource> latent_source() { return WorldSource::open(latent_maze()); }
 
 }  // namespace srse::test

@@ -145,7 +145,7 @@ TEST_CASE("viewing a run never changes it: drawn after every event, it goes as a
   }
   CHECK(valenced > 0);
   // ... and as the trial protocol runs it without a viewer at all.
-  Animat animat(test::open_latent(6), Params{}, 6);
+  Animat animat(test::latent_source(), {}, Params{}, 6);
   for (std::uint64_t t = 1; t <= run.trials; ++t) animat.run_trial(trial_spec(run, t));
   CHECK(animat.state_hash() == viewed->animat().state_hash());
 }

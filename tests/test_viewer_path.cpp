@@ -110,7 +110,7 @@ TEST_CASE("the drawn path follows the agent where equal-cost arcs tie (latent-33
   std::size_t valenced = 0, tied = 0;
   for (std::uint64_t seed : {4, 7, 9}) {
     const RunConfig run = latent_run(seed);
-    Animat animat(test::open_latent(seed), Params{}, seed);
+    Animat animat(test::latent_source(), {}, Params{}, seed);
     TrialSpec explore;
     explore.max_steps = run.max_steps;
     for (std::uint64_t t = 1; t < run.goal_from_trial; ++t) animat.run_trial(explore);

@@ -75,12 +75,11 @@ struct RunCommand final : Command {
       if (loop_.plot) check_plotter();
     }
     files.check();
-    auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
-    if (!loop_.trajectory_path.empty()) check_trajectory(*world, run.world_file);
-    const auto& info = world->info();
+    Animat animat(WorldSource::open(run.world_file, run.plugin), run.world_params, params_, run.seed);
+    if (!loop_.trajectory_path.empty()) check_trajectory(animat, run.world_file);
+    const auto& info = animat.world().info();
     check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)
-    Animat animat(world, params_, run.seed);
     if (!loop_.quiet) {
       std::printf("# srse run %s (%s %s), seed %llu, %llu trials%s\n", info.world_name.c_str(),
                   info.name.c_str(), info.version.c_str(), static_cast<unsigned long long>(run.seed),

@@ -103,7 +103,7 @@ class EventSink {
 class TrajectoryRecorder {
  public:
   TrajectoryRecorder(Animat& animat, const RunLoopOptions& o)
-      : calls_(animat.world()), geometry_(calls_.geometry(animat.agent().step())),
+      : calls_(animat.calls()), geometry_(calls_.geometry(animat.agent().step())),
         trajectory_(geometry_, "srse run " + animat.world().info().world_name + ", seed " +
                                    std::to_string(o.run.seed) + ": the robot's path") {}
   /// After a trial's reset() (`step` 0) or its step-th act().
@@ -131,8 +131,8 @@ class TrajectoryRecorder {
 
 }  // namespace
 
-void check_trajectory(World& world, const std::string& world_file) {
-  if (!is_metric(WorldCalls(world).geometry(0)))
+void check_trajectory(const Animat& animat, const std::string& world_file) {
+  if (!is_metric(animat.calls().geometry(animat.agent().step())))
     throw std::runtime_error("--trajectory: " + world_file + ": the world has no metric geometry");
 }
 

@@ -32,7 +32,7 @@ void print_trial_line(const TrialResult& r, bool management);
 /// trajectory if asked (its world must have metric geometry: check_trajectory()). Returns 0.
 /// Throws std::runtime_error "--trajectory: WORLD-FILE: the world has no metric geometry" for a
 /// world whose geometry() has no extent (checked through WorldCalls before a run starts).
-void check_trajectory(World& world, const std::string& world_file);
+void check_trajectory(const Animat& animat, const std::string& world_file);
 
 int run_loop(Animat& animat, const RunLoopOptions& options);
 

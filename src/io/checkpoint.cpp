@@ -9,17 +9,17 @@
 
 namespace srse {
 
-FrameHeader header_for(const RunConfig& run, const Animat& animat) {
+FrameHeader header_for(const Animat& animat) {
   FrameHeader h;
   h.srse_version = kVersion;
   h.plugin_name = animat.world().info().name;
   h.plugin_version = animat.world().info().version;
-  h.world_hash = world_file_hash(run.world_file);
+  h.world_hash = animat.source().hash();
   return h;
 }
 
 std::string encode_checkpoint(const RunConfig& run, const Animat& animat) {
-  FrameHeader h = header_for(run, animat);
+  FrameHeader h = header_for(animat);
   h.magic = std::string(kCheckpointMagic);
   const CheckpointPayloadView p{run, animat.snapshot()};
   return encode_frame(h, payload::encode(p));
@@ -70,15 +70,16 @@ std::unique_ptr<Animat> restore_animat(const Checkpoint& c, const std::filesyste
     throw FormatError("world: " + world_file.string() +
                       " has changed since the file was written (its hash differs" +
                       (world_override.empty() ? "; give --world FILE for the original)" : ")"));
-  auto world = source->create(c.run.seed, c.run.world_params);
-  if (world->info().name != c.header.plugin_name)
-    throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " +
-                      world->info().name);
-  if (const std::string why = check_run_goal(c.run, world->info().tokens, world->info().world_name); !why.empty())
-    throw FormatError("payload: run settings: " + why);
   std::unique_ptr<Animat> animat;
   try {
-    animat = std::make_unique<Animat>(world, c.animat.agent.params(), c.animat.seed);
+    // The animat keeps the source the header was checked against: its world, and every
+    // checkpoint or replay it writes, are of these bytes.
+    animat = std::make_unique<Animat>(source, c.run.world_params, c.animat.agent.params(), c.run.seed);
+    const WorldInfo& info = animat->world().info();
+    if (info.name != c.header.plugin_name)
+      throw FormatError("plugin: the file was written by " + c.header.plugin_name + ", not " + info.name);
+    if (const std::string why = check_run_goal(c.run, info.tokens, info.world_name); !why.empty())
+      throw FormatError("payload: run settings: " + why);
     animat->restore(c.animat);
   } catch (const std::invalid_argument& e) {
     throw FormatError(std::string("payload: ") + e.what());

@@ -35,12 +35,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& path);
 void write_checkpoint(const std::filesystem::path& path, std::string_view image);
 
 /// Opens the checkpoint's world with its plugin, checks plugin name, version and world hash
-/// against the header (FormatError "plugin: ..." / "world: ..."), and restores the animat.
+/// against the header (FormatError "plugin: ..." / "world: ..."), and restores the animat, which
+/// keeps the WorldSource opened here.
 std::unique_ptr<Animat> restore_animat(const Checkpoint& checkpoint,
                                        const std::filesystem::path& world_override = {});
 
-/// The frame header fields for `animat` in `run` (payload length and checksum left 0).
-FrameHeader header_for(const RunConfig& run, const Animat& animat);
+/// The frame header fields for `animat` (payload length and checksum left 0): its world's
+/// plugin name and version, and its source's world file hash.
+FrameHeader header_for(const Animat& animat);
 
 namespace payload {
 /// Cereal (de)serialisation of a payload value with capped counts; used by replays too.

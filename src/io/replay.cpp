@@ -410,7 +410,7 @@ struct ReplayRecorder::File {
 };
 
 ReplayRecorder::ReplayRecorder(RunConfig run, const Animat& animat, std::uint64_t seek_budget) {
-  header_ = header_for(run, animat);
+  header_ = header_for(animat);
   header_.magic = std::string(kReplayMagic);
   initial_bytes_ = payload::encode(animat.snapshot());
   if (seek_budget == 0) seek_budget = kSeekBytesPerEvent;

@@ -58,12 +58,28 @@ std::string TrialResult::mode_summary() const {
   return used == 1 ? only : "mixed";
 }
 
-Animat::Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed,
-               std::shared_ptr<const PhasedWorlds> phases)
-    : world_(std::move(world)),
-      phases_(std::move(phases)),
+Animat::Animat(std::shared_ptr<const WorldSource> source, WorldParams world_params, Params params,
+               std::uint64_t seed)
+    : source_(std::move(source)),
+      world_params_(std::move(world_params)),
+      world_(source_->create(seed, world_params_)),
       agent_(std::move(params), response_costs(world_->info()), seed),
       seed_(seed) {
+  intern_world_tokens();
+}
+
+Animat::Animat(std::shared_ptr<const PhasedWorlds> phases, Params params)
+    : source_(phases->source),
+      phases_(std::move(phases)),
+      world_(phases_->make(1)),
+      agent_(std::move(params), response_costs(world_->info()), phases_->seed),
+      seed_(phases_->seed) {
+  intern_world_tokens();
+}
+
+WorldCalls Animat::calls() const { return WorldCalls(*world_); }
+
+void Animat::intern_world_tokens() {
   // Every world token is interned up front, in the world's order, so the step loop maps tokens
   // by index and never touches strings. Interning is not seeing: novelty is still first sight.
   const auto& names = world_->info().tokens;
@@ -93,7 +109,7 @@ SignId Animat::goal_sign(const std::string& text) {
 }
 
 void Animat::observe_and_perceive() {
-  WorldCalls(*world_).observe(world_tokens_, agent_.step());
+  calls().observe(world_tokens_, agent_.step());
   tokens_.clear();
   for (std::uint32_t w : world_tokens_) tokens_.push_back(agent_token_of_[w]);
   agent_.perceive(tokens_);
@@ -122,7 +138,7 @@ void Animat::begin_trial(const TrialSpec& spec) {
   current_.management_base = {agent_.differentiated_count(), agent_.discarded_count(),
                               agent_.evicted_count()};
   in_trial_ = true;
-  WorldCalls(*world_).reset(mix_seed(seed_, current_.trial), agent_.step());
+  calls().reset(mix_seed(seed_, current_.trial), agent_.step());
   agent_.start_trial();
   protocol_goal_ = kNone;
   if (spec.rewarded) {
@@ -133,7 +149,7 @@ void Animat::begin_trial(const TrialSpec& spec) {
 }
 
 bool Animat::trial_over() const {
-  return WorldCalls(*world_).done(agent_.step()) || current_.steps >= spec_.max_steps;
+  return calls().done(agent_.step()) || current_.steps >= spec_.max_steps;
 }
 
 Decision Animat::step(std::optional<ResponseId> operator_command) {
@@ -154,7 +170,7 @@ TrialResult Animat::end_trial() {
   protocol_goal_ = kNone;
   in_trial_ = false;
   ++trials_done_;
-  current_.reached_end = world_->done();
+  current_.reached_end = calls().done(agent_.step());
   current_.hypotheses = agent_.hypotheses().size();
   current_.signs = agent_.signs().size();
   if (agent_.params().keeps_statistics()) {
@@ -180,11 +196,11 @@ TrialResult Animat::run_trial(const TrialSpec& spec,
 }
 
 AnimatView Animat::snapshot() const {
-  return AnimatView{agent_, world_->save(), seed_, trials_done_, in_trial_, spec_, protocol_goal_, current_};
+  return AnimatView{agent_, calls().save(agent_.step()), seed_, trials_done_, in_trial_, spec_, protocol_goal_, current_};
 }
 
 AnimatState Animat::copy_state() const {
-  return AnimatState{agent_, world_->save(), seed_, trials_done_, in_trial_, spec_, protocol_goal_, current_};
+  return AnimatState{agent_, calls().save(agent_.step()), seed_, trials_done_, in_trial_, spec_, protocol_goal_, current_};
 }
 
 void Animat::restore(const AnimatState& s) {
@@ -204,7 +220,7 @@ void Animat::restore(const AnimatState& s) {
     throw std::invalid_argument("protocol goal out of range");
   const std::uint64_t trial = world_trial(s);
   std::shared_ptr<World> world = world_for(trial);
-  world->load(s.world);  // throws, unchanged, on bad bytes: the last step that can fail
+  WorldCalls(*world).load(s.world, agent.step());  // throws, unchanged, on bad bytes: the last step that can fail
   world_ = std::move(world);
   world_trial_ = trial;
   agent_ = std::move(agent);

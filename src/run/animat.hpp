@@ -130,12 +130,18 @@ inline std::uint64_t world_trial(const AnimatState& s) {
 /// world's), or "".
 std::string world_change_problem(const WorldInfo& current, const WorldInfo& next);
 
+class WorldCalls;
+
 class Animat {
  public:
-  /// `world` is the world of trial 1 (or, before restore(), of the state's world_trial()).
-  /// With `phases`, the animat follows their schedule (see the top).
-  Animat(std::shared_ptr<World> world, Params params, std::uint64_t seed,
-         std::shared_ptr<const PhasedWorlds> phases = {});
+  /// An animat whose world is made from `source` with `world_params` and `seed` (the run's
+  /// seed, which the agent gets too); the animat keeps the three (srse-files(5): a checkpoint's
+  /// world hash is its source's).
+  Animat(std::shared_ptr<const WorldSource> source, WorldParams world_params, Params params,
+         std::uint64_t seed);
+  /// An animat that follows the schedule `phases` (see the top): its source and seed are the
+  /// schedule's, its world that of trial 1 (or, before restore(), of the state's world_trial()).
+  Animat(std::shared_ptr<const PhasedWorlds> phases, Params params);
 
   /// Starts trial `trials_done()+1`: enters its phase (see the top), resets world and agent,
   /// asserts the goal if rewarded and perceives the first observation.
@@ -157,12 +163,18 @@ class Animat {
 
   Agent& agent() { return agent_; }
   const Agent& agent() const { return agent_; }
-  World& world() { return *world_; }
+  /// The world it has now, to read its info(); every call into the plugin goes through calls().
   const World& world() const { return *world_; }
+  /// The world's calls, with the host's checks (run/world_calls.hpp).
+  WorldCalls calls() const;
+  /// What its worlds are made from: the world file, its hash and its plugin.
+  const WorldSource& source() const { return *source_; }
   /// The schedule the animat follows, or nullptr.
   const PhasedWorlds* phases() const { return phases_.get(); }
-  /// With phases, the parameters of the world it has now.
-  const WorldParams* world_params() const { return phases_ ? &phases_->world_params(world_trial_) : nullptr; }
+  /// The parameters of the world it has now (with phases, its phase's).
+  const WorldParams& world_params() const {
+    return phases_ ? phases_->world_params(world_trial_) : world_params_;
+  }
   std::uint64_t seed() const { return seed_; }
   std::uint64_t trials_done() const { return trials_done_; }
   bool in_trial() const { return in_trial_; }
@@ -188,6 +200,8 @@ class Animat {
   void restore(const AnimatState& state);
 
  private:
+  /// Interns every world token in the agent, in the world's order (the constructors).
+  void intern_world_tokens();
   void observe_and_perceive();
   /// Before trial `trial` begins: its phase's world and model parameters.
   void enter_phase(std::uint64_t trial);
@@ -195,8 +209,10 @@ class Animat {
   /// a new one, checked against it.
   std::shared_ptr<World> world_for(std::uint64_t trial) const;
 
-  std::shared_ptr<World> world_;
+  std::shared_ptr<const WorldSource> source_;
+  WorldParams world_params_;  // without phases
   std::shared_ptr<const PhasedWorlds> phases_;
+  std::shared_ptr<World> world_;
   std::uint64_t world_trial_ = 1;  // with phases: the trial whose phase's parameters world_ has
   Agent agent_;
   std::uint64_t seed_;

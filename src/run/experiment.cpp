@@ -224,10 +224,9 @@ void record_counters(const WorldCalls& calls, std::uint64_t step, Counted counte
   if (!counted.errors && !counted.seconds) (void)calls.counter(kErrorsCounter, step);
 }
 
-AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
-                   std::shared_ptr<const PhasedWorlds> phases, Counted counted) {
+AnimatRun run_srse(const ExperimentConfig& c, std::shared_ptr<const PhasedWorlds> phases, Counted counted) {
   const std::vector<Phase>& schedule = phases->phases;
-  Animat animat(std::move(world), schedule.front().params, phases->seed, phases);
+  Animat animat(phases, schedule.front().params);
   AnimatRun run;
   for (std::uint32_t t = 1; t <= c.trials; ++t) {
     const TrialPlan plan = trial_plan(schedule, t);
@@ -238,13 +237,13 @@ AnimatRun run_srse(std::shared_ptr<World> world, const ExperimentConfig& c,
     RouteTrack routes;
     const TrialResult r = counted.routes
         ? animat.run_trial(spec, [&](const Animat&, const Decision&) {
-            routes.at(WorldCalls(animat.world()), animat.agent().step());
+            routes.at(animat.calls(), animat.agent().step());
           })
         : animat.run_trial(spec);
     if (counted.routes) routes.record(run);
     run.steps.push_back(r.steps);
     run.reached.push_back(r.reached_end);
-    record_counters(WorldCalls(animat.world()), animat.agent().step(), counted, run);
+    record_counters(animat.calls(), animat.agent().step(), counted, run);
     run.hashes.push_back(animat.state_hash());
   }
   return run;
@@ -350,11 +349,10 @@ AnimatRun run_animat(const ExperimentConfig& c, const std::shared_ptr<const Worl
                      std::size_t agent, const std::vector<Phase>& schedule, std::uint64_t seed,
                      Counted counted) {
   auto phases = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, schedule});
-  auto world = phases->make(1);
   switch (c.agents[agent]) {
-    case AgentKind::kSrse: return run_srse(world, c, phases, counted);
-    case AgentKind::kQ: return run_q(world, c, *phases, false, counted);
-    case AgentKind::kDynaQ: return run_q(world, c, *phases, true, counted);
+    case AgentKind::kSrse: return run_srse(c, phases, counted);
+    case AgentKind::kQ: return run_q(phases->make(1), c, *phases, false, counted);
+    case AgentKind::kDynaQ: return run_q(phases->make(1), c, *phases, true, counted);
   }
   return {};
 }

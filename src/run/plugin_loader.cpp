@@ -6,7 +6,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <mutex>
 
 #include <dlfcn.h>
 #include <elf.h>
@@ -378,9 +377,6 @@ std::uint64_t hash_bytes(std::string_view bytes) {
   return h.value();
 }
 
-std::mutex g_hash_mutex;
-std::map<std::string, std::uint64_t> g_world_hash;  // path as given → hash of the bytes read
-
 // The whole file, read once through one descriptor (a pipe can be read only once).
 std::string read_world_bytes(const fs::path& path, bool& regular) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -431,10 +427,6 @@ std::shared_ptr<const WorldSource> WorldSource::open(const fs::path& world_file,
   bool regular = true;
   const std::string bytes = read_world_bytes(world_file, regular);
   s->hash_ = hash_bytes(bytes);
-  {
-    std::lock_guard<std::mutex> lock(g_hash_mutex);
-    g_world_hash[world_file.string()] = s->hash_;
-  }
   fs::path plugin_file;
   if (plugin.empty()) plugin_file = find_plugin_by_name(plugin_for_world_text(bytes, world_file), "");
   else if (from == PluginFrom::kCommandLine) plugin_file = find_plugin(plugin);
@@ -473,19 +465,6 @@ std::shared_ptr<World> WorldSource::create(
     for (auto at = msg.find(plugin_path_); at != std::string::npos; at = msg.find(plugin_path_))
       msg.replace(at, plugin_path_.size(), world_file_.string());
     throw PluginError(msg);
-  }
-}
-
-std::uint64_t world_file_hash(const fs::path& path) {
-  {
-    std::lock_guard<std::mutex> lock(g_hash_mutex);
-    if (auto it = g_world_hash.find(path.string()); it != g_world_hash.end()) return it->second;
-  }
-  bool regular = true;
-  try {
-    return hash_bytes(read_world_bytes(path, regular));
-  } catch (const PluginError& e) {
-    throw PluginError("world file " + std::string(e.what()));
   }
 }
 

@@ -123,8 +123,9 @@ std::string plugin_for_world_file(const std::filesystem::path& world_file);
 
 /// A world file read once: the one way the host opens a world from a file, a plugin, a seed and
 /// parameters (`srse run`, `view`, `experiment`, and every checkpoint and replay loaded):
-/// `WorldSource::open(file, plugin, from)->create(seed, params)`. Its bytes are hashed
-/// (checkpoints and replays carry the hash), its plugin is chosen from them, and the plugin is
+/// `WorldSource::open(file, plugin, from)->create(seed, params)`. Its bytes are hashed (an
+/// Animat keeps the source its world is made from, and the checkpoints and replays it writes
+/// carry that source's hash), its plugin is chosen from them, and the plugin is
 /// given the file itself — or, for a pipe or another file that cannot be read twice
 /// (`/dev/stdin`), a private in-memory copy of the bytes read. Worlds can be created from it on
 /// several threads at once (`srse experiment` makes every animat's world from one source).
@@ -154,10 +155,6 @@ class WorldSource {
   std::uint64_t hash_ = 0;
   std::shared_ptr<Plugin> plugin_;
 };
-
-/// The hash of the world file at `path` as this process read it when it opened the world (the
-/// bytes the world was made from), or, for a file not opened as a world, of its bytes now.
-std::uint64_t world_file_hash(const std::filesystem::path& path);
 
 /// The host's rules on a new world's info() that the interface cannot express: token names are
 /// unique (the animat interns tokens by name, so two world tokens of one name would be merged).

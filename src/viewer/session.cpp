@@ -34,10 +34,10 @@ std::string step_of(std::uint64_t perceptions) {
 
 std::unique_ptr<Session> Session::live(const RunConfig& run, const Params& params) {
   auto s = std::unique_ptr<Session>(new Session());
-  auto world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
-  s->animat_ = std::make_unique<Animat>(world, params, run.seed);
+  s->animat_ = std::make_unique<Animat>(WorldSource::open(run.world_file, run.plugin), run.world_params,
+                                        params, run.seed);
   s->data_.run = run;
-  s->data_.run.plugin = world->info().name;
+  s->data_.run.plugin = s->animat_->world().info().name;
   s->start_live();
   return s;
 }
@@ -227,7 +227,7 @@ std::string Session::trial_ended() const {
   // The world's own counts for the trial (the T-maze's errors, the robot's time and bumps).
   std::vector<std::pair<std::string, std::uint64_t>> counters;
   try {
-    WorldCalls(animat_->world()).counters(counters, a.agent().step());
+    animat_->calls().counters(counters, a.agent().step());
   } catch (const std::exception&) {
     counters.clear();  // the trial's end is said without them
   }
@@ -255,7 +255,7 @@ std::string Session::blocked() const {
 std::vector<ResponseId> Session::available() const {
   std::vector<ResponseId> out;
   if (!animat_->in_trial() || animat_->trial_over()) return out;
-  WorldCalls(animat_->world()).legal_responses(out, animat_->agent().step());
+  animat_->calls().legal_responses(out, animat_->agent().step());
   return out;
 }
 
@@ -415,7 +415,7 @@ void Session::write_replay(const std::filesystem::path& path) {
   // At the newest event the recording ends with a seek point, so that verifying it checks the
   // final state; written from the past, it is checked up to its last seek point.
   if (position_ == size()) close_recording(data_, size(), *animat_);
-  write_file_atomically(path, encode_replay(data_, header_for(data_.run, *animat_), events_.packed(), size()));
+  write_file_atomically(path, encode_replay(data_, header_for(*animat_), events_.packed(), size()));
 }
 
 void Session::write_checkpoint(const std::filesystem::path& path) const {

@@ -237,7 +237,7 @@ TEST_CASE("ir-robot: the IR mask at every cell centre is grid-maze's wall mask")
 
 TEST_CASE("ir-robot: tokens, place on and off, and the end token") {
   // The grid-maze plugin's own token table, loaded as the host loads it.
-  const auto grid = test::open_latent();
+  const auto grid = test::latent_source()->create(1);
   const std::size_t cells = grid->info().tokens.size();
   IrRobotWorld on = latent_robot();  // place on, ir off: the locations and bump
   REQUIRE(on.info().tokens.size() == cells + 1);
