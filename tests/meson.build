@@ -31,7 +31,7 @@ foreach bad : ['no_abi', 'abi_mismatch', 'no_factory', 'throws', 'throws_int', '
                'marker', 'throws_in_act', 'unknown_token', 'mask_out_of_range', 'mask_empty',
                'version_differs', 'counters_twice', 'pose_outside', 'time_backwards',
                'wall_inverted', 'abi_zero', 'abi1_no_version', 'abi1_untold',
-               'true_state']
+               'true_state', 'render_throws']
   bad_plugins += shared_module('bad_' + bad, 'plugins/bad_plugins.cpp',
     cpp_args : ['-DBAD_' + bad.to_upper()],
     name_prefix : '', gnu_symbol_visibility : 'inlineshidden',

@@ -389,6 +389,12 @@ item9() {  # the viewer (its keys, layout and seeks are in tests/test_view.sh): 
   # The viewer numbers steps as the model does (srse-view(1), DESCRIPTION): the act() of agent step 3
   # failed at the viewer's step 2, and one step back is step 1.
   grep -q " step 1 | .* | event 2/3 " "$tmp/screen" || fail "after the failure the viewer cannot step back: $(tail -1 "$tmp/screen")"
+  # render() goes through the host's checks as every other call: a throw is one line naming the
+  # plugin, the agent step and the call (the trial begins, a response is taken and the map is
+  # drawn at agent step 2).
+  printf 'space space\n' >"$tmp/s.keys"
+  expect 1 "srse: plugin bad-corridor: agent step 2: render(): the map is missing" -- \
+    "$srse" view "$tmp/c.world" --plugin "$build/tests/bad_render_throws.so" --keys "$tmp/s.keys"
 }
 
 item10() {  # the documentation agrees with the behaviour

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 
+#include "run/world_calls.hpp"
 #include "viewer/layout.hpp"
 
 namespace srse::viewer {
@@ -617,20 +618,25 @@ std::pair<int, int> drawn_extent(const Canvas& c) {
   return {w, h};
 }
 
+// The animat's world drawn into `canvas` with `overlay`, through WorldCalls' checks.
+void render(const Animat& a, Canvas& canvas, const srse::Overlay& overlay) {
+  a.calls().render(canvas, overlay, a.agent().step());
+}
+
 // The side of the square canvas a world's whole drawing fits in (the drawing of the state at
 // hand: a map does not change its size as the robot moves).
-int canvas_size(const World& world) {
+int canvas_size(const Animat& a) {
   for (int size = kProbeSize;; size *= 2) {
     Canvas probe(size, size);
-    world.render(probe, {});
+    render(a, probe, {});
     const auto [w, h] = drawn_extent(probe);
     if ((w < size && h < size) || size >= kMaxProbeSize) return size;
   }
 }
 
-std::pair<int, int> map_extent(const World& world, int size) {
+std::pair<int, int> map_extent(const Animat& a, int size) {
   Canvas probe(size, size);
-  world.render(probe, {});
+  render(a, probe, {});
   return drawn_extent(probe);
 }
 
@@ -697,7 +703,7 @@ Layout Viewer::layout(int width, int height) const {
   Layout l;
   const int top = 1, bottom = height - 2;  // the last line is the status, one for messages
   const int avail = bottom - top;
-  const auto [map_w, map_h] = map_extent(session_.animat().world(), world_canvas_size());
+  const auto [map_w, map_h] = map_extent(session_.animat(), world_canvas_size());
   // The left column is as narrow as the goals allow, for the tables beside it (at 80x24 the
   // valenced path's five columns just fit), and a wide map gets a viewport.
   // With both hidden, the column is left out and the others take its room.
@@ -734,7 +740,7 @@ Layout Viewer::layout(int width, int height) const {
 }
 
 int Viewer::world_canvas_size() const {
-  if (canvas_size_ == 0) canvas_size_ = canvas_size(session_.animat().world());
+  if (canvas_size_ == 0) canvas_size_ = canvas_size(session_.animat());
   return canvas_size_;
 }
 
@@ -751,7 +757,7 @@ void Viewer::draw_map(Canvas& s, Rect r, const Ahead& ahead) const {
   for (const ValencedArc& link : ahead.path)
     for (TokenId t : agent.signs().items(link.sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
-  a.world().render(full, ov);
+  render(a, full, ov);
   const auto [map_w, map_h] = drawn_extent(full);
   const int iw = r.w - 2, ih = r.h - 2;
   int ox = 0, oy = 0;
@@ -765,7 +771,7 @@ void Viewer::draw_map(Canvas& s, Rect r, const Ahead& ahead) const {
       srse::Overlay w = ov;
       w.view_x = x, w.view_y = y, w.view_w = std::min(iw, map_w), w.view_h = std::min(ih, map_h);
       Canvas c(full.width(), full.height());
-      a.world().render(c, w);
+      render(a, c, w);
       return c;
     };
     const int cx = viewport(map_w, iw, marks.robot.first), cy = viewport(map_h, ih, marks.robot.second);
@@ -819,7 +825,7 @@ std::pair<std::string, std::string> next_text(const Session& session, const Next
     case Next::What::kBeginTrial:
       return {fmt("next: trial %llu begins", static_cast<unsigned long long>(an.trials_done() + 1)), ""};
     case Next::What::kEndTrial:
-      return {"next: the trial ends", an.world().done() ? "the end is reached" : "its step cap is reached"};
+      return {"next: the trial ends", an.calls().done(an.agent().step()) ? "the end is reached" : "its step cap is reached"};
     case Next::What::kGoalEvent:
       return {std::string("next: ") + (n.event.kind == EventKind::kAssertGoal ? "goal " : "goal removed: ") + n.event.sign,
               "as recorded"};

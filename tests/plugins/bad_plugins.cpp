@@ -20,7 +20,7 @@ namespace {
 #if defined(BAD_THROWS_IN_ACT) || defined(BAD_UNKNOWN_TOKEN) || defined(BAD_MASK_OUT_OF_RANGE) || \
     defined(BAD_MASK_EMPTY) || defined(BAD_VERSION_DIFFERS) || defined(BAD_COUNTERS_TWICE) || \
     defined(BAD_POSE_OUTSIDE) || defined(BAD_TIME_BACKWARDS) || defined(BAD_WALL_INVERTED) || \
-    defined(BAD_ABI1_NO_VERSION) || defined(BAD_TRUE_STATE)
+    defined(BAD_ABI1_NO_VERSION) || defined(BAD_TRUE_STATE) || defined(BAD_RENDER_THROWS)
 #define BAD_CORRIDOR 1
 // A corridor of three cells, c0 (start) to c2 (end); L and R move. It misbehaves on the third
 // response: act() throws, observe() reports a token the world never declared, or
@@ -30,7 +30,7 @@ namespace {
 // seconds) and on the third response report a pose outside the map or earlier than the one
 // before; BAD_WALL_INVERTED's map has a wall with x0 > x1. BAD_TRUE_STATE offers a true state
 // (srse::TrueState) whose route() is out of range after two responses, and whose key() is empty
-// after three.
+// after three. BAD_RENDER_THROWS's render() throws once it has taken a response.
 class BadCorridor final : public srse::World, public srse::TrueState {
  public:
   BadCorridor() {
@@ -121,6 +121,9 @@ class BadCorridor final : public srse::World, public srse::TrueState {
   void route_names(std::vector<std::string>& names) const override { names = {"the corridor"}; }
   std::uint32_t route() const override { return acts_ >= 2 ? 4 : 0; }
   void render(srse::Canvas& c, const srse::Overlay&) const override {
+#if defined(BAD_RENDER_THROWS)
+    if (acts_ >= 1) throw srse::WorldError("the map is missing");
+#endif
     for (int x = 0; x < 3; ++x) c.put(x, 0, std::uint32_t(x) == at_ ? '@' : '.', srse::CellStyle::kOpen);
   }
 
