@@ -758,7 +758,8 @@ void Viewer::draw_map(Canvas& s, Rect r, const Ahead& ahead) const {
     for (TokenId t : agent.signs().items(link.sign))
       if (a.world_token(t) != kNone) ov.path_tokens.push_back(a.world_token(t));
   render(a, full, ov);
-  const auto [map_w, map_h] = drawn_extent(full);
+  const auto extent = drawn_extent(full);  // not a structured binding: the lambda below captures it
+  const int map_w = extent.first, map_h = extent.second;
   const int iw = r.w - 2, ih = r.h - 2;
   int ox = 0, oy = 0;
   if (map_w > iw || map_h > ih) {
