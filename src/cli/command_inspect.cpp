@@ -44,7 +44,7 @@ struct Contents {
 void read_counters(Contents& c) {
   try {
     const std::unique_ptr<Animat> animat = restore_animat(Checkpoint{c.header, c.run, c.state});
-    WorldCalls(animat->world()).counters(c.counters, animat->agent().step());
+    animat->calls().counters(c.counters, animat->agent().step());
   } catch (const std::exception& e) {
     c.counters.clear();
     c.no_counters = e.what();

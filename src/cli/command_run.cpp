@@ -90,27 +90,29 @@ struct RunCommand final : Command {
       if (loop_.plot) check_plotter();
     }
     files.check();
-    std::shared_ptr<const PhasedWorlds> phases;
-    std::shared_ptr<World> world;
+    std::unique_ptr<Animat> owned;
     if (run.phases.empty()) {
-      world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
+      owned = std::make_unique<Animat>(WorldSource::open(run.world_file, run.plugin), run.world_params, params_, run.seed);
     } else {  // each phase's world as srse experiment makes it, checked before the run
-      phases = std::make_shared<PhasedWorlds>(PhasedWorlds{check_experiment_world(protocol_config_).source, run.seed, run.phases});
-      world = phases->make(1);
+      owned = std::make_unique<Animat>(
+          std::make_shared<PhasedWorlds>(PhasedWorlds{check_experiment_world(protocol_config_).source, run.seed, run.phases}),
+          run.phases.front().params);
     }
+    Animat& animat = *owned;
     // The knowledge measure works on a world of its own, so that the animat's is never touched.
-    if (knowledge_) loop_.knowledge_world = WorldSource::open(run.world_file, run.plugin)->create(run.seed, run.world_params);
-    if (!loop_.trajectory_path.empty()) check_trajectory(*world, run.world_file);
-    const auto& info = world->info();
+    if (knowledge_) loop_.knowledge_world = animat.source().create(run.seed, run.world_params);
+    if (!loop_.trajectory_path.empty()) check_trajectory(animat, run.world_file);
+    const auto& info = animat.world().info();
     check_goal(info);
     run.plugin = info.name;  // from here on, the plugin's name (what files store)
-    Animat animat(world, phases ? run.phases.front().params : params_, run.seed, phases);
     if (!loop_.quiet) {
       const std::string goal = !run.phases.empty() ? ", protocol " + run.protocol + ", " + run.group
                                : run.goal.empty()  ? ", no goal"
                                                    : ", goal " + run.goal + " from trial " + std::to_string(run.goal_from_trial);
       std::printf("# srse run %s (%s %s), seed %llu, %llu trials%s\n", info.world_name.c_str(),
                   info.name.c_str(), info.version.c_str(), static_cast<unsigned long long>(run.seed),
+                  static_cast<unsigned long long>(run.trials), goal.c_str());
+      print_trial_header(params_.keeps_statistics(), knowledge_);
     }
     return run_loop(animat, loop_);
   }

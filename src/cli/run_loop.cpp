@@ -30,7 +30,7 @@ void print_trial_line(const TrialResult& r, bool management, Animat& animat,
                 static_cast<unsigned long long>(r.discarded), static_cast<unsigned long long>(r.evicted));
   if (knowledge) std::printf(" %8.1f%%", 100.0 * knowledge->share());
   std::vector<std::pair<std::string, std::uint64_t>> counters;
-  WorldCalls(animat.world()).counters(counters, animat.agent().step());  // through the host's checks
+  animat.calls().counters(counters, animat.agent().step());  // through the host's checks
   std::string counts;
   for (const auto& [name, value] : counters)
     counts += (counts.empty() ? "  " : ", ") + name + " " + std::to_string(value);
@@ -111,7 +111,7 @@ class EventSink {
 class TrajectoryRecorder {
  public:
   TrajectoryRecorder(Animat& animat, const RunLoopOptions& o)
-      : calls_(animat.world()), geometry_(calls_.geometry(animat.agent().step())),
+      : calls_(animat.calls()), geometry_(calls_.geometry(animat.agent().step())),
         trajectory_(geometry_, "srse run " + animat.world().info().world_name + ", seed " +
                                    std::to_string(o.run.seed) + ": the robot's path") {}
   /// After a trial's reset() (`step` 0) or its step-th act().
@@ -182,8 +182,8 @@ class KnowledgeProgress {
 
 }  // namespace
 
-void check_trajectory(World& world, const std::string& world_file) {
-  if (!is_metric(WorldCalls(world).geometry(0)))
+void check_trajectory(const Animat& animat, const std::string& world_file) {
+  if (!is_metric(animat.calls().geometry(animat.agent().step())))
     throw std::runtime_error("--trajectory: " + world_file + ": the world has no metric geometry");
 }
 
