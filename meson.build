@@ -95,9 +95,12 @@ install_headers(sdk_headers, subdir : 'srse')
 sdk_data_dir = get_option('datadir') / 'srse'
 install_data(world_plugin_map, install_dir : sdk_data_dir)
 # Every world file of worlds/, so that the installed srse runs each experiment's default world
-# (tolman-honzik's .tmaze too) and the aliased worlds of doc/reproduction.md.
+# (tolman-honzik's .tmaze too), the aliased worlds of doc/reproduction.md and the literature's
+# mazes (srse-maze(5)).
 install_data('worlds/latent-33.maze', 'worlds/latent-33-v1.maze', 'worlds/latent-33-detour.maze',
              'worlds/aliased-corridors.maze',
+             'worlds/woods1.maze', 'worlds/woods14.maze', 'worlds/maze4.maze', 'worlds/mazef1.maze',
+             'worlds/mazef2.maze', 'worlds/mazef3.maze', 'worlds/mazef4.maze',
              'worlds/tolman-honzik-14.tmaze', 'worlds/tolman-honzik-14-aliased.tmaze',
              install_dir : sdk_data_dir / 'worlds')
 # The shipped experiments (srse-protocol(5)): `srse experiment NAME` finds them there, and

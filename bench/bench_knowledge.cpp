@@ -49,7 +49,7 @@ Knowledge measure(World& copy, const Animat& animat) {
 
 void step(benchmark::State& state, const WorldCase& w, bool on) {
   const auto source = source_of(w);
-  Animat animat(source->create(kSeed), Params{}, kSeed);
+  Animat animat(source, {}, Params{}, kSeed);
   const auto copy = source->create(kSeed);
   TrialSpec spec;
   for (int t = 0; t < kWarmupTrials; ++t) animat.run_trial(spec);
@@ -74,7 +74,7 @@ void step(benchmark::State& state, const WorldCase& w, bool on) {
 
 void measure_once(benchmark::State& state, const WorldCase& w) {
   const auto source = source_of(w);
-  Animat animat(source->create(kSeed), Params{}, kSeed);
+  Animat animat(source, {}, Params{}, kSeed);
   const auto copy = source->create(kSeed);
   TrialSpec spec;
   for (int t = 0; t < kWarmupTrials; ++t) animat.run_trial(spec);

@@ -100,7 +100,7 @@ void knowledge_table(int seeds, std::uint64_t budget) {
     std::size_t total = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       const auto s = static_cast<std::uint64_t>(seed);
-      Animat animat(source->create(s), Params{}, s);
+      Animat animat(source, {}, Params{}, s);
       const auto copy = source->create(s);
       TrialSpec spec;
       animat.begin_trial(spec);
@@ -144,7 +144,7 @@ void goal_table(int seeds) {
     double own_optimum = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       const auto s = static_cast<std::uint64_t>(seed);
-      Animat animat(source->create(s), Params{}, s);
+      Animat animat(source, {}, Params{}, s);
       const auto copy = source->create(s);
       TrialSpec explore;
       for (int t = 0; t < kExploreTrials; ++t) animat.run_trial(explore);

@@ -241,7 +241,7 @@ const std::string kProtocol =
 TEST_CASE("measure = in a phase selects the summaries its trials report") {
   const ProtocolSpec spec = parse_protocol_file(kProtocol, "m.protocol");
   ExperimentConfig c = counting_config();
-  c.groups = protocol_groups(spec, 3, std::nullopt);
+  c.groups = protocol_groups(spec, 3, c.animats, std::nullopt);
   REQUIRE(c.groups[0].phases[0].measure == std::vector<std::string>{"steps", "errors"});
   CHECK(measured(c.groups[0], 1, "errors"));
   CHECK_FALSE(measured(c.groups[0], 1, "cell"));
@@ -284,7 +284,7 @@ TEST_CASE("measure = refusals name the file and line, before any run") {
   // A name the world does not have: refused when the world is opened, before any animat runs.
   ProtocolSpec spec = parse_protocol_file(head + "measure = steps, bumps\n", "m.protocol");
   ExperimentConfig c = counting_config();
-  c.groups = protocol_groups(spec, 3, std::nullopt);
+  c.groups = protocol_groups(spec, 3, c.animats, std::nullopt);
   std::size_t calls = 0;
   const std::string why = "m.protocol:4: g, phase 1: measure: 'bumps' is not a measure of " + counting_world() +
                           " (steps, errors, cell, in-cul)";
@@ -293,7 +293,7 @@ TEST_CASE("measure = refusals name the file and line, before any run") {
   CHECK(calls == 0);
   // choice and arrival are measures of a world with routes only.
   spec = parse_protocol_file(head + "measure = choice\n", "m.protocol");
-  c.groups = protocol_groups(spec, 3, std::nullopt);
+  c.groups = protocol_groups(spec, 3, c.animats, std::nullopt);
   CHECK_THROWS_WITH(run_experiment(c), "m.protocol:4: g, phase 1: measure: 'choice' is not a measure of " +
                                            counting_world() + " (steps, errors, cell, in-cul)");
   c.world_file = (test::source_dir() / "worlds" / "latent-33-detour.maze").string();

@@ -384,7 +384,7 @@ TEST_CASE("protocol: a checkpoint taken in a phase resumes in it, in the phase's
   run.phases = resolve_phases(c, c.groups[block_b]);
   const auto source = WorldSource::open(c.world_file);
   auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, run.seed, run.phases});
-  Animat whole(schedule->make(1), run.phases.front().params, run.seed, schedule);
+  Animat whole(schedule, run.phases.front().params);
   std::string image;
   std::vector<std::uint64_t> hashes;
   for (std::uint64_t t = 1; t <= run.trials; ++t) {
@@ -400,9 +400,8 @@ TEST_CASE("protocol: a checkpoint taken in a phase resumes in it, in the phase's
   const std::unique_ptr<Animat> resumed = restore_animat(saved);
   REQUIRE(resumed->in_trial());
   CHECK(resumed->trials_done() == 15);
-  REQUIRE(resumed->world_params() != nullptr);
-  CHECK(*resumed->world_params() == WorldParams{{"block", "B"}});
-  CHECK(after_seven_north(resumed->world()) == "loc:4,5");  // the block is there
+  CHECK(resumed->world_params() == WorldParams{{"block", "B"}});
+  CHECK(after_seven_north(resumed->calls(), resumed->world().info()) == "loc:4,5");  // the block is there
   while (!resumed->trial_over()) resumed->step();
   resumed->end_trial();
   CHECK(resumed->state_hash() == hashes[15]);
@@ -478,7 +477,7 @@ TEST_CASE("protocol: with block B an animat that knows path 3 re-plans onto it a
     CAPTURE(animat);
     const std::uint64_t seed = c.animat_seed(group, animat);
     auto schedule = std::make_shared<PhasedWorlds>(PhasedWorlds{source, seed, phases});
-    Animat a(schedule->make(1), phases.front().params, seed, schedule);
+    Animat a(schedule, phases.front().params);
     for (std::uint64_t t = 1; t < 15; ++t) a.run_trial(trial_spec(run, t));
     const Agent& agent = a.agent();
     const std::vector<double> cost = response_costs(a.world().info());
@@ -500,7 +499,7 @@ TEST_CASE("protocol: with block B an animat that knows path 3 re-plans onto it a
     while (!a.trial_over() && !on_path3) {
       a.step();
       for (const Corroboration& k : a.agent().corroborations()) bumps += k.hypothesis == blocked && !k.success;
-      on_path3 = WorldCalls(a.world()).true_state_route(a.agent().step()) == 2;  // path3
+      on_path3 = a.calls().true_state_route(a.agent().step()) == 2;  // path3
     }
     CAPTURE(c0, d, low, high, bumps);
     CHECK(on_path3);
