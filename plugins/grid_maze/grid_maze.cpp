@@ -95,6 +95,7 @@ GridMazeWorld::GridMazeWorld(maze::MazeFile maze, const WorldConfig& config)
   info_.world_name = maze_.name;
   for (const char* r : kResponseNames) info_.responses.push_back(ResponseInfo{r, 1.0});
   build_tokens();
+  build_legal();
   row_ = maze_.start_row;
   col_ = maze_.start_col;
 }
@@ -158,8 +159,11 @@ void GridMazeWorld::reset(std::uint64_t seed) {
 }
 
 void GridMazeWorld::observe(std::vector<std::uint32_t>& tokens) const {
-  tokens.clear();
-  tokens.push_back(token_at(row_, col_));
+  // The robot is always on an open cell (reset(), act() and load() see to it): its token is
+  // the cell's. Asked at every step, so the one id is stored where the vector has room.
+  tokens.resize(1);
+  tokens[0] = token_of_cell_[static_cast<std::size_t>(row_) * static_cast<std::size_t>(maze_.cols) +
+                             static_cast<std::size_t>(col_)];
 }
 
 void GridMazeWorld::act(std::uint32_t response) {
@@ -177,19 +181,27 @@ void GridMazeWorld::act(std::uint32_t response) {
 
 bool GridMazeWorld::done() const { return row_ == maze_.end_row && col_ == maze_.end_col; }
 
-void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
-  // Asked at every step: each neighbour is looked at once.
-  std::array<bool, kResponseNames.size()> open{};
-  bool any_open = false;
-  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r) {
-    open[r] = maze_.is_open(row_ + kDeltaRow[r], col_ + kDeltaCol[r]);
-    any_open = any_open || open[r];
+// Under mask walls, the directions whose cell is open; on a cell with no open neighbour every
+// move leaves the robot there, so all are listed; under mask none, all four.
+void GridMazeWorld::build_legal() {
+  Legal all;
+  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r) all.listed[all.count++] = r;
+  legal_of_cell_.assign(token_of_cell_.size(), all);
+  if (mask_ == maze::Mask::kNone) return;
+  for (const auto& [row, col] : maze_.open_cells) {
+    Legal open;
+    for (std::uint32_t r = 0; r < kResponseNames.size(); ++r)
+      if (maze_.is_open(row + kDeltaRow[r], col + kDeltaCol[r])) open.listed[open.count++] = r;
+    legal_of_cell_[static_cast<std::size_t>(row) * static_cast<std::size_t>(maze_.cols) +
+                   static_cast<std::size_t>(col)] = open.count == 0 ? all : open;
   }
-  // On a cell with no open neighbour every move leaves the robot there: all are listed.
-  const bool all = mask_ == maze::Mask::kNone || !any_open;
-  responses.clear();
-  for (std::uint32_t r = 0; r < kResponseNames.size(); ++r)
-    if (all || open[r]) responses.push_back(r);
+}
+
+void GridMazeWorld::legal_responses(std::vector<std::uint32_t>& responses) const {
+  const Legal& legal =
+      legal_of_cell_[static_cast<std::size_t>(row_) * static_cast<std::size_t>(maze_.cols) +
+                     static_cast<std::size_t>(col_)];
+  responses.assign(legal.listed.begin(), legal.listed.begin() + legal.count);
 }
 
 std::vector<std::uint8_t> GridMazeWorld::save() const {

@@ -70,6 +70,7 @@
 //   u64     steps taken in this trial (responses since the last reset)
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -186,6 +187,7 @@ class GridMazeWorld : public World, public TrueState {
 
  private:
   void build_tokens();
+  void build_legal();
   std::optional<GridBlock> select_block(const std::string& name) const;
   /// Whether the block in force bars the move from the robot's cell to (row, col).
   bool barred(int row, int col) const;
@@ -196,6 +198,13 @@ class GridMazeWorld : public World, public TrueState {
   maze::MazeFile maze_;
   WorldInfo info_;
   std::vector<std::uint32_t> token_of_cell_;  // rows x cols, row-major; kNone on walls
+  // rows x cols, row-major: the responses legal_responses() lists on that cell (asked at
+  // every step; the cells and the mask never change)
+  struct Legal {
+    std::array<std::uint32_t, 4> listed{};
+    std::uint32_t count = 0;
+  };
+  std::vector<Legal> legal_of_cell_;
   std::vector<std::vector<std::pair<int, int>>> cells_of_token_;  // per token, row-major
   int row_ = 0, col_ = 0;
   std::uint64_t steps_ = 0;

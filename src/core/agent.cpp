@@ -33,8 +33,13 @@ void Agent::check_costs(const std::vector<double>& response_cost) {
 namespace {
 // `to` = `from` for the few ids of one perception, into the capacity `to` has kept: the step
 // loop copies three such lists, and for one to three ids vector's assignment (and the memmove
-// a copy loop becomes) costs several times the copy.
-void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
+// a copy loop becomes) costs several times the copy. One id (one token, one sign) is the
+// common case of a grid world: a store where `to` already holds one.
+inline void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
+  if (from.size() == 1 && to.size() == 1) {
+    to[0] = from[0];
+    return;
+  }
   to.clear();
   for (const std::uint32_t id : from) to.push_back(id);
 }
@@ -108,7 +113,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
   validate_predictions(n);
   if (params_.fallback) review_attempts(n);
-  goals_.satisfy(active_);
+  if (!goals_.empty()) goals_.satisfy(active_);
   create_hypotheses(n);
   if (manager_.has_decisions() || params_.max_hypotheses > 0) manage(n);
 
@@ -122,8 +127,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
 // The per-sign arrays grow together: plan() before the first perception (a hand-built graph)
 // must not leave predicted_at_ and active_at_ shorter than best_level_.
-void Agent::grow_per_sign() {
-  if (best_level_.size() >= signs_.size()) return;
+void Agent::grow_per_sign_now() {
   best_level_.resize(signs_.size(), kNone);
   predicted_at_.resize(signs_.size(), 0);
   active_at_.resize(signs_.size(), 0);
@@ -165,7 +169,7 @@ void Agent::validate_predictions(Step n) {
     if (params_.differentiation) judge(h, at, success, n - delay);
   }
   bucket.clear();  // validated predictions are discarded
-  std::sort(due_now_.begin(), due_now_.end());
+  if (due_now_.size() > 1) std::sort(due_now_.begin(), due_now_.end());
 }
 
 double Agent::learning_probability(SignId s2) const {
@@ -235,7 +239,9 @@ Decision Agent::select_response(std::optional<ResponseId> operator_command,
       }
     }
   }
-  if (d.response == kNone) {
+  // With no goal there is no map (next_dpm() gives none): no map is set aside, since making and
+  // destroying one would be a good part of an exploring step.
+  if (d.response == kNone && !goals_.empty()) {
     // A course whose next response no hypothesis names (response kNone) is kept by exploring.
     DynamicPolicyMap aside;
     bool setback = false;
@@ -348,9 +354,7 @@ void Agent::set_cm(HypothesisId h, double cm) {
   note_cost_change(h);
 }
 
-void Agent::note_cost_change(HypothesisId h) {
-  dpm_.note_cost_change(h);  // the map reads this arc's Ce again at its next construction
-  if (dpm_dirty_ || !dpm_.built()) return;
+void Agent::check_built_cost(HypothesisId h) {
   const Hypothesis& hyp = store_[h];
   // An arc into a node the DPM never reached cannot matter.
   if (!dpm_.reached(hyp.s2) && !dpm_.arc_reached(h)) return;
@@ -377,7 +381,7 @@ void Agent::bring_up_to_date(DynamicPolicyMap& map, SignId goal, bool up_to_date
 }
 
 void Agent::rebuild_dpm_if_needed() {
-  const Goal* top = goals_.top();
+  const Goal* top = goals_.empty() ? nullptr : goals_.top();
   if (top == nullptr) {
     if (dpm_.built()) dpm_.clear();
     dpm_goal_ = kNone;

@@ -268,7 +268,11 @@ class Agent {
     });
   }
   void manage(Step n);
-  void grow_per_sign();
+  /// Grows the per-sign arrays to the sign count (at every perception; mostly nothing to do).
+  void grow_per_sign() {
+    if (best_level_.size() < signs_.size()) grow_per_sign_now();
+  }
+  void grow_per_sign_now();
   /// decide()'s checks of its arguments (`who` names the caller in the exception).
   void check_choice(const char* who, std::optional<ResponseId> operator_command,
                     std::span<const ResponseId> available) const;
@@ -313,7 +317,14 @@ class Agent {
   const SignTable* dpm_signs() const {
     return params_.differentiation && params_.conditioned() ? &signs_ : nullptr;
   }
-  void note_cost_change(HypothesisId h);
+  /// h's Cm changed: the DPM reads its Ce again, and is marked for rebuild if that Ce moved
+  /// by more than dpm_rebuild_epsilon. At every validated prediction: with no map (exploring)
+  /// or one already marked, that is inline.
+  void note_cost_change(HypothesisId h) {
+    dpm_.note_cost_change(h);  // the map reads this arc's Ce again at its next construction
+    if (!dpm_dirty_ && dpm_.built()) check_built_cost(h);
+  }
+  void check_built_cost(HypothesisId h);
   /// store_.add, keeping the DPM consistent (marked for rebuild, its copy dropped for a reused id).
   HypothesisId add_hypothesis(SignId s1, ResponseId r1, SignId s2, std::uint32_t delay, double cm,
                               Step created, HypothesisId parent = kNone);

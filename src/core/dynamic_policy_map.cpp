@@ -48,8 +48,7 @@ bool DynamicPolicyMap::stale(const HypothesisStore& store, const SignTable* sign
   return !regression_ || synced_ != store.id_end() || signs_synced_ != signs->size();
 }
 
-void DynamicPolicyMap::note_cost_change(HypothesisId h) {
-  if (h >= synced_ || changed_[h]) return;  // not copied yet (read when it is), or listed
+void DynamicPolicyMap::list_change(HypothesisId h) {
   changed_[h] = 1;
   changes_.push_back(h);
 }

@@ -122,7 +122,9 @@ class DynamicPolicyMap {
   bool advance(const HypothesisStore& store, const std::vector<double>& response_cost,
                std::size_t sign_count, std::uint64_t budget, const SignTable* signs = nullptr);
   /// Hypothesis h's Cm changed in the store: its Ce is read again at the next construction.
-  void note_cost_change(HypothesisId h);
+  void note_cost_change(HypothesisId h) {
+    if (h < synced_ && !changed_[h]) list_change(h);  // else not copied yet, or listed
+  }
   /// The Ce the map gives hypothesis h (eqn 4).
   static double arc_cost(const Hypothesis& h, const std::vector<double>& response_cost) {
     return cost_estimate(h, response_cost);
@@ -184,6 +186,8 @@ class DynamicPolicyMap {
   std::size_t repairs() const { return repairs_; }
 
  private:
+  /// note_cost_change's slow path: lists h in changes_.
+  void list_change(HypothesisId h);
   /// An arc into a sign: its source s1, its hypothesis and its Ce as last read.
   struct InArc {
     SignId s1;

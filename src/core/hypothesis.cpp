@@ -121,8 +121,7 @@ void HypothesisStore::add_free(HypothesisId h) {
   created_low_.push_back(0);
 }
 
-void HypothesisStore::release_removed() {
-  if (removed_.empty()) return;
+void HypothesisStore::release_removed_now() {
   free_.insert(free_.end(), removed_.begin(), removed_.end());
   std::sort(free_.begin(), free_.end(), std::greater<>());
   removed_.clear();
@@ -142,10 +141,24 @@ bool HypothesisStore::contains(SignId s1, ResponseId r1, SignId s2, std::uint32_
 std::span<const OutArc> HypothesisStore::activated_by(SignId s1, ResponseId r1) const {
   if (s1 >= by_s1_.size()) return {};
   const auto& out = by_s1_[s1];
-  // Sorted by r1 first, so the hypotheses of (s1, r1) are one contiguous run.
-  auto lo = std::partition_point(out.begin(), out.end(), [&](const OutArc& a) { return a.r1 < r1; });
-  auto hi = std::partition_point(lo, out.end(), [&](const OutArc& a) { return a.r1 == r1; });
-  return {out.data() + (lo - out.begin()), static_cast<std::size_t>(hi - lo)};
+  // Sorted by r1 first, so the hypotheses of (s1, r1) are one contiguous run. A sign has a few
+  // hypotheses in most worlds, and a scan of a few entries is cheaper than two binary searches.
+  constexpr std::size_t kScanned = 16;
+  const OutArc* const begin = out.data();
+  const OutArc* const end = begin + out.size();
+  const OutArc* lo = begin;
+  if (out.size() <= kScanned) {
+    while (lo != end && lo->r1 < r1) ++lo;
+  } else {
+    lo = std::partition_point(begin, end, [r1](const OutArc& a) { return a.r1 < r1; });
+  }
+  const OutArc* hi = lo;
+  if (static_cast<std::size_t>(end - lo) <= kScanned) {
+    while (hi != end && hi->r1 == r1) ++hi;
+  } else {
+    hi = std::partition_point(lo, end, [r1](const OutArc& a) { return a.r1 == r1; });
+  }
+  return {lo, static_cast<std::size_t>(hi - lo)};
 }
 
 std::span<const InArc> HypothesisStore::predicting(SignId s2) const {
@@ -215,14 +228,6 @@ std::size_t HypothesisStore::memory_bytes() const {
   for (const auto& v : by_s1_) bytes += v.capacity() * sizeof(OutArc);
   for (const auto& v : by_s2_) bytes += v.capacity() * sizeof(InArc);
   return bytes;
-}
-
-void HypothesisStore::prefetch(SignId s1) const {
-  if (s1 >= by_s1_.size()) return;
-  const auto& out = by_s1_[s1];
-  const char* p = reinterpret_cast<const char*>(out.data());
-  const std::size_t bytes = std::min<std::size_t>(out.size() * sizeof(OutArc), 2048);
-  for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(p + off);
 }
 
 }  // namespace srse

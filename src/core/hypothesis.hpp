@@ -26,6 +26,8 @@
 // run (checkpoints save the free ids).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <span>
 #include <utility>
 #include <vector>
@@ -96,8 +98,11 @@ class HypothesisStore {
   void remove(HypothesisId h);
   /// For a restored state: the next new id is free (from the next release_removed()).
   void add_free(HypothesisId h);
-  /// Makes the ids removed since the last call free for add().
-  void release_removed();
+  /// Makes the ids removed since the last call free for add(). Called at every perception,
+  /// and mostly nothing has been removed: that test is inline.
+  void release_removed() {
+    if (!removed_.empty()) release_removed_now();
+  }
   bool alive(HypothesisId h) const { return h < loc_.size() && loc_[h].s1 != kNone; }
   /// One past the largest id in use or free: ids are below it.
   std::size_t id_end() const { return loc_.size(); }
@@ -180,9 +185,16 @@ class HypothesisStore {
   std::size_t memory_bytes() const;
   /// Asks the cache for the OutArc block of s1 (up to 2 KiB), which the step is about to read:
   /// a hint to the hardware, with no effect on any result.
-  void prefetch(SignId s1) const;
+  void prefetch(SignId s1) const {
+    if (s1 >= by_s1_.size()) return;
+    const auto& out = by_s1_[s1];
+    const char* p = reinterpret_cast<const char*>(out.data());
+    const std::size_t bytes = std::min<std::size_t>(out.size() * sizeof(OutArc), 2048);
+    for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(p + off);
+  }
 
  private:
+  void release_removed_now();
   void ensure_sign(SignId s);
   // The sparse parts of operator[] (pure: a caller that ignores them does not call them).
   [[gnu::pure]] Step created_high(HypothesisId h) const;
