@@ -34,13 +34,17 @@ namespace {
 // `to` = `from` for the few ids of one perception, into the capacity `to` has kept: the step
 // loop copies three such lists, and for one to three ids vector's assignment (and the memmove
 // a copy loop becomes) costs several times the copy. One id (one token, one sign) is the
-// common case of a grid world: a store where `to` already holds one.
+// common case of a grid world: a store where `to` already holds one, else one push_back.
 inline void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
   if (from.size() == 1 && to.size() == 1) {
     to[0] = from[0];
     return;
   }
   to.clear();
+  if (from.size() == 1) {
+    to.push_back(from[0]);
+    return;
+  }
   for (const std::uint32_t id : from) to.push_back(id);
 }
 }  // namespace
@@ -100,7 +104,8 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   store_.release_removed();
   manager_.begin_perception();
 
-  signs_.activate(derive_temporal_tokens(n), active_);
+  // Without temporal tokens the world's tokens activate the signs themselves.
+  signs_.activate(signs_.temporal_tokens().empty() ? tokens_ : derive_temporal_tokens(n), active_);
   for (SignId s : active_) active_at_[s] = n + 1;
   if (params_.keeps_statistics()) {
     manager_.count_activity(active_, signs_.size());
@@ -215,9 +220,11 @@ void Agent::check_choice(const char* who, std::optional<ResponseId> operator_com
   if (!in_step_) throw std::logic_error(std::string(who) + ": no perception to respond to");
   if (operator_command && *operator_command >= response_cost_.size())
     throw std::out_of_range(std::string(who) + ": operator response out of range");
-  for (ResponseId r : available)
-    if (r >= response_cost_.size())
-      throw std::out_of_range(std::string(who) + ": available response out of range");
+  // One test for the whole list: its largest entry.
+  ResponseId largest = 0;
+  for (ResponseId r : available) largest = r > largest ? r : largest;
+  if (!available.empty() && largest >= response_cost_.size())
+    throw std::out_of_range(std::string(who) + ": available response out of range");
 }
 
 Decision Agent::select_response(std::optional<ResponseId> operator_command,
@@ -241,28 +248,33 @@ Decision Agent::select_response(std::optional<ResponseId> operator_command,
   }
   // With no goal there is no map (next_dpm() gives none): no map is set aside, since making and
   // destroying one would be a good part of an exploring step.
-  if (d.response == kNone && !goals_.empty()) {
-    // A course whose next response no hypothesis names (response kNone) is kept by exploring.
-    DynamicPolicyMap aside;
-    bool setback = false;
-    const DynamicPolicyMap* map = next_dpm(aside);
-    const ValencedArc choice = map == nullptr ? ValencedArc{} : choose(*map, available, setback);
-    if (note != nullptr) note->setback = setback;
-    if (choice.arc != kNone && choice.response != kNone) {
-      d.via_sign = choice.sign;
-      d.via_arc = choice.arc;
-      d.response = choice.response;
-      d.mode = Mode::kValenced;
-      if (note != nullptr && params_.fallback && !choice.course)
-        note->attempt = ValencedAttempt{n, choice.arc, map->next(choice.node), n + store_[choice.arc].delay};
-    }
-  }
+  if (d.response == kNone && !goals_.empty()) select_valenced(available, note, d);
   if (d.response == kNone) {
     // Default exploration draws among the available responses only (the world's mask).
     d.response = uniform_among(rng, available, static_cast<std::uint32_t>(response_cost_.size()));
     d.mode = Mode::kExploring;
   }
   return d;
+}
+
+// Out of line, so that an exploring step does not make room for a map it does not set aside.
+void Agent::select_valenced(std::span<const ResponseId> available, FallbackNote* note,
+                            Decision& d) const {
+  const Step n = step_ - 1;
+  // A course whose next response no hypothesis names (response kNone) is kept by exploring.
+  DynamicPolicyMap aside;
+  bool setback = false;
+  const DynamicPolicyMap* map = next_dpm(aside);
+  const ValencedArc choice = map == nullptr ? ValencedArc{} : choose(*map, available, setback);
+  if (note != nullptr) note->setback = setback;
+  if (choice.arc != kNone && choice.response != kNone) {
+    d.via_sign = choice.sign;
+    d.via_arc = choice.arc;
+    d.response = choice.response;
+    d.mode = Mode::kValenced;
+    if (note != nullptr && params_.fallback && !choice.course)
+      note->attempt = ValencedAttempt{n, choice.arc, map->next(choice.node), n + store_[choice.arc].delay};
+  }
 }
 
 Decision Agent::decide(std::optional<ResponseId> operator_command,

@@ -287,6 +287,9 @@ class Agent {
   Decision select_response(std::optional<ResponseId> operator_command,
                            std::span<const ResponseId> available, Rng& rng, FallbackNote* note) const;
   void note_fallback(const FallbackNote& note);
+  /// select_response's valenced choice (there is a goal): sets `d` if the map gives one.
+  [[gnu::noinline]] void select_valenced(std::span<const ResponseId> available, FallbackNote* note,
+                                         Decision& d) const;
   void validate_predictions(Step n);
   void create_hypotheses(Step n);
   void rebuild_dpm_if_needed();

@@ -52,7 +52,7 @@ bool holds(const TraceEntry* entry, TokenId t) {
 // active its lag steps ago (the trace holds steps n − 1 back; a trial's first steps have none).
 // Without temporal tokens these are the world's tokens themselves, not a copy.
 const std::vector<TokenId>& Agent::derive_temporal_tokens(Step n) {
-  if (signs_.temporal_tokens().empty()) return tokens_;
+  if (signs_.temporal_tokens().empty()) return tokens_;  // perceive() does not call it then
   sign_tokens_ = tokens_;
   std::uint32_t deepest = 0;
   for (const TemporalToken& t : signs_.temporal_tokens()) deepest = std::max(deepest, t.lag);
