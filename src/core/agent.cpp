@@ -220,11 +220,9 @@ void Agent::check_choice(const char* who, std::optional<ResponseId> operator_com
   if (!in_step_) throw std::logic_error(std::string(who) + ": no perception to respond to");
   if (operator_command && *operator_command >= response_cost_.size())
     throw std::out_of_range(std::string(who) + ": operator response out of range");
-  // One test for the whole list: its largest entry.
-  ResponseId largest = 0;
-  for (ResponseId r : available) largest = r > largest ? r : largest;
-  if (!available.empty() && largest >= response_cost_.size())
-    throw std::out_of_range(std::string(who) + ": available response out of range");
+  for (ResponseId r : available)
+    if (r >= response_cost_.size())
+      throw std::out_of_range(std::string(who) + ": available response out of range");
 }
 
 Decision Agent::select_response(std::optional<ResponseId> operator_command,
