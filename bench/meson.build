@@ -33,3 +33,9 @@ soak_exe = executable('srse-soak', 'soak.cpp',
   dependencies : [run_dep],
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
+# srse-step-count (bench/step_count.cpp): only the steps of srse-bench's exploring SRS/E and
+# Q-learning harnesses, for an instruction count under callgrind (issue 25). Registered nowhere.
+step_count_exe = executable('srse-step-count', 'step_count.cpp',
+  dependencies : [run_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
