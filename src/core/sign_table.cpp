@@ -100,6 +100,11 @@ SignId SignTable::parse_sign(std::string_view text) const {
 void SignTable::activate(const std::vector<TokenId>& tokens, std::vector<SignId>& active) {
   active.clear();
   ++epoch_;
+  // One token in no conjunction (every step of a grid world without them): its sign alone.
+  if (tokens.size() == 1 && conjunctions_with_token_[tokens[0]].empty()) {
+    if (token_sign_[tokens[0]] != kNone) active.push_back(token_sign_[tokens[0]]);
+    return;
+  }
   for (TokenId t : tokens) {
     if (token_sign_[t] != kNone) active.push_back(token_sign_[t]);
     for (SignId s : conjunctions_with_token_[t]) {
