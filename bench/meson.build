@@ -48,3 +48,9 @@ literature_exe = executable('srse-literature', 'literature.cpp',
   include_directories : public_inc,
   cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])
 benchmark('literature', literature_exe, depends : world_plugins, timeout : 1800)
+# srse-step-count (bench/step_count.cpp): only the steps of srse-bench's exploring SRS/E and
+# Q-learning harnesses, for an instruction count under callgrind (issue 25). Registered nowhere.
+step_count_exe = executable('srse-step-count', 'step_count.cpp',
+  dependencies : [run_dep],
+  include_directories : public_inc,
+  cpp_args : ['-DSRSE_SOURCE_DIR="@0@"'.format(meson.project_source_root())])

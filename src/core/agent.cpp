@@ -33,9 +33,18 @@ void Agent::check_costs(const std::vector<double>& response_cost) {
 namespace {
 // `to` = `from` for the few ids of one perception, into the capacity `to` has kept: the step
 // loop copies three such lists, and for one to three ids vector's assignment (and the memmove
-// a copy loop becomes) costs several times the copy.
-void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
+// a copy loop becomes) costs several times the copy. One id (one token, one sign) is the
+// common case of a grid world: a store where `to` already holds one, else one push_back.
+inline void copy_ids(std::vector<std::uint32_t>& to, const std::vector<std::uint32_t>& from) {
+  if (from.size() == 1 && to.size() == 1) {
+    to[0] = from[0];
+    return;
+  }
   to.clear();
+  if (from.size() == 1) {
+    to.push_back(from[0]);
+    return;
+  }
   for (const std::uint32_t id : from) to.push_back(id);
 }
 }  // namespace
@@ -95,7 +104,8 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
   store_.release_removed();
   manager_.begin_perception();
 
-  signs_.activate(derive_temporal_tokens(n), active_);
+  // Without temporal tokens the world's tokens activate the signs themselves.
+  signs_.activate(signs_.temporal_tokens().empty() ? tokens_ : derive_temporal_tokens(n), active_);
   for (SignId s : active_) active_at_[s] = n + 1;
   if (params_.keeps_statistics()) {
     manager_.count_activity(active_, signs_.size());
@@ -108,7 +118,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
   validate_predictions(n);
   if (params_.fallback) review_attempts(n);
-  goals_.satisfy(active_);
+  if (!goals_.empty()) goals_.satisfy(active_);
   create_hypotheses(n);
   if (manager_.has_decisions() || params_.max_hypotheses > 0) manage(n);
 
@@ -122,8 +132,7 @@ void Agent::perceive(const std::vector<TokenId>& tokens) {
 
 // The per-sign arrays grow together: plan() before the first perception (a hand-built graph)
 // must not leave predicted_at_ and active_at_ shorter than best_level_.
-void Agent::grow_per_sign() {
-  if (best_level_.size() >= signs_.size()) return;
+void Agent::grow_per_sign_now() {
   best_level_.resize(signs_.size(), kNone);
   predicted_at_.resize(signs_.size(), 0);
   active_at_.resize(signs_.size(), 0);
@@ -165,7 +174,7 @@ void Agent::validate_predictions(Step n) {
     if (params_.differentiation) judge(h, at, success, n - delay);
   }
   bucket.clear();  // validated predictions are discarded
-  std::sort(due_now_.begin(), due_now_.end());
+  if (due_now_.size() > 1) std::sort(due_now_.begin(), due_now_.end());
 }
 
 double Agent::learning_probability(SignId s2) const {
@@ -235,28 +244,35 @@ Decision Agent::select_response(std::optional<ResponseId> operator_command,
       }
     }
   }
-  if (d.response == kNone) {
-    // A course whose next response no hypothesis names (response kNone) is kept by exploring.
-    DynamicPolicyMap aside;
-    bool setback = false;
-    const DynamicPolicyMap* map = next_dpm(aside);
-    const ValencedArc choice = map == nullptr ? ValencedArc{} : choose(*map, available, setback);
-    if (note != nullptr) note->setback = setback;
-    if (choice.arc != kNone && choice.response != kNone) {
-      d.via_sign = choice.sign;
-      d.via_arc = choice.arc;
-      d.response = choice.response;
-      d.mode = Mode::kValenced;
-      if (note != nullptr && params_.fallback && !choice.course)
-        note->attempt = ValencedAttempt{n, choice.arc, map->next(choice.node), n + store_[choice.arc].delay};
-    }
-  }
+  // With no goal there is no map (next_dpm() gives none): no map is set aside, since making and
+  // destroying one would be a good part of an exploring step.
+  if (d.response == kNone && !goals_.empty()) select_valenced(available, note, d);
   if (d.response == kNone) {
     // Default exploration draws among the available responses only (the world's mask).
     d.response = uniform_among(rng, available, static_cast<std::uint32_t>(response_cost_.size()));
     d.mode = Mode::kExploring;
   }
   return d;
+}
+
+// Out of line, so that an exploring step does not make room for a map it does not set aside.
+void Agent::select_valenced(std::span<const ResponseId> available, FallbackNote* note,
+                            Decision& d) const {
+  const Step n = step_ - 1;
+  // A course whose next response no hypothesis names (response kNone) is kept by exploring.
+  DynamicPolicyMap aside;
+  bool setback = false;
+  const DynamicPolicyMap* map = next_dpm(aside);
+  const ValencedArc choice = map == nullptr ? ValencedArc{} : choose(*map, available, setback);
+  if (note != nullptr) note->setback = setback;
+  if (choice.arc != kNone && choice.response != kNone) {
+    d.via_sign = choice.sign;
+    d.via_arc = choice.arc;
+    d.response = choice.response;
+    d.mode = Mode::kValenced;
+    if (note != nullptr && params_.fallback && !choice.course)
+      note->attempt = ValencedAttempt{n, choice.arc, map->next(choice.node), n + store_[choice.arc].delay};
+  }
 }
 
 Decision Agent::decide(std::optional<ResponseId> operator_command,
@@ -348,9 +364,7 @@ void Agent::set_cm(HypothesisId h, double cm) {
   note_cost_change(h);
 }
 
-void Agent::note_cost_change(HypothesisId h) {
-  dpm_.note_cost_change(h);  // the map reads this arc's Ce again at its next construction
-  if (dpm_dirty_ || !dpm_.built()) return;
+void Agent::check_built_cost(HypothesisId h) {
   const Hypothesis& hyp = store_[h];
   // An arc into a node the DPM never reached cannot matter.
   if (!dpm_.reached(hyp.s2) && !dpm_.arc_reached(h)) return;
@@ -377,7 +391,7 @@ void Agent::bring_up_to_date(DynamicPolicyMap& map, SignId goal, bool up_to_date
 }
 
 void Agent::rebuild_dpm_if_needed() {
-  const Goal* top = goals_.top();
+  const Goal* top = goals_.empty() ? nullptr : goals_.top();
   if (top == nullptr) {
     if (dpm_.built()) dpm_.clear();
     dpm_goal_ = kNone;
