@@ -43,7 +43,7 @@ std::filesystem::path latent_maze() {
 void srse_steps(std::uint64_t steps) {
   Params params;
   params.differentiation = false;  // as srse-bench's unmanaged()
-  Animat animat(WorldSource::open(latent_maze())->create(kSeed), params, kSeed);
+  Animat animat(WorldSource::open(latent_maze()), {}, params, kSeed);
   TrialSpec spec;
   spec.max_steps = kMaxSteps;
   animat.begin_trial(spec);
