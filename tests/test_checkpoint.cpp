@@ -28,7 +28,12 @@ namespace fs = std::filesystem;
 // itself), so the accounting is compiled only into the plain build.
 #if defined(__SANITIZE_ADDRESS__)
 #define SRSE_COUNT_ALLOCATIONS 0
-#else
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang's way of saying it
+#define SRSE_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef SRSE_COUNT_ALLOCATIONS
 #define SRSE_COUNT_ALLOCATIONS 1
 #endif
 namespace {

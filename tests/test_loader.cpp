@@ -58,8 +58,10 @@ TEST_CASE("loader errors: each names the plugin and the failure") {
       {bad("bad_abi_zero"), "ABI mismatch: plugin has 0, srse loads 1 to 6"},
       // ABI 1 did not require a version; a plugin without one is refused by name.
       {bad("bad_abi1_no_version"), "no srse_world_version symbol (define the ABI symbols with SRSE_WORLD_PLUGIN)"},
-      // Nor a fingerprint: one read from symbols that tell nothing is refused.
-      {bad("bad_abi1_untold"), "toolchain mismatch: plugin built with stdlib=unknown compiler=gcc-"},
+      // Nor a fingerprint: one read from symbols that do not tell the std::string ABI is refused
+      // (what else they tell depends on the compiler and its options: gcc's -O2 code nothing,
+      // clang's ASan code the standard library).
+      {bad("bad_abi1_untold"), "ABI 1 exports no fingerprint"},
       {bad("bad_no_factory"), "factory srse_create_world missing"},
       {bad("bad_throws"), "plugin bad-throws: refusing to create a world"},
       {bad("bad_throws_int"), "plugin bad-throws-int: threw an unknown exception"},
@@ -176,7 +178,13 @@ TEST_CASE("the library stays loaded while a world from it lives") {
 
 TEST_CASE("the toolchain fingerprint: the standard library and its ABI must match, the compiler not") {
   const std::string host = SRSE_WORLD_TOOLCHAIN;
-  CHECK_THAT(host, Catch::Matchers::StartsWith("stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-"));
+  // The compiler that built this test (and srse with it): the sanitizer tree is clang's.
+#if defined(__clang__)
+  const std::string compiler = "clang-" + std::to_string(__clang_major__);
+#else
+  const std::string compiler = "gcc-" + std::to_string(__GNUC__);
+#endif
+  CHECK(host == "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=" + compiler);
   CHECK(toolchain_compatible(host, host));
   CHECK(toolchain_compatible("stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=clang-16",
                              "stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-12"));

@@ -148,9 +148,17 @@ class Adapter final : public World {
 };
 
 // The factory as the plugin's ABI declared it: the same signature, returning that ABI's World
-// (a std::unique_ptr is returned alike whatever it points to).
+// (a std::unique_ptr is returned alike whatever it points to). The plugin defined it returning
+// its own std::unique_ptr<srse::World>, the type of the same layout declared here: clang's
+// -fsanitize=function (part of undefined) reports that call as one through a pointer of another
+// type, and is turned off for this function alone.
+#if defined(__clang__)
+#define SRSE_CALLS_OLD_FACTORY __attribute__((no_sanitize("function")))
+#else
+#define SRSE_CALLS_OLD_FACTORY
+#endif
 template <class Old>
-std::unique_ptr<World> adapt(WorldFactory* factory, const WorldConfig& config) {
+SRSE_CALLS_OLD_FACTORY std::unique_ptr<World> adapt(WorldFactory* factory, const WorldConfig& config) {
   using OldFactory = std::unique_ptr<Old>(const WorldConfig&);
   // Through void (*)(), the documented way to convert between function pointer types.
   auto* old_factory = reinterpret_cast<OldFactory*>(reinterpret_cast<void (*)()>(factory));
