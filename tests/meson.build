@@ -70,7 +70,10 @@ metric_plugin = shared_module('metric', 'plugins/metric_plugin.cpp',
   link_args : world_plugin_link_args, link_depends : world_plugin_map,
   include_directories : public_inc, build_by_default : true)
 # World plugins that each break one property of `srse check-plugin` (tests/test_check_plugin.sh,
-# which names the property each must fail); `control` breaks nothing.
+# which names the property each must fail); `control` breaks nothing. Built without optimisation
+# in every tree: 22 builds of one file, a sizeable share of the compile time at -O2,
+# while what runs in them is trivial. (Not the bad_ plugins above: the loader reads the
+# toolchain of some from their symbols, which the optimisation level changes.)
 broken_plugins = []
 foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignores_params',
                   'observe_unsorted', 'done_elsewhere', 'mask_unsorted', 'out_of_range_act',
@@ -80,6 +83,7 @@ foreach broken : ['control', 'info', 'token_names', 'end_token', 'cost', 'ignore
   broken_plugins += shared_module('broken_' + broken, 'plugins/broken_plugins.cpp',
     cpp_args : ['-DBROKEN_' + broken.to_upper(),
                 '-DBROKEN_NAME="broken-@0@"'.format(broken.replace('_', '-'))],
+    override_options : ['optimization=0'],
     name_prefix : '', gnu_symbol_visibility : 'hidden',
     include_directories : public_inc, dependencies : [boost_fs_dep],
     build_by_default : true)
