@@ -3,7 +3,7 @@
 #            suite in under a minute, is what to run while working), 'slow' otherwise, 'system'
 #            if it needs tmux or a Slurm cluster; a test the sanitizers add nothing to (it checks
 #            built files or packaging, no code path of srse's own runs that other tests do not
-#            run) is also in 'plain-only', which scripts/test leaves out of the ASan tree.
+#            run) is also in 'plain-only', which scripts/test leaves out of the sanitizer tree.
 #   depends: what it loads or runs and nothing more (its own executable is implied), so that
 #            `meson test NAME` builds only that.
 #   timeout: a bound for a hang, never a speed: about ten times its plain-build time on a loaded
