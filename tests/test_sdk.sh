@@ -36,12 +36,13 @@ symbols() {  # every in-tree plugin (plugins/ and the conforming test plugins)
 
 toolchain() {  # a plugin built with _GLIBCXX_USE_CXX11_ABI=0 is refused by name
   local bad=$build/tests/bad_cxx11_abi.so line
-  line="srse: plugin $tmp/dir/bad_cxx11_abi.so: toolchain mismatch: plugin built with stdlib=libstdc++ cxx11-abi=0 debug=0 compiler=gcc-"
+  # compiler= names the one that built the tree (gcc for build/, clang for build-sanitize/).
+  line="srse: plugin $tmp/dir/bad_cxx11_abi.so: toolchain mismatch: plugin built with stdlib=libstdc++ cxx11-abi=0 debug=0 compiler="
   mkdir -p "$tmp/dir"
   ln -s "$bad" "$tmp/dir/bad_cxx11_abi.so"
   SRSE_PLUGIN_PATH=$tmp/dir expect 1 "toolchain mismatch" -- "$srse" worlds
   grep -qF -- "$line" "$tmp/err" || fail "srse worlds: the refusal does not name both fingerprints: $(cat "$tmp/err")"
-  grep -qF -- ", srse with stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=gcc-" "$tmp/err" ||
+  grep -qF -- ", srse with stdlib=libstdc++ cxx11-abi=1 debug=0 compiler=" "$tmp/err" ||
     fail "srse worlds: the refusal does not give srse's fingerprint: $(cat "$tmp/err")"
   grep -q bad-cxx11-abi "$tmp/out" && fail "srse worlds lists the mismatched plugin as usable: $(cat "$tmp/out")"
   grep -q '^grid-maze ' "$tmp/out" || fail "srse worlds no longer lists grid-maze beside it: $(cat "$tmp/out")"
