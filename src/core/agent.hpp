@@ -63,7 +63,7 @@ struct ValencedArc {
   ResponseId response = kNone;  ///< the valenced response (kNone at the goal)
   bool course = false;          ///< a course in progress, not an active sign's own path
   /// The map's node the link is at: `sign` itself, or a planning node whose current items are
-  /// `sign` (srse-model(7), "Conjunctive and temporal signs").
+  /// `sign` (srse-model(7), THE DYNAMIC POLICY MAP, "Conjunctive and temporal signs").
   SignId node = kNone;
 };
 

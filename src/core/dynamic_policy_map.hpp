@@ -105,7 +105,7 @@ class DynamicPolicyMap {
   /// Builds the map towards `goal` from every hypothesis in `store`; `response_cost[r]` is
   /// response_cost(r). Hypotheses whose Ce is not finite (Cm = 0) are not arcs.
   /// `signs`, when given and holding a conjunction, makes the map chain through conjunctive and
-  /// temporal signs (srse-model(7), "Conjunctive and temporal signs"); without it every arc
+  /// temporal signs (srse-model(7), THE DYNAMIC POLICY MAP, "Conjunctive and temporal signs"); without it every arc
   /// is its hypothesis, s1 to s2.
   void build(SignId goal, const HypothesisStore& store, const std::vector<double>& response_cost,
              std::size_t sign_count, const SignTable* signs = nullptr);
